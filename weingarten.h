@@ -977,7 +977,32 @@ typedef struct wg_bend_options {
                              are all <= resolve_tol and the last step moved
                              no vertex by more than 1e-3 length scales;
                              0 -> no such stop */
+  int resolve_mode;       /* what wg_bend_resolve_frozen converges to:
+                             WG_BEND_RESOLVE_ANCHORED (0, the default):
+                             an isometry (zero quad/face residuals, handles
+                             met) when the handles allow one; fairness
+                             weighs only the step, anchored at the current
+                             state, so it keeps the displacement smooth
+                             without pulling the shape off isometry;
+                             WG_BEND_RESOLVE_ENERGY: the minimiser of
+                             wg_bend_solve's energy (fairness of the shape
+                             at the last round's weight; its isometry
+                             errors floor at the fairness bias) */
+  double anchor_weight;   /* the anchored mode's fairness weight on the
+                             second differences of the step (divided by
+                             the length scale); 0 -> 1e-4 */
+  double resolve_fairness; /* the anchored mode may also keep a weak
+                             fairness of the shape (weight wf, as in
+                             `fairness`), which slows the sliding apart of
+                             the two half-lattices of the quad constraints
+                             over a long drag, at a bias on the isometry
+                             errors that grows with wf^2 (6e-7 at 1e-3 on
+                             a 17 x 17 patch) and slower re-solves;
+                             0 -> none (the default) */
 } wg_bend_options;
+
+#define WG_BEND_RESOLVE_ANCHORED 0
+#define WG_BEND_RESOLVE_ENERGY 1
 
 /* Report of a bending solve. */
 typedef struct wg_bend_report {
@@ -8280,7 +8305,8 @@ struct wg_bend {
   wg_lm_problem problem;
   wg_lm_solver *solver;
   struct wg__bend_frozen *frozen; /* wg_bend_resolve_frozen's state */
-  double resolve_tol;
+  double resolve_tol, anchor_weight, resolve_fairness;
+  int resolve_mode;
 };
 
 typedef struct wg__bend_counts {
@@ -8300,15 +8326,19 @@ WG__PRIV wg_status wg__bend_resolve_options(const wg_bend_options *in,
   if (o->fairness_rounds == 0) o->fairness_rounds = 1;
   if (o->fairness_decay == 0.0) o->fairness_decay = 10.0;
   if (o->isometry_weight == 0.0) o->isometry_weight = 1.0;
+  if (o->anchor_weight == 0.0) o->anchor_weight = 1e-4;
   if (!wg__isfinite(o->fairness) || o->fairness_rounds < 0 ||
       !(o->fairness_decay > 0.0) || !wg__isfinite(o->fairness_decay) ||
       !(o->isometry_weight > 0.0) || !wg__isfinite(o->isometry_weight) ||
       !(o->length_scale >= 0.0) || !wg__isfinite(o->length_scale) ||
       !(o->closeness >= 0.0) || !wg__isfinite(o->closeness) ||
-      !(o->resolve_tol >= 0.0) || !wg__isfinite(o->resolve_tol))
+      !(o->resolve_tol >= 0.0) || !wg__isfinite(o->resolve_tol) ||
+      o->resolve_mode < 0 || o->resolve_mode > 1 ||
+      !(o->anchor_weight >= 0.0) || !wg__isfinite(o->anchor_weight) ||
+      !(o->resolve_fairness >= 0.0) || !wg__isfinite(o->resolve_fairness))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "wg_bend_options: a weight, decay, round count or "
-                    "length scale is out of range");
+                    "wg_bend_options: a weight, decay, round count, "
+                    "length scale or resolve mode is out of range");
   return WG_OK;
 }
 
@@ -8670,6 +8700,9 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
   b->fairness = b->has_fairness ? o.fairness : 0.0;
   b->decay = o.fairness_decay;
   b->resolve_tol = o.resolve_tol;
+  b->resolve_mode = o.resolve_mode;
+  b->anchor_weight = o.anchor_weight;
+  b->resolve_fairness = o.resolve_fairness;
   st = wg__bend_build(b, reference, handles, num_handles, &o, err);
   if (st == WG_OK) {
     b->fair_scale = b->fairness / b->length_scale;
@@ -8817,6 +8850,9 @@ typedef struct wg__bend_frozen {
   double *tval;
   double *g, *dx, *xold;  /* nfree, nfree, num_vars */
   double *xb, *rb, *jb;   /* one block's gather, residuals, Jacobian */
+  double *jfix;           /* anchored mode: every block's Jacobian at the
+                             state where the matrix was factored */
+  int steps;              /* chord steps since the last factorisation */
   wg_cholesky *chol;
 } wg__bend_frozen;
 
@@ -8835,6 +8871,7 @@ WG__PRIV void wg__bend_frozen_free(wg_bend *b) {
   wg__free(a, f->xb);
   wg__free(a, f->rb);
   wg__free(a, f->jb);
+  wg__free(a, f->jfix);
   wg__free(a, f->tlast);
   wg__free(a, f->tmove);
   wg__free(a, f->dprev);
@@ -8864,7 +8901,7 @@ WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
   const wg_allocator *a = &b->allocator;
   const wg_lm_problem *p = &b->problem;
   wg__bend_frozen *f = WG__CALLOC(a, wg__bend_frozen, 1);
-  size_t ntrip = 0;
+  size_t ntrip = 0, njac = 0;
   int k, i, j, t = 0;
   if (!f) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   b->frozen = f;
@@ -8876,6 +8913,7 @@ WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
     const wg_lm_block *bl = &p->blocks[k];
     size_t nf = (size_t)wg__bend_block_free(f, bl);
     ntrip += nf * (nf + 1) / 2;
+    njac += (size_t)bl->num_vars * (size_t)bl->num_residuals;
     if (bl->num_vars > f->max_vars) f->max_vars = bl->num_vars;
     if (bl->num_residuals > f->max_res) f->max_res = bl->num_residuals;
   }
@@ -8896,9 +8934,11 @@ WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
   f->tmove = WG__CALLOC(a, double, (size_t)3 * (size_t)b->num_handles + 1);
   f->dprev = WG__ALLOC(a, double, p->num_vars);
   f->xstart = WG__ALLOC(a, double, p->num_vars);
+  if (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED)
+    f->jfix = WG__ALLOC(a, double, njac);
   if (!f->trow || !f->tcol || !f->tval || !f->g || !f->dx || !f->xold ||
       !f->xb || !f->rb || !f->jb || !f->tlast || !f->tmove || !f->dprev ||
-      !f->xstart)
+      !f->xstart || (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED && !f->jfix))
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   for (k = 0; k < p->num_blocks; k++) {
     const wg_lm_block *bl = &p->blocks[k];
@@ -8917,56 +8957,91 @@ WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
   return WG_OK;
 }
 
-/* Evaluate all blocks at b->x: cost, gradient J^T r (free variables) and,
- * when `normal` is set, the triplet values of J^T J. */
+/* Residuals of block bl at b->x into f->rb and, when jac, its Jacobian
+ * into jac (analytic, or central differences; f->dx is scratch). */
+WG__PRIV wg_status wg__bend_frozen_block(wg_bend *b, const wg_lm_block *bl,
+                                         int k, double *jac, wg_error *err) {
+  wg__bend_frozen *f = b->frozen;
+  int nv = bl->num_vars, nr = bl->num_residuals, i, j, r;
+  for (i = 0; i < nv; i++) f->xb[i] = b->x[bl->vars[i]];
+  if (bl->eval(f->xb, f->rb, jac && bl->has_jacobian ? jac : NULL,
+               bl->user) != 0)
+    return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, k,
+                    "residual block %d cannot be evaluated", k);
+  if (!jac || bl->has_jacobian) return WG_OK;
+  for (j = 0; j < nv; j++) {
+    double s = f->xb[j], h = 6e-6 * (1.0 + fabs(s));
+    f->xb[j] = s + h;
+    bl->eval(f->xb, f->dx, NULL, bl->user);
+    for (r = 0; r < nr; r++) jac[r * nv + j] = f->dx[r];
+    f->xb[j] = s - h;
+    bl->eval(f->xb, f->dx, NULL, bl->user);
+    for (r = 0; r < nr; r++)
+      jac[r * nv + j] = (jac[r * nv + j] - f->dx[r]) / (2.0 * h);
+    f->xb[j] = s;
+  }
+  return WG_OK;
+}
+
+/* Add block bl's lower-triangle J^T J entries to the triplet values. */
+WG__PRIV void wg__bend_frozen_normal(wg__bend_frozen *f,
+                                     const wg_lm_block *bl, const double *jac,
+                                     int *t) {
+  int nv = bl->num_vars, nr = bl->num_residuals, i, j, r;
+  for (i = 0; i < nv; i++)
+    for (j = 0; j < nv; j++) {
+      int ci = f->fmap[bl->vars[i]], cj = f->fmap[bl->vars[j]];
+      double s = 0.0;
+      if (ci < 0 || cj < 0 || ci < cj || (ci == cj && i < j)) continue;
+      if (ci == cj && i != j) continue;
+      for (r = 0; r < nr; r++) s += jac[r * nv + i] * jac[r * nv + j];
+      f->tval[(*t)++] = s;
+    }
+}
+
+/* Evaluate all blocks at b->x: cost and gradient J^T r (free variables)
+ * and, when `normal` is set, the triplet values of J^T J. In the anchored
+ * mode the fairness blocks measure the step from the current state, so
+ * they are 0 there and add only to the matrix, and between
+ * factorisations the gradient uses the Jacobian J0 kept at the last one:
+ * g = J0^T r(x) lies in the range of the factored matrix, so the chord
+ * step cannot blow up along the near-null modes of the quad constraints,
+ * and its fixed points have r = 0 whenever J0 has full row rank (a
+ * frozen-Jacobian Newton method for underdetermined systems, Kelley 1995,
+ * ch. 5.4; Ben-Israel 1966 for the minimum-norm Gauss-Newton step). */
 WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int normal, double *cost,
                                         wg_error *err) {
   wg__bend_frozen *f = b->frozen;
   const wg_lm_problem *p = &b->problem;
-  int k, i, j, r, t = 0;
-  double c = 0.0;
+  int anchored = b->resolve_mode == WG_BEND_RESOLVE_ANCHORED;
+  int k, i, r, t = 0;
+  size_t off = 0;
+  double c = 0.0, wf = b->resolve_fairness, wa = b->anchor_weight;
+  /* anchored: the fairness blocks carry sqrt(wf^2 + wa^2) (the matrix);
+     the shape's own fairness wf enters cost and gradient scaled by rho */
+  double rho = anchored ? wf * wf / (wf * wf + wa * wa) : 1.0;
+  wg_status st;
   memset(f->g, 0, (size_t)f->nfree * sizeof(double));
   for (k = 0; k < p->num_blocks; k++) {
     const wg_lm_block *bl = &p->blocks[k];
     int nv = bl->num_vars, nr = bl->num_residuals;
-    for (i = 0; i < nv; i++) f->xb[i] = b->x[bl->vars[i]];
-    if (bl->has_jacobian) {
-      if (bl->eval(f->xb, f->rb, f->jb, bl->user) != 0)
-        return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, k,
-                        "residual block %d cannot be evaluated", k);
-    } else { /* central differences (f->dx is scratch here) */
-      if (bl->eval(f->xb, f->rb, NULL, bl->user) != 0)
-        return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, k,
-                        "residual block %d cannot be evaluated", k);
-      for (j = 0; j < nv; j++) {
-        double s = f->xb[j], h = 6e-6 * (1.0 + fabs(s));
-        f->xb[j] = s + h;
-        bl->eval(f->xb, f->dx, NULL, bl->user);
-        for (r = 0; r < nr; r++) f->jb[r * nv + j] = f->dx[r];
-        f->xb[j] = s - h;
-        bl->eval(f->xb, f->dx, NULL, bl->user);
-        for (r = 0; r < nr; r++)
-          f->jb[r * nv + j] = (f->jb[r * nv + j] - f->dx[r]) / (2.0 * h);
-        f->xb[j] = s;
-      }
-    }
+    int fair = bl->eval == wg__bend_eval_fair;
+    double *jac = anchored ? f->jfix + off : f->jb;
+    off += (size_t)nv * (size_t)nr;
+    if (fair && rho == 0.0 && !normal) continue;
+    st = wg__bend_frozen_block(b, bl, k, normal || !anchored ? jac : NULL,
+                               err);
+    if (st != WG_OK) return st;
+    if (normal) wg__bend_frozen_normal(f, bl, jac, &t);
+    if (fair && rho == 0.0) continue;
     for (r = 0; r < nr; r++) {
-      c += 0.5 * f->rb[r] * f->rb[r];
+      double rr = fair ? rho * f->rb[r] : f->rb[r];
+      c += 0.5 * rr * f->rb[r];
       for (i = 0; i < nv; i++) {
         int ci = f->fmap[bl->vars[i]];
-        if (ci >= 0) f->g[ci] += f->jb[r * nv + i] * f->rb[r];
+        if (ci >= 0) f->g[ci] += jac[r * nv + i] * rr;
       }
     }
-    if (!normal) continue;
-    for (i = 0; i < nv; i++)
-      for (j = 0; j < nv; j++) {
-        int ci = f->fmap[bl->vars[i]], cj = f->fmap[bl->vars[j]];
-        double s = 0.0;
-        if (ci < 0 || cj < 0 || ci < cj || (ci == cj && i < j)) continue;
-        if (ci == cj && i != j) continue;
-        for (r = 0; r < nr; r++) s += f->jb[r * nv + i] * f->jb[r * nv + j];
-        f->tval[t++] = s;
-      }
   }
   if (!wg__isfinite(c))
     return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, -1, "cost not finite");
@@ -9001,6 +9076,7 @@ WG__PRIV wg_status wg__bend_frozen_factor(wg_bend *b, double *cost,
   if (st == WG_OK) st = wg_cholesky_factor(f->chol, A, err);
   wg_sparse_free(A);
   f->valid = st == WG_OK;
+  f->steps = 0;
   return st;
 }
 
@@ -9022,6 +9098,7 @@ WG__PRIV double wg__bend_frozen_step(wg_bend *b) {
   int i;
   for (i = 0; i < f->nfree; i++) f->dx[i] = -f->g[i];
   wg_cholesky_solve(f->chol, f->dx, f->dx);
+  f->steps++;
   memcpy(f->xold, b->x, (size_t)b->problem.num_vars * sizeof(double));
   for (i = 0; i < b->problem.num_vars; i++)
     if (f->fmap[i] >= 0) {
@@ -9093,7 +9170,7 @@ WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
   wg_bend_report r;
   wg_status st = WG_OK;
   double t0 = wg__seconds(), w, cost = 0.0, prev;
-  int k, it = 0, refactored = 0, nfact = 0;
+  int k, it = 0, refactored = 0, nfact = 0, checked = 0;
   wg__clear_error(err);
   if (!b || max_iterations < 0)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -9101,7 +9178,11 @@ WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
   if (max_iterations == 0) max_iterations = 30;
   w = b->fairness;
   for (k = 0; k + 1 < b->rounds; k++) w /= b->decay;
-  b->fair_scale = w / b->length_scale;
+  b->fair_scale = (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED
+                       ? sqrt(b->anchor_weight * b->anchor_weight +
+                              b->resolve_fairness * b->resolve_fairness)
+                       : w) /
+                  b->length_scale;
   if (!b->frozen) st = wg__bend_frozen_setup(b, err);
   if (st != WG_OK) {
     wg__bend_frozen_free(b);
@@ -9152,6 +9233,17 @@ WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
     refactored = 0;
     prev = cost;
     if (step <= 1e-10 * (1.0 + wg__bend_free_norm(b))) {
+      /* anchored: a fixed point of J0 is one of J only if J0 = J here, so
+         refactor once and go on (no-op when the target is met, r = 0) */
+      if (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED && !checked &&
+          b->frozen->steps > 1) {
+        checked = 1;
+        st = wg__bend_frozen_factor(b, &cost, err);
+        refactored = 1;
+        nfact++;
+        prev = cost;
+        continue;
+      }
       r.stop = WG_LM_STOP_STEP;
       break;
     }
@@ -9163,6 +9255,7 @@ WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
       }
     }
   }
+  b->fair_scale = w / b->length_scale; /* the problem's blocks, as before */
   if (st == WG_OK)
     wg__bend_record_drag(b);
   else

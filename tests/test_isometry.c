@@ -1051,6 +1051,7 @@ static void test_frozen(void) {
   nh = boundary_vertices(m, verts);
   h = handles_from(verts, nh, y, 0);
   o.fairness_rounds = 2;
+  o.resolve_mode = WG_BEND_RESOLVE_ENERGY;
   CHECK_STATUS(wg_bend_create(m, h, nh, &o, &b, NULL), WG_OK);
   if (b) {
     double t[3], d;
@@ -1085,6 +1086,173 @@ static void test_frozen(void) {
 }
 
 /* The lm section's Jacobian checker agrees. */
+/* Sum of squared second differences along the rows and columns of an
+ * n x n grid (the fairness energy without its weight). */
+static double grid_fairness(const double *x, int n) {
+  double e = 0.0;
+  int i, j, k, d;
+  for (j = 0; j < n; j++)
+    for (i = 1; i + 1 < n; i++)
+      for (d = 0; d < 2; d++) {
+        int v = d ? i * n + j : j * n + i, s = d ? n : 1;
+        for (k = 0; k < 3; k++) {
+          double t = x[3 * (v - s) + k] - 2.0 * x[3 * v + k] +
+                     x[3 * (v + s) + k];
+          e += t * t;
+        }
+      }
+  return e;
+}
+
+/* A sphere patch (n x n) pinned by three fixed vertices at its centre,
+ * soft handles on its corners where they are; solved (fairness 0.1 then
+ * 0.01), then corner n*n-1 moved by `move` along its normal. */
+static wg_bend *corner_drag(int n, int mode, double move, wg_error *e) {
+  wg_mesh *m = grid(surf_sphere, n, n, -0.5, 0.5, -0.5, 0.5, 0, 0);
+  wg_handle h[7];
+  wg_bend *b = NULL;
+  wg_bend_options o = tight_options(0.1);
+  wg_bend_report rep;
+  int c = n / 2, k;
+  double t[3];
+  if (!m) return NULL;
+  memset(h, 0, sizeof h);
+  h[0].vertex = c * n + c;
+  h[1].vertex = c * n + c + 1;
+  h[2].vertex = (c + 1) * n + c;
+  h[3].vertex = 0;
+  h[4].vertex = n - 1;
+  h[5].vertex = n * (n - 1);
+  h[6].vertex = n * n - 1;
+  for (k = 0; k < 7; k++) {
+    h[k].fixed = k < 3;
+    memcpy(h[k].target, m->positions + 3 * h[k].vertex, sizeof t);
+  }
+  o.fairness_rounds = 2;
+  o.resolve_mode = mode;
+  if (wg_bend_create(m, h, 7, &o, &b, e) == WG_OK &&
+      wg_bend_solve(b, &rep, e) == WG_OK) {
+    for (k = 0; k < 3; k++) /* the unit sphere: the normal is p */
+      t[k] = h[6].target[k] * (1.0 + move);
+    wg_bend_set_target(b, 6, t, e);
+  }
+  wg_mesh_free(m);
+  return b;
+}
+
+/* The anchored frozen re-solve (the default) reaches an isometry with the
+ * handles met, where the energy mode stays at the fairness bias; the
+ * anchored result stays near the fair one; bad mode/weight rejected. */
+static void test_frozen_anchored(void) {
+  int n = 17, k, v;
+  double move = 0.1 / (n - 1); /* a tenth of an edge */
+  wg_bend *ba = corner_drag(n, WG_BEND_RESOLVE_ANCHORED, move, NULL);
+  wg_bend *be = corner_drag(n, WG_BEND_RESOLVE_ENERGY, move, NULL);
+  wg_bend_report ra, re;
+  wg_bend_options o = tight_options(0.1);
+  wg_mesh *m = grid(surf_sphere, 5, 5, -0.5, 0.5, -0.5, 0.5, 0, 0);
+  wg_handle h;
+  wg_bend *bad = NULL;
+  CHECK(ba != NULL && be != NULL && m != NULL);
+  if (ba && be) {
+    const double *xa, *xe;
+    double dmax = 0.0, corner = 0.0;
+    CHECK_STATUS(wg_bend_resolve_frozen(ba, 200, &ra, NULL), WG_OK);
+    CHECK_STATUS(wg_bend_resolve_frozen(be, 200, &re, NULL), WG_OK);
+    CHECKF(ra.error.diag_rel_max < 1e-9 && ra.error.angle_max_deg < 1e-7,
+           "anchored: diag %g angle %g deg after %d steps",
+           ra.error.diag_rel_max, ra.error.angle_max_deg, ra.iterations);
+    CHECKF(re.error.diag_rel_max > 1e-6, "energy mode: diag %g (no bias?)",
+           re.error.diag_rel_max);
+    xa = wg_bend_positions(ba);
+    xe = wg_bend_positions(be);
+    for (v = 0; v < n * n; v++)
+      for (k = 0; k < 3; k++) {
+        double d = fabs(xa[3 * v + k] - xe[3 * v + k]);
+        if (d > dmax) dmax = d;
+      }
+    /* near the fair shape (measured 1.3 % of an edge, 2 % more fairness
+     * energy than its minimiser): no half-lattice drift */
+    CHECKF(dmax < 0.05 / (n - 1), "anchored moved %g from the energy mode",
+           dmax);
+    CHECKF(grid_fairness(xa, n) < 1.05 * grid_fairness(xe, n),
+           "fairness energy %g against the minimiser's %g",
+           grid_fairness(xa, n), grid_fairness(xe, n));
+    /* the soft corner handle is met: the target lies on an isometry */
+    for (k = 0; k < 3; k++) corner += xa[3 * (n * n - 1) + k] * xa[3 * (n * n - 1) + k];
+    CHECKF(fabs(sqrt(corner) - (1.0 + move)) < 1e-9, "corner at radius %.12g",
+           sqrt(corner));
+    CHECK(fabs(ra.fairness - 0.01) < 1e-15); /* the problem keeps its weight */
+  }
+  wg_bend_free(ba);
+  wg_bend_free(be);
+  memset(&h, 0, sizeof h);
+  h.fixed = 1;
+  if (m) memcpy(h.target, m->positions, sizeof h.target);
+  o.resolve_mode = 2;
+  CHECK_STATUS(wg_bend_create(m, &h, 1, &o, &bad, NULL), WG_ERR_INVALID_ARG);
+  o.resolve_mode = 0;
+  o.anchor_weight = -1.0;
+  CHECK_STATUS(wg_bend_create(m, &h, 1, &o, &bad, NULL), WG_ERR_INVALID_ARG);
+  o.anchor_weight = NAN;
+  CHECK_STATUS(wg_bend_create(m, &h, 1, &o, &bad, NULL), WG_ERR_INVALID_ARG);
+  CHECK(bad == NULL);
+  wg_mesh_free(m);
+}
+
+/* A short drag of two opposite corners of a 33 x 33 sphere patch towards
+ * the centre (5 moves of 0.3 % of the radius, a tenth of an edge each),
+ * re-solved after each with the frozen re-solve in both modes: the
+ * anchored mode ends at an isometry and changes K (estimated, interior
+ * vertices) less than the energy mode does; the energy mode keeps its
+ * fairness bias. Over a long drag (docs/isometry.md) the anchored mode's
+ * half-lattices slide apart: measured there, not asserted here. */
+static void drag_two_corners(wg_bend *b, const wg_mesh *m, int n, int moves,
+                             wg_bend_report *r) {
+  int step, k;
+  for (step = 1; step <= moves; step++) {
+    double t[3], f = 1.0 - 0.003 * step;
+    for (k = 0; k < 3; k++) t[k] = m->positions[3 * (n * n - 1) + k] * f;
+    CHECK_STATUS(wg_bend_set_target(b, 6, t, NULL), WG_OK);
+    for (k = 0; k < 3; k++) t[k] = m->positions[k] * f;
+    CHECK_STATUS(wg_bend_set_target(b, 3, t, NULL), WG_OK);
+    CHECK_STATUS(wg_bend_resolve_frozen(b, 200, r, NULL), WG_OK);
+  }
+}
+
+static void test_gauss_drag(void) {
+  int n = 33, mode;
+  wg_mesh *m = grid(surf_sphere, n, n, -0.5, 0.5, -0.5, 0.5, 0, 0);
+  wg_curvature_options co;
+  wg_gauss_change dk[2];
+  wg_bend_report r[2];
+  memset(&co, 0, sizeof co);
+  co.rings = 3;
+  if (!m) return;
+  for (mode = 0; mode < 2; mode++) {
+    wg_bend *b = corner_drag(n, mode, 0.0, NULL);
+    CHECK(b != NULL);
+    if (!b) continue;
+    drag_two_corners(b, m, n, 5, &r[mode]);
+    CHECK_STATUS(wg_isometry_gauss_change(m, wg_bend_positions(b), &co, 1,
+                                          NULL, &dk[mode], NULL),
+                 WG_OK);
+    wg_bend_free(b);
+  }
+  CHECKF(r[0].error.diag_rel_max < 1e-9 && r[0].error.angle_max_deg < 1e-7,
+         "anchored drag: diag %g angle %g deg", r[0].error.diag_rel_max,
+         r[0].error.angle_max_deg);
+  CHECKF(r[1].error.diag_rel_max > 1e-5, "energy drag: diag %g",
+         r[1].error.diag_rel_max);
+  /* measured: edges 3.7e-4 (anchored) and 5.9e-4, mean |dK| 0.015 and
+   * 0.041 */
+  CHECKF(r[0].error.edge_rel_max < 1e-3, "anchored drag: edges %g",
+         r[0].error.edge_rel_max);
+  CHECKF(dk[0].mean_abs < dk[1].mean_abs, "mean |dK| %g anchored, %g energy",
+         dk[0].mean_abs, dk[1].mean_abs);
+  wg_mesh_free(m);
+}
+
 static void test_lm_checker(void) {
   wg_mesh *m = mixed_mesh();
   wg_bend *b = NULL;
@@ -1251,6 +1419,8 @@ int main(void) {
   test_gauss_curvature();
   test_lm_checker();
   test_frozen();
+  test_frozen_anchored();
+  test_gauss_drag();
   test_frozen_drag();
   test_errors();
   test_alloc_failure();
