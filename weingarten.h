@@ -977,31 +977,23 @@ typedef struct wg_bend_options {
                              are all <= resolve_tol and the last step moved
                              no vertex by more than 1e-3 length scales;
                              0 -> no such stop */
-  int resolve_mode;       /* what wg_bend_resolve_frozen converges to:
-                             WG_BEND_RESOLVE_ANCHORED (0, the default):
-                             an isometry (zero quad/face residuals, handles
-                             met) when the handles allow one; fairness
-                             weighs only the step, anchored at the current
-                             state, so it keeps the displacement smooth
-                             without pulling the shape off isometry;
-                             WG_BEND_RESOLVE_ENERGY: the minimiser of
-                             wg_bend_solve's energy (fairness of the shape
-                             at the last round's weight; its isometry
-                             errors floor at the fairness bias) */
-  double anchor_weight;   /* the anchored mode's fairness weight on the
-                             second differences of the step (divided by
+  int resolve_mode;       /* what wg_bend_resolve_frozen returns:
+                             WG_BEND_RESOLVE_ISOMETRIC (0, the default):
+                             the fair state (the minimiser of
+                             wg_bend_solve's energy, fairness at the last
+                             round's weight, followed along the drag)
+                             projected onto the isometry constraints: the
+                             nearest isometry to it in the fairness
+                             metric, errors to rounding when the handles
+                             allow one; WG_BEND_RESOLVE_ENERGY: the fair
+                             state itself (its isometry errors floor at
+                             the fairness bias, about 1e-5 at 0.01) */
+  double anchor_weight;   /* the projection's damping: weight of the
+                             second differences of its step (divided by
                              the length scale); 0 -> 1e-4 */
-  double resolve_fairness; /* the anchored mode may also keep a weak
-                             fairness of the shape (weight wf, as in
-                             `fairness`), which slows the sliding apart of
-                             the two half-lattices of the quad constraints
-                             over a long drag, at a bias on the isometry
-                             errors that grows with wf^2 (6e-7 at 1e-3 on
-                             a 17 x 17 patch) and slower re-solves;
-                             0 -> none (the default) */
 } wg_bend_options;
 
-#define WG_BEND_RESOLVE_ANCHORED 0
+#define WG_BEND_RESOLVE_ISOMETRIC 0
 #define WG_BEND_RESOLVE_ENERGY 1
 
 /* Report of a bending solve. */
@@ -1052,29 +1044,42 @@ WGDEF wg_status wg_bend_solve(wg_bend *b, wg_bend_report *report,
 WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
                                 wg_error *err);
 /* Fast warm re-solve for interactive dragging: Gauss-Newton steps with the
- * normal matrix J^T J (a tiny damping added) frozen at the state where it
- * was last factored (a chord / simplified Newton method, Kelley,
- * "Iterative Methods for Linear and Nonlinear Equations", SIAM 1995,
- * ch. 5.4): each iteration costs one Jacobian evaluation and two
- * triangular solves instead of a factorisation. The matrix is factored
- * at the current state on the first call and kept across calls (handle
- * moves included). A step that raises the cost by more than 1e-9
- * relative is undone and the matrix refactored there; a step from a
- * fresh matrix that raises it is halved up to 40 times (backtracking),
- * and if none of them lowers it the re-solve stops (WG_LM_STOP_STEP). Before the first step the free
- * vertices are moved by the previous re-solve's displacement scaled by
- * the projection of this handle move on the previous one (a linear
+ * normal matrix frozen at the state where it was last factored (a chord /
+ * simplified Newton method, Kelley, "Iterative Methods for Linear and
+ * Nonlinear Equations", SIAM 1995, ch. 5.4): each step costs one residual
+ * evaluation and two triangular solves instead of a factorisation.
+ * Two stages, each with its own matrix, factored on first use and kept
+ * across calls (handle moves included):
+ *   0. the fair state follows the handles: the energy of wg_bend_solve
+ *      (fairness at the last round's weight), from the fair state the
+ *      previous re-solve kept;
+ *   1. (options.resolve_mode WG_BEND_RESOLVE_ISOMETRIC, the default, and
+ *      fairness on) the fair state is projected onto the isometry
+ *      constraints: quad/face and handle residuals only, the fairness
+ *      weighing the step (anchor_weight); the result, the positions,
+ *      is an isometry to rounding when the handles allow one, and the
+ *      next re-solve starts again from the fair state, so the projection
+ *      never accumulates along a drag.
+ * A step that raises the cost by more than 1e-9 relative is undone and
+ * the matrix refactored there; a step from a fresh matrix that raises it
+ * is halved up to 40 times (backtracking), and if none of them lowers it
+ * the stage stops (WG_LM_STOP_STEP). Before the first step the fair state
+ * is moved by the previous re-solve's displacement scaled by the
+ * projection of this handle move on the previous one (a linear
  * extrapolation along a drag; nothing on the first call or after
- * wg_bend_set_positions). Runs until the relative step is below 1e-10
- * (WG_LM_STOP_STEP), the resolve_tol test holds (WG_LM_STOP_GRADIENT)
- * or max_iterations (0 -> 30) steps (WG_LM_STOP_MAX_ITERATIONS);
- * fairness at the last round's weight. report->lm is zero but for
- * iterations.
+ * wg_bend_set_positions, wg_bend_solve or wg_bend_resolve). Each stage
+ * runs until its relative step is below 1e-10 (WG_LM_STOP_STEP), or
+ * max_iterations (0 -> 30) steps (WG_LM_STOP_MAX_ITERATIONS); with
+ * resolve_tol > 0, stage 0 of the isometric mode also stops on a step
+ * below resolve_tol length scales, and the last stage on the resolve_tol
+ * test (WG_LM_STOP_GRADIENT). report: rounds = stages run, iterations and
+ * refactors summed over them, cost and stop of the last; report->lm is
+ * zero but for iterations.
  * Errors: WG_ERR_NOMEM, WG_ERR_NOT_POSDEF (from the factorisation), an
  * eval failure as WG_ERR_NONFINITE. */
 WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
                                        wg_bend_report *report, wg_error *err);
-/* Drop the frozen factorisation (the next wg_bend_resolve_frozen
+/* Drop the frozen factorisations (the next wg_bend_resolve_frozen
  * refactors at its start state). */
 WGDEF void wg_bend_refactor(wg_bend *b);
 /* Current positions (3 per vertex), valid until the next call on b. */
@@ -8305,7 +8310,7 @@ struct wg_bend {
   wg_lm_problem problem;
   wg_lm_solver *solver;
   struct wg__bend_frozen *frozen; /* wg_bend_resolve_frozen's state */
-  double resolve_tol, anchor_weight, resolve_fairness;
+  double resolve_tol, anchor_weight;
   int resolve_mode;
 };
 
@@ -8334,8 +8339,7 @@ WG__PRIV wg_status wg__bend_resolve_options(const wg_bend_options *in,
       !(o->closeness >= 0.0) || !wg__isfinite(o->closeness) ||
       !(o->resolve_tol >= 0.0) || !wg__isfinite(o->resolve_tol) ||
       o->resolve_mode < 0 || o->resolve_mode > 1 ||
-      !(o->anchor_weight >= 0.0) || !wg__isfinite(o->anchor_weight) ||
-      !(o->resolve_fairness >= 0.0) || !wg__isfinite(o->resolve_fairness))
+      !(o->anchor_weight >= 0.0) || !wg__isfinite(o->anchor_weight))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_bend_options: a weight, decay, round count, "
                     "length scale or resolve mode is out of range");
@@ -8431,6 +8435,8 @@ WG__PRIV void wg__bend_count(const wg_mesh *m, const wg_handle *h, int nh,
 
 WG__PRIV void wg__bend_frozen_free(wg_bend *b);
 WG__PRIV void wg__bend_forget_drag(wg_bend *b);
+WG__PRIV void wg__bend_forget_fair(wg_bend *b);
+WG__PRIV void wg__bend_frozen_fix(wg_bend *b, int v, const double *p);
 WG__PRIV void wg__bend_free_parts(wg_bend *b) {
   wg_allocator a = b->allocator;
   wg__bend_frozen_free(b);
@@ -8702,7 +8708,6 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
   b->resolve_tol = o.resolve_tol;
   b->resolve_mode = o.resolve_mode;
   b->anchor_weight = o.anchor_weight;
-  b->resolve_fairness = o.resolve_fairness;
   st = wg__bend_build(b, reference, handles, num_handles, &o, err);
   if (st == WG_OK) {
     b->fair_scale = b->fairness / b->length_scale;
@@ -8731,9 +8736,10 @@ WGDEF wg_status wg_bend_set_target(wg_bend *b, int k, const double *target,
                     "handle %d: target not finite", k);
   h = &b->handles[k];
   memcpy(h->target, target, 3 * sizeof(double));
-  if (h->fixed)
+  if (h->fixed) {
     memcpy(b->x + 3 * h->vertex, target, 3 * sizeof(double));
-  else
+    wg__bend_frozen_fix(b, h->vertex, target);
+  } else
     memcpy(b->points[b->handle_point[k]].target, target, 3 * sizeof(double));
   return WG_OK;
 }
@@ -8814,6 +8820,7 @@ WG__PRIV wg_status wg__bend_run(wg_bend *b, int first_round,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_bend_solve: NULL bend");
   memset(&r, 0, sizeof r);
+  wg__bend_forget_fair(b); /* the LM solve's state is the new fair state */
   w = b->fairness;
   for (k = 0; k < first_round; k++) w /= b->decay;
   for (k = first_round; k < b->rounds && st == WG_OK; k++) {
@@ -8838,29 +8845,47 @@ WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
 
 /* ---- frozen-matrix re-solve ---------------------------------------------- */
 
+/* wg_bend_resolve_frozen runs up to two stages, each on its own kept
+ * factorisation: stage 0 follows the handles with wg_bend_solve's energy
+ * (the fair state, fairness at the last round's weight); stage 1 (the
+ * isometric mode) projects that state onto the isometry constraints. */
+typedef struct wg__bend_stage {
+  wg_cholesky *chol;
+  int valid, steps; /* factor usable; chord steps since it was made */
+} wg__bend_stage;
+
 typedef struct wg__bend_frozen {
-  int nfree, ntrip, max_vars, max_res, valid;
+  int nfree, ntrip, max_vars, max_res;
   int have_targets, have_drag; /* tlast set; dprev/tmove from a re-solve */
+  int have_fair;          /* xfair: the last re-solve's stage-0 state */
+  int have_proj;          /* xproj: its accepted projection */
   double *tlast, *tmove;  /* 3 per handle: targets at the last re-solve's
                              start, and that re-solve's handle move */
-  double *dprev, *xstart; /* num_vars: that re-solve's displacement, and
-                             the current one's start state */
+  double *dprev, *xstart; /* num_vars: that re-solve's displacement (of
+                             the fair state), and the current one's start */
+  double *xfair, *xproj;  /* num_vars: the last re-solve's fair state and
+                             its projection (the positions it returned) */
   int *fmap;              /* per variable: free index or -1 */
   int *trow, *tcol;       /* triplets of the lower triangle of J^T J */
   double *tval;
   double *g, *dx, *xold;  /* nfree, nfree, num_vars */
   double *xb, *rb, *jb;   /* one block's gather, residuals, Jacobian */
-  double *jfix;           /* anchored mode: every block's Jacobian at the
-                             state where the matrix was factored */
-  int steps;              /* chord steps since the last factorisation */
-  wg_cholesky *chol;
+  double *jfix[2];        /* two stages: per stage, every block's Jacobian
+                             at the state where its matrix was factored */
+  wg__bend_stage stage[2];
+  double *aa;             /* Anderson history: 2 M + 2 vectors of nfree */
+  int aa_count, aa_head, aa_prev; /* pairs kept, next slot, f/u kept */
 } wg__bend_frozen;
+
+#define WG__BEND_AA_M 5 /* Anderson depth */
 
 WG__PRIV void wg__bend_frozen_free(wg_bend *b) {
   wg__bend_frozen *f = b->frozen;
   const wg_allocator *a = &b->allocator;
   if (!f) return;
-  wg_cholesky_free(f->chol);
+  wg_cholesky_free(f->stage[0].chol);
+  wg_cholesky_free(f->stage[1].chol);
+
   wg__free(a, f->fmap);
   wg__free(a, f->trow);
   wg__free(a, f->tcol);
@@ -8871,21 +8896,43 @@ WG__PRIV void wg__bend_frozen_free(wg_bend *b) {
   wg__free(a, f->xb);
   wg__free(a, f->rb);
   wg__free(a, f->jb);
-  wg__free(a, f->jfix);
+  wg__free(a, f->jfix[0]);
+  wg__free(a, f->jfix[1]);
   wg__free(a, f->tlast);
   wg__free(a, f->tmove);
   wg__free(a, f->dprev);
   wg__free(a, f->xstart);
+  wg__free(a, f->xfair);
+  wg__free(a, f->xproj);
+  wg__free(a, f->aa);
   wg__free(a, f);
   b->frozen = NULL;
 }
 
 WGDEF void wg_bend_refactor(wg_bend *b) {
-  if (b && b->frozen) b->frozen->valid = 0;
+  if (b && b->frozen) b->frozen->stage[0].valid = b->frozen->stage[1].valid = 0;
 }
 
 WG__PRIV void wg__bend_forget_drag(wg_bend *b) {
-  if (b->frozen) b->frozen->have_targets = b->frozen->have_drag = 0;
+  if (b->frozen)
+    b->frozen->have_targets = b->frozen->have_drag = b->frozen->have_fair =
+        b->frozen->have_proj = 0;
+}
+
+WG__PRIV void wg__bend_forget_fair(wg_bend *b) {
+  if (b->frozen) b->frozen->have_fair = b->frozen->have_proj = 0;
+}
+
+/* A fixed handle moved: the kept fair state moves with it. */
+WG__PRIV void wg__bend_frozen_fix(wg_bend *b, int v, const double *p) {
+  if (b->frozen && b->frozen->have_fair)
+    memcpy(b->frozen->xfair + 3 * v, p, 3 * sizeof(double));
+}
+
+/* Does the re-solve run stage 1? (Without fairness blocks both stages
+ * minimise the same cost.) */
+WG__PRIV int wg__bend_two_stages(const wg_bend *b) {
+  return b->resolve_mode == WG_BEND_RESOLVE_ISOMETRIC && b->has_fairness;
 }
 
 /* Free variables of block k, counted. */
@@ -8893,6 +8940,40 @@ WG__PRIV int wg__bend_block_free(const wg__bend_frozen *f, const wg_lm_block *bl
   int i, n = 0;
   for (i = 0; i < bl->num_vars; i++) n += f->fmap[bl->vars[i]] >= 0;
   return n;
+}
+
+/* Allocate the frozen state's arrays (sizes counted by the caller). */
+WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
+  wg__bend_frozen *f = b->frozen;
+  const wg_allocator *a = &b->allocator;
+  size_t nv = (size_t)b->problem.num_vars, nt = 3 * (size_t)b->num_handles + 1;
+  f->trow = WG__ALLOC(a, int, ntrip);
+  f->tcol = WG__ALLOC(a, int, ntrip);
+  f->tval = WG__CALLOC(a, double, ntrip);
+  f->g = WG__ALLOC(a, double, f->nfree);
+  f->dx = WG__ALLOC(a, double, f->nfree > f->max_res ? f->nfree : f->max_res);
+  f->xold = WG__ALLOC(a, double, nv);
+  f->xb = WG__ALLOC(a, double, f->max_vars);
+  f->rb = WG__ALLOC(a, double, f->max_res);
+  f->jb = WG__ALLOC(a, double, (size_t)f->max_res * (size_t)f->max_vars);
+  f->tlast = WG__ALLOC(a, double, nt);
+  f->tmove = WG__CALLOC(a, double, nt);
+  f->dprev = WG__ALLOC(a, double, nv);
+  f->xstart = WG__ALLOC(a, double, nv);
+  f->aa = WG__ALLOC(a, double, (size_t)(2 * WG__BEND_AA_M + 2) *
+                                   (size_t)(f->nfree > 0 ? f->nfree : 1));
+  if (!f->aa) return 0;
+  if (wg__bend_two_stages(b)) {
+    f->jfix[0] = WG__ALLOC(a, double, njac);
+    f->jfix[1] = WG__ALLOC(a, double, njac);
+    f->xfair = WG__ALLOC(a, double, nv);
+    f->xproj = WG__ALLOC(a, double, nv);
+  }
+  return f->trow && f->tcol && f->tval && f->g && f->dx && f->xold &&
+         f->xb && f->rb && f->jb && f->tlast && f->tmove && f->dprev &&
+         f->xstart &&
+         (!wg__bend_two_stages(b) || (f->jfix[0] && f->jfix[1] && f->xfair &&
+                                     f->xproj));
 }
 
 /* Allocate the frozen state and the triplet pattern (lower triangle of
@@ -8920,25 +9001,7 @@ WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
   ntrip += (size_t)f->nfree;
   if (ntrip > 2147483647u)
     return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1, "problem too large");
-  f->ntrip = (int)ntrip;
-  f->trow = WG__ALLOC(a, int, ntrip);
-  f->tcol = WG__ALLOC(a, int, ntrip);
-  f->tval = WG__CALLOC(a, double, ntrip);
-  f->g = WG__ALLOC(a, double, f->nfree);
-  f->dx = WG__ALLOC(a, double, f->nfree > f->max_res ? f->nfree : f->max_res);
-  f->xold = WG__ALLOC(a, double, p->num_vars);
-  f->xb = WG__ALLOC(a, double, f->max_vars);
-  f->rb = WG__ALLOC(a, double, f->max_res);
-  f->jb = WG__ALLOC(a, double, (size_t)f->max_res * (size_t)f->max_vars);
-  f->tlast = WG__ALLOC(a, double, (size_t)3 * (size_t)b->num_handles + 1);
-  f->tmove = WG__CALLOC(a, double, (size_t)3 * (size_t)b->num_handles + 1);
-  f->dprev = WG__ALLOC(a, double, p->num_vars);
-  f->xstart = WG__ALLOC(a, double, p->num_vars);
-  if (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED)
-    f->jfix = WG__ALLOC(a, double, njac);
-  if (!f->trow || !f->tcol || !f->tval || !f->g || !f->dx || !f->xold ||
-      !f->xb || !f->rb || !f->jb || !f->tlast || !f->tmove || !f->dprev ||
-      !f->xstart || (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED && !f->jfix))
+  if (!wg__bend_frozen_alloc(b, ntrip, njac))
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   for (k = 0; k < p->num_blocks; k++) {
     const wg_lm_block *bl = &p->blocks[k];
@@ -8999,47 +9062,56 @@ WG__PRIV void wg__bend_frozen_normal(wg__bend_frozen *f,
     }
 }
 
+/* The fairness weight of a stage: the last round's (stage 0), the anchor
+ * weight (stage 1). Set into the blocks' shared scale. */
+WG__PRIV void wg__bend_stage_weight(wg_bend *b, int stage) {
+  double w = b->fairness;
+  int k;
+  for (k = 0; k + 1 < b->rounds; k++) w /= b->decay;
+  b->fair_scale = (stage ? b->anchor_weight : w) / b->length_scale;
+}
+
 /* Evaluate all blocks at b->x: cost and gradient J^T r (free variables)
- * and, when `normal` is set, the triplet values of J^T J. In the anchored
- * mode the fairness blocks measure the step from the current state, so
- * they are 0 there and add only to the matrix, and between
- * factorisations the gradient uses the Jacobian J0 kept at the last one:
- * g = J0^T r(x) lies in the range of the factored matrix, so the chord
- * step cannot blow up along the near-null modes of the quad constraints,
- * and its fixed points have r = 0 whenever J0 has full row rank (a
- * frozen-Jacobian Newton method for underdetermined systems, Kelley 1995,
- * ch. 5.4; Ben-Israel 1966 for the minimum-norm Gauss-Newton step). */
-WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int normal, double *cost,
-                                        wg_error *err) {
+ * and, when `normal` is set, the triplet values of J^T J.
+ * Two stages: between factorisations the gradient uses the Jacobian J0
+ * kept at the last one, g = J0^T r(x), which lies in the range of the
+ * factored matrix, so a chord step cannot blow up along the near-null
+ * modes of the quad constraints (a frozen-Jacobian Newton method: Kelley
+ * 1995, ch. 5.4). Its fixed points have J0^T r = 0: for stage 1, r = 0
+ * when J0 has full row rank (the minimum-norm Gauss-Newton step of
+ * Ben-Israel 1966); for stage 0 a fair state within O(|x - x0| |r|) of
+ * the energy's minimiser, which is all the projection needs when the
+ * handles allow an isometry (r small).
+ * Stage 1 (the projection onto the constraints): the fairness blocks
+ * measure the step from the current state, so they are 0 there and add
+ * only to the matrix (a Levenberg-Marquardt damping matrix D^T D other
+ * than the identity: Marquardt 1963, More 1978). */
+WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
+                                        double *cost, wg_error *err) {
   wg__bend_frozen *f = b->frozen;
   const wg_lm_problem *p = &b->problem;
-  int anchored = b->resolve_mode == WG_BEND_RESOLVE_ANCHORED;
-  int k, i, r, t = 0;
+  int k, i, r, t = 0, frozen_j = wg__bend_two_stages(b);
   size_t off = 0;
-  double c = 0.0, wf = b->resolve_fairness, wa = b->anchor_weight;
-  /* anchored: the fairness blocks carry sqrt(wf^2 + wa^2) (the matrix);
-     the shape's own fairness wf enters cost and gradient scaled by rho */
-  double rho = anchored ? wf * wf / (wf * wf + wa * wa) : 1.0;
+  double c = 0.0;
   wg_status st;
   memset(f->g, 0, (size_t)f->nfree * sizeof(double));
   for (k = 0; k < p->num_blocks; k++) {
     const wg_lm_block *bl = &p->blocks[k];
     int nv = bl->num_vars, nr = bl->num_residuals;
-    int fair = bl->eval == wg__bend_eval_fair;
-    double *jac = anchored ? f->jfix + off : f->jb;
+    int fair = stage && bl->eval == wg__bend_eval_fair;
+    double *jac = frozen_j ? f->jfix[stage] + off : f->jb;
     off += (size_t)nv * (size_t)nr;
-    if (fair && rho == 0.0 && !normal) continue;
-    st = wg__bend_frozen_block(b, bl, k, normal || !anchored ? jac : NULL,
+    if (fair && !normal) continue;
+    st = wg__bend_frozen_block(b, bl, k, normal || !frozen_j ? jac : NULL,
                                err);
     if (st != WG_OK) return st;
     if (normal) wg__bend_frozen_normal(f, bl, jac, &t);
-    if (fair && rho == 0.0) continue;
+    if (fair) continue;
     for (r = 0; r < nr; r++) {
-      double rr = fair ? rho * f->rb[r] : f->rb[r];
-      c += 0.5 * rr * f->rb[r];
+      c += 0.5 * f->rb[r] * f->rb[r];
       for (i = 0; i < nv; i++) {
         int ci = f->fmap[bl->vars[i]];
-        if (ci >= 0) f->g[ci] += jac[r * nv + i] * rr;
+        if (ci >= 0) f->g[ci] += jac[r * nv + i] * f->rb[r];
       }
     }
   }
@@ -9049,34 +9121,36 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int normal, double *cost,
   return WG_OK;
 }
 
-/* Factor J^T J + mu diag(J^T J) at b->x (mu tiny: keeps the null modes of
- * the quad constraints from making it singular). */
-WG__PRIV wg_status wg__bend_frozen_factor(wg_bend *b, double *cost,
+/* Factor J^T J + mu max diag(J^T J) I of a stage at b->x (mu = 1e-10
+ * keeps the null modes of the quad constraints from making it
+ * singular). */
+WG__PRIV wg_status wg__bend_frozen_factor(wg_bend *b, int stage, double *cost,
                                           wg_error *err) {
   wg__bend_frozen *f = b->frozen;
+  wg__bend_stage *s = &f->stage[stage];
   wg_sparse *A = NULL;
   wg_status st;
   int i, t0 = f->ntrip - f->nfree;
   double dmax = 0.0;
   memset(f->tval, 0, (size_t)f->ntrip * sizeof(double));
-  st = wg__bend_frozen_eval(b, 1, cost, err);
+  st = wg__bend_frozen_eval(b, stage, 1, cost, err);
   if (st != WG_OK) return st;
   for (i = 0; i < t0; i++)
     if (f->trow[i] == f->tcol[i] && f->tval[i] > dmax) dmax = f->tval[i];
   for (i = 0; i < f->nfree; i++) f->tval[t0 + i] = 1e-10 * dmax + 1e-300;
   st = wg_sparse_from_triplets(f->nfree, f->nfree, f->ntrip, f->trow, f->tcol,
                                f->tval, &b->allocator, &A, err);
-  if (st == WG_OK && !f->chol) {
+  if (st == WG_OK && !s->chol) {
     wg_cholesky_options co;
     memset(&co, 0, sizeof co);
     co.block_size = 3;
     co.allocator = b->allocator;
-    st = wg_cholesky_analyze(A, &co, &f->chol, err);
+    st = wg_cholesky_analyze(A, &co, &s->chol, err);
   }
-  if (st == WG_OK) st = wg_cholesky_factor(f->chol, A, err);
+  if (st == WG_OK) st = wg_cholesky_factor(s->chol, A, err);
   wg_sparse_free(A);
-  f->valid = st == WG_OK;
-  f->steps = 0;
+  s->valid = st == WG_OK;
+  s->steps = 0;
   return st;
 }
 
@@ -9090,23 +9164,122 @@ WG__PRIV double wg__bend_free_norm(const wg_bend *b) {
   return m;
 }
 
-/* One chord step from b->x: x += -(frozen normal matrix)^-1 g. Returns
- * the largest |dx|. */
-WG__PRIV double wg__bend_frozen_step(wg_bend *b) {
+/* Solve the m x m system A g = r in place (Gaussian elimination with
+ * partial pivoting; A is a small Gram matrix with a ridge added).
+ * Returns 0 if a pivot vanishes. */
+WG__PRIV int wg__bend_small_solve(double *A, double *r, int m) {
+  int i, j, k;
+  for (k = 0; k < m; k++) {
+    int p = k;
+    for (i = k + 1; i < m; i++)
+      if (fabs(A[i * m + k]) > fabs(A[p * m + k])) p = i;
+    if (!(fabs(A[p * m + k]) > 0.0)) return 0;
+    for (j = 0; j < m && p != k; j++) {
+      double t = A[k * m + j];
+      A[k * m + j] = A[p * m + j];
+      A[p * m + j] = t;
+    }
+    if (p != k) {
+      double t = r[k];
+      r[k] = r[p];
+      r[p] = t;
+    }
+    for (i = k + 1; i < m; i++) {
+      double l = A[i * m + k] / A[k * m + k];
+      for (j = k; j < m; j++) A[i * m + j] -= l * A[k * m + j];
+      r[i] -= l * r[k];
+    }
+  }
+  for (k = m - 1; k >= 0; k--) {
+    for (j = k + 1; j < m; j++) r[k] -= A[k * m + j] * r[j];
+    r[k] /= A[k * m + k];
+  }
+  return 1;
+}
+
+WG__PRIV void wg__bend_aa_reset(wg__bend_frozen *f) {
+  f->aa_count = f->aa_head = f->aa_prev = 0;
+}
+
+/* Anderson acceleration of the chord iteration x <- x + f(x), f the
+ * chord step (Anderson 1965; Walker & Ni, SIAM J. Numer. Anal. 49(4),
+ * 2011, Sec. 1, "type II"): with the last m updates dX_j and changes
+ * dF_j of f, gamma = argmin |f - sum gamma_j dF_j| (normal equations,
+ * a ridge of 1e-12 of their trace), and the update is
+ * u = f - sum gamma_j (dX_j + dF_j). u holds f on entry, the update on
+ * return. A linearly converging chord iteration (the stale matrix)
+ * becomes close to superlinear. */
+WG__PRIV double wg__bend_dot(const double *a, const double *b, size_t n) {
+  double s = 0.0;
+  size_t k;
+  for (k = 0; k < n; k++) s += a[k] * b[k];
+  return s;
+}
+
+WG__PRIV int wg__bend_aa(wg__bend_frozen *f, double *u) {
+  size_t n = (size_t)f->nfree;
+  double *F = f->aa, *U = f->aa + n, *dX = f->aa + 2 * n;
+  double *dF = dX + (size_t)WG__BEND_AA_M * n;
+  double A[WG__BEND_AA_M * WG__BEND_AA_M], g[WG__BEND_AA_M], tr = 0.0;
+  int m, i, j;
+  size_t k;
+  if (f->aa_prev) { /* push the pair (u_{k-1}, f_k - f_{k-1}) */
+    double *x = dX + (size_t)f->aa_head * n, *y = dF + (size_t)f->aa_head * n;
+    for (k = 0; k < n; k++) {
+      x[k] = U[k];
+      y[k] = u[k] - F[k];
+    }
+    f->aa_head = (f->aa_head + 1) % WG__BEND_AA_M;
+    if (f->aa_count < WG__BEND_AA_M) f->aa_count++;
+  }
+  memcpy(F, u, n * sizeof(double));
+  m = f->aa_count;
+  for (i = 0; i < m; i++) {
+    for (j = 0; j <= i; j++)
+      A[i * m + j] = A[j * m + i] =
+          wg__bend_dot(dF + (size_t)i * n, dF + (size_t)j * n, n);
+    g[i] = wg__bend_dot(dF + (size_t)i * n, u, n);
+    tr += A[i * m + i];
+  }
+  for (i = 0; i < m; i++) A[i * m + i] += 1e-12 * tr + 1e-300;
+  if (m > 0 && wg__bend_small_solve(A, g, m))
+    for (i = 0; i < m; i++) {
+      const double *x = dX + (size_t)i * n, *y = dF + (size_t)i * n;
+      for (k = 0; k < n; k++) u[k] -= g[i] * (x[k] + y[k]);
+    }
+  else
+    m = 0;
+  memcpy(U, u, n * sizeof(double));
+  f->aa_prev = 1;
+  return m > 0;
+}
+
+/* x = xold + dx over the free variables; returns the largest |dx|. */
+WG__PRIV double wg__bend_frozen_move(wg_bend *b, const double *dx) {
   wg__bend_frozen *f = b->frozen;
   double m = 0.0;
   int i;
-  for (i = 0; i < f->nfree; i++) f->dx[i] = -f->g[i];
-  wg_cholesky_solve(f->chol, f->dx, f->dx);
-  f->steps++;
-  memcpy(f->xold, b->x, (size_t)b->problem.num_vars * sizeof(double));
   for (i = 0; i < b->problem.num_vars; i++)
     if (f->fmap[i] >= 0) {
-      double d = f->dx[f->fmap[i]];
-      b->x[i] += d;
+      double d = dx[f->fmap[i]];
+      b->x[i] = f->xold[i] + d;
       if (fabs(d) > m) m = fabs(d);
     }
   return m;
+}
+
+/* One chord step from b->x: x += -(frozen normal matrix)^-1 g, Anderson-
+ * accelerated (*accel set when the history changed it). Returns the
+ * largest |dx|. */
+WG__PRIV double wg__bend_frozen_step(wg_bend *b, int stage, int *accel) {
+  wg__bend_frozen *f = b->frozen;
+  int i;
+  for (i = 0; i < f->nfree; i++) f->dx[i] = -f->g[i];
+  wg_cholesky_solve(f->stage[stage].chol, f->dx, f->dx);
+  f->stage[stage].steps++;
+  *accel = wg__bend_aa(f, f->dx);
+  memcpy(f->xold, b->x, (size_t)b->problem.num_vars * sizeof(double));
+  return wg__bend_frozen_move(b, f->dx);
 }
 
 /* The resolve_tol test on measured errors. */
@@ -9165,110 +9338,196 @@ WG__PRIV void wg__bend_record_drag(wg_bend *b) {
   f->have_drag = 1;
 }
 
-WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
-                                       wg_bend_report *report, wg_error *err) {
-  wg_bend_report r;
-  wg_status st = WG_OK;
-  double t0 = wg__seconds(), w, cost = 0.0, prev;
-  int k, it = 0, refactored = 0, nfact = 0, checked = 0;
-  wg__clear_error(err);
-  if (!b || max_iterations < 0)
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "wg_bend_resolve_frozen: NULL bend or negative count");
-  if (max_iterations == 0) max_iterations = 30;
-  w = b->fairness;
-  for (k = 0; k + 1 < b->rounds; k++) w /= b->decay;
-  b->fair_scale = (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED
-                       ? sqrt(b->anchor_weight * b->anchor_weight +
-                              b->resolve_fairness * b->resolve_fairness)
-                       : w) /
-                  b->length_scale;
-  if (!b->frozen) st = wg__bend_frozen_setup(b, err);
-  if (st != WG_OK) {
-    wg__bend_frozen_free(b);
-    return st;
-  }
-  memset(&r, 0, sizeof r);
-  r.stop = WG_LM_STOP_MAX_ITERATIONS;
-  wg__bend_predict(b);
-  if (!b->frozen->valid) {
-    st = wg__bend_frozen_factor(b, &cost, err);
-    refactored = 1;
-    nfact++;
-  } else
-    st = wg__bend_frozen_eval(b, 0, &cost, err);
-  r.initial_cost = cost;
-  prev = cost;
-  while (st == WG_OK && it < max_iterations) {
-    double step = wg__bend_frozen_step(b), t = 1.0;
-    int h;
+/* A stage refactors at most this often per call (a drag is interactive:
+ * a stage that keeps needing fresh matrices, the projection onto
+ * constraints that the handles do not allow, say, stops instead). */
+#define WG__BEND_MAX_REFACTORS 3
+
+/* One stage's chord iterations from b->x. */
+typedef struct wg__bend_chord_run {
+  int stage, max_it, measure; /* measure: the resolve_tol test */
+  int it, nfact;              /* added to */
+  double step_stop;           /* > 0: also stop on a step below it */
+  double cost, initial_cost;
+  wg_lm_stop stop;
+  wg_isometry_error error;
+} wg__bend_chord_run;
+
+/* Chord steps (Kelley 1995, ch. 5.4) on the stage's kept matrix, factored
+ * here when there is none; a step that raises the cost is undone and the
+ * matrix refactored there; a fresh matrix's step that raises it is
+ * halved up to 40 times (backtracking, Kelley 1995, 8.1), and if none of
+ * them lowers it the stage stops (the descent step is below any step
+ * tolerance). Stage 1 refactors once before stopping on a small step
+ * after several chord steps: a fixed point of J0 is one of J only if
+ * J0 = J there. */
+WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
+                                  wg_error *err) {
+  wg__bend_frozen *f = b->frozen;
+  wg__bend_stage *s = &f->stage[c->stage];
+  wg_status st;
+  double cost = 0.0, prev;
+  int refactored = 0, checked = 0, it = 0, nfact0 = c->nfact;
+  size_t nx = (size_t)b->problem.num_vars * sizeof(double);
+  wg__bend_stage_weight(b, c->stage);
+  c->stop = WG_LM_STOP_MAX_ITERATIONS;
+  refactored = !s->valid;
+  if (refactored) c->nfact++;
+  st = refactored ? wg__bend_frozen_factor(b, c->stage, &cost, err)
+                  : wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
+  c->initial_cost = prev = cost;
+  wg__bend_aa_reset(f);
+  while (st == WG_OK && it < c->max_it) {
+    int accel, h;
+    double step = wg__bend_frozen_step(b, c->stage, &accel), t = 1.0;
     it++;
-    st = wg__bend_frozen_eval(b, 0, &cost, err);
-    /* backtracking along a fresh Gauss-Newton step (Kelley 1995, 8.1) */
+    st = wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
+    if (st == WG_OK && accel && !(cost <= prev * (1.0 + 1e-9))) {
+      step = wg__bend_frozen_move(b, f->aa); /* the plain step f_k */
+      wg__bend_aa_reset(f);
+      st = wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
+    }
     for (h = 0; st == WG_OK && h < (refactored ? 40 : 0) &&
                 !(cost <= prev * (1.0 + 1e-9));
          h++) {
       t *= 0.5;
       step *= 0.5;
       wg__bend_frozen_scale(b, t);
-      st = wg__bend_frozen_eval(b, 0, &cost, err);
+      wg__bend_aa_reset(f);
+      st = wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
     }
     if (st != WG_OK) break;
     if (!(cost <= prev * (1.0 + 1e-9))) {
-      /* the frozen matrix no longer fits: undo, refactor here, go on;
-         no descent even along a fresh matrix's step halved 40 times:
-         stop (the descent step is below any step tolerance) */
-      memcpy(b->x, b->frozen->xold,
-             (size_t)b->problem.num_vars * sizeof(double));
-      if (refactored) {
+      /* undo; refactor a stale matrix; a fresh one's step halved 40
+         times without descent: stop (below any step tolerance) */
+      memcpy(b->x, f->xold, nx);
+      if (refactored || step <= c->step_stop ||
+          c->nfact - nfact0 >= WG__BEND_MAX_REFACTORS) {
         cost = prev;
-        r.stop = WG_LM_STOP_STEP;
+        c->stop = WG_LM_STOP_STEP;
         break;
       }
-      st = wg__bend_frozen_factor(b, &cost, err);
+      st = wg__bend_frozen_factor(b, c->stage, &cost, err);
+      wg__bend_aa_reset(f);
       refactored = 1;
-      nfact++;
+      c->nfact++;
       continue;
     }
     refactored = 0;
     prev = cost;
-    if (step <= 1e-10 * (1.0 + wg__bend_free_norm(b))) {
-      /* anchored: a fixed point of J0 is one of J only if J0 = J here, so
-         refactor once and go on (no-op when the target is met, r = 0) */
-      if (b->resolve_mode == WG_BEND_RESOLVE_ANCHORED && !checked &&
-          b->frozen->steps > 1) {
-        checked = 1;
-        st = wg__bend_frozen_factor(b, &cost, err);
-        refactored = 1;
-        nfact++;
+    if (step <= 1e-10 * (1.0 + wg__bend_free_norm(b)) ||
+        step <= c->step_stop) {
+      if (c->stage == 1 && !checked && s->steps > 1) {
+        checked = refactored = 1;
+        c->nfact++;
+        st = wg__bend_frozen_factor(b, 1, &cost, err);
+        wg__bend_aa_reset(f);
         prev = cost;
         continue;
       }
-      r.stop = WG_LM_STOP_STEP;
+      c->stop = WG_LM_STOP_STEP;
       break;
     }
-    if (b->resolve_tol > 0.0 && step <= 1e-3 * b->length_scale) {
-      st = wg_isometry_measure(&b->view, b->x, NULL, &r.error, err);
-      if (st == WG_OK && wg__bend_within(&r.error, b->resolve_tol)) {
-        r.stop = WG_LM_STOP_GRADIENT;
+    if (c->measure && step <= 1e-3 * b->length_scale) {
+      st = wg_isometry_measure(&b->view, b->x, NULL, &c->error, err);
+      if (st == WG_OK && wg__bend_within(&c->error, b->resolve_tol)) {
+        c->stop = WG_LM_STOP_GRADIENT;
         break;
       }
     }
   }
-  b->fair_scale = w / b->length_scale; /* the problem's blocks, as before */
-  if (st == WG_OK)
-    wg__bend_record_drag(b);
-  else
+  c->it += it;
+  c->cost = cost;
+  return st;
+}
+
+/* Stage 1's start: the last projection moved by the fair state's
+ * displacement, x = xproj + (xfair' - xfair), a first-order predictor of
+ * the new projection that starts the chord steps near the state where
+ * stage 1's matrix was factored; the new fair state xfair' = x is kept. */
+WG__PRIV void wg__bend_proj_start(wg_bend *b) {
+  wg__bend_frozen *f = b->frozen;
+  int i;
+  for (i = 0; i < b->problem.num_vars; i++) {
+    double xf = b->x[i];
+    if (f->have_fair && f->have_proj && f->fmap[i] >= 0)
+      b->x[i] = f->xproj[i] + (xf - f->xfair[i]);
+    f->xfair[i] = xf;
+  }
+}
+
+/* Did stage 1 converge: stopped on the resolve_tol test, or on a small
+ * step with its cost down by 1e-6 (the handles allow an isometry)? */
+WG__PRIV int wg__bend_projected(const wg__bend_chord_run *c) {
+  return c->stop == WG_LM_STOP_GRADIENT ||
+         (c->stop == WG_LM_STOP_STEP && c->cost <= 1e-6 * c->initial_cost);
+}
+
+/* Stage 0 from the kept fair state (moved by the drag predictor); in the
+ * isometric mode stage 1 from there, the fair state kept for the next
+ * call. */
+WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
+                                          wg_bend_report *r, wg_error *err) {
+  wg__bend_frozen *f = b->frozen;
+  wg__bend_chord_run c;
+  int two = wg__bend_two_stages(b);
+  size_t nx = (size_t)b->problem.num_vars * sizeof(double);
+  wg_status st;
+  memset(&c, 0, sizeof c);
+  c.max_it = max_it;
+  if (two && f->have_fair) memcpy(b->x, f->xfair, nx);
+  wg__bend_predict(b);
+  c.measure = !two && b->resolve_tol > 0.0;
+  c.step_stop = two ? 1e-5 * b->length_scale : 0.0;
+  st = wg__bend_chord(b, &c, err);
+  r->initial_cost = c.initial_cost;
+  if (st == WG_OK) wg__bend_record_drag(b);
+  if (st == WG_OK && two) {
+    wg__bend_proj_start(b);
+    f->have_fair = 1;
+    c.stage = 1;
+    c.measure = b->resolve_tol > 0.0;
+    c.step_stop = 0.0;
+    st = wg__bend_chord(b, &c, err);
+    f->have_proj = st == WG_OK && wg__bend_projected(&c);
+    if (f->have_proj)
+      memcpy(f->xproj, b->x, nx);
+    else
+      memcpy(b->x, f->xfair, nx); /* no isometry near: the fair state */
+  }
+  wg__bend_stage_weight(b, 0); /* the problem's blocks: last round's */
+  r->rounds = two && f->have_proj ? 2 : 1;
+  r->iterations = r->lm.iterations = c.it;
+  r->refactors = c.nfact;
+  r->cost = c.cost;
+  r->stop = c.stop;
+  return st;
+}
+
+WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
+                                       wg_bend_report *report, wg_error *err) {
+  wg_bend_report r;
+  wg_status st = WG_OK;
+  double t0 = wg__seconds();
+  wg__clear_error(err);
+  if (!b || max_iterations < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "wg_bend_resolve_frozen: NULL bend or negative count");
+  if (max_iterations == 0) max_iterations = 30;
+  if (!b->frozen) st = wg__bend_frozen_setup(b, err);
+  if (st != WG_OK) {
+    wg__bend_frozen_free(b);
+    return st;
+  }
+  memset(&r, 0, sizeof r);
+  st = wg__bend_frozen_stages(b, max_iterations, &r, err);
+  if (st != WG_OK) {
     wg__bend_forget_drag(b);
-  if (st == WG_OK)
-    st = wg_isometry_measure(&b->view, b->x, NULL, &r.error, err);
+    return st;
+  }
+  st = wg_isometry_measure(&b->view, b->x, NULL, &r.error, err);
   if (st != WG_OK) return st;
-  r.rounds = 1;
-  r.iterations = it;
-  r.cost = cost;
-  r.fairness = w;
-  r.lm.iterations = it;
-  r.refactors = nfact;
+  r.fairness = b->fair_scale * b->length_scale;
   r.seconds = wg__seconds() - t0;
   if (report) *report = r;
   return WG_OK;

@@ -1140,13 +1140,13 @@ static wg_bend *corner_drag(int n, int mode, double move, wg_error *e) {
   return b;
 }
 
-/* The anchored frozen re-solve (the default) reaches an isometry with the
+/* The isometric frozen re-solve (the default) reaches an isometry with the
  * handles met, where the energy mode stays at the fairness bias; the
- * anchored result stays near the fair one; bad mode/weight rejected. */
-static void test_frozen_anchored(void) {
+ * projection stays near the fair state; bad mode/weight rejected. */
+static void test_frozen_isometric(void) {
   int n = 17, k, v;
   double move = 0.1 / (n - 1); /* a tenth of an edge */
-  wg_bend *ba = corner_drag(n, WG_BEND_RESOLVE_ANCHORED, move, NULL);
+  wg_bend *ba = corner_drag(n, WG_BEND_RESOLVE_ISOMETRIC, move, NULL);
   wg_bend *be = corner_drag(n, WG_BEND_RESOLVE_ENERGY, move, NULL);
   wg_bend_report ra, re;
   wg_bend_options o = tight_options(0.1);
@@ -1160,8 +1160,9 @@ static void test_frozen_anchored(void) {
     CHECK_STATUS(wg_bend_resolve_frozen(ba, 200, &ra, NULL), WG_OK);
     CHECK_STATUS(wg_bend_resolve_frozen(be, 200, &re, NULL), WG_OK);
     CHECKF(ra.error.diag_rel_max < 1e-9 && ra.error.angle_max_deg < 1e-7,
-           "anchored: diag %g angle %g deg after %d steps",
+           "isometric: diag %g angle %g deg after %d steps",
            ra.error.diag_rel_max, ra.error.angle_max_deg, ra.iterations);
+    CHECK(ra.rounds == 2 && re.rounds == 1);
     CHECKF(re.error.diag_rel_max > 1e-6, "energy mode: diag %g (no bias?)",
            re.error.diag_rel_max);
     xa = wg_bend_positions(ba);
@@ -1173,7 +1174,7 @@ static void test_frozen_anchored(void) {
       }
     /* near the fair shape (measured 1.3 % of an edge, 2 % more fairness
      * energy than its minimiser): no half-lattice drift */
-    CHECKF(dmax < 0.05 / (n - 1), "anchored moved %g from the energy mode",
+    CHECKF(dmax < 0.05 / (n - 1), "projection moved %g from the energy mode",
            dmax);
     CHECKF(grid_fairness(xa, n) < 1.05 * grid_fairness(xe, n),
            "fairness energy %g against the minimiser's %g",
@@ -1203,10 +1204,9 @@ static void test_frozen_anchored(void) {
 /* A short drag of two opposite corners of a 33 x 33 sphere patch towards
  * the centre (5 moves of 0.3 % of the radius, a tenth of an edge each),
  * re-solved after each with the frozen re-solve in both modes: the
- * anchored mode ends at an isometry and changes K (estimated, interior
+ * isometric mode ends at an isometry and changes K (estimated, interior
  * vertices) less than the energy mode does; the energy mode keeps its
- * fairness bias. Over a long drag (docs/isometry.md) the anchored mode's
- * half-lattices slide apart: measured there, not asserted here. */
+ * fairness bias. */
 static void drag_two_corners(wg_bend *b, const wg_mesh *m, int n, int moves,
                              wg_bend_report *r) {
   int step, k;
@@ -1240,16 +1240,80 @@ static void test_gauss_drag(void) {
     wg_bend_free(b);
   }
   CHECKF(r[0].error.diag_rel_max < 1e-9 && r[0].error.angle_max_deg < 1e-7,
-         "anchored drag: diag %g angle %g deg", r[0].error.diag_rel_max,
+         "isometric drag: diag %g angle %g deg", r[0].error.diag_rel_max,
          r[0].error.angle_max_deg);
   CHECKF(r[1].error.diag_rel_max > 1e-5, "energy drag: diag %g",
          r[1].error.diag_rel_max);
-  /* measured: edges 3.7e-4 (anchored) and 5.9e-4, mean |dK| 0.015 and
+  /* measured: edges 2.6e-4 (isometric) and 5.9e-4, mean |dK| 0.013 and
    * 0.041 */
-  CHECKF(r[0].error.edge_rel_max < 1e-3, "anchored drag: edges %g",
+  CHECKF(r[0].error.edge_rel_max < 1e-3, "isometric drag: edges %g",
          r[0].error.edge_rel_max);
-  CHECKF(dk[0].mean_abs < dk[1].mean_abs, "mean |dK| %g anchored, %g energy",
+  CHECKF(dk[0].mean_abs < dk[1].mean_abs, "mean |dK| %g isometric, %g energy",
          dk[0].mean_abs, dk[1].mean_abs);
+  wg_mesh_free(m);
+}
+
+/* The zone map of test_gauss_curvature on an n x n grid of the unit
+ * sphere's (u, s) square [-0.5, 0.5]^2. */
+static void zone_image(int n, double c, double *y) {
+  int i;
+  for (i = 0; i < n * n; i++) {
+    double u = -0.5 + (i % n) / (n - 1.0), s = -0.5 + (i / n) / (n - 1.0);
+    y[3 * i] = c * cos(s) * cos(u / c);
+    y[3 * i + 1] = c * cos(s) * sin(u / c);
+    y[3 * i + 2] = zone_z(c, s);
+  }
+}
+
+/* No isometry meets the handles (the whole boundary of a 9 x 9 sphere
+ * patch fixed at a smooth isometric image: the discrete constraints are
+ * then overdetermined, their least-squares floor about 1e-4): the
+ * projection does not converge and the re-solve returns the fair state
+ * (report.rounds 1), the energy mode's result to within the bias of its
+ * frozen-Jacobian fixed point. */
+static void test_frozen_no_isometry(void) {
+  int n = 9, nh, i, mode, *verts;
+  double c = 0.8, *y, *x[2] = {NULL, NULL}, d;
+  wg_mesh *m = grid(surf_sphere, n, n, -0.5, 0.5, -0.5, 0.5, 0, 0);
+  wg_bend_report rep[2];
+  if (!m) return;
+  y = (double *)malloc(sizeof(double) * 3 * n * n);
+  verts = (int *)malloc(sizeof(int) * n * n);
+  nh = boundary_vertices(m, verts);
+  for (mode = 0; mode < 2; mode++) {
+    wg_bend_options o = tight_options(0.1);
+    wg_bend *b = NULL;
+    wg_handle *h;
+    zone_image(n, c, y);
+    h = handles_from(verts, nh, y, 1);
+    o.fairness_rounds = 2;
+    o.resolve_mode = mode;
+    CHECK_STATUS(wg_bend_create(m, h, nh, &o, &b, NULL), WG_OK);
+    free(h);
+    if (!b) continue;
+    CHECK_STATUS(wg_bend_solve(b, &rep[mode], NULL), WG_OK);
+    zone_image(n, c + 0.002, y);
+    for (i = 0; i < nh; i++)
+      CHECK_STATUS(wg_bend_set_target(b, i, y + 3 * verts[i], NULL), WG_OK);
+    CHECK_STATUS(wg_bend_resolve_frozen(b, 100, &rep[mode], NULL), WG_OK);
+    x[mode] = (double *)malloc(sizeof(double) * 3 * n * n);
+    memcpy(x[mode], wg_bend_positions(b), sizeof(double) * 3 * n * n);
+    wg_bend_free(b);
+  }
+  CHECK(rep[0].rounds == 1 && rep[1].rounds == 1);
+  CHECKF(rep[0].error.diag_rel_max > 1e-5 && rep[0].error.edge_rel_max < 1e-3,
+         "fair state returned: diag %g edges %g", rep[0].error.diag_rel_max,
+         rep[0].error.edge_rel_max);
+  d = x[0] && x[1] ? max_dist(x[0], x[1], n * n) : 1.0;
+  /* measured: 1.4e-4 apart (0.1 % of an edge), diag 5.5e-5 and 3.9e-5 */
+  CHECKF(d < 0.01 / (n - 1), "fair state %g from the energy mode's", d);
+  CHECKF(rep[0].error.diag_rel_max < 2.0 * rep[1].error.diag_rel_max,
+         "diag %g against the energy mode's %g", rep[0].error.diag_rel_max,
+         rep[1].error.diag_rel_max);
+  free(x[0]);
+  free(x[1]);
+  free(y);
+  free(verts);
   wg_mesh_free(m);
 }
 
@@ -1419,7 +1483,8 @@ int main(void) {
   test_gauss_curvature();
   test_lm_checker();
   test_frozen();
-  test_frozen_anchored();
+  test_frozen_isometric();
+  test_frozen_no_isometry();
   test_gauss_drag();
   test_frozen_drag();
   test_errors();

@@ -201,9 +201,10 @@ static int run_interactive(int n, int rounds, int moves, int frozen,
     }
     if (getenv("WG_BENCH_VERBOSE"))
       printf("  move %2d: %.4f s, %2d steps, %d refactorisations, diag_rel_max "
-             "%.3g, angle_max %.3g deg, cost %.3g\n", k + 1, r.seconds,
-             r.iterations, r.refactors, r.error.diag_rel_max,
-             r.error.angle_max_deg, r.cost);
+             "%.3g, angle_max %.3g deg, edge_rel_max %.3g, cost %.3g\n",
+             k + 1, r.seconds, r.iterations, r.refactors,
+             r.error.diag_rel_max, r.error.angle_max_deg,
+             r.error.edge_rel_max, r.cost);
     tsum += r.seconds;
     nfact += r.refactors;
     if (r.seconds > tmax) tmax = r.seconds;
@@ -235,7 +236,7 @@ static int run_interactive(int n, int rounds, int moves, int frozen,
  * in `moves` steps of 1 % of the patch width (0.01 = 0.64 edges) each, and
  * back, re-solved warm after each step with wg_bend_resolve_frozen. */
 static int run_drag(int n, int rounds, int moves, double tol, double dstep,
-                    int lm) {
+                    int lm, int mode) {
   wg_grid_desc g;
   wg_mesh *m = NULL;
   wg_handle h[7];
@@ -268,6 +269,7 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
   o.lm.cost_tol = 1e-16;
   o.lm.gradient_tol = 1e-14;
   o.resolve_tol = tol;
+  o.resolve_mode = mode;
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK ||
       wg_bend_solve(b, &r, &e) != WG_OK) {
     printf("drag: failed: %s\n", e.what);
@@ -299,9 +301,9 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
       return 1;
     }
     printf("  move %2d: %.4f s, %2d steps, %d refactorisations, diag_rel_max "
-           "%.3g, angle_max %.3g deg, cost %.3g\n", k + 1, r.seconds,
-           r.iterations, r.refactors, r.error.diag_rel_max,
-           r.error.angle_max_deg, r.cost);
+           "%.3g, angle_max %.3g deg, edge_rel_max %.3g, cost %.3g\n", k + 1,
+           r.seconds, r.iterations, r.refactors, r.error.diag_rel_max,
+           r.error.angle_max_deg, r.error.edge_rel_max, r.cost);
     tsum += r.seconds;
     nfact += r.refactors;
     if (r.seconds > tmax) tmax = r.seconds;
@@ -327,7 +329,7 @@ int main(int argc, char **argv) {
   int sizes[16], ns = 0, i, interactive = 1, rc = 0, inter_n = 65;
   int inter_rounds = 2, drag = 1, drag_n = 65, drag_rounds = 2, moves = 6;
   double drag_tol = 1e-6, drag_step = 0.01;
-  int drag_lm = 0;
+  int drag_lm = 0, mode = WG_BEND_RESOLVE_ISOMETRIC;
   setvbuf(stdout, NULL, _IOLBF, 0);
   for (i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--no-drag") == 0)
@@ -346,6 +348,8 @@ int main(int argc, char **argv) {
       drag_step = atof(argv[++i]);
     else if (strcmp(argv[i], "--lm") == 0)
       drag_lm = 1;
+    else if (strcmp(argv[i], "--energy") == 0)
+      mode = WG_BEND_RESOLVE_ENERGY;
     else if (strcmp(argv[i], "--moves") == 0 && i + 1 < argc)
       moves = atoi(argv[++i]);
     else if (strcmp(argv[i], "--iso") == 0 && i + 1 < argc && ns < 16)
@@ -374,6 +378,7 @@ int main(int argc, char **argv) {
       rc |= run_interactive(inter_n, inter_rounds, moves, 0, drag_tol);
   }
   if (drag)
-    rc |= run_drag(drag_n, drag_rounds, moves, drag_tol, drag_step, drag_lm);
+    rc |= run_drag(drag_n, drag_rounds, moves, drag_tol, drag_step, drag_lm,
+                   mode);
   return rc;
 }
