@@ -8868,6 +8868,8 @@ typedef struct wg__bend_frozen {
   int *fmap;              /* per variable: free index or -1 */
   int *trow, *tcol;       /* triplets of the lower triangle of J^T J */
   double *tval;
+  wg_sparse *A;           /* their compressed matrix, made once */
+  int *tslot;             /* per triplet: its entry in A->values */
   double *g, *dx, *xold;  /* nfree, nfree, num_vars */
   double *xb, *rb, *jb;   /* one block's gather, residuals, Jacobian */
   double *jfix[2];        /* two stages: per stage, every block's Jacobian
@@ -8885,6 +8887,8 @@ WG__PRIV void wg__bend_frozen_free(wg_bend *b) {
   if (!f) return;
   wg_cholesky_free(f->stage[0].chol);
   wg_cholesky_free(f->stage[1].chol);
+  wg_sparse_free(f->A);
+  wg__free(a, f->tslot);
 
   wg__free(a, f->fmap);
   wg__free(a, f->trow);
@@ -8950,6 +8954,7 @@ WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
   f->trow = WG__ALLOC(a, int, ntrip);
   f->tcol = WG__ALLOC(a, int, ntrip);
   f->tval = WG__CALLOC(a, double, ntrip);
+  f->tslot = WG__ALLOC(a, int, ntrip);
   f->g = WG__ALLOC(a, double, f->nfree);
   f->dx = WG__ALLOC(a, double, f->nfree > f->max_res ? f->nfree : f->max_res);
   f->xold = WG__ALLOC(a, double, nv);
@@ -8969,7 +8974,8 @@ WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
     f->xfair = WG__ALLOC(a, double, nv);
     f->xproj = WG__ALLOC(a, double, nv);
   }
-  return f->trow && f->tcol && f->tval && f->g && f->dx && f->xold &&
+  return f->trow && f->tcol && f->tval && f->tslot && f->g && f->dx &&
+         f->xold &&
          f->xb && f->rb && f->jb && f->tlast && f->tmove && f->dprev &&
          f->xstart &&
          (!wg__bend_two_stages(b) || (f->jfix[0] && f->jfix[1] && f->xfair &&
@@ -9121,6 +9127,30 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
   return WG_OK;
 }
 
+/* The compressed matrix of the triplet pattern, made once, and each
+ * triplet's entry in it (rows are sorted in every column: binary
+ * search), so that a refactorisation allocates nothing. */
+WG__PRIV wg_status wg__bend_frozen_pattern(wg_bend *b, wg_error *err) {
+  wg__bend_frozen *f = b->frozen;
+  wg_status st;
+  int t;
+  memset(f->tval, 0, (size_t)f->ntrip * sizeof(double));
+  st = wg_sparse_from_triplets(f->nfree, f->nfree, f->ntrip, f->trow, f->tcol,
+                               f->tval, &b->allocator, &f->A, err);
+  for (t = 0; st == WG_OK && t < f->ntrip; t++) {
+    int lo = f->A->colptr[f->tcol[t]], hi = f->A->colptr[f->tcol[t] + 1] - 1;
+    while (lo < hi) {
+      int mid = (lo + hi) / 2;
+      if (f->A->rowind[mid] < f->trow[t])
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+    f->tslot[t] = lo;
+  }
+  return st;
+}
+
 /* Factor J^T J + mu max diag(J^T J) I of a stage at b->x (mu = 1e-10
  * keeps the null modes of the quad constraints from making it
  * singular). */
@@ -9128,27 +9158,27 @@ WG__PRIV wg_status wg__bend_frozen_factor(wg_bend *b, int stage, double *cost,
                                           wg_error *err) {
   wg__bend_frozen *f = b->frozen;
   wg__bend_stage *s = &f->stage[stage];
-  wg_sparse *A = NULL;
-  wg_status st;
+  wg_status st = WG_OK;
   int i, t0 = f->ntrip - f->nfree;
   double dmax = 0.0;
+  if (!f->A) st = wg__bend_frozen_pattern(b, err);
+  if (st != WG_OK) return st;
   memset(f->tval, 0, (size_t)f->ntrip * sizeof(double));
   st = wg__bend_frozen_eval(b, stage, 1, cost, err);
   if (st != WG_OK) return st;
   for (i = 0; i < t0; i++)
     if (f->trow[i] == f->tcol[i] && f->tval[i] > dmax) dmax = f->tval[i];
   for (i = 0; i < f->nfree; i++) f->tval[t0 + i] = 1e-10 * dmax + 1e-300;
-  st = wg_sparse_from_triplets(f->nfree, f->nfree, f->ntrip, f->trow, f->tcol,
-                               f->tval, &b->allocator, &A, err);
-  if (st == WG_OK && !s->chol) {
+  memset(f->A->values, 0, (size_t)f->A->colptr[f->nfree] * sizeof(double));
+  for (i = 0; i < f->ntrip; i++) f->A->values[f->tslot[i]] += f->tval[i];
+  if (!s->chol) {
     wg_cholesky_options co;
     memset(&co, 0, sizeof co);
     co.block_size = 3;
     co.allocator = b->allocator;
-    st = wg_cholesky_analyze(A, &co, &s->chol, err);
+    st = wg_cholesky_analyze(f->A, &co, &s->chol, err);
   }
-  if (st == WG_OK) st = wg_cholesky_factor(s->chol, A, err);
-  wg_sparse_free(A);
+  if (st == WG_OK) st = wg_cholesky_factor(s->chol, f->A, err);
   s->valid = st == WG_OK;
   s->steps = 0;
   return st;
@@ -9347,7 +9377,10 @@ WG__PRIV void wg__bend_record_drag(wg_bend *b) {
 typedef struct wg__bend_chord_run {
   int stage, max_it, measure; /* measure: the resolve_tol test */
   int it, nfact;              /* added to */
-  double step_stop;           /* > 0: also stop on a step below it */
+  double step_stop;           /* > 0 (stage 0): also stop on a step below
+                                 it, on a relative cost decrease below
+                                 1e-6, or on a rise after a decrease
+                                 below 1e-3 (converged enough) */
   double cost, initial_cost;
   wg_lm_stop stop;
   wg_isometry_error error;
@@ -9366,7 +9399,7 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
   wg__bend_frozen *f = b->frozen;
   wg__bend_stage *s = &f->stage[c->stage];
   wg_status st;
-  double cost = 0.0, prev;
+  double cost = 0.0, prev, rel = 1.0;
   int refactored = 0, checked = 0, it = 0, nfact0 = c->nfact;
   size_t nx = (size_t)b->problem.num_vars * sizeof(double);
   wg__bend_stage_weight(b, c->stage);
@@ -9402,6 +9435,7 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
          times without descent: stop (below any step tolerance) */
       memcpy(b->x, f->xold, nx);
       if (refactored || step <= c->step_stop ||
+          (c->step_stop > 0.0 && rel <= 1e-3) ||
           c->nfact - nfact0 >= WG__BEND_MAX_REFACTORS) {
         cost = prev;
         c->stop = WG_LM_STOP_STEP;
@@ -9414,9 +9448,10 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
       continue;
     }
     refactored = 0;
+    rel = (prev - cost) / (prev > 0.0 ? prev : 1.0);
     prev = cost;
     if (step <= 1e-10 * (1.0 + wg__bend_free_norm(b)) ||
-        step <= c->step_stop) {
+        step <= c->step_stop || (c->step_stop > 0.0 && rel <= 1e-6)) {
       if (c->stage == 1 && !checked && s->steps > 1) {
         checked = refactored = 1;
         c->nfact++;

@@ -10,17 +10,23 @@
  *    patch with its whole boundary fixed at the isometric surface of
  *    revolution rho = c cos s, started at the analytic image and converged;
  *    each move changes c by 0.002 (every boundary handle moves by at most
- *    a tenth of an edge, along an exact isometric family) and is re-solved
- *    warm with wg_bend_resolve_frozen (WG_BENCH_LM=1: also wg_bend_resolve).
- * 3. Drag of one soft handle (run_drag): one corner of a 65 x 65 patch
- *    pinned at its centre, dragged along its normal in steps of 1 % of
- *    the patch width, and back.
+ *    a tenth of an edge, along a smooth isometric family) and is re-solved
+ *    warm with wg_bend_resolve_frozen (WG_BENCH_LM=1: also wg_bend_resolve)
+ *    in both resolve modes. With the whole boundary fixed the discrete
+ *    constraints are overdetermined (least-squares floor about 2e-6 at
+ *    65 x 65): no isometry meets the handles, so the isometric mode falls
+ *    back to the fair state.
+ * 3. Drag of one soft handle (run_drag, the issue's interactive bar): one
+ *    corner of a 65 x 65 patch pinned at its centre, dragged along its
+ *    normal in steps of 0.1 % of the patch width (a tenth of an edge), and
+ *    back, in the isometric mode, then the same in the energy mode.
  *
  * usage: bench_isometry [--iso N ...] [--no-interactive] [--no-drag]
  *                       [--interactive N ROUNDS] [--drag N ROUNDS TOL]
- *                       [--moves K] [--step S] [--lm]
- *        (default: ISO(33), ISO(65), 2. and 3. on 65 x 65 with 2 fairness
- *        rounds (0.1, 0.01), 6 moves, resolve_tol 1e-6).
+ *                       [--moves K] [--step S] [--lm] [--energy]
+ *        (default: ISO(33), ISO(65), 2. (6 moves) and 3. (10 moves out,
+ *        10 back) on 65 x 65 with 2 fairness rounds (0.1, 0.01),
+ *        resolve_tol 1e-6; --energy: 3. in the energy mode only).
  *        WG_BENCH_VERBOSE=1 prints every re-solve; WG_BENCH_REFACTOR=1
  *        drops the factorisation before each re-solve (wg_bend_refactor). */
 #define _XOPEN_SOURCE 700
@@ -135,7 +141,7 @@ static void zone_point(double c, int n, int v, double *p) {
 }
 
 static int run_interactive(int n, int rounds, int moves, int frozen,
-                           double tol) {
+                           double tol, int mode) {
   wg_grid_desc g;
   wg_mesh *m = NULL;
   wg_handle *h;
@@ -164,6 +170,7 @@ static int run_interactive(int n, int rounds, int moves, int frozen,
   o.lm.cost_tol = 1e-14;
   o.lm.gradient_tol = 1e-12;
   o.resolve_tol = tol;
+  o.resolve_mode = mode;
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK) {
     printf("interactive: failed: %s\n", e.what);
     return 1;
@@ -212,11 +219,12 @@ static int run_interactive(int n, int rounds, int moves, int frozen,
     if (r.error.diag_rel_max > dmax) dmax = r.error.diag_rel_max;
     if (r.error.angle_max_deg > amax) amax = r.error.angle_max_deg;
   }
-  printf("interactive %dx%d: %d warm re-solves (%s, fairness %g): mean %.4f "
-         "s, max %.4f s, max %d iterations, %d refactorisations; after "
-         "them diag_rel_max %.3g, angle_max %.3g deg (bar: < 1e-6 in < "
-         "0.05 s); cpu %.3f s per re-solve\n",
-         n, n, moves, frozen ? "frozen matrix" : "LM", r.fairness,
+  printf("interactive %dx%d: %d warm re-solves (%s, %s mode, fairness %g): "
+         "mean %.4f s, max %.4f s, max %d iterations, %d refactorisations; "
+         "after them diag_rel_max %.3g, angle_max %.3g deg (bar: < 1e-6 in "
+         "< 0.05 s); cpu %.3f s per re-solve\n",
+         n, n, moves, frozen ? "frozen matrix" : "LM",
+         mode == WG_BEND_RESOLVE_ENERGY ? "energy" : "isometric", r.fairness,
          tsum / moves, tmax, itmax, nfact, dmax, amax,
          ((double)clock() / CLOCKS_PER_SEC - c0) / moves);
   wg_bend_free(b);
@@ -247,6 +255,7 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
   double tmax = 0.0, tsum = 0.0, tmin = 1e30, dmax = 0.0, amax = 0.0, c0;
   double t[3], dir[3];
   int k, nh = 0, itmax = 0, nfact = 0, c = n / 2, corner = n * n - 1;
+  int within = 0;
   memset(&g, 0, sizeof g);
   g.nu = g.nv = n;
   g.u0 = g.v0 = -0.5;
@@ -306,19 +315,23 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
            r.error.angle_max_deg, r.error.edge_rel_max, r.cost);
     tsum += r.seconds;
     nfact += r.refactors;
+    within += r.seconds < 0.05 && r.error.diag_rel_max <= 1e-6 &&
+              r.error.angle_max_deg * 3.14159265358979 / 180.0 <= 1e-6;
     if (r.seconds > tmax) tmax = r.seconds;
     if (r.seconds < tmin) tmin = r.seconds;
     if (r.iterations > itmax) itmax = r.iterations;
     if (r.error.diag_rel_max > dmax) dmax = r.error.diag_rel_max;
     if (r.error.angle_max_deg > amax) amax = r.error.angle_max_deg;
   }
-  printf("drag %dx%d: %d warm re-solves (%s, step %g, fairness %g, "
-         "resolve_tol %g): "
-         "mean %.4f s, min %.4f s, max %.4f s, max %d steps, %d "
-         "refactorisations; worst after them diag_rel_max %.3g, angle_max "
-         "%.3g deg (bar: < 1e-6 in < 0.05 s); cpu %.4f s per re-solve\n",
-         n, n, 2 * moves, lm ? "LM" : "frozen", dstep, r.fairness, tol, tsum / (2 * moves), tmin, tmax,
-         itmax, nfact, dmax, amax,
+  printf("drag %dx%d: %d warm re-solves (%s, %s mode, step %g, "
+         "fairness %g, resolve_tol %g): mean %.4f s, min %.4f s, max %.4f "
+         "s, max %d steps, %d refactorisations; worst after them "
+         "diag_rel_max %.3g, angle_max %.3g deg; %d of %d within the bar "
+         "(< 1e-6 in < 0.05 s); cpu %.4f s per re-solve\n",
+         n, n, 2 * moves, lm ? "LM" : "frozen",
+         mode == WG_BEND_RESOLVE_ENERGY ? "energy" : "isometric", dstep,
+         r.fairness, tol, tsum / (2 * moves), tmin, tmax, itmax, nfact,
+         dmax, amax, within, 2 * moves,
          ((double)clock() / CLOCKS_PER_SEC - c0) / (2 * moves));
   wg_bend_free(b);
   wg_mesh_free(m);
@@ -328,7 +341,8 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
 int main(int argc, char **argv) {
   int sizes[16], ns = 0, i, interactive = 1, rc = 0, inter_n = 65;
   int inter_rounds = 2, drag = 1, drag_n = 65, drag_rounds = 2, moves = 6;
-  double drag_tol = 1e-6, drag_step = 0.01;
+  int drag_moves = 10;
+  double drag_tol = 1e-6, drag_step = 0.001;
   int drag_lm = 0, mode = WG_BEND_RESOLVE_ISOMETRIC;
   setvbuf(stdout, NULL, _IOLBF, 0);
   for (i = 1; i < argc; i++) {
@@ -351,7 +365,7 @@ int main(int argc, char **argv) {
     else if (strcmp(argv[i], "--energy") == 0)
       mode = WG_BEND_RESOLVE_ENERGY;
     else if (strcmp(argv[i], "--moves") == 0 && i + 1 < argc)
-      moves = atoi(argv[++i]);
+      moves = drag_moves = atoi(argv[++i]);
     else if (strcmp(argv[i], "--iso") == 0 && i + 1 < argc && ns < 16)
       sizes[ns++] = atoi(argv[++i]);
     else {
@@ -373,12 +387,19 @@ int main(int argc, char **argv) {
   }
   for (i = 0; i < ns; i++) rc |= run_iso(sizes[i]);
   if (interactive) {
-    rc |= run_interactive(inter_n, inter_rounds, moves, 1, drag_tol);
+    rc |= run_interactive(inter_n, inter_rounds, moves, 1, drag_tol,
+                          WG_BEND_RESOLVE_ISOMETRIC);
+    rc |= run_interactive(inter_n, inter_rounds, moves, 1, drag_tol,
+                          WG_BEND_RESOLVE_ENERGY);
     if (getenv("WG_BENCH_LM"))
-      rc |= run_interactive(inter_n, inter_rounds, moves, 0, drag_tol);
+      rc |= run_interactive(inter_n, inter_rounds, moves, 0, drag_tol,
+                            WG_BEND_RESOLVE_ENERGY);
   }
   if (drag)
-    rc |= run_drag(drag_n, drag_rounds, moves, drag_tol, drag_step, drag_lm,
-                   mode);
+    rc |= run_drag(drag_n, drag_rounds, drag_moves, drag_tol, drag_step,
+                   drag_lm, mode);
+  if (drag && mode == WG_BEND_RESOLVE_ISOMETRIC && !drag_lm)
+    rc |= run_drag(drag_n, drag_rounds, drag_moves, drag_tol, drag_step, 0,
+                   WG_BEND_RESOLVE_ENERGY);
   return rc;
 }
