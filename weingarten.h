@@ -8859,6 +8859,7 @@ typedef struct wg__bend_frozen {
   int have_targets, have_drag; /* tlast set; dprev/tmove from a re-solve */
   int have_fair;          /* xfair: the last re-solve's stage-0 state */
   int have_proj;          /* xproj: its accepted projection */
+  int exact0;             /* stage 0 with the fresh gradient J(x)^T r */
   double *tlast, *tmove;  /* 3 per handle: targets at the last re-solve's
                              start, and that re-solve's handle move */
   double *dprev, *xstart; /* num_vars: that re-solve's displacement (of
@@ -9097,6 +9098,7 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
   wg__bend_frozen *f = b->frozen;
   const wg_lm_problem *p = &b->problem;
   int k, i, r, t = 0, frozen_j = wg__bend_two_stages(b);
+  int fresh = !frozen_j || (stage == 0 && f->exact0); /* J(x)^T r */
   size_t off = 0;
   double c = 0.0;
   wg_status st;
@@ -9105,11 +9107,11 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
     const wg_lm_block *bl = &p->blocks[k];
     int nv = bl->num_vars, nr = bl->num_residuals;
     int fair = stage && bl->eval == wg__bend_eval_fair;
-    double *jac = frozen_j ? f->jfix[stage] + off : f->jb;
+    double *jac = frozen_j && (normal || !fresh) ? f->jfix[stage] + off
+                                                 : f->jb;
     off += (size_t)nv * (size_t)nr;
     if (fair && !normal) continue;
-    st = wg__bend_frozen_block(b, bl, k, normal || !frozen_j ? jac : NULL,
-                               err);
+    st = wg__bend_frozen_block(b, bl, k, normal || fresh ? jac : NULL, err);
     if (st != WG_OK) return st;
     if (normal) wg__bend_frozen_normal(f, bl, jac, &t);
     if (fair) continue;
@@ -9380,7 +9382,12 @@ typedef struct wg__bend_chord_run {
   double step_stop;           /* > 0 (stage 0): also stop on a step below
                                  it, on a relative cost decrease below
                                  1e-6, or on a rise after a decrease
-                                 below 1e-3 (converged enough) */
+                                 below 1e-3 */
+  int lazy;                   /* stage 0: a rise after any accepted step
+                                 also stops it (the fair state need not be
+                                 converged when the projection follows:
+                                 the next re-solve goes on from it, and a
+                                 refactorisation costs most of a frame) */
   double cost, initial_cost;
   wg_lm_stop stop;
   wg_isometry_error error;
@@ -9400,7 +9407,7 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
   wg__bend_stage *s = &f->stage[c->stage];
   wg_status st;
   double cost = 0.0, prev, rel = 1.0;
-  int refactored = 0, checked = 0, it = 0, nfact0 = c->nfact;
+  int refactored = 0, checked = 0, it = 0, nfact0 = c->nfact, stall = 0;
   size_t nx = (size_t)b->problem.num_vars * sizeof(double);
   wg__bend_stage_weight(b, c->stage);
   c->stop = WG_LM_STOP_MAX_ITERATIONS;
@@ -9435,7 +9442,7 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
          times without descent: stop (below any step tolerance) */
       memcpy(b->x, f->xold, nx);
       if (refactored || step <= c->step_stop ||
-          (c->step_stop > 0.0 && rel <= 1e-3) ||
+          (c->step_stop > 0.0 && (rel <= 1e-3 || (c->lazy && it > 1))) ||
           c->nfact - nfact0 >= WG__BEND_MAX_REFACTORS) {
         cost = prev;
         c->stop = WG_LM_STOP_STEP;
@@ -9450,6 +9457,15 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
     refactored = 0;
     rel = (prev - cost) / (prev > 0.0 ? prev : 1.0);
     prev = cost;
+    /* stage 1 stalling far from r = 0: no isometry near (it would not
+       be accepted, wg__bend_projected), so stop early */
+    stall = c->stage == 1 && rel < 0.1 && cost > 1e-3 * c->initial_cost
+                ? stall + 1
+                : 0;
+    if (stall >= 3) {
+      c->stop = WG_LM_STOP_STEP;
+      break;
+    }
     if (step <= 1e-10 * (1.0 + wg__bend_free_norm(b)) ||
         step <= c->step_stop || (c->step_stop > 0.0 && rel <= 1e-6)) {
       if (c->stage == 1 && !checked && s->steps > 1) {
@@ -9498,6 +9514,26 @@ WG__PRIV int wg__bend_projected(const wg__bend_chord_run *c) {
          (c->stop == WG_LM_STOP_STEP && c->cost <= 1e-6 * c->initial_cost);
 }
 
+/* No isometry near the fair state: the re-solve returns the fair state,
+ * so stage 0 goes on from it, now to convergence and with the fresh
+ * gradient (the residual is not small here, so the frozen-Jacobian fixed
+ * point would be off by O(|x - x0| |r|)). */
+WG__PRIV wg_status wg__bend_fair_again(wg_bend *b, wg__bend_chord_run *c,
+                                       wg_error *err) {
+  wg__bend_frozen *f = b->frozen;
+  wg_status st;
+  memcpy(b->x, f->xfair, (size_t)b->problem.num_vars * sizeof(double));
+  c->stage = 0;
+  c->measure = c->lazy = 0;
+  c->step_stop = 1e-5 * b->length_scale;
+  f->exact0 = 1; /* the energy's own minimiser, as the energy mode */
+  st = wg__bend_chord(b, c, err);
+  f->exact0 = 0;
+  if (st == WG_OK)
+    memcpy(f->xfair, b->x, (size_t)b->problem.num_vars * sizeof(double));
+  return st;
+}
+
 /* Stage 0 from the kept fair state (moved by the drag predictor); in the
  * isometric mode stage 1 from there, the fair state kept for the next
  * call. */
@@ -9514,6 +9550,7 @@ WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
   wg__bend_predict(b);
   c.measure = !two && b->resolve_tol > 0.0;
   c.step_stop = two ? 1e-5 * b->length_scale : 0.0;
+  c.lazy = two;
   st = wg__bend_chord(b, &c, err);
   r->initial_cost = c.initial_cost;
   if (st == WG_OK) wg__bend_record_drag(b);
@@ -9527,8 +9564,8 @@ WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
     f->have_proj = st == WG_OK && wg__bend_projected(&c);
     if (f->have_proj)
       memcpy(f->xproj, b->x, nx);
-    else
-      memcpy(b->x, f->xfair, nx); /* no isometry near: the fair state */
+    else if (st == WG_OK)
+      st = wg__bend_fair_again(b, &c, err);
   }
   wg__bend_stage_weight(b, 0); /* the problem's blocks: last round's */
   r->rounds = two && f->have_proj ? 2 : 1;
