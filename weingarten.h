@@ -9314,10 +9314,35 @@ WG__PRIV double wg__bend_frozen_step(wg_bend *b, int stage, int *accel) {
   return wg__bend_frozen_move(b, f->dx);
 }
 
-/* The resolve_tol test on measured errors. */
-WG__PRIV int wg__bend_within(const wg_isometry_error *e, double tol) {
-  return e->diag_rel_max <= tol && e->pair_rel_max <= tol &&
-         e->angle_max_deg * (3.14159265358979323846 / 180.0) <= tol;
+/* The resolve_tol test: every quad's diagonals and angle change, every
+ * other face's pairwise distances within tol (as wg_isometry_measure
+ * measures them, without its edges and areas, and stopping at the first
+ * face out of tolerance: a tenth of its cost when it fails). */
+WG__PRIV int wg__bend_within(const wg_bend *b, double tol) {
+  const wg_mesh *m = &b->view;
+  const double *p = m->positions, *x = b->x;
+  int f, i, j;
+  for (f = 0; f < m->num_faces; f++) {
+    const int *c = m->face_vertices + m->face_offsets[f];
+    int n = m->face_offsets[f + 1] - m->face_offsets[f];
+    if (n == 4) {
+      double a[3], d[3], ax[3], dx[3];
+      if (!(wg__iso_rel_dist(p, x, c[0], c[2]) <= tol) ||
+          !(wg__iso_rel_dist(p, x, c[1], c[3]) <= tol))
+        return 0;
+      wg__sub3(a, p + 3 * c[0], p + 3 * c[2]);
+      wg__sub3(d, p + 3 * c[1], p + 3 * c[3]);
+      wg__sub3(ax, x + 3 * c[0], x + 3 * c[2]);
+      wg__sub3(dx, x + 3 * c[1], x + 3 * c[3]);
+      if (!(fabs(wg__iso_angle(ax, dx) - wg__iso_angle(a, d)) <= tol))
+        return 0;
+      continue;
+    }
+    for (i = 0; i < n; i++)
+      for (j = i + 1; j < n; j++)
+        if (!(wg__iso_rel_dist(p, x, c[i], c[j]) <= tol)) return 0;
+  }
+  return 1;
 }
 
 /* Back along the last chord step: x = xold + t dx. */
@@ -9390,7 +9415,6 @@ typedef struct wg__bend_chord_run {
                                  refactorisation costs most of a frame) */
   double cost, initial_cost;
   wg_lm_stop stop;
-  wg_isometry_error error;
 } wg__bend_chord_run;
 
 /* Chord steps (Kelley 1995, ch. 5.4) on the stage's kept matrix, factored
@@ -9479,12 +9503,10 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
       c->stop = WG_LM_STOP_STEP;
       break;
     }
-    if (c->measure && step <= 1e-3 * b->length_scale) {
-      st = wg_isometry_measure(&b->view, b->x, NULL, &c->error, err);
-      if (st == WG_OK && wg__bend_within(&c->error, b->resolve_tol)) {
-        c->stop = WG_LM_STOP_GRADIENT;
-        break;
-      }
+    if (c->measure && step <= 1e-3 * b->length_scale &&
+        wg__bend_within(b, b->resolve_tol)) {
+      c->stop = WG_LM_STOP_GRADIENT;
+      break;
     }
   }
   c->it += it;
