@@ -776,6 +776,11 @@ typedef struct wg_curvature_options {
                     degree 2 only O(h) there (O(h^2) on symmetric grids) */
   int weighting; /* a wg_curvature_weighting; 0 -> uniform */
   wg_allocator allocator; /* of the result and the workspace; zero: default */
+  int general_fit; /* nonzero: every fit by the general least-squares code,
+                      the reference the fixed-size kernels of the vertex
+                      fits (degree 2 and 3, the default) are tested
+                      against; same results to rounding, about half the
+                      speed. 0: those kernels where they apply */
 } wg_curvature_options;
 
 enum {
@@ -819,6 +824,25 @@ WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
 WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
                                    const wg_curvature_options *o,
                                    wg_curvature **out, wg_error *err);
+
+/* The same estimates again into an existing result c, without allocating
+ * one: c's arrays are overwritten in place. For repeated calls (a mesh
+ * whose points move, interactive checks): fresh result memory is ~105
+ * bytes per vertex, and its first touch can cost more than the estimate
+ * itself. c must come from wg_curvature_vertices (resp. _faces, or an
+ * earlier _into) for a mesh of the same size: count == m->num_vertices
+ * (num_faces) and a vertex (face) result, i.e. mean_k1 NULL (set). Only
+ * the workspace is allocated, with o's allocator (~3 bytes and 2 ints per
+ * vertex and face; faces: 2 doubles per vertex more); c keeps its own.
+ * Errors: WG_ERR_INVALID_ARG (NULL m or c, a size or kind that does not
+ * match, missing arrays, and as wg_curvature_vertices), WG_ERR_NONFINITE,
+ * WG_ERR_NOMEM; on failure c is unchanged. */
+WGDEF wg_status wg_curvature_vertices_into(const wg_mesh *m,
+                                           const wg_curvature_options *o,
+                                           wg_curvature *c, wg_error *err);
+WGDEF wg_status wg_curvature_faces_into(const wg_mesh *m,
+                                        const wg_curvature_options *o,
+                                        wg_curvature *c, wg_error *err);
 
 /* Frees c and its arrays; NULL is fine. */
 WGDEF void wg_curvature_free(wg_curvature *c);
@@ -6750,8 +6774,18 @@ done:
 #define WG__CURV_PIVOT 1e-7   /* smallest pivot of the unit-diagonal normal
                                  matrix accepted as well conditioned */
 
+/* Complete unrolling of the fixed-size loops (gcc -O2 does not unroll by
+ * itself; clang does, and warns on the pragma when it cannot). */
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 8
+#define WG__CURV_UNROLL _Pragma("GCC unroll 16")
+#define WG__CURV_INLINE __inline__ __attribute__((always_inline))
+#else
+#define WG__CURV_UNROLL
+#define WG__CURV_INLINE
+#endif
+
 typedef struct wg__curv_cfg {
-  int rings, degree, weighting;
+  int rings, degree, weighting, general_fit;
 } wg__curv_cfg;
 
 /* The one function resolving wg_curvature_options (zero = defaults). */
@@ -6762,6 +6796,7 @@ WG__PRIV wg_status wg__curvature_resolve_options(const wg_curvature_options *o,
   cfg->rings = 2;
   cfg->degree = 3;
   cfg->weighting = WG_CURVATURE_WEIGHT_UNIFORM;
+  cfg->general_fit = o && o->general_fit ? 1 : 0;
   if (!wg__resolve_allocator(o ? &o->allocator : NULL, a))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "curvature: allocator must set all of alloc, realloc, "
@@ -6931,6 +6966,17 @@ WG__PRIV void wg__curv_add_corner(const wg_mesh *m, int v, int h, double *cn) {
   cn[2] += x[2];
 }
 
+/* Adds u to the list unless it is marked; returns the new count. */
+WG__PRIV WG__CURV_INLINE int wg__curv_take_vertex(unsigned char *vmark,
+                                                  int *list, int count,
+                                                  int u) {
+  if (!vmark[u]) {
+    vmark[u] = 1;
+    list[count++] = u;
+  }
+  return count;
+}
+
 /* Adds one face ring around the outermost ring gathered so far: every
  * vertex of the not yet visited faces of its vertices. Returns how many
  * vertices came in. cn != NULL (the first ring of a single seed): also
@@ -6941,7 +6987,7 @@ WG__PRIV void wg__curv_add_corner(const wg_mesh *m, int v, int h, double *cn) {
 WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
   const wg_mesh *m = w->m;
   const int *he_face = m->he_face, *he_prev = m->he_prev, *he_twin = m->he_twin;
-  const int *fo = m->face_offsets, *fv = m->face_vertices;
+  const int *he_next = m->he_next, *fo = m->face_offsets, *fv = m->face_vertices;
   unsigned char *vmark = w->vmark, *fmark = w->fmark;
   int *list = w->list, *flist = w->flist;
   int a = w->level_start, b = w->count, count = w->count;
@@ -6957,22 +7003,32 @@ WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
       int f = he_face[h], t;
       if (cn) wg__curv_add_corner(m, v, h, cn);
       if (!fmark[f]) {
+        int c1 = fo[f + 1];
+        c = fo[f];
         fmark[f] = 1;
         flist[nfs++] = f;
-        for (c = fo[f]; c < fo[f + 1]; c++) {
-          int u = fv[c];
-          if (!vmark[u]) {
-            vmark[u] = 1;
-            list[count++] = u;
-          }
+        if (c1 - c == 4) { /* quads written out */
+          count = wg__curv_take_vertex(vmark, list, count, fv[c]);
+          count = wg__curv_take_vertex(vmark, list, count, fv[c + 1]);
+          count = wg__curv_take_vertex(vmark, list, count, fv[c + 2]);
+          count = wg__curv_take_vertex(vmark, list, count, fv[c + 3]);
+        } else {
+          for (; c < c1; c++)
+            count = wg__curv_take_vertex(vmark, list, count, fv[c]);
         }
       }
-      /* the common case inline: counter-clockwise, not at the boundary */
-      t = dir == 0 ? he_twin[he_prev[h]] : -1;
-      if (t >= 0)
-        h = t == h0 ? -1 : t;
-      else
-        h = wg__curv_fan_next(m, h0, h, &dir);
+      /* the steps of wg__curv_fan_next, with dir in a register */
+      if (dir == 0) {
+        t = he_twin[he_prev[h]];
+        if (t >= 0) {
+          h = t == h0 ? -1 : t;
+          continue;
+        }
+        dir = 1; /* boundary: go the other way from the start */
+        h = h0;
+      }
+      t = he_twin[h];
+      h = t < 0 || he_next[t] == h0 ? -1 : he_next[t];
     }
   }
   w->count = count;
@@ -7136,6 +7192,22 @@ typedef struct wg__curv_jet {
   double f, fx, fy, fxx, fxy, fyy;
 } wg__curv_jet;
 
+/* Monomials in unknown order [1,] X, Y, X2, XY, Y2, X3, X2Y, XY2, Y3; the
+ * moment index of X^a Y^b is (a+b)(a+b+1)/2 + b, so monomial u is moment
+ * u. wg__curv_mom_of[u][v]: the moment of the product of monomials u and
+ * v, the entry (u, v) of the normal matrix. */
+static const unsigned char wg__curv_mom_of[10][10] = {
+    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9},
+    {1, 3, 4, 6, 7, 8, 10, 11, 12, 13},
+    {2, 4, 5, 7, 8, 9, 11, 12, 13, 14},
+    {3, 6, 7, 10, 11, 12, 15, 16, 17, 18},
+    {4, 7, 8, 11, 12, 13, 16, 17, 18, 19},
+    {5, 8, 9, 12, 13, 14, 17, 18, 19, 20},
+    {6, 10, 11, 15, 16, 17, 21, 22, 23, 24},
+    {7, 11, 12, 16, 17, 18, 22, 23, 24, 25},
+    {8, 12, 13, 17, 18, 19, 23, 24, 25, 26},
+    {9, 13, 14, 18, 19, 20, 24, 25, 26, 27}};
+
 /* Least-squares jet of the samples list[first..count) around the point o
  * in the frame fr; r2 = their mean squared distance to o (> 0), which
  * scales x and y. basic = 0: returns 1 if the fit is well conditioned
@@ -7152,23 +7224,8 @@ typedef struct wg__curv_jet {
 WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
                           const double *fr, double r2, int first, int degree,
                           int constant, int basic, wg__curv_jet *jet) {
-  /* monomials in unknown order: [1,] X, Y, X2, XY, Y2, X3, X2Y, XY2, Y3
-   * (moment index of X^a Y^b: (a+b)(a+b+1)/2 + b, so monomial u is
-   * moment u). wg__curv_mom_of[u][v]: the moment of the product of
-   * monomials u and v, the entry (u, v) of the normal matrix;
-   * wg__curv_src[q], wg__curv_by_y[q]: column q of the moments is column
+  /* wg__curv_src[q], wg__curv_by_y[q]: column q of the moments is column
    * src times X (X^a Y^b from X^(a-1) Y^b) or, for a = 0, times Y. */
-  static const unsigned char wg__curv_mom_of[10][10] = {
-      {0, 1, 2, 3, 4, 5, 6, 7, 8, 9},
-      {1, 3, 4, 6, 7, 8, 10, 11, 12, 13},
-      {2, 4, 5, 7, 8, 9, 11, 12, 13, 14},
-      {3, 6, 7, 10, 11, 12, 15, 16, 17, 18},
-      {4, 7, 8, 11, 12, 13, 16, 17, 18, 19},
-      {5, 8, 9, 12, 13, 14, 17, 18, 19, 20},
-      {6, 10, 11, 15, 16, 17, 21, 22, 23, 24},
-      {7, 11, 12, 16, 17, 18, 22, 23, 24, 25},
-      {8, 12, 13, 17, 18, 19, 23, 24, 25, 26},
-      {9, 13, 14, 18, 19, 20, 24, 25, 26, 27}};
   static const unsigned char wg__curv_src[28] = {
       0, 0, 0, 1, 2, 2, 3, 4, 5, 5, 6, 7, 8, 9,
       9, 10, 11, 12, 13, 14, 14, 15, 16, 17, 18, 19, 20, 20};
@@ -7418,6 +7475,303 @@ WG__PRIV void wg__curv_align_frame(const wg__curv_ws *w, const double *o,
   memcpy(fr + 3, t2, sizeof t2);
 }
 
+/* ---- fixed-size kernels of the vertex fits -------------------------------- */
+
+/* The vertex fits of degree 3 and 2 (no constant term: 9 or 5 unknowns),
+ * the default estimator's whole work, again with every size fixed: the
+ * sample set-up and all moments in one pass over the samples in 4-lane
+ * blocks, the normal matrix's LDL^T and its solves unrolled. Every
+ * floating-point operation is the one wg__curv_fit and wg__curv_estimate
+ * do, in the same order (offsets, spread, weights, frame coordinates,
+ * each weighted monomial from its source monomial, the lane sums per
+ * block of WG__CURV_CHUNK, the factorisation), only without the
+ * intermediate columns, loops and tables, so the results are the same
+ * bit for bit; tests/test_curvature_fast.c compares the two (option
+ * general_fit) on jittered meshes. Whatever the fast path does not
+ * handle (a degenerate normal, too few samples, an ill-conditioned fit,
+ * a non-finite result) goes to the general path, which starts the
+ * vertex again from scratch. */
+
+#define WG__CURV_FAST_MAX 128 /* most samples the fixed-size path takes */
+
+/* Samples of one vertex in columns (offsets, then frame coordinates;
+ * weights), padded with zero rows to n4 (a multiple of 4): a zero row adds nothing to any
+ * moment of degree >= 1, which is all a fit without constant term uses. */
+typedef struct wg__curv_samples {
+  double x[WG__CURV_FAST_MAX], y[WG__CURV_FAST_MAX], z[WG__CURV_FAST_MAX];
+  double w[WG__CURV_FAST_MAX];
+  int n, n4;
+} wg__curv_samples;
+
+/* Offsets q - o of the samples list[first..count) (in x, y, z), zero
+ * padding; returns their mean squared length (as wg__curv_spread). */
+WG__PRIV double wg__curv_fast_offsets(const wg__curv_ws *w, const double *o,
+                                      int first, wg__curv_samples *S) {
+  const double *P = w->m->positions;
+  const int *list = w->list + first;
+  double ox = o[0], oy = o[1], oz = o[2], r2 = 0;
+  int n = w->count - first, n4 = (n + 3) & ~3, k;
+  for (k = 0; k < n; k++) {
+    const double *q = P + 3 * list[k];
+    double dx = q[0] - ox, dy = q[1] - oy, dz = q[2] - oz;
+    S->x[k] = dx;
+    S->y[k] = dy;
+    S->z[k] = dz;
+    r2 += dx * dx + dy * dy + dz * dz;
+  }
+  for (; k < n4; k++) S->x[k] = S->y[k] = S->z[k] = 0;
+  S->n = n;
+  S->n4 = n4;
+  return r2 / n;
+}
+
+/* Offsets -> frame coordinates in place: X = s (d.t1), Y = s (d.t2),
+ * Z = d.n (the expressions of wg__curv_combine). */
+WG__PRIV void wg__curv_fast_frame(wg__curv_samples *S, const double *fr,
+                                  double s) {
+  double a0 = fr[0], a1 = fr[1], a2 = fr[2], b0 = fr[3], b1 = fr[4];
+  double b2 = fr[5], c0 = fr[6], c1 = fr[7], c2 = fr[8];
+  int k, l;
+  for (k = 0; k < S->n4; k += 4)
+    for (l = 0; l < 4; l++) {
+      double dx = S->x[k + l], dy = S->y[k + l], dz = S->z[k + l];
+      S->x[k + l] = (dx * a0 + dy * a1 + dz * a2) * s;
+      S->y[k + l] = (dx * b0 + dy * b1 + dz * b2) * s;
+      S->z[k + l] = (dx * c0 + dy * c1 + dz * c2) * 1.0;
+    }
+}
+
+/* Weighted moments sum w X^a Y^b, 2 <= a+b <= 6, in mom[3..27] (moment
+ * index (a+b)(a+b+1)/2 + b), and right-hand sides sum w X^a Y^b Z of the
+ * 9 cubic-jet monomials, from the samples k0..k0+n4 (one block of
+ * WG__CURV_CHUNK, or the last, padded one). Exactly the products and sums
+ * of wg__curv_fit: each weighted monomial is its source monomial
+ * (wg__curv_src) times X or Y, each sum runs in four lanes (sample k in
+ * lane k % 4) added as (0 + 1) + (2 + 3) per block. */
+WG__PRIV WG__CURV_INLINE void wg__curv_moments3(const wg__curv_samples *S,
+                                                int k0, int n4, double *mom,
+                                                double *rhs,
+                                                const int weighted) {
+  double acc[34][4];
+  int k, l, q;
+  memset(acc, 0, sizeof acc);
+  for (k = k0; k < k0 + n4; k += 4)
+    for (l = 0; l < 4; l++) {
+      double x = S->x[k + l], y = S->y[k + l], z = S->z[k + l];
+      double m0 = weighted ? S->w[k + l] : 1.0; /* times 1: exact */
+      double m1 = m0 * x, m2 = m0 * y, m3 = m1 * x, m4 = m2 * x, m5 = m2 * y;
+      double m6 = m3 * x, m7 = m4 * x, m8 = m5 * x, m9 = m5 * y;
+      double m10 = m6 * x, m11 = m7 * x, m12 = m8 * x, m13 = m9 * x;
+      double m14 = m9 * y, m15 = m10 * x, m16 = m11 * x, m17 = m12 * x;
+      double m18 = m13 * x, m19 = m14 * x, m20 = m14 * y;
+      acc[0][l] += m3;
+      acc[1][l] += m4;
+      acc[2][l] += m5;
+      acc[3][l] += m6;
+      acc[4][l] += m7;
+      acc[5][l] += m8;
+      acc[6][l] += m9;
+      acc[7][l] += m10;
+      acc[8][l] += m11;
+      acc[9][l] += m12;
+      acc[10][l] += m13;
+      acc[11][l] += m14;
+      acc[12][l] += m15;
+      acc[13][l] += m16;
+      acc[14][l] += m17;
+      acc[15][l] += m18;
+      acc[16][l] += m19;
+      acc[17][l] += m20;
+      acc[18][l] += m15 * x; /* degree 6 */
+      acc[19][l] += m16 * x;
+      acc[20][l] += m17 * x;
+      acc[21][l] += m18 * x;
+      acc[22][l] += m19 * x;
+      acc[23][l] += m20 * x;
+      acc[24][l] += m20 * y;
+      acc[25][l] += m1 * z;
+      acc[26][l] += m2 * z;
+      acc[27][l] += m3 * z;
+      acc[28][l] += m4 * z;
+      acc[29][l] += m5 * z;
+      acc[30][l] += m6 * z;
+      acc[31][l] += m7 * z;
+      acc[32][l] += m8 * z;
+      acc[33][l] += m9 * z;
+    }
+  WG__CURV_UNROLL
+  for (q = 0; q < 25; q++)
+    mom[q + 3] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+  WG__CURV_UNROLL
+  for (q = 0; q < 9; q++)
+    rhs[q] += (acc[25 + q][0] + acc[25 + q][1]) +
+              (acc[25 + q][2] + acc[25 + q][3]);
+}
+
+/* The same for the quadratic jet: moments of degree 2-4 in mom[3..14],
+ * right-hand sides of its 5 monomials. */
+WG__PRIV WG__CURV_INLINE void wg__curv_moments2(const wg__curv_samples *S,
+                                                int k0, int n4, double *mom,
+                                                double *rhs,
+                                                const int weighted) {
+  double acc[17][4];
+  int k, l, q;
+  memset(acc, 0, sizeof acc);
+  for (k = k0; k < k0 + n4; k += 4)
+    for (l = 0; l < 4; l++) {
+      double x = S->x[k + l], y = S->y[k + l], z = S->z[k + l];
+      double m0 = weighted ? S->w[k + l] : 1.0;
+      double m1 = m0 * x, m2 = m0 * y, m3 = m1 * x, m4 = m2 * x, m5 = m2 * y;
+      double m6 = m3 * x, m7 = m4 * x, m8 = m5 * x, m9 = m5 * y;
+      acc[0][l] += m3;
+      acc[1][l] += m4;
+      acc[2][l] += m5;
+      acc[3][l] += m6;
+      acc[4][l] += m7;
+      acc[5][l] += m8;
+      acc[6][l] += m9;
+      acc[7][l] += m6 * x; /* degree 4 */
+      acc[8][l] += m7 * x;
+      acc[9][l] += m8 * x;
+      acc[10][l] += m9 * x;
+      acc[11][l] += m9 * y;
+      acc[12][l] += m1 * z;
+      acc[13][l] += m2 * z;
+      acc[14][l] += m3 * z;
+      acc[15][l] += m4 * z;
+      acc[16][l] += m5 * z;
+    }
+  WG__CURV_UNROLL
+  for (q = 0; q < 12; q++)
+    mom[q + 3] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+  WG__CURV_UNROLL
+  for (q = 0; q < 5; q++)
+    rhs[q] += (acc[12 + q][0] + acc[12 + q][1]) +
+              (acc[12 + q][2] + acc[12 + q][3]);
+}
+
+/* wg__curv_ldlt without the basic-solution branch, then the solves, for a
+ * size p known where it is inlined (so the loops unroll completely);
+ * the same operations in the same order. y: right-hand side in,
+ * solution out. Returns 0 when a relative pivot is at or below
+ * WG__CURV_PIVOT (the fit is rejected) or the solution is not finite. */
+WG__PRIV WG__CURV_INLINE int wg__curv_ldlt_solve_fixed(const double *mom,
+                                                      double *y, const int p) {
+  double A[WG__CURV_MAX_P][WG__CURV_MAX_P], t[WG__CURV_MAX_P], ok = 0;
+  int i, j, k;
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) { /* unknown i is monomial i + 1 */
+    WG__CURV_UNROLL
+    for (j = 0; j <= i; j++) A[i][j] = mom[wg__curv_mom_of[i + 1][j + 1]];
+  }
+  WG__CURV_UNROLL
+  for (j = 0; j < p; j++) {
+    double a = A[j][j], d = a;
+    WG__CURV_UNROLL
+    for (k = 0; k < j; k++) {
+      t[k] = A[j][k] * A[k][k]; /* L_jk D_k */
+      d -= A[j][k] * t[k];
+    }
+    if (!(a > 0 && d / a > WG__CURV_PIVOT)) return 0;
+    A[j][j] = d;
+    d = 1.0 / d;
+    WG__CURV_UNROLL
+    for (i = j + 1; i < p; i++) {
+      double s = A[i][j];
+      WG__CURV_UNROLL
+      for (k = 0; k < j; k++) s -= A[i][k] * t[k];
+      A[i][j] = s * d;
+    }
+  }
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) { /* L z = b */
+    WG__CURV_UNROLL
+    for (k = 0; k < i; k++) y[i] -= A[i][k] * y[k];
+  }
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) y[i] = y[i] / A[i][i];
+  WG__CURV_UNROLL
+  for (i = p - 1; i >= 0; i--) { /* L^T c = z */
+    WG__CURV_UNROLL
+    for (k = i + 1; k < p; k++) y[i] -= A[k][i] * y[k];
+  }
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) ok += y[i] * 0.0; /* NaN if any y is not finite */
+  return ok == 0.0;
+}
+
+/* The normal equations of the cubic (quadratic) vertex jet from the
+ * moments, solved; y: right-hand side in, coefficients out. */
+WG__PRIV int wg__curv_solve3(const double *mom, double *y) {
+  return wg__curv_ldlt_solve_fixed(mom, y, 9);
+}
+
+WG__PRIV int wg__curv_solve2(const double *mom, double *y) {
+  return wg__curv_ldlt_solve_fixed(mom, y, 5);
+}
+
+/* Moments and right-hand sides of the vertex jet of the given degree
+ * (3 or 2), weighted or not (unit weights: the same numbers). */
+WG__PRIV void wg__curv_fast_moments(const wg__curv_samples *S, int degree,
+                                    int weighted, double *mom, double *rhs) {
+  int k0, i;
+  for (i = 0; i < 28; i++) mom[i] = 0;
+  for (i = 0; i < 9; i++) rhs[i] = 0;
+  for (k0 = 0; k0 < S->n; k0 += WG__CURV_CHUNK) {
+    int n4 = S->n4 - k0 < WG__CURV_CHUNK ? S->n4 - k0 : WG__CURV_CHUNK;
+    if (degree == 3 && weighted)
+      wg__curv_moments3(S, k0, n4, mom, rhs, 1);
+    else if (degree == 3)
+      wg__curv_moments3(S, k0, n4, mom, rhs, 0);
+    else if (weighted)
+      wg__curv_moments2(S, k0, n4, mom, rhs, 1);
+    else
+      wg__curv_moments2(S, k0, n4, mom, rhs, 0);
+  }
+}
+
+/* The vertex jet of the given degree (3 or 2) from samples in frame
+ * coordinates; s = the inverse RMS distance that scaled X and Y. Returns
+ * 0 when wg__curv_fit would reject the fit. */
+WG__PRIV int wg__curv_fast_jet(const wg__curv_samples *S, int degree,
+                               int weighted, double s, wg__curv_jet *jet) {
+  double mom[28], y[9];
+  wg__curv_fast_moments(S, degree, weighted, mom, y);
+  if (!(degree == 3 ? wg__curv_solve3(mom, y) : wg__curv_solve2(mom, y)))
+    return 0;
+  jet->f = 0.0;
+  jet->fx = s * y[0];
+  jet->fy = s * y[1];
+  jet->fxx = 2.0 * s * s * y[2];
+  jet->fxy = s * s * y[3];
+  jet->fyy = 2.0 * s * s * y[4];
+  return 1;
+}
+
+/* The whole estimate of a vertex (samples list[first..count)) on the
+ * fixed-size path, or 0 when it must go to the general path: the steps
+ * of wg__curv_estimate for a first fit that succeeds. */
+WG__PRIV int wg__curv_estimate_fast(const wg__curv_ws *w, const double *o,
+                                    const double *n0, int first,
+                                    wg__curv_pt *r) {
+  wg__curv_samples S;
+  wg__curv_jet jet;
+  double fr[9], n[3], r2;
+  int degree = w->cfg.degree, nk = w->count - first;
+  int weighted = w->cfg.weighting != WG_CURVATURE_WEIGHT_UNIFORM;
+  if (nk > WG__CURV_FAST_MAX || nk < (degree == 3 ? 9 : 5) + 2) return 0;
+  r2 = wg__curv_fast_offsets(w, o, first, &S);
+  if (!(r2 > 0) || !wg__curv_pick_normal(w, n0, o, r2, n)) return 0;
+  wg__curv_frame(n, fr);
+  if (weighted)
+    wg__curv_weights(S.x, S.y, S.z, w->cfg.weighting, 1.0 / r2, S.n, S.n4, S.w);
+  wg__curv_fast_frame(&S, fr, 1.0 / sqrt(r2));
+  if (!wg__curv_fast_jet(&S, degree, weighted, 1.0 / sqrt(r2), &jet)) return 0;
+  wg__curv_monge(fr, &jet, r);
+  return wg__isfinite(r->k1 + r->k2 + r->d1[0] + r->d1[1] + r->d1[2] +
+                      r->n[0] + r->n[1] + r->n[2]);
+}
+
 /* The fit with its fallbacks around the gathered neighbourhood (the seed
  * vertices and `levels` rings around them in the list; samples from index
  * `first`): grow ring by ring while the samples are too few or the fit is
@@ -7431,9 +7785,13 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
                                          int constant, int levels,
                                          wg__curv_pt *r) {
   unsigned char flags = 0;
-  double fr[9], n[3], r2 = wg__curv_spread(w, o, first);
+  double fr[9], n[3], r2;
   wg__curv_jet jet;
   int deg, done = 0, base = levels;
+  if (!constant && !w->cfg.general_fit &&
+      wg__curv_estimate_fast(w, o, n0, first, r))
+    return 0;
+  r2 = wg__curv_spread(w, o, first);
   if (!wg__curv_pick_normal(w, n0, o, r2, n)) flags |= WG_CURVATURE_DEGENERATE;
   wg__curv_frame(n, fr);
   if (!(r2 > 0)) { /* every sample on the centre */
@@ -7625,68 +7983,53 @@ WG__PRIV wg_status wg__curv_check_mesh(const wg_mesh *m, wg_error *err) {
   return WG_OK;
 }
 
+/* Checks and options shared by the entry points; out: the result
+ * pointer of the allocating ones, or NULL (the _into ones check c). */
 WG__PRIV wg_status wg__curv_begin_call(const wg_mesh *m,
                                        const wg_curvature_options *o,
-                                       wg_curvature **out, wg__curv_cfg *cfg,
+                                       const void *out, wg__curv_cfg *cfg,
                                        wg_allocator *a, wg_error *err) {
   wg_status s;
   wg__clear_error(err);
   if (!m || !out)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "curvature: mesh and out must not be NULL");
+                    "curvature: mesh and result must not be NULL");
   s = wg__curvature_resolve_options(o, cfg, a, err);
   if (s != WG_OK) return s;
   return wg__curv_check_mesh(m, err);
 }
 
-WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
-                                      const wg_curvature_options *o,
-                                      wg_curvature **out, wg_error *err) {
-  wg__curv_cfg cfg;
-  wg_allocator a;
+/* Every vertex of m into c (count == num_vertices); allocates only the
+ * workspace. */
+WG__PRIV wg_status wg__curv_fill_vertices(const wg_mesh *m,
+                                          const wg__curv_cfg *cfg,
+                                          const wg_allocator *a,
+                                          wg_curvature *c, wg_error *err) {
   wg__curv_ws w;
-  wg_curvature *c = NULL;
   wg__curv_pt r;
-  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
   int v;
+  wg_status s = wg__curv_ws_init(&w, m, cfg, a, err);
   if (s != WG_OK) return s;
-  s = wg__curv_alloc_result(&a, m->num_vertices, 0, &c, err);
-  if (s != WG_OK) return s;
-  s = wg__curv_ws_init(&w, m, &cfg, &a, err);
-  if (s != WG_OK) {
-    wg_curvature_free(c);
-    return s;
-  }
   for (v = 0; v < m->num_vertices; v++)
     wg__curv_store(c, v, &r, wg__curv_vertex(&w, v, &r));
-  wg__curv_ws_free(&w, &a);
-  *out = c;
+  wg__curv_ws_free(&w, a);
   return WG_OK;
 }
 
-WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
-                                   const wg_curvature_options *o,
-                                   wg_curvature **out, wg_error *err) {
-  wg__curv_cfg cfg;
-  wg_allocator a;
+/* Every face of m into c (count == num_faces, mean arrays present). */
+WG__PRIV wg_status wg__curv_fill_faces(const wg_mesh *m,
+                                       const wg__curv_cfg *cfg,
+                                       const wg_allocator *a, wg_curvature *c,
+                                       wg_error *err) {
   wg__curv_ws w;
-  wg_curvature *c = NULL;
-  double *vk = NULL;
   wg__curv_pt r;
-  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
+  double *vk = WG__ALLOC(a, double, 2 * (size_t)m->num_vertices);
+  wg_status s;
   int v, f, k;
-  if (s != WG_OK) return s;
-  s = wg__curv_alloc_result(&a, m->num_faces, 1, &c, err);
-  if (s != WG_OK) return s;
-  vk = WG__ALLOC(&a, double, 2 * (size_t)m->num_vertices);
-  if (!vk) {
-    wg_curvature_free(c);
-    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "curvature: out of memory");
-  }
-  s = wg__curv_ws_init(&w, m, &cfg, &a, err);
+  if (!vk) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "curvature: out of memory");
+  s = wg__curv_ws_init(&w, m, cfg, a, err);
   if (s != WG_OK) {
-    wg__free(&a, vk);
-    wg_curvature_free(c);
+    wg__free(a, vk);
     return s;
   }
   for (v = 0; v < m->num_vertices; v++) {
@@ -7705,10 +8048,88 @@ WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
     c->mean_k1[f] = nc > 0 ? s1 / nc : 0.0;
     c->mean_k2[f] = nc > 0 ? s2 / nc : 0.0;
   }
-  wg__curv_ws_free(&w, &a);
-  wg__free(&a, vk);
+  wg__curv_ws_free(&w, a);
+  wg__free(a, vk);
+  return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
+                                      const wg_curvature_options *o,
+                                      wg_curvature **out, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_curvature *c = NULL;
+  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_alloc_result(&a, m->num_vertices, 0, &c, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_fill_vertices(m, &cfg, &a, c, err);
+  if (s != WG_OK) {
+    wg_curvature_free(c);
+    return s;
+  }
   *out = c;
   return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
+                                   const wg_curvature_options *o,
+                                   wg_curvature **out, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_curvature *c = NULL;
+  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_alloc_result(&a, m->num_faces, 1, &c, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_fill_faces(m, &cfg, &a, c, err);
+  if (s != WG_OK) {
+    wg_curvature_free(c);
+    return s;
+  }
+  *out = c;
+  return WG_OK;
+}
+
+/* c fits m for an _into call: the size and kind, and its arrays. */
+WG__PRIV wg_status wg__curv_check_into(const wg_mesh *m, const wg_curvature *c,
+                                       int faces, wg_error *err) {
+  int n = faces ? m->num_faces : m->num_vertices;
+  if (c->count != n)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: result holds %d %s, the mesh has %d",
+                    c->count, faces ? "faces" : "vertices", n);
+  if (faces != (c->mean_k1 != NULL))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: result is a %s result, not a %s one",
+                    faces ? "vertex" : "face", faces ? "face" : "vertex");
+  if (!c->k1 || !c->k2 || !c->H || !c->K || !c->d1 || !c->d2 || !c->normal ||
+      !c->flags || (faces && !c->mean_k2))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: result arrays missing");
+  return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_vertices_into(const wg_mesh *m,
+                                           const wg_curvature_options *o,
+                                           wg_curvature *c, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_status s = wg__curv_begin_call(m, o, c, &cfg, &a, err);
+  if (s == WG_OK) s = wg__curv_check_into(m, c, 0, err);
+  if (s == WG_OK) s = wg__curv_fill_vertices(m, &cfg, &a, c, err);
+  return s;
+}
+
+WGDEF wg_status wg_curvature_faces_into(const wg_mesh *m,
+                                        const wg_curvature_options *o,
+                                        wg_curvature *c, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_status s = wg__curv_begin_call(m, o, c, &cfg, &a, err);
+  if (s == WG_OK) s = wg__curv_check_into(m, c, 1, err);
+  if (s == WG_OK) s = wg__curv_fill_faces(m, &cfg, &a, c, err);
+  return s;
 }
 /* WG-SECTION curvature implementation END */
 

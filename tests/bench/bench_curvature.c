@@ -1,14 +1,17 @@
 /* Benchmark of section 5 (curvature): vertices (faces) per second of the
  * jet-fitting estimator on a 1000 x 1000 quad grid of a smooth surface
  * (jittered ellipsoid patch, semi-axes 12, 9, 6), single thread, for each
- * option set. Each call allocates its result; the first call also pays
- * for the first touch of fresh memory (page faults), later calls reuse
- * what the allocator got back. Printed: the first run and the best of 5
- * (default) or 3 (the others), wall clock, and the process CPU time of
- * the best run. A last row runs the default with an allocator that keeps
- * the blocks freed (same sizes come back), so its result memory is
- * touched before: the estimator's own speed without page faults.
- * Figures go to docs/curvature.md by hand. */
+ * option set, two ways:
+ *  - fresh: wg_curvature_vertices (_faces), a new result each call, freed
+ *    after it: glibc hands such large blocks back to the system, so every
+ *    call pays the first touch of ~105 MB of result memory (page faults,
+ *    expensive in some virtual machines);
+ *  - reused: wg_curvature_vertices_into (_faces_into) refilling one
+ *    result: the estimator's own speed.
+ * Printed: best and median of 5 (default) or 3 calls, wall clock, and the
+ * load average. A last row runs the default with the general fitting code
+ * (options.general_fit), the reference of the fixed-size kernels. Figures
+ * go to docs/curvature.md by hand. */
 #define WEINGARTEN_IMPLEMENTATION
 #include "../../weingarten.h"
 
@@ -16,7 +19,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define N 1000
 
@@ -35,63 +37,58 @@ static void ellipsoid(double u, double v, void *user, double o[3]) {
   o[2] = 6 * sin(v);
 }
 
-/* An allocator that keeps freed blocks for the next request of the same
- * size, so repeated calls reuse memory already touched. */
-#define KEEP_MAX 64
-typedef struct keep_pool {
-  void *ptr[KEEP_MAX];
-  size_t size[KEEP_MAX];
-  int used[KEEP_MAX], n;
-} keep_pool;
-
-static void *keep_alloc(size_t size, void *user) {
-  keep_pool *k = (keep_pool *)user;
-  int i;
-  for (i = 0; i < k->n; i++)
-    if (!k->used[i] && k->size[i] == size) {
-      k->used[i] = 1;
-      return k->ptr[i];
-    }
-  if (k->n == KEEP_MAX) return NULL;
-  k->ptr[k->n] = malloc(size ? size : 1);
-  if (!k->ptr[k->n]) return NULL;
-  k->size[k->n] = size;
-  k->used[k->n] = 1;
-  return k->ptr[k->n++];
-}
-
-static void keep_free(void *ptr, void *user) {
-  keep_pool *k = (keep_pool *)user;
-  int i;
-  for (i = 0; i < k->n; i++)
-    if (k->ptr[i] == ptr) k->used[i] = 0;
-}
-
-static void *keep_realloc(void *ptr, size_t size, void *user) {
-  keep_pool *k = (keep_pool *)user;
-  int i;
-  if (!ptr) return keep_alloc(size, user);
-  for (i = 0; i < k->n; i++)
-    if (k->ptr[i] == ptr) {
-      void *q = realloc(ptr, size ? size : 1);
-      if (!q) return NULL;
-      k->ptr[i] = q;
-      k->size[i] = size;
-      return q;
-    }
-  return NULL;
-}
-
-static void keep_release(keep_pool *k) {
-  int i;
-  for (i = 0; i < k->n; i++) free(k->ptr[i]);
-  k->n = 0;
-}
-
 typedef struct optset {
   const char *name;
-  int rings, degree, weighting, faces, keep;
+  int rings, degree, weighting, faces, general;
 } optset;
+
+static double load_average(void) {
+  double l = -1;
+  FILE *f = fopen("/proc/loadavg", "r");
+  if (f) {
+    if (fscanf(f, "%lf", &l) != 1) l = -1;
+    fclose(f);
+  }
+  return l;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* Seconds of reps calls, sorted; reuse: refill one result. */
+static int time_calls(const wg_mesh *m, const wg_curvature_options *o,
+                      int faces, int reuse, int reps, double *t, int *count) {
+  wg_curvature *c = NULL;
+  wg_error err;
+  int rep;
+  wg_status st = WG_OK;
+  if (reuse) st = faces ? wg_curvature_faces(m, o, &c, &err)
+                        : wg_curvature_vertices(m, o, &c, &err);
+  for (rep = 0; rep < reps && st == WG_OK; rep++) {
+    double t0 = wg__seconds();
+    if (reuse)
+      st = faces ? wg_curvature_faces_into(m, o, c, &err)
+                 : wg_curvature_vertices_into(m, o, c, &err);
+    else
+      st = faces ? wg_curvature_faces(m, o, &c, &err)
+                 : wg_curvature_vertices(m, o, &c, &err);
+    t[rep] = wg__seconds() - t0;
+    if (st == WG_OK) *count = c->count;
+    if (!reuse) {
+      wg_curvature_free(c);
+      c = NULL;
+    }
+  }
+  wg_curvature_free(c);
+  if (st != WG_OK) {
+    fprintf(stderr, "bench_curvature: %s\n", err.what);
+    return 0;
+  }
+  qsort(t, (size_t)reps, sizeof *t, cmp_double);
+  return 1;
+}
 
 int main(void) {
   static const optset sets[] = {
@@ -102,16 +99,14 @@ int main(void) {
       {"degree 3, 2 rings, gaussian", 2, 3, WG_CURVATURE_WEIGHT_GAUSSIAN, 0, 0},
       {"degree 3, 2 rings, inverse", 2, 3, WG_CURVATURE_WEIGHT_INVERSE, 0, 0},
       {"faces: default", 0, 0, 0, 1, 0},
-      {"default, result memory reused", 0, 0, 0, 0, 1},
+      {"default, general_fit (reference)", 0, 0, 0, 0, 1},
   };
   wg_grid_desc g;
   wg_mesh *m = NULL;
   wg_error err;
-  keep_pool pool;
   size_t s;
   double t0;
   memset(&g, 0, sizeof g);
-  memset(&pool, 0, sizeof pool);
   g.nu = g.nv = N;
   g.u0 = g.v0 = -0.8;
   g.u1 = g.v1 = 0.8;
@@ -120,50 +115,28 @@ int main(void) {
     fprintf(stderr, "bench_curvature: grid failed: %s\n", err.what);
     return 1;
   }
-  printf("bench_curvature: %d x %d quad grid (%d vertices, %d faces), built in %.2f s\n",
-         N, N, m->num_vertices, m->num_faces, wg__seconds() - t0);
+  printf("bench_curvature: %d x %d quad grid (%d vertices, %d faces), built in "
+         "%.2f s; M elements/s, best and median; load average %.2f\n",
+         N, N, m->num_vertices, m->num_faces, wg__seconds() - t0,
+         load_average());
   for (s = 0; s < sizeof sets / sizeof sets[0]; s++) {
     wg_curvature_options o;
-    double best = 1e300, first = 0, best_cpu = 0;
-    int rep, count = 0;
+    double tf[5], tr[5];
+    int reps = s == 0 ? 5 : 3, count = 0;
     memset(&o, 0, sizeof o);
     o.rings = sets[s].rings;
     o.degree = sets[s].degree;
     o.weighting = sets[s].weighting;
-    if (sets[s].keep) {
-      o.allocator.alloc = keep_alloc;
-      o.allocator.realloc = keep_realloc;
-      o.allocator.free = keep_free;
-      o.allocator.user = &pool;
+    o.general_fit = sets[s].general;
+    if (!time_calls(m, &o, sets[s].faces, 0, reps, tf, &count) ||
+        !time_calls(m, &o, sets[s].faces, 1, reps, tr, &count)) {
+      wg_mesh_free(m);
+      return 1;
     }
-    for (rep = 0; rep < (s == 0 || sets[s].keep ? 5 : 3); rep++) {
-      wg_curvature *c = NULL;
-      wg_status st;
-      clock_t c0 = clock();
-      double t = wg__seconds(), cpu;
-      st = sets[s].faces ? wg_curvature_faces(m, &o, &c, &err)
-                         : wg_curvature_vertices(m, &o, &c, &err);
-      t = wg__seconds() - t;
-      cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
-      if (st != WG_OK) {
-        fprintf(stderr, "bench_curvature: %s\n", err.what);
-        keep_release(&pool);
-        wg_mesh_free(m);
-        return 1;
-      }
-      count = c->count;
-      if (rep == 0) first = t;
-      if (t < best) {
-        best = t;
-        best_cpu = cpu;
-      }
-      wg_curvature_free(c);
-    }
-    keep_release(&pool);
-    printf("  %-38s first %10.0f  best %10.0f  (cpu %10.0f) %s/s\n",
-           sets[s].name, count / first, count / best,
-           best_cpu > 0 ? count / best_cpu : 0.0,
-           sets[s].faces ? "faces" : "vertices");
+    printf("  %-38s fresh %5.2f %5.2f  reused %5.2f %5.2f  (%s, load %.2f)\n",
+           sets[s].name, 1e-6 * count / tf[0], 1e-6 * count / tf[reps / 2],
+           1e-6 * count / tr[0], 1e-6 * count / tr[reps / 2],
+           sets[s].faces ? "faces" : "vertices", load_average());
   }
   wg_mesh_free(m);
   return 0;
