@@ -6926,8 +6926,20 @@ WG__PRIV void wg__curv_begin(wg__curv_ws *w) {
   unsigned char *vmark = w->vmark, *fmark = w->fmark; /* locals: see grow */
   const int *list = w->list, *flist = w->flist;
   int k, nv = w->count, nf = w->nfaces_seen;
-  for (k = 0; k < nv; k++) vmark[list[k]] = 0;
-  for (k = 0; k < nf; k++) fmark[flist[k]] = 0;
+  for (k = 0; k + 4 <= nv; k += 4) { /* four at a time: half the loop */
+    vmark[list[k]] = 0;
+    vmark[list[k + 1]] = 0;
+    vmark[list[k + 2]] = 0;
+    vmark[list[k + 3]] = 0;
+  }
+  for (; k < nv; k++) vmark[list[k]] = 0;
+  for (k = 0; k + 4 <= nf; k += 4) {
+    fmark[flist[k]] = 0;
+    fmark[flist[k + 1]] = 0;
+    fmark[flist[k + 2]] = 0;
+    fmark[flist[k + 3]] = 0;
+  }
+  for (; k < nf; k++) fmark[flist[k]] = 0;
   w->count = 0;
   w->level_start = 0;
   w->nfaces_seen = 0;
@@ -6979,12 +6991,14 @@ WG__PRIV WG__CURV_INLINE int wg__curv_take_vertex(unsigned char *vmark,
 
 /* Adds one face ring around the outermost ring gathered so far: every
  * vertex of the not yet visited faces of its vertices. Returns how many
- * vertices came in. cn != NULL (the first ring of a single seed): also
- * the seed's corner-weighted normal, as wg__curv_corner_normal. The
+ * vertices came in. corner (the first ring of a single seed, a constant
+ * where inlined): also the seed's corner-weighted normal into cn, as
+ * wg__curv_corner_normal. The
  * arrays and counters live in locals here: the marks are bytes, and a
  * byte store may alias anything, so through w every store would force
  * the compiler to reload them. */
-WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
+WG__PRIV WG__CURV_INLINE int wg__curv_grow_impl(wg__curv_ws *w, double *cn,
+                                                const int corner) {
   const wg_mesh *m = w->m;
   const int *he_face = m->he_face, *he_prev = m->he_prev, *he_twin = m->he_twin;
   const int *he_next = m->he_next, *fo = m->face_offsets, *fv = m->face_vertices;
@@ -7001,7 +7015,7 @@ WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
     int steps = 0;
     while (h >= 0 && steps++ < nh) {
       int f = he_face[h], t;
-      if (cn) wg__curv_add_corner(m, v, h, cn);
+      if (corner) wg__curv_add_corner(m, v, h, cn);
       if (!fmark[f]) {
         int c1 = fo[f + 1];
         c = fo[f];
@@ -7037,7 +7051,14 @@ WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
   return count - b;
 }
 
-WG__PRIV int wg__curv_grow(wg__curv_ws *w) { return wg__curv_grow_n(w, NULL); }
+/* The first ring of a single seed, with its corner normal; the others. */
+WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
+  return wg__curv_grow_impl(w, cn, 1);
+}
+
+WG__PRIV int wg__curv_grow(wg__curv_ws *w) {
+  return wg__curv_grow_impl(w, NULL, 0);
+}
 
 /* ---- the fit --------------------------------------------------------------- */
 
@@ -7550,7 +7571,7 @@ WG__PRIV void wg__curv_fast_frame(wg__curv_samples *S, const double *fr,
  * lane k % 4) added as (0 + 1) + (2 + 3) per block. */
 WG__PRIV WG__CURV_INLINE void wg__curv_moments3(const wg__curv_samples *S,
                                                 int k0, int n4, double *mom,
-                                                double *rhs,
+                                                double *rhs, int stride,
                                                 const int weighted) {
   double acc[34][4];
   int k, l, q;
@@ -7601,18 +7622,18 @@ WG__PRIV WG__CURV_INLINE void wg__curv_moments3(const wg__curv_samples *S,
     }
   WG__CURV_UNROLL
   for (q = 0; q < 25; q++)
-    mom[q + 3] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+    mom[(q + 3) * stride] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
   WG__CURV_UNROLL
   for (q = 0; q < 9; q++)
-    rhs[q] += (acc[25 + q][0] + acc[25 + q][1]) +
-              (acc[25 + q][2] + acc[25 + q][3]);
+    rhs[q * stride] += (acc[25 + q][0] + acc[25 + q][1]) +
+                       (acc[25 + q][2] + acc[25 + q][3]);
 }
 
 /* The same for the quadratic jet: moments of degree 2-4 in mom[3..14],
  * right-hand sides of its 5 monomials. */
 WG__PRIV WG__CURV_INLINE void wg__curv_moments2(const wg__curv_samples *S,
                                                 int k0, int n4, double *mom,
-                                                double *rhs,
+                                                double *rhs, int stride,
                                                 const int weighted) {
   double acc[17][4];
   int k, l, q;
@@ -7643,133 +7664,158 @@ WG__PRIV WG__CURV_INLINE void wg__curv_moments2(const wg__curv_samples *S,
     }
   WG__CURV_UNROLL
   for (q = 0; q < 12; q++)
-    mom[q + 3] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+    mom[(q + 3) * stride] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
   WG__CURV_UNROLL
   for (q = 0; q < 5; q++)
-    rhs[q] += (acc[12 + q][0] + acc[12 + q][1]) +
-              (acc[12 + q][2] + acc[12 + q][3]);
+    rhs[q * stride] += (acc[12 + q][0] + acc[12 + q][1]) +
+                       (acc[12 + q][2] + acc[12 + q][3]);
 }
 
-/* wg__curv_ldlt without the basic-solution branch, then the solves, for a
- * size p known where it is inlined (so the loops unroll completely);
- * the same operations in the same order. y: right-hand side in,
- * solution out. Returns 0 when a relative pivot is at or below
- * WG__CURV_PIVOT (the fit is rejected) or the solution is not finite. */
-WG__PRIV WG__CURV_INLINE int wg__curv_ldlt_solve_fixed(const double *mom,
-                                                      double *y, const int p) {
-  double A[WG__CURV_MAX_P][WG__CURV_MAX_P], t[WG__CURV_MAX_P], ok = 0;
-  int i, j, k;
+/* Moments and right-hand sides of the vertex jet of the given degree
+ * (3 or 2), weighted or not (unit weights: the same numbers), into
+ * mom[q * stride], rhs[i * stride] (a lane of a batch). */
+WG__PRIV void wg__curv_fast_moments(const wg__curv_samples *S, int degree,
+                                    int weighted, double *mom, double *rhs,
+                                    int stride) {
+  int k0, i;
+  WG__CURV_UNROLL
+  for (i = 3; i < 28; i++) mom[i * stride] = 0;
+  WG__CURV_UNROLL
+  for (i = 0; i < 9; i++) rhs[i * stride] = 0;
+  for (k0 = 0; k0 < S->n; k0 += WG__CURV_CHUNK) {
+    int n4 = S->n4 - k0 < WG__CURV_CHUNK ? S->n4 - k0 : WG__CURV_CHUNK;
+    if (degree == 3 && weighted)
+      wg__curv_moments3(S, k0, n4, mom, rhs, stride, 1);
+    else if (degree == 3)
+      wg__curv_moments3(S, k0, n4, mom, rhs, stride, 0);
+    else if (weighted)
+      wg__curv_moments2(S, k0, n4, mom, rhs, stride, 1);
+    else
+      wg__curv_moments2(S, k0, n4, mom, rhs, stride, 0);
+  }
+}
+
+/* ---- batches of vertex fits ------------------------------------------------ */
+
+/* The LDL^T of one small normal matrix is a chain of dependent operations
+ * (each column needs the previous ones, each pivot a division), so on its
+ * own it keeps the processor mostly waiting. The fast path therefore
+ * collects the moments of WG__CURV_LANES vertices and factors and solves
+ * their systems together, one vertex per vector lane: the operations of
+ * each lane are exactly the scalar ones. */
+#define WG__CURV_LANES 4
+
+typedef struct wg__curv_batch {
+  double mom[28][WG__CURV_LANES], rhs[9][WG__CURV_LANES]; /* lane-minor */
+  double fr[WG__CURV_LANES][9], s[WG__CURV_LANES];
+  int v[WG__CURV_LANES];
+  unsigned char flags[WG__CURV_LANES];
+  int n;
+} wg__curv_batch;
+
+/* wg__curv_ldlt (without the basic-solution branch) and the solves of
+ * wg__curv_fit, for p known where it is inlined (the loops unroll), on
+ * every lane: the same operations in the same order. y: right-hand sides
+ * in, solutions out. ok[l] = 0 where a relative pivot is at or below
+ * WG__CURV_PIVOT (wg__curv_fit would reject the fit) or a coefficient is
+ * not finite; such a lane's numbers are meaningless. */
+WG__PRIV WG__CURV_INLINE void wg__curv_solve_lanes(
+    double mom[28][WG__CURV_LANES], double y[9][WG__CURV_LANES],
+    int *ok, const int p) {
+  double A[9][9][WG__CURV_LANES], t[9][WG__CURV_LANES];
+  double d[WG__CURV_LANES], rel[WG__CURV_LANES], fin[WG__CURV_LANES];
+  int i, j, k, l;
+  for (l = 0; l < WG__CURV_LANES; l++) ok[l] = 1;
   WG__CURV_UNROLL
   for (i = 0; i < p; i++) { /* unknown i is monomial i + 1 */
     WG__CURV_UNROLL
-    for (j = 0; j <= i; j++) A[i][j] = mom[wg__curv_mom_of[i + 1][j + 1]];
+    for (j = 0; j <= i; j++)
+      for (l = 0; l < WG__CURV_LANES; l++)
+        A[i][j][l] = mom[wg__curv_mom_of[i + 1][j + 1]][l];
   }
   WG__CURV_UNROLL
   for (j = 0; j < p; j++) {
-    double a = A[j][j], d = a;
+    for (l = 0; l < WG__CURV_LANES; l++) d[l] = A[j][j][l];
     WG__CURV_UNROLL
-    for (k = 0; k < j; k++) {
-      t[k] = A[j][k] * A[k][k]; /* L_jk D_k */
-      d -= A[j][k] * t[k];
+    for (k = 0; k < j; k++)
+      for (l = 0; l < WG__CURV_LANES; l++) {
+        t[k][l] = A[j][k][l] * A[k][k][l]; /* L_jk D_k */
+        d[l] -= A[j][k][l] * t[k][l];
+      }
+    for (l = 0; l < WG__CURV_LANES; l++) {
+      rel[l] = A[j][j][l] > 0 ? d[l] / A[j][j][l] : 0.0;
+      A[j][j][l] = d[l];
+      d[l] = 1.0 / d[l]; /* one division per column */
     }
-    if (!(a > 0 && d / a > WG__CURV_PIVOT)) return 0;
-    A[j][j] = d;
-    d = 1.0 / d;
+    for (l = 0; l < WG__CURV_LANES; l++) ok[l] &= rel[l] > WG__CURV_PIVOT;
     WG__CURV_UNROLL
     for (i = j + 1; i < p; i++) {
-      double s = A[i][j];
+      double sl[WG__CURV_LANES];
+      for (l = 0; l < WG__CURV_LANES; l++) sl[l] = A[i][j][l];
       WG__CURV_UNROLL
-      for (k = 0; k < j; k++) s -= A[i][k] * t[k];
-      A[i][j] = s * d;
+      for (k = 0; k < j; k++)
+        for (l = 0; l < WG__CURV_LANES; l++) sl[l] -= A[i][k][l] * t[k][l];
+      for (l = 0; l < WG__CURV_LANES; l++) A[i][j][l] = sl[l] * d[l];
     }
   }
   WG__CURV_UNROLL
   for (i = 0; i < p; i++) { /* L z = b */
     WG__CURV_UNROLL
-    for (k = 0; k < i; k++) y[i] -= A[i][k] * y[k];
+    for (k = 0; k < i; k++)
+      for (l = 0; l < WG__CURV_LANES; l++) y[i][l] -= A[i][k][l] * y[k][l];
   }
   WG__CURV_UNROLL
-  for (i = 0; i < p; i++) y[i] = y[i] / A[i][i];
+  for (i = 0; i < p; i++)
+    for (l = 0; l < WG__CURV_LANES; l++) y[i][l] = y[i][l] / A[i][i][l];
   WG__CURV_UNROLL
   for (i = p - 1; i >= 0; i--) { /* L^T c = z */
     WG__CURV_UNROLL
-    for (k = i + 1; k < p; k++) y[i] -= A[k][i] * y[k];
+    for (k = i + 1; k < p; k++)
+      for (l = 0; l < WG__CURV_LANES; l++) y[i][l] -= A[k][i][l] * y[k][l];
   }
+  for (l = 0; l < WG__CURV_LANES; l++) fin[l] = 0;
   WG__CURV_UNROLL
-  for (i = 0; i < p; i++) ok += y[i] * 0.0; /* NaN if any y is not finite */
-  return ok == 0.0;
+  for (i = 0; i < p; i++) /* NaN where a coefficient is not finite */
+    for (l = 0; l < WG__CURV_LANES; l++) fin[l] += y[i][l] * 0.0;
+  for (l = 0; l < WG__CURV_LANES; l++) ok[l] &= fin[l] == 0.0;
 }
 
-/* The normal equations of the cubic (quadratic) vertex jet from the
- * moments, solved; y: right-hand side in, coefficients out. */
-WG__PRIV int wg__curv_solve3(const double *mom, double *y) {
-  return wg__curv_ldlt_solve_fixed(mom, y, 9);
+WG__PRIV void wg__curv_solve_lanes3(double mom[28][WG__CURV_LANES],
+                                    double y[9][WG__CURV_LANES], int *ok) {
+  wg__curv_solve_lanes(mom, y, ok, 9);
 }
 
-WG__PRIV int wg__curv_solve2(const double *mom, double *y) {
-  return wg__curv_ldlt_solve_fixed(mom, y, 5);
+WG__PRIV void wg__curv_solve_lanes2(double mom[28][WG__CURV_LANES],
+                                    double y[9][WG__CURV_LANES], int *ok) {
+  wg__curv_solve_lanes(mom, y, ok, 5);
 }
 
-/* Moments and right-hand sides of the vertex jet of the given degree
- * (3 or 2), weighted or not (unit weights: the same numbers). */
-WG__PRIV void wg__curv_fast_moments(const wg__curv_samples *S, int degree,
-                                    int weighted, double *mom, double *rhs) {
-  int k0, i;
-  for (i = 0; i < 28; i++) mom[i] = 0;
-  for (i = 0; i < 9; i++) rhs[i] = 0;
-  for (k0 = 0; k0 < S->n; k0 += WG__CURV_CHUNK) {
-    int n4 = S->n4 - k0 < WG__CURV_CHUNK ? S->n4 - k0 : WG__CURV_CHUNK;
-    if (degree == 3 && weighted)
-      wg__curv_moments3(S, k0, n4, mom, rhs, 1);
-    else if (degree == 3)
-      wg__curv_moments3(S, k0, n4, mom, rhs, 0);
-    else if (weighted)
-      wg__curv_moments2(S, k0, n4, mom, rhs, 1);
-    else
-      wg__curv_moments2(S, k0, n4, mom, rhs, 0);
-  }
-}
-
-/* The vertex jet of the given degree (3 or 2) from samples in frame
- * coordinates; s = the inverse RMS distance that scaled X and Y. Returns
- * 0 when wg__curv_fit would reject the fit. */
-WG__PRIV int wg__curv_fast_jet(const wg__curv_samples *S, int degree,
-                               int weighted, double s, wg__curv_jet *jet) {
-  double mom[28], y[9];
-  wg__curv_fast_moments(S, degree, weighted, mom, y);
-  if (!(degree == 3 ? wg__curv_solve3(mom, y) : wg__curv_solve2(mom, y)))
-    return 0;
-  jet->f = 0.0;
-  jet->fx = s * y[0];
-  jet->fy = s * y[1];
-  jet->fxx = 2.0 * s * s * y[2];
-  jet->fxy = s * s * y[3];
-  jet->fyy = 2.0 * s * s * y[4];
-  return 1;
-}
-
-/* The whole estimate of a vertex (samples list[first..count)) on the
- * fixed-size path, or 0 when it must go to the general path: the steps
- * of wg__curv_estimate for a first fit that succeeds. */
-WG__PRIV int wg__curv_estimate_fast(const wg__curv_ws *w, const double *o,
-                                    const double *n0, int first,
-                                    wg__curv_pt *r) {
+/* The fast path's share of the gathered vertex v (samples list[1..count),
+ * initial normal n0): offsets, normal, frame, samples, moments, into the
+ * next lane of b -- the steps of wg__curv_estimate and wg__curv_fit up to
+ * the factorisation. Returns 0 (b unchanged) when the vertex must go the
+ * general way. */
+WG__PRIV int wg__curv_fast_setup(const wg__curv_ws *w, int v, const double *n0,
+                                 unsigned char flags, wg__curv_batch *b) {
+  const double *o = w->m->positions + 3 * v;
   wg__curv_samples S;
-  wg__curv_jet jet;
-  double fr[9], n[3], r2;
-  int degree = w->cfg.degree, nk = w->count - first;
+  double n[3], r2;
+  int degree = w->cfg.degree, nk = w->count - 1, l = b->n;
   int weighted = w->cfg.weighting != WG_CURVATURE_WEIGHT_UNIFORM;
   if (nk > WG__CURV_FAST_MAX || nk < (degree == 3 ? 9 : 5) + 2) return 0;
-  r2 = wg__curv_fast_offsets(w, o, first, &S);
+  r2 = wg__curv_fast_offsets(w, o, 1, &S);
   if (!(r2 > 0) || !wg__curv_pick_normal(w, n0, o, r2, n)) return 0;
-  wg__curv_frame(n, fr);
+  wg__curv_frame(n, b->fr[l]);
   if (weighted)
     wg__curv_weights(S.x, S.y, S.z, w->cfg.weighting, 1.0 / r2, S.n, S.n4, S.w);
-  wg__curv_fast_frame(&S, fr, 1.0 / sqrt(r2));
-  if (!wg__curv_fast_jet(&S, degree, weighted, 1.0 / sqrt(r2), &jet)) return 0;
-  wg__curv_monge(fr, &jet, r);
-  return wg__isfinite(r->k1 + r->k2 + r->d1[0] + r->d1[1] + r->d1[2] +
-                      r->n[0] + r->n[1] + r->n[2]);
+  b->s[l] = 1.0 / sqrt(r2);
+  wg__curv_fast_frame(&S, b->fr[l], b->s[l]);
+  wg__curv_fast_moments(&S, degree, weighted, &b->mom[0][l], &b->rhs[0][l],
+                        WG__CURV_LANES);
+  b->v[l] = v;
+  b->flags[l] = flags;
+  b->n++;
+  return 1;
 }
 
 /* The fit with its fallbacks around the gathered neighbourhood (the seed
@@ -7788,9 +7834,6 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
   double fr[9], n[3], r2;
   wg__curv_jet jet;
   int deg, done = 0, base = levels;
-  if (!constant && !w->cfg.general_fit &&
-      wg__curv_estimate_fast(w, o, n0, first, r))
-    return 0;
   r2 = wg__curv_spread(w, o, first);
   if (!wg__curv_pick_normal(w, n0, o, r2, n)) flags |= WG_CURVATURE_DEGENERATE;
   wg__curv_frame(n, fr);
@@ -7845,28 +7888,49 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
   return flags;
 }
 
-WG__PRIV unsigned char wg__curv_vertex(wg__curv_ws *w, int v, wg__curv_pt *r) {
-  const double *o = w->m->positions + 3 * v;
+/* Gathers the neighbourhood of v: the vertex, its rings (one more at a
+ * boundary), the corner normal into n0; *levels = rings gathered.
+ * Returns the flags so far. */
+WG__PRIV unsigned char wg__curv_gather_vertex(wg__curv_ws *w, int v, double *n0,
+                                              int *levels) {
   unsigned char flags = w->bnd[v] ? WG_CURVATURE_BOUNDARY : 0;
-  double n0[3] = {0, 0, 0};
-  int levels = 0;
+  int lv = 0;
+  n0[0] = n0[1] = n0[2] = 0;
   wg__curv_begin(w);
   wg__curv_add(w, v);
-  if (wg__curv_grow_n(w, n0) > 0) levels++; /* and the corner normal */
-  while (levels > 0 && levels < w->cfg.rings && wg__curv_grow(w) > 0) levels++;
+  if (wg__curv_grow_n(w, n0) > 0) lv++; /* and the corner normal */
+  while (lv > 0 && lv < w->cfg.rings && wg__curv_grow(w) > 0) lv++;
   /* a one-sided neighbourhood needs one ring more to hold as many rows of
    * samples across the boundary as the fit has degree + 1 */
-  if (w->bnd[v] && levels == w->cfg.rings && wg__curv_grow(w) > 0) {
-    levels++;
+  if (w->bnd[v] && lv == w->cfg.rings && wg__curv_grow(w) > 0) {
+    lv++;
     flags |= WG_CURVATURE_GREW;
   }
+  *levels = lv;
+  return flags;
+}
+
+/* The general estimate of the gathered vertex v. */
+WG__PRIV unsigned char wg__curv_vertex_gathered(wg__curv_ws *w, int v,
+                                                const double *n0, int levels,
+                                                unsigned char flags,
+                                                wg__curv_pt *r) {
   if (w->count == 1) { /* isolated vertex */
     double fr[9], z[3] = {0, 0, 1};
     wg__curv_frame(z, fr);
     wg__curv_flat(fr, r);
     return (unsigned char)(flags | WG_CURVATURE_DEGENERATE);
   }
-  return (unsigned char)(flags | wg__curv_estimate(w, o, n0, 1, 0, levels, r));
+  return (unsigned char)(flags | wg__curv_estimate(w, w->m->positions + 3 * v,
+                                                   n0, 1, 0, levels, r));
+}
+
+/* Vertex v by the general code alone. */
+WG__PRIV unsigned char wg__curv_vertex(wg__curv_ws *w, int v, wg__curv_pt *r) {
+  double n0[3];
+  int levels;
+  unsigned char flags = wg__curv_gather_vertex(w, v, n0, &levels);
+  return wg__curv_vertex_gathered(w, v, n0, levels, flags, r);
 }
 
 WG__PRIV unsigned char wg__curv_face(wg__curv_ws *w, int f, wg__curv_pt *r) {
@@ -8001,17 +8065,92 @@ WG__PRIV wg_status wg__curv_begin_call(const wg_mesh *m,
 
 /* Every vertex of m into c (count == num_vertices); allocates only the
  * workspace. */
+/* Where the vertex estimates of a pass go: a result, or the k1, k2 pairs
+ * the face means need. */
+typedef struct wg__curv_sink {
+  wg_curvature *c;
+  double *vk;
+} wg__curv_sink;
+
+WG__PRIV void wg__curv_put(wg__curv_sink *out, int v, const wg__curv_pt *r,
+                           unsigned char flags) {
+  if (out->c) {
+    wg__curv_store(out->c, v, r, flags);
+  } else {
+    out->vk[2 * v] = r->k1;
+    out->vk[2 * v + 1] = r->k2;
+  }
+}
+
+/* Solves the batch and puts its vertices out: the jet and the Monge form
+ * as wg__curv_fit and wg__curv_estimate make them; a lane whose fit
+ * wg__curv_fit would reject, or whose result is not finite, is done again
+ * by the general code (its neighbourhood gathered anew). */
+WG__PRIV void wg__curv_flush(wg__curv_ws *w, wg__curv_batch *b,
+                             wg__curv_sink *out) {
+  int ok[WG__CURV_LANES], l;
+  if (b->n == 0) return;
+  for (l = b->n; l < WG__CURV_LANES; l++) { /* idle lanes: a copy of lane 0 */
+    int q;
+    for (q = 3; q < 28; q++) b->mom[q][l] = b->mom[q][0];
+    for (q = 0; q < 9; q++) b->rhs[q][l] = b->rhs[q][0];
+  }
+  if (w->cfg.degree == 3)
+    wg__curv_solve_lanes3(b->mom, b->rhs, ok);
+  else
+    wg__curv_solve_lanes2(b->mom, b->rhs, ok);
+  for (l = 0; l < b->n; l++) {
+    double s = b->s[l];
+    wg__curv_jet jet;
+    wg__curv_pt r;
+    unsigned char flags = b->flags[l];
+    jet.f = 0.0;
+    jet.fx = s * b->rhs[0][l];
+    jet.fy = s * b->rhs[1][l];
+    jet.fxx = 2.0 * s * s * b->rhs[2][l];
+    jet.fxy = s * s * b->rhs[3][l];
+    jet.fyy = 2.0 * s * s * b->rhs[4][l];
+    if (ok[l]) wg__curv_monge(b->fr[l], &jet, &r);
+    if (!ok[l] || !wg__isfinite(r.k1 + r.k2 + r.d1[0] + r.d1[1] + r.d1[2] +
+                                r.n[0] + r.n[1] + r.n[2]))
+      flags = wg__curv_vertex(w, b->v[l], &r);
+    wg__curv_put(out, b->v[l], &r, flags);
+  }
+  b->n = 0;
+}
+
+/* Every vertex of the mesh into out: the fast path in batches where it
+ * applies (unless general_fit), the general code elsewhere. */
+WG__PRIV void wg__curv_vertices_pass(wg__curv_ws *w, wg__curv_sink *out) {
+  wg__curv_batch b;
+  wg__curv_pt r;
+  int v, fast = !w->cfg.general_fit;
+  b.n = 0;
+  for (v = 0; v < w->m->num_vertices; v++) {
+    double n0[3];
+    int levels;
+    unsigned char flags = wg__curv_gather_vertex(w, v, n0, &levels);
+    if (fast && w->count > 1 && wg__curv_fast_setup(w, v, n0, flags, &b)) {
+      if (b.n == WG__CURV_LANES) wg__curv_flush(w, &b, out);
+      continue;
+    }
+    wg__curv_put(out, v, &r,
+                 wg__curv_vertex_gathered(w, v, n0, levels, flags, &r));
+  }
+  wg__curv_flush(w, &b, out);
+}
+
 WG__PRIV wg_status wg__curv_fill_vertices(const wg_mesh *m,
                                           const wg__curv_cfg *cfg,
                                           const wg_allocator *a,
                                           wg_curvature *c, wg_error *err) {
   wg__curv_ws w;
-  wg__curv_pt r;
-  int v;
+  wg__curv_sink out;
   wg_status s = wg__curv_ws_init(&w, m, cfg, a, err);
   if (s != WG_OK) return s;
-  for (v = 0; v < m->num_vertices; v++)
-    wg__curv_store(c, v, &r, wg__curv_vertex(&w, v, &r));
+  out.c = c;
+  out.vk = NULL;
+  wg__curv_vertices_pass(&w, &out);
   wg__curv_ws_free(&w, a);
   return WG_OK;
 }
@@ -8023,20 +8162,19 @@ WG__PRIV wg_status wg__curv_fill_faces(const wg_mesh *m,
                                        wg_error *err) {
   wg__curv_ws w;
   wg__curv_pt r;
+  wg__curv_sink out;
   double *vk = WG__ALLOC(a, double, 2 * (size_t)m->num_vertices);
   wg_status s;
-  int v, f, k;
+  int f, k;
   if (!vk) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "curvature: out of memory");
   s = wg__curv_ws_init(&w, m, cfg, a, err);
   if (s != WG_OK) {
     wg__free(a, vk);
     return s;
   }
-  for (v = 0; v < m->num_vertices; v++) {
-    wg__curv_vertex(&w, v, &r);
-    vk[2 * v] = r.k1;
-    vk[2 * v + 1] = r.k2;
-  }
+  out.c = NULL;
+  out.vk = vk;
+  wg__curv_vertices_pass(&w, &out);
   for (f = 0; f < m->num_faces; f++) {
     int c0 = m->face_offsets[f], nc = m->face_offsets[f + 1] - c0;
     double s1 = 0, s2 = 0;

@@ -266,6 +266,35 @@ static void test_fast_vs_general(void) {
    * without contraction into fused multiply-adds (which ISO C modes do not
    * do) every case is identical bit for bit; the bar asserted is the
    * tolerance above */
+  /* strips three vertices wide: neighbourhoods with enough samples whose
+   * cubic fit is singular across the strip, so the kernels' factorisation
+   * rejects them and the general code takes over (flag DEGENERATE) */
+  for (s = 0; s < 3; s += 2)
+    for (kind = 0; kind < 3; kind++) {
+      grid g;
+      wg_mesh *m;
+      char what[96];
+      size_t q;
+      g.s = &SURFACES[s];
+      g.nu = 25;
+      g.nv = 3;
+      g.jitter = 0.25;
+      g.seed = 5;
+      m = make_mesh(&g, kind);
+      CHECK(m != NULL);
+      if (!m) continue;
+      snprintf(what, sizeof what, "%s %s strip", g.s->name, KINDS[kind]);
+      for (q = 0; q < sizeof OPTSETS / sizeof OPTSETS[0]; q++) {
+        difference d;
+        if (!agree(m, &OPTSETS[q], what, &d)) continue;
+        cases++;
+        identical += d.bitwise == 0;
+        if (d.k > worst_k) worst_k = d.k;
+        if (d.normal > worst_n) worst_n = d.normal;
+        if (d.dir > worst_d) worst_d = d.dir;
+      }
+      wg_mesh_free(m);
+    }
   printf("info: fixed-size vs general kernels, %d mesh x option cases (%d "
          "bit for bit identical in k1): max relative k difference %.2e, "
          "normal %.2e, direction x gap %.2e\n",
