@@ -6967,11 +6967,14 @@ WG__PRIV void wg__curv_add(wg__curv_ws *w, int v) {
 
 /* Corner (next - v) x (prev - v) of the half-edge h out of v, added to
  * cn (see wg__curv_corner_normal). */
-WG__PRIV void wg__curv_add_corner(const wg_mesh *m, int v, int h, double *cn) {
-  const double *P = m->positions;
+WG__PRIV WG__CURV_INLINE void wg__curv_add_corner(const double *P,
+                                                  const int *fv,
+                                                  const int *he_next,
+                                                  const int *he_prev, int v,
+                                                  int h, double *cn) {
   double e1[3], e2[3], x[3];
-  wg__sub3(e1, P + 3 * m->face_vertices[m->he_next[h]], P + 3 * v);
-  wg__sub3(e2, P + 3 * m->face_vertices[m->he_prev[h]], P + 3 * v);
+  wg__sub3(e1, P + 3 * fv[he_next[h]], P + 3 * v);
+  wg__sub3(e2, P + 3 * fv[he_prev[h]], P + 3 * v);
   wg__cross3(x, e1, e2);
   cn[0] += x[0];
   cn[1] += x[1];
@@ -7002,20 +7005,28 @@ WG__PRIV WG__CURV_INLINE int wg__curv_grow_impl(wg__curv_ws *w, double *cn,
   const wg_mesh *m = w->m;
   const int *he_face = m->he_face, *he_prev = m->he_prev, *he_twin = m->he_twin;
   const int *he_next = m->he_next, *fo = m->face_offsets, *fv = m->face_vertices;
+  const int *vh = m->vertex_halfedge;
+  const double *P = m->positions;
   unsigned char *vmark = w->vmark, *fmark = w->fmark;
   int *list = w->list, *flist = w->flist;
   int a = w->level_start, b = w->count, count = w->count;
   int nfs = w->nfaces_seen, nh = m->num_halfedges, i, c;
+  double acc[3] = {0, 0, 0}; /* the corner normal, in registers */
   if (w->nlev >= 16) return 0;
   w->lev_count[w->nlev] = count;
   w->lev_faces[w->nlev] = nfs;
   w->nlev++;
+  if (corner) {
+    acc[0] = cn[0];
+    acc[1] = cn[1];
+    acc[2] = cn[2];
+  }
   for (i = a; i < b; i++) {
-    int v = list[i], h0 = m->vertex_halfedge[v], h = h0, dir = 0;
+    int v = list[i], h0 = vh[v], h = h0, dir = 0;
     int steps = 0;
     while (h >= 0 && steps++ < nh) {
       int f = he_face[h], t;
-      if (corner) wg__curv_add_corner(m, v, h, cn);
+      if (corner) wg__curv_add_corner(P, fv, he_next, he_prev, v, h, acc);
       if (!fmark[f]) {
         int c1 = fo[f + 1];
         c = fo[f];
@@ -7048,6 +7059,11 @@ WG__PRIV WG__CURV_INLINE int wg__curv_grow_impl(wg__curv_ws *w, double *cn,
   w->count = count;
   w->nfaces_seen = nfs;
   w->level_start = b;
+  if (corner) {
+    cn[0] = acc[0];
+    cn[1] = acc[1];
+    cn[2] = acc[2];
+  }
   return count - b;
 }
 
