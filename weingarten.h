@@ -779,8 +779,9 @@ typedef struct wg_curvature_options {
   int general_fit; /* nonzero: every fit by the general least-squares code,
                       the reference the fixed-size kernels of the vertex
                       fits (degree 2 and 3, the default) are tested
-                      against; same results to rounding, about half the
-                      speed. 0: those kernels where they apply */
+                      against: the same numbers (bit for bit where the
+                      compiler does not fuse multiply-adds) at about 2/3
+                      of the speed. 0: those kernels where they apply */
 } wg_curvature_options;
 
 enum {
@@ -6996,16 +6997,15 @@ WG__PRIV WG__CURV_INLINE int wg__curv_take_vertex(unsigned char *vmark,
  * vertex of the not yet visited faces of its vertices. Returns how many
  * vertices came in. corner (the first ring of a single seed, a constant
  * where inlined): also the seed's corner-weighted normal into cn, as
- * wg__curv_corner_normal. The
- * arrays and counters live in locals here: the marks are bytes, and a
- * byte store may alias anything, so through w every store would force
- * the compiler to reload them. */
+ * wg__curv_corner_normal. The arrays and counters live in locals here:
+ * the marks are bytes, and a byte store may alias anything, so through w
+ * every store would force the compiler to reload them. */
 WG__PRIV WG__CURV_INLINE int wg__curv_grow_impl(wg__curv_ws *w, double *cn,
                                                 const int corner) {
   const wg_mesh *m = w->m;
   const int *he_face = m->he_face, *he_prev = m->he_prev, *he_twin = m->he_twin;
-  const int *he_next = m->he_next, *fo = m->face_offsets, *fv = m->face_vertices;
-  const int *vh = m->vertex_halfedge;
+  const int *he_next = m->he_next, *fo = m->face_offsets;
+  const int *fv = m->face_vertices, *vh = m->vertex_halfedge;
   const double *P = m->positions;
   unsigned char *vmark = w->vmark, *fmark = w->fmark;
   int *list = w->list, *flist = w->flist;
@@ -7512,12 +7512,13 @@ WG__PRIV void wg__curv_align_frame(const wg__curv_ws *w, const double *o,
   memcpy(fr + 3, t2, sizeof t2);
 }
 
-/* ---- fixed-size kernels of the vertex fits -------------------------------- */
+/* ---- fixed-size kernels of the vertex fits ------------------------------ */
 
 /* The vertex fits of degree 3 and 2 (no constant term: 9 or 5 unknowns),
  * the default estimator's whole work, again with every size fixed: the
  * sample set-up and all moments in one pass over the samples in 4-lane
- * blocks, the normal matrix's LDL^T and its solves unrolled. Every
+ * blocks, the normal matrix's LDL^T and its solves unrolled and done for
+ * four vertices at once (wg__curv_batch). Every
  * floating-point operation is the one wg__curv_fit and wg__curv_estimate
  * do, in the same order (offsets, spread, weights, frame coordinates,
  * each weighted monomial from its source monomial, the lane sums per
@@ -7532,8 +7533,9 @@ WG__PRIV void wg__curv_align_frame(const wg__curv_ws *w, const double *o,
 #define WG__CURV_FAST_MAX 128 /* most samples the fixed-size path takes */
 
 /* Samples of one vertex in columns (offsets, then frame coordinates;
- * weights), padded with zero rows to n4 (a multiple of 4): a zero row adds nothing to any
- * moment of degree >= 1, which is all a fit without constant term uses. */
+ * weights), padded with zero rows to n4 (a multiple of 4): a zero row
+ * adds nothing to any moment of degree >= 1, which is all a fit without
+ * constant term uses. */
 typedef struct wg__curv_samples {
   double x[WG__CURV_FAST_MAX], y[WG__CURV_FAST_MAX], z[WG__CURV_FAST_MAX];
   double w[WG__CURV_FAST_MAX];
@@ -7711,7 +7713,7 @@ WG__PRIV void wg__curv_fast_moments(const wg__curv_samples *S, int degree,
   }
 }
 
-/* ---- batches of vertex fits ------------------------------------------------ */
+/* ---- batches of vertex fits -------------------------------------------- */
 
 /* The LDL^T of one small normal matrix is a chain of dependent operations
  * (each column needs the previous ones, each pivot a division), so on its
@@ -7847,10 +7849,9 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
                                          int constant, int levels,
                                          wg__curv_pt *r) {
   unsigned char flags = 0;
-  double fr[9], n[3], r2;
+  double fr[9], n[3], r2 = wg__curv_spread(w, o, first);
   wg__curv_jet jet;
   int deg, done = 0, base = levels;
-  r2 = wg__curv_spread(w, o, first);
   if (!wg__curv_pick_normal(w, n0, o, r2, n)) flags |= WG_CURVATURE_DEGENERATE;
   wg__curv_frame(n, fr);
   if (!(r2 > 0)) { /* every sample on the centre */
@@ -8079,8 +8080,6 @@ WG__PRIV wg_status wg__curv_begin_call(const wg_mesh *m,
   return wg__curv_check_mesh(m, err);
 }
 
-/* Every vertex of m into c (count == num_vertices); allocates only the
- * workspace. */
 /* Where the vertex estimates of a pass go: a result, or the k1, k2 pairs
  * the face means need. */
 typedef struct wg__curv_sink {
@@ -8156,6 +8155,8 @@ WG__PRIV void wg__curv_vertices_pass(wg__curv_ws *w, wg__curv_sink *out) {
   wg__curv_flush(w, &b, out);
 }
 
+/* Every vertex of m into c (count == num_vertices); allocates only the
+ * workspace. */
 WG__PRIV wg_status wg__curv_fill_vertices(const wg_mesh *m,
                                           const wg__curv_cfg *cfg,
                                           const wg_allocator *a,
@@ -8182,7 +8183,8 @@ WG__PRIV wg_status wg__curv_fill_faces(const wg_mesh *m,
   double *vk = WG__ALLOC(a, double, 2 * (size_t)m->num_vertices);
   wg_status s;
   int f, k;
-  if (!vk) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "curvature: out of memory");
+  if (!vk)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "curvature: out of memory");
   s = wg__curv_ws_init(&w, m, cfg, a, err);
   if (s != WG_OK) {
     wg__free(a, vk);
