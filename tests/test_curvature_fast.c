@@ -90,7 +90,8 @@ static void grid_point(const grid *g, int i, int j, double *out) {
   jv = g->jitter * (2 * wg_rng_uniform(&r) - 1);
   if (!g->s->periodic_u && (i == 0 || i == g->nu - 1)) ju = 0;
   if (!g->s->periodic_v && (j == 0 || j == g->nv - 1)) jv = 0;
-  g->s->X(g->s->u0 + (i + ju) * cell_u(g), g->s->v0 + (j + jv) * cell_v(g), out);
+  g->s->X(g->s->u0 + (i + ju) * cell_u(g), g->s->v0 + (j + jv) * cell_v(g),
+          out);
 }
 
 /* kind 0: quads; 1: quads with some split along either diagonal
@@ -455,11 +456,14 @@ static void test_into_errors(const wg_mesh *m, const wg_mesh *other) {
   CHECK_STATUS(wg_curvature_faces_into(m, &o, cf, NULL), WG_ERR_INVALID_ARG);
   /* a NaN coordinate: the vertex named, nothing written */
   if (wg_mesh_create(m->positions, m->num_vertices, m->face_offsets,
-                     m->face_vertices, m->num_faces, NULL, &bad, NULL) == WG_OK) {
+                     m->face_vertices, m->num_faces, NULL, &bad,
+                     NULL) == WG_OK) {
     bad->positions[3 * 7 + 1] = sqrt(-1.0);
-    CHECK_STATUS(wg_curvature_vertices_into(bad, NULL, cv, &e), WG_ERR_NONFINITE);
+    CHECK_STATUS(wg_curvature_vertices_into(bad, NULL, cv, &e),
+                 WG_ERR_NONFINITE);
     CHECK(e.index == 7);
-    CHECK_STATUS(wg_curvature_faces_into(bad, NULL, cf, NULL), WG_ERR_NONFINITE);
+    CHECK_STATUS(wg_curvature_faces_into(bad, NULL, cf, NULL),
+                 WG_ERR_NONFINITE);
     wg_mesh_free(bad);
   }
   CHECKF(same_arrays(cv, sv) && same_arrays(cf, sf),
@@ -537,7 +541,8 @@ static void test_into(void) {
     if (wg_mesh_create(m->positions, m->num_vertices, m->face_offsets,
                        m->face_vertices, m->num_faces, NULL, &moved,
                        NULL) == WG_OK) {
-      for (v = 0; v < moved->num_vertices; v++) moved->positions[3 * v + 2] *= 1.3;
+      for (v = 0; v < moved->num_vertices; v++)
+        moved->positions[3 * v + 2] *= 1.3;
       test_into_alloc_failure(m, moved);
       wg_mesh_free(moved);
     }
