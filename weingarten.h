@@ -776,6 +776,12 @@ typedef struct wg_curvature_options {
                     degree 2 only O(h) there (O(h^2) on symmetric grids) */
   int weighting; /* a wg_curvature_weighting; 0 -> uniform */
   wg_allocator allocator; /* of the result and the workspace; zero: default */
+  int general_fit; /* nonzero: every fit by the general least-squares code,
+                      the reference the fixed-size kernels of the vertex
+                      fits (degree 2 and 3, the default) are tested
+                      against: the same numbers (bit for bit where the
+                      compiler does not fuse multiply-adds) at about 2/3
+                      of the speed. 0: those kernels where they apply */
 } wg_curvature_options;
 
 enum {
@@ -819,6 +825,25 @@ WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
 WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
                                    const wg_curvature_options *o,
                                    wg_curvature **out, wg_error *err);
+
+/* The same estimates again into an existing result c, without allocating
+ * one: c's arrays are overwritten in place. For repeated calls (a mesh
+ * whose points move, interactive checks): fresh result memory is ~105
+ * bytes per vertex, and its first touch can cost more than the estimate
+ * itself. c must come from wg_curvature_vertices (resp. _faces, or an
+ * earlier _into) for a mesh of the same size: count == m->num_vertices
+ * (num_faces) and a vertex (face) result, i.e. mean_k1 NULL (set). Only
+ * the workspace is allocated, with o's allocator (~3 bytes and 2 ints per
+ * vertex and face; faces: 2 doubles per vertex more); c keeps its own.
+ * Errors: WG_ERR_INVALID_ARG (NULL m or c, a size or kind that does not
+ * match, missing arrays, and as wg_curvature_vertices), WG_ERR_NONFINITE,
+ * WG_ERR_NOMEM; on failure c is unchanged. */
+WGDEF wg_status wg_curvature_vertices_into(const wg_mesh *m,
+                                           const wg_curvature_options *o,
+                                           wg_curvature *c, wg_error *err);
+WGDEF wg_status wg_curvature_faces_into(const wg_mesh *m,
+                                        const wg_curvature_options *o,
+                                        wg_curvature *c, wg_error *err);
 
 /* Frees c and its arrays; NULL is fine. */
 WGDEF void wg_curvature_free(wg_curvature *c);
@@ -6780,8 +6805,18 @@ done:
 #define WG__CURV_PIVOT 1e-7   /* smallest pivot of the unit-diagonal normal
                                  matrix accepted as well conditioned */
 
+/* Complete unrolling of the fixed-size loops (gcc -O2 does not unroll by
+ * itself; clang does, and warns on the pragma when it cannot). */
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 8
+#define WG__CURV_UNROLL _Pragma("GCC unroll 16")
+#define WG__CURV_INLINE __inline__ __attribute__((always_inline))
+#else
+#define WG__CURV_UNROLL
+#define WG__CURV_INLINE
+#endif
+
 typedef struct wg__curv_cfg {
-  int rings, degree, weighting;
+  int rings, degree, weighting, general_fit;
 } wg__curv_cfg;
 
 /* The one function resolving wg_curvature_options (zero = defaults). */
@@ -6792,6 +6827,7 @@ WG__PRIV wg_status wg__curvature_resolve_options(const wg_curvature_options *o,
   cfg->rings = 2;
   cfg->degree = 3;
   cfg->weighting = WG_CURVATURE_WEIGHT_UNIFORM;
+  cfg->general_fit = o && o->general_fit ? 1 : 0;
   if (!wg__resolve_allocator(o ? &o->allocator : NULL, a))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "curvature: allocator must set all of alloc, realloc, "
@@ -6921,8 +6957,20 @@ WG__PRIV void wg__curv_begin(wg__curv_ws *w) {
   unsigned char *vmark = w->vmark, *fmark = w->fmark; /* locals: see grow */
   const int *list = w->list, *flist = w->flist;
   int k, nv = w->count, nf = w->nfaces_seen;
-  for (k = 0; k < nv; k++) vmark[list[k]] = 0;
-  for (k = 0; k < nf; k++) fmark[flist[k]] = 0;
+  for (k = 0; k + 4 <= nv; k += 4) { /* four at a time: half the loop */
+    vmark[list[k]] = 0;
+    vmark[list[k + 1]] = 0;
+    vmark[list[k + 2]] = 0;
+    vmark[list[k + 3]] = 0;
+  }
+  for (; k < nv; k++) vmark[list[k]] = 0;
+  for (k = 0; k + 4 <= nf; k += 4) {
+    fmark[flist[k]] = 0;
+    fmark[flist[k + 1]] = 0;
+    fmark[flist[k + 2]] = 0;
+    fmark[flist[k + 3]] = 0;
+  }
+  for (; k < nf; k++) fmark[flist[k]] = 0;
   w->count = 0;
   w->level_start = 0;
   w->nfaces_seen = 0;
@@ -6950,68 +6998,113 @@ WG__PRIV void wg__curv_add(wg__curv_ws *w, int v) {
 
 /* Corner (next - v) x (prev - v) of the half-edge h out of v, added to
  * cn (see wg__curv_corner_normal). */
-WG__PRIV void wg__curv_add_corner(const wg_mesh *m, int v, int h, double *cn) {
-  const double *P = m->positions;
+WG__PRIV WG__CURV_INLINE void wg__curv_add_corner(const double *P,
+                                                  const int *fv,
+                                                  const int *he_next,
+                                                  const int *he_prev, int v,
+                                                  int h, double *cn) {
   double e1[3], e2[3], x[3];
-  wg__sub3(e1, P + 3 * m->face_vertices[m->he_next[h]], P + 3 * v);
-  wg__sub3(e2, P + 3 * m->face_vertices[m->he_prev[h]], P + 3 * v);
+  wg__sub3(e1, P + 3 * fv[he_next[h]], P + 3 * v);
+  wg__sub3(e2, P + 3 * fv[he_prev[h]], P + 3 * v);
   wg__cross3(x, e1, e2);
   cn[0] += x[0];
   cn[1] += x[1];
   cn[2] += x[2];
 }
 
+/* Adds u to the list unless it is marked; returns the new count. */
+WG__PRIV WG__CURV_INLINE int wg__curv_take_vertex(unsigned char *vmark,
+                                                  int *list, int count,
+                                                  int u) {
+  if (!vmark[u]) {
+    vmark[u] = 1;
+    list[count++] = u;
+  }
+  return count;
+}
+
 /* Adds one face ring around the outermost ring gathered so far: every
  * vertex of the not yet visited faces of its vertices. Returns how many
- * vertices came in. cn != NULL (the first ring of a single seed): also
- * the seed's corner-weighted normal, as wg__curv_corner_normal. The
- * arrays and counters live in locals here: the marks are bytes, and a
- * byte store may alias anything, so through w every store would force
- * the compiler to reload them. */
-WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
+ * vertices came in. corner (the first ring of a single seed, a constant
+ * where inlined): also the seed's corner-weighted normal into cn, as
+ * wg__curv_corner_normal. The arrays and counters live in locals here:
+ * the marks are bytes, and a byte store may alias anything, so through w
+ * every store would force the compiler to reload them. */
+WG__PRIV WG__CURV_INLINE int wg__curv_grow_impl(wg__curv_ws *w, double *cn,
+                                                const int corner) {
   const wg_mesh *m = w->m;
   const int *he_face = m->he_face, *he_prev = m->he_prev, *he_twin = m->he_twin;
-  const int *fo = m->face_offsets, *fv = m->face_vertices;
+  const int *he_next = m->he_next, *fo = m->face_offsets;
+  const int *fv = m->face_vertices, *vh = m->vertex_halfedge;
+  const double *P = m->positions;
   unsigned char *vmark = w->vmark, *fmark = w->fmark;
   int *list = w->list, *flist = w->flist;
   int a = w->level_start, b = w->count, count = w->count;
   int nfs = w->nfaces_seen, nh = m->num_halfedges, i, c;
+  double acc[3] = {0, 0, 0}; /* the corner normal, in registers */
   if (w->nlev >= 16) return 0;
   w->lev_count[w->nlev] = count;
   w->lev_faces[w->nlev] = nfs;
   w->nlev++;
+  if (corner) {
+    acc[0] = cn[0];
+    acc[1] = cn[1];
+    acc[2] = cn[2];
+  }
   for (i = a; i < b; i++) {
-    int v = list[i], h0 = m->vertex_halfedge[v], h = h0, dir = 0;
+    int v = list[i], h0 = vh[v], h = h0, dir = 0;
     int steps = 0;
     while (h >= 0 && steps++ < nh) {
       int f = he_face[h], t;
-      if (cn) wg__curv_add_corner(m, v, h, cn);
+      if (corner) wg__curv_add_corner(P, fv, he_next, he_prev, v, h, acc);
       if (!fmark[f]) {
+        int c1 = fo[f + 1];
+        c = fo[f];
         fmark[f] = 1;
         flist[nfs++] = f;
-        for (c = fo[f]; c < fo[f + 1]; c++) {
-          int u = fv[c];
-          if (!vmark[u]) {
-            vmark[u] = 1;
-            list[count++] = u;
-          }
+        if (c1 - c == 4) { /* quads written out */
+          count = wg__curv_take_vertex(vmark, list, count, fv[c]);
+          count = wg__curv_take_vertex(vmark, list, count, fv[c + 1]);
+          count = wg__curv_take_vertex(vmark, list, count, fv[c + 2]);
+          count = wg__curv_take_vertex(vmark, list, count, fv[c + 3]);
+        } else {
+          for (; c < c1; c++)
+            count = wg__curv_take_vertex(vmark, list, count, fv[c]);
         }
       }
-      /* the common case inline: counter-clockwise, not at the boundary */
-      t = dir == 0 ? he_twin[he_prev[h]] : -1;
-      if (t >= 0)
-        h = t == h0 ? -1 : t;
-      else
-        h = wg__curv_fan_next(m, h0, h, &dir);
+      /* the steps of wg__curv_fan_next, with dir in a register */
+      if (dir == 0) {
+        t = he_twin[he_prev[h]];
+        if (t >= 0) {
+          h = t == h0 ? -1 : t;
+          continue;
+        }
+        dir = 1; /* boundary: go the other way from the start */
+        h = h0;
+      }
+      t = he_twin[h];
+      h = t < 0 || he_next[t] == h0 ? -1 : he_next[t];
     }
   }
   w->count = count;
   w->nfaces_seen = nfs;
   w->level_start = b;
+  if (corner) {
+    cn[0] = acc[0];
+    cn[1] = acc[1];
+    cn[2] = acc[2];
+  }
   return count - b;
 }
 
-WG__PRIV int wg__curv_grow(wg__curv_ws *w) { return wg__curv_grow_n(w, NULL); }
+/* The first ring of a single seed, with its corner normal; the others. */
+WG__PRIV int wg__curv_grow_n(wg__curv_ws *w, double *cn) {
+  return wg__curv_grow_impl(w, cn, 1);
+}
+
+WG__PRIV int wg__curv_grow(wg__curv_ws *w) {
+  return wg__curv_grow_impl(w, NULL, 0);
+}
 
 /* ---- the fit --------------------------------------------------------------- */
 
@@ -7166,6 +7259,22 @@ typedef struct wg__curv_jet {
   double f, fx, fy, fxx, fxy, fyy;
 } wg__curv_jet;
 
+/* Monomials in unknown order [1,] X, Y, X2, XY, Y2, X3, X2Y, XY2, Y3; the
+ * moment index of X^a Y^b is (a+b)(a+b+1)/2 + b, so monomial u is moment
+ * u. wg__curv_mom_of[u][v]: the moment of the product of monomials u and
+ * v, the entry (u, v) of the normal matrix. */
+static const unsigned char wg__curv_mom_of[10][10] = {
+    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9},
+    {1, 3, 4, 6, 7, 8, 10, 11, 12, 13},
+    {2, 4, 5, 7, 8, 9, 11, 12, 13, 14},
+    {3, 6, 7, 10, 11, 12, 15, 16, 17, 18},
+    {4, 7, 8, 11, 12, 13, 16, 17, 18, 19},
+    {5, 8, 9, 12, 13, 14, 17, 18, 19, 20},
+    {6, 10, 11, 15, 16, 17, 21, 22, 23, 24},
+    {7, 11, 12, 16, 17, 18, 22, 23, 24, 25},
+    {8, 12, 13, 17, 18, 19, 23, 24, 25, 26},
+    {9, 13, 14, 18, 19, 20, 24, 25, 26, 27}};
+
 /* Least-squares jet of the samples list[first..count) around the point o
  * in the frame fr; r2 = their mean squared distance to o (> 0), which
  * scales x and y. basic = 0: returns 1 if the fit is well conditioned
@@ -7182,23 +7291,8 @@ typedef struct wg__curv_jet {
 WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
                           const double *fr, double r2, int first, int degree,
                           int constant, int basic, wg__curv_jet *jet) {
-  /* monomials in unknown order: [1,] X, Y, X2, XY, Y2, X3, X2Y, XY2, Y3
-   * (moment index of X^a Y^b: (a+b)(a+b+1)/2 + b, so monomial u is
-   * moment u). wg__curv_mom_of[u][v]: the moment of the product of
-   * monomials u and v, the entry (u, v) of the normal matrix;
-   * wg__curv_src[q], wg__curv_by_y[q]: column q of the moments is column
+  /* wg__curv_src[q], wg__curv_by_y[q]: column q of the moments is column
    * src times X (X^a Y^b from X^(a-1) Y^b) or, for a = 0, times Y. */
-  static const unsigned char wg__curv_mom_of[10][10] = {
-      {0, 1, 2, 3, 4, 5, 6, 7, 8, 9},
-      {1, 3, 4, 6, 7, 8, 10, 11, 12, 13},
-      {2, 4, 5, 7, 8, 9, 11, 12, 13, 14},
-      {3, 6, 7, 10, 11, 12, 15, 16, 17, 18},
-      {4, 7, 8, 11, 12, 13, 16, 17, 18, 19},
-      {5, 8, 9, 12, 13, 14, 17, 18, 19, 20},
-      {6, 10, 11, 15, 16, 17, 21, 22, 23, 24},
-      {7, 11, 12, 16, 17, 18, 22, 23, 24, 25},
-      {8, 12, 13, 17, 18, 19, 23, 24, 25, 26},
-      {9, 13, 14, 18, 19, 20, 24, 25, 26, 27}};
   static const unsigned char wg__curv_src[28] = {
       0, 0, 0, 1, 2, 2, 3, 4, 5, 5, 6, 7, 8, 9,
       9, 10, 11, 12, 13, 14, 14, 15, 16, 17, 18, 19, 20, 20};
@@ -7448,6 +7542,330 @@ WG__PRIV void wg__curv_align_frame(const wg__curv_ws *w, const double *o,
   memcpy(fr + 3, t2, sizeof t2);
 }
 
+/* ---- fixed-size kernels of the vertex fits ------------------------------ */
+
+/* The vertex fits of degree 3 and 2 (no constant term: 9 or 5 unknowns),
+ * the default estimator's whole work, again with every size fixed: the
+ * sample set-up and all moments in one pass over the samples in 4-lane
+ * blocks, the normal matrix's LDL^T and its solves unrolled and done for
+ * four vertices at once (wg__curv_batch). Every
+ * floating-point operation is the one wg__curv_fit and wg__curv_estimate
+ * do, in the same order (offsets, spread, weights, frame coordinates,
+ * each weighted monomial from its source monomial, the lane sums per
+ * block of WG__CURV_CHUNK, the factorisation), only without the
+ * intermediate columns, loops and tables, so the results are the same
+ * bit for bit; tests/test_curvature_fast.c compares the two (option
+ * general_fit) on jittered meshes. Whatever the fast path does not
+ * handle (a degenerate normal, too few samples, an ill-conditioned fit,
+ * a non-finite result) goes to the general path, which starts the
+ * vertex again from scratch. */
+
+#define WG__CURV_FAST_MAX 128 /* most samples the fixed-size path takes */
+
+/* Samples of one vertex in columns (offsets, then frame coordinates;
+ * weights), padded with zero rows to n4 (a multiple of 4): a zero row
+ * adds nothing to any moment of degree >= 1, which is all a fit without
+ * constant term uses. */
+typedef struct wg__curv_samples {
+  double x[WG__CURV_FAST_MAX], y[WG__CURV_FAST_MAX], z[WG__CURV_FAST_MAX];
+  double w[WG__CURV_FAST_MAX];
+  int n, n4;
+} wg__curv_samples;
+
+/* Offsets q - o of the samples list[first..count) (in x, y, z), zero
+ * padding; returns their mean squared length (as wg__curv_spread). */
+WG__PRIV double wg__curv_fast_offsets(const wg__curv_ws *w, const double *o,
+                                      int first, wg__curv_samples *S) {
+  const double *P = w->m->positions;
+  const int *list = w->list + first;
+  double ox = o[0], oy = o[1], oz = o[2], r2 = 0;
+  int n = w->count - first, n4 = (n + 3) & ~3, k;
+  for (k = 0; k < n; k++) {
+    const double *q = P + 3 * list[k];
+    double dx = q[0] - ox, dy = q[1] - oy, dz = q[2] - oz;
+    S->x[k] = dx;
+    S->y[k] = dy;
+    S->z[k] = dz;
+    r2 += dx * dx + dy * dy + dz * dz;
+  }
+  for (; k < n4; k++) S->x[k] = S->y[k] = S->z[k] = 0;
+  S->n = n;
+  S->n4 = n4;
+  return r2 / n;
+}
+
+/* Offsets -> frame coordinates in place: X = s (d.t1), Y = s (d.t2),
+ * Z = d.n (the expressions of wg__curv_combine). */
+WG__PRIV void wg__curv_fast_frame(wg__curv_samples *S, const double *fr,
+                                  double s) {
+  double a0 = fr[0], a1 = fr[1], a2 = fr[2], b0 = fr[3], b1 = fr[4];
+  double b2 = fr[5], c0 = fr[6], c1 = fr[7], c2 = fr[8];
+  int k, l;
+  for (k = 0; k < S->n4; k += 4)
+    for (l = 0; l < 4; l++) {
+      double dx = S->x[k + l], dy = S->y[k + l], dz = S->z[k + l];
+      S->x[k + l] = (dx * a0 + dy * a1 + dz * a2) * s;
+      S->y[k + l] = (dx * b0 + dy * b1 + dz * b2) * s;
+      S->z[k + l] = (dx * c0 + dy * c1 + dz * c2) * 1.0;
+    }
+}
+
+/* Weighted moments sum w X^a Y^b, 2 <= a+b <= 6, in mom[3..27] (moment
+ * index (a+b)(a+b+1)/2 + b), and right-hand sides sum w X^a Y^b Z of the
+ * 9 cubic-jet monomials, from the samples k0..k0+n4 (one block of
+ * WG__CURV_CHUNK, or the last, padded one). Exactly the products and sums
+ * of wg__curv_fit: each weighted monomial is its source monomial
+ * (wg__curv_src) times X or Y, each sum runs in four lanes (sample k in
+ * lane k % 4) added as (0 + 1) + (2 + 3) per block. */
+WG__PRIV WG__CURV_INLINE void wg__curv_moments3(const wg__curv_samples *S,
+                                                int k0, int n4, double *mom,
+                                                double *rhs, int stride,
+                                                const int weighted) {
+  double acc[34][4];
+  int k, l, q;
+  memset(acc, 0, sizeof acc);
+  for (k = k0; k < k0 + n4; k += 4)
+    for (l = 0; l < 4; l++) {
+      double x = S->x[k + l], y = S->y[k + l], z = S->z[k + l];
+      double m0 = weighted ? S->w[k + l] : 1.0; /* times 1: exact */
+      double m1 = m0 * x, m2 = m0 * y, m3 = m1 * x, m4 = m2 * x, m5 = m2 * y;
+      double m6 = m3 * x, m7 = m4 * x, m8 = m5 * x, m9 = m5 * y;
+      double m10 = m6 * x, m11 = m7 * x, m12 = m8 * x, m13 = m9 * x;
+      double m14 = m9 * y, m15 = m10 * x, m16 = m11 * x, m17 = m12 * x;
+      double m18 = m13 * x, m19 = m14 * x, m20 = m14 * y;
+      acc[0][l] += m3;
+      acc[1][l] += m4;
+      acc[2][l] += m5;
+      acc[3][l] += m6;
+      acc[4][l] += m7;
+      acc[5][l] += m8;
+      acc[6][l] += m9;
+      acc[7][l] += m10;
+      acc[8][l] += m11;
+      acc[9][l] += m12;
+      acc[10][l] += m13;
+      acc[11][l] += m14;
+      acc[12][l] += m15;
+      acc[13][l] += m16;
+      acc[14][l] += m17;
+      acc[15][l] += m18;
+      acc[16][l] += m19;
+      acc[17][l] += m20;
+      acc[18][l] += m15 * x; /* degree 6 */
+      acc[19][l] += m16 * x;
+      acc[20][l] += m17 * x;
+      acc[21][l] += m18 * x;
+      acc[22][l] += m19 * x;
+      acc[23][l] += m20 * x;
+      acc[24][l] += m20 * y;
+      acc[25][l] += m1 * z;
+      acc[26][l] += m2 * z;
+      acc[27][l] += m3 * z;
+      acc[28][l] += m4 * z;
+      acc[29][l] += m5 * z;
+      acc[30][l] += m6 * z;
+      acc[31][l] += m7 * z;
+      acc[32][l] += m8 * z;
+      acc[33][l] += m9 * z;
+    }
+  WG__CURV_UNROLL
+  for (q = 0; q < 25; q++)
+    mom[(q + 3) * stride] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+  WG__CURV_UNROLL
+  for (q = 0; q < 9; q++)
+    rhs[q * stride] += (acc[25 + q][0] + acc[25 + q][1]) +
+                       (acc[25 + q][2] + acc[25 + q][3]);
+}
+
+/* The same for the quadratic jet: moments of degree 2-4 in mom[3..14],
+ * right-hand sides of its 5 monomials. */
+WG__PRIV WG__CURV_INLINE void wg__curv_moments2(const wg__curv_samples *S,
+                                                int k0, int n4, double *mom,
+                                                double *rhs, int stride,
+                                                const int weighted) {
+  double acc[17][4];
+  int k, l, q;
+  memset(acc, 0, sizeof acc);
+  for (k = k0; k < k0 + n4; k += 4)
+    for (l = 0; l < 4; l++) {
+      double x = S->x[k + l], y = S->y[k + l], z = S->z[k + l];
+      double m0 = weighted ? S->w[k + l] : 1.0;
+      double m1 = m0 * x, m2 = m0 * y, m3 = m1 * x, m4 = m2 * x, m5 = m2 * y;
+      double m6 = m3 * x, m7 = m4 * x, m8 = m5 * x, m9 = m5 * y;
+      acc[0][l] += m3;
+      acc[1][l] += m4;
+      acc[2][l] += m5;
+      acc[3][l] += m6;
+      acc[4][l] += m7;
+      acc[5][l] += m8;
+      acc[6][l] += m9;
+      acc[7][l] += m6 * x; /* degree 4 */
+      acc[8][l] += m7 * x;
+      acc[9][l] += m8 * x;
+      acc[10][l] += m9 * x;
+      acc[11][l] += m9 * y;
+      acc[12][l] += m1 * z;
+      acc[13][l] += m2 * z;
+      acc[14][l] += m3 * z;
+      acc[15][l] += m4 * z;
+      acc[16][l] += m5 * z;
+    }
+  WG__CURV_UNROLL
+  for (q = 0; q < 12; q++)
+    mom[(q + 3) * stride] += (acc[q][0] + acc[q][1]) + (acc[q][2] + acc[q][3]);
+  WG__CURV_UNROLL
+  for (q = 0; q < 5; q++)
+    rhs[q * stride] += (acc[12 + q][0] + acc[12 + q][1]) +
+                       (acc[12 + q][2] + acc[12 + q][3]);
+}
+
+/* Moments and right-hand sides of the vertex jet of the given degree
+ * (3 or 2), weighted or not (unit weights: the same numbers), into
+ * mom[q * stride], rhs[i * stride] (a lane of a batch). */
+WG__PRIV void wg__curv_fast_moments(const wg__curv_samples *S, int degree,
+                                    int weighted, double *mom, double *rhs,
+                                    int stride) {
+  int k0, i;
+  WG__CURV_UNROLL
+  for (i = 3; i < 28; i++) mom[i * stride] = 0;
+  WG__CURV_UNROLL
+  for (i = 0; i < 9; i++) rhs[i * stride] = 0;
+  for (k0 = 0; k0 < S->n; k0 += WG__CURV_CHUNK) {
+    int n4 = S->n4 - k0 < WG__CURV_CHUNK ? S->n4 - k0 : WG__CURV_CHUNK;
+    if (degree == 3 && weighted)
+      wg__curv_moments3(S, k0, n4, mom, rhs, stride, 1);
+    else if (degree == 3)
+      wg__curv_moments3(S, k0, n4, mom, rhs, stride, 0);
+    else if (weighted)
+      wg__curv_moments2(S, k0, n4, mom, rhs, stride, 1);
+    else
+      wg__curv_moments2(S, k0, n4, mom, rhs, stride, 0);
+  }
+}
+
+/* ---- batches of vertex fits -------------------------------------------- */
+
+/* The LDL^T of one small normal matrix is a chain of dependent operations
+ * (each column needs the previous ones, each pivot a division), so on its
+ * own it keeps the processor mostly waiting. The fast path therefore
+ * collects the moments of WG__CURV_LANES vertices and factors and solves
+ * their systems together, one vertex per vector lane: the operations of
+ * each lane are exactly the scalar ones. */
+#define WG__CURV_LANES 4
+
+typedef struct wg__curv_batch {
+  double mom[28][WG__CURV_LANES], rhs[9][WG__CURV_LANES]; /* lane-minor */
+  double fr[WG__CURV_LANES][9], s[WG__CURV_LANES];
+  int v[WG__CURV_LANES];
+  unsigned char flags[WG__CURV_LANES];
+  int n;
+} wg__curv_batch;
+
+/* wg__curv_ldlt (without the basic-solution branch) and the solves of
+ * wg__curv_fit, for p known where it is inlined (the loops unroll), on
+ * every lane: the same operations in the same order. y: right-hand sides
+ * in, solutions out. ok[l] = 0 where a relative pivot is at or below
+ * WG__CURV_PIVOT (wg__curv_fit would reject the fit) or a coefficient is
+ * not finite; such a lane's numbers are meaningless. */
+WG__PRIV WG__CURV_INLINE void wg__curv_solve_lanes(
+    double mom[28][WG__CURV_LANES], double y[9][WG__CURV_LANES],
+    int *ok, const int p) {
+  double A[9][9][WG__CURV_LANES], t[9][WG__CURV_LANES];
+  double d[WG__CURV_LANES], rel[WG__CURV_LANES], fin[WG__CURV_LANES];
+  int i, j, k, l;
+  for (l = 0; l < WG__CURV_LANES; l++) ok[l] = 1;
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) { /* unknown i is monomial i + 1 */
+    WG__CURV_UNROLL
+    for (j = 0; j <= i; j++)
+      for (l = 0; l < WG__CURV_LANES; l++)
+        A[i][j][l] = mom[wg__curv_mom_of[i + 1][j + 1]][l];
+  }
+  WG__CURV_UNROLL
+  for (j = 0; j < p; j++) {
+    for (l = 0; l < WG__CURV_LANES; l++) d[l] = A[j][j][l];
+    WG__CURV_UNROLL
+    for (k = 0; k < j; k++)
+      for (l = 0; l < WG__CURV_LANES; l++) {
+        t[k][l] = A[j][k][l] * A[k][k][l]; /* L_jk D_k */
+        d[l] -= A[j][k][l] * t[k][l];
+      }
+    for (l = 0; l < WG__CURV_LANES; l++) {
+      rel[l] = A[j][j][l] > 0 ? d[l] / A[j][j][l] : 0.0;
+      A[j][j][l] = d[l];
+      d[l] = 1.0 / d[l]; /* one division per column */
+    }
+    for (l = 0; l < WG__CURV_LANES; l++) ok[l] &= rel[l] > WG__CURV_PIVOT;
+    WG__CURV_UNROLL
+    for (i = j + 1; i < p; i++) {
+      double sl[WG__CURV_LANES];
+      for (l = 0; l < WG__CURV_LANES; l++) sl[l] = A[i][j][l];
+      WG__CURV_UNROLL
+      for (k = 0; k < j; k++)
+        for (l = 0; l < WG__CURV_LANES; l++) sl[l] -= A[i][k][l] * t[k][l];
+      for (l = 0; l < WG__CURV_LANES; l++) A[i][j][l] = sl[l] * d[l];
+    }
+  }
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) { /* L z = b */
+    WG__CURV_UNROLL
+    for (k = 0; k < i; k++)
+      for (l = 0; l < WG__CURV_LANES; l++) y[i][l] -= A[i][k][l] * y[k][l];
+  }
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++)
+    for (l = 0; l < WG__CURV_LANES; l++) y[i][l] = y[i][l] / A[i][i][l];
+  WG__CURV_UNROLL
+  for (i = p - 1; i >= 0; i--) { /* L^T c = z */
+    WG__CURV_UNROLL
+    for (k = i + 1; k < p; k++)
+      for (l = 0; l < WG__CURV_LANES; l++) y[i][l] -= A[k][i][l] * y[k][l];
+  }
+  for (l = 0; l < WG__CURV_LANES; l++) fin[l] = 0;
+  WG__CURV_UNROLL
+  for (i = 0; i < p; i++) /* NaN where a coefficient is not finite */
+    for (l = 0; l < WG__CURV_LANES; l++) fin[l] += y[i][l] * 0.0;
+  for (l = 0; l < WG__CURV_LANES; l++) ok[l] &= fin[l] == 0.0;
+}
+
+WG__PRIV void wg__curv_solve_lanes3(double mom[28][WG__CURV_LANES],
+                                    double y[9][WG__CURV_LANES], int *ok) {
+  wg__curv_solve_lanes(mom, y, ok, 9);
+}
+
+WG__PRIV void wg__curv_solve_lanes2(double mom[28][WG__CURV_LANES],
+                                    double y[9][WG__CURV_LANES], int *ok) {
+  wg__curv_solve_lanes(mom, y, ok, 5);
+}
+
+/* The fast path's share of the gathered vertex v (samples list[1..count),
+ * initial normal n0): offsets, normal, frame, samples, moments, into the
+ * next lane of b -- the steps of wg__curv_estimate and wg__curv_fit up to
+ * the factorisation. Returns 0 (b unchanged) when the vertex must go the
+ * general way. */
+WG__PRIV int wg__curv_fast_setup(const wg__curv_ws *w, int v, const double *n0,
+                                 unsigned char flags, wg__curv_batch *b) {
+  const double *o = w->m->positions + 3 * v;
+  wg__curv_samples S;
+  double n[3], r2;
+  int degree = w->cfg.degree, nk = w->count - 1, l = b->n;
+  int weighted = w->cfg.weighting != WG_CURVATURE_WEIGHT_UNIFORM;
+  if (nk > WG__CURV_FAST_MAX || nk < (degree == 3 ? 9 : 5) + 2) return 0;
+  r2 = wg__curv_fast_offsets(w, o, 1, &S);
+  if (!(r2 > 0) || !wg__curv_pick_normal(w, n0, o, r2, n)) return 0;
+  wg__curv_frame(n, b->fr[l]);
+  if (weighted)
+    wg__curv_weights(S.x, S.y, S.z, w->cfg.weighting, 1.0 / r2, S.n, S.n4, S.w);
+  b->s[l] = 1.0 / sqrt(r2);
+  wg__curv_fast_frame(&S, b->fr[l], b->s[l]);
+  wg__curv_fast_moments(&S, degree, weighted, &b->mom[0][l], &b->rhs[0][l],
+                        WG__CURV_LANES);
+  b->v[l] = v;
+  b->flags[l] = flags;
+  b->n++;
+  return 1;
+}
+
 /* The fit with its fallbacks around the gathered neighbourhood (the seed
  * vertices and `levels` rings around them in the list; samples from index
  * `first`): grow ring by ring while the samples are too few or the fit is
@@ -7517,28 +7935,49 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
   return flags;
 }
 
-WG__PRIV unsigned char wg__curv_vertex(wg__curv_ws *w, int v, wg__curv_pt *r) {
-  const double *o = w->m->positions + 3 * v;
+/* Gathers the neighbourhood of v: the vertex, its rings (one more at a
+ * boundary), the corner normal into n0; *levels = rings gathered.
+ * Returns the flags so far. */
+WG__PRIV unsigned char wg__curv_gather_vertex(wg__curv_ws *w, int v, double *n0,
+                                              int *levels) {
   unsigned char flags = w->bnd[v] ? WG_CURVATURE_BOUNDARY : 0;
-  double n0[3] = {0, 0, 0};
-  int levels = 0;
+  int lv = 0;
+  n0[0] = n0[1] = n0[2] = 0;
   wg__curv_begin(w);
   wg__curv_add(w, v);
-  if (wg__curv_grow_n(w, n0) > 0) levels++; /* and the corner normal */
-  while (levels > 0 && levels < w->cfg.rings && wg__curv_grow(w) > 0) levels++;
+  if (wg__curv_grow_n(w, n0) > 0) lv++; /* and the corner normal */
+  while (lv > 0 && lv < w->cfg.rings && wg__curv_grow(w) > 0) lv++;
   /* a one-sided neighbourhood needs one ring more to hold as many rows of
    * samples across the boundary as the fit has degree + 1 */
-  if (w->bnd[v] && levels == w->cfg.rings && wg__curv_grow(w) > 0) {
-    levels++;
+  if (w->bnd[v] && lv == w->cfg.rings && wg__curv_grow(w) > 0) {
+    lv++;
     flags |= WG_CURVATURE_GREW;
   }
+  *levels = lv;
+  return flags;
+}
+
+/* The general estimate of the gathered vertex v. */
+WG__PRIV unsigned char wg__curv_vertex_gathered(wg__curv_ws *w, int v,
+                                                const double *n0, int levels,
+                                                unsigned char flags,
+                                                wg__curv_pt *r) {
   if (w->count == 1) { /* isolated vertex */
     double fr[9], z[3] = {0, 0, 1};
     wg__curv_frame(z, fr);
     wg__curv_flat(fr, r);
     return (unsigned char)(flags | WG_CURVATURE_DEGENERATE);
   }
-  return (unsigned char)(flags | wg__curv_estimate(w, o, n0, 1, 0, levels, r));
+  return (unsigned char)(flags | wg__curv_estimate(w, w->m->positions + 3 * v,
+                                                   n0, 1, 0, levels, r));
+}
+
+/* Vertex v by the general code alone. */
+WG__PRIV unsigned char wg__curv_vertex(wg__curv_ws *w, int v, wg__curv_pt *r) {
+  double n0[3];
+  int levels;
+  unsigned char flags = wg__curv_gather_vertex(w, v, n0, &levels);
+  return wg__curv_vertex_gathered(w, v, n0, levels, flags, r);
 }
 
 WG__PRIV unsigned char wg__curv_face(wg__curv_ws *w, int f, wg__curv_pt *r) {
@@ -7655,75 +8094,135 @@ WG__PRIV wg_status wg__curv_check_mesh(const wg_mesh *m, wg_error *err) {
   return WG_OK;
 }
 
+/* Checks and options shared by the entry points; out: the result
+ * pointer of the allocating ones, or NULL (the _into ones check c). */
 WG__PRIV wg_status wg__curv_begin_call(const wg_mesh *m,
                                        const wg_curvature_options *o,
-                                       wg_curvature **out, wg__curv_cfg *cfg,
+                                       const void *out, wg__curv_cfg *cfg,
                                        wg_allocator *a, wg_error *err) {
   wg_status s;
   wg__clear_error(err);
   if (!m || !out)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "curvature: mesh and out must not be NULL");
+                    "curvature: mesh and result must not be NULL");
   s = wg__curvature_resolve_options(o, cfg, a, err);
   if (s != WG_OK) return s;
   return wg__curv_check_mesh(m, err);
 }
 
-WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
-                                      const wg_curvature_options *o,
-                                      wg_curvature **out, wg_error *err) {
-  wg__curv_cfg cfg;
-  wg_allocator a;
-  wg__curv_ws w;
-  wg_curvature *c = NULL;
-  wg__curv_pt r;
-  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
-  int v;
-  if (s != WG_OK) return s;
-  s = wg__curv_alloc_result(&a, m->num_vertices, 0, &c, err);
-  if (s != WG_OK) return s;
-  s = wg__curv_ws_init(&w, m, &cfg, &a, err);
-  if (s != WG_OK) {
-    wg_curvature_free(c);
-    return s;
+/* Where the vertex estimates of a pass go: a result, or the k1, k2 pairs
+ * the face means need. */
+typedef struct wg__curv_sink {
+  wg_curvature *c;
+  double *vk;
+} wg__curv_sink;
+
+WG__PRIV void wg__curv_put(wg__curv_sink *out, int v, const wg__curv_pt *r,
+                           unsigned char flags) {
+  if (out->c) {
+    wg__curv_store(out->c, v, r, flags);
+  } else {
+    out->vk[2 * v] = r->k1;
+    out->vk[2 * v + 1] = r->k2;
   }
-  for (v = 0; v < m->num_vertices; v++)
-    wg__curv_store(c, v, &r, wg__curv_vertex(&w, v, &r));
-  wg__curv_ws_free(&w, &a);
-  *out = c;
+}
+
+/* Solves the batch and puts its vertices out: the jet and the Monge form
+ * as wg__curv_fit and wg__curv_estimate make them; a lane whose fit
+ * wg__curv_fit would reject, or whose result is not finite, is done again
+ * by the general code (its neighbourhood gathered anew). */
+WG__PRIV void wg__curv_flush(wg__curv_ws *w, wg__curv_batch *b,
+                             wg__curv_sink *out) {
+  int ok[WG__CURV_LANES], l;
+  if (b->n == 0) return;
+  for (l = b->n; l < WG__CURV_LANES; l++) { /* idle lanes: a copy of lane 0 */
+    int q;
+    for (q = 3; q < 28; q++) b->mom[q][l] = b->mom[q][0];
+    for (q = 0; q < 9; q++) b->rhs[q][l] = b->rhs[q][0];
+  }
+  if (w->cfg.degree == 3)
+    wg__curv_solve_lanes3(b->mom, b->rhs, ok);
+  else
+    wg__curv_solve_lanes2(b->mom, b->rhs, ok);
+  for (l = 0; l < b->n; l++) {
+    double s = b->s[l];
+    wg__curv_jet jet;
+    wg__curv_pt r;
+    unsigned char flags = b->flags[l];
+    jet.f = 0.0;
+    jet.fx = s * b->rhs[0][l];
+    jet.fy = s * b->rhs[1][l];
+    jet.fxx = 2.0 * s * s * b->rhs[2][l];
+    jet.fxy = s * s * b->rhs[3][l];
+    jet.fyy = 2.0 * s * s * b->rhs[4][l];
+    if (ok[l]) wg__curv_monge(b->fr[l], &jet, &r);
+    if (!ok[l] || !wg__isfinite(r.k1 + r.k2 + r.d1[0] + r.d1[1] + r.d1[2] +
+                                r.n[0] + r.n[1] + r.n[2]))
+      flags = wg__curv_vertex(w, b->v[l], &r);
+    wg__curv_put(out, b->v[l], &r, flags);
+  }
+  b->n = 0;
+}
+
+/* Every vertex of the mesh into out: the fast path in batches where it
+ * applies (unless general_fit), the general code elsewhere. */
+WG__PRIV void wg__curv_vertices_pass(wg__curv_ws *w, wg__curv_sink *out) {
+  wg__curv_batch b;
+  wg__curv_pt r;
+  int v, fast = !w->cfg.general_fit;
+  b.n = 0;
+  for (v = 0; v < w->m->num_vertices; v++) {
+    double n0[3];
+    int levels;
+    unsigned char flags = wg__curv_gather_vertex(w, v, n0, &levels);
+    if (fast && w->count > 1 && wg__curv_fast_setup(w, v, n0, flags, &b)) {
+      if (b.n == WG__CURV_LANES) wg__curv_flush(w, &b, out);
+      continue;
+    }
+    wg__curv_put(out, v, &r,
+                 wg__curv_vertex_gathered(w, v, n0, levels, flags, &r));
+  }
+  wg__curv_flush(w, &b, out);
+}
+
+/* Every vertex of m into c (count == num_vertices); allocates only the
+ * workspace. */
+WG__PRIV wg_status wg__curv_fill_vertices(const wg_mesh *m,
+                                          const wg__curv_cfg *cfg,
+                                          const wg_allocator *a,
+                                          wg_curvature *c, wg_error *err) {
+  wg__curv_ws w;
+  wg__curv_sink out;
+  wg_status s = wg__curv_ws_init(&w, m, cfg, a, err);
+  if (s != WG_OK) return s;
+  out.c = c;
+  out.vk = NULL;
+  wg__curv_vertices_pass(&w, &out);
+  wg__curv_ws_free(&w, a);
   return WG_OK;
 }
 
-WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
-                                   const wg_curvature_options *o,
-                                   wg_curvature **out, wg_error *err) {
-  wg__curv_cfg cfg;
-  wg_allocator a;
+/* Every face of m into c (count == num_faces, mean arrays present). */
+WG__PRIV wg_status wg__curv_fill_faces(const wg_mesh *m,
+                                       const wg__curv_cfg *cfg,
+                                       const wg_allocator *a, wg_curvature *c,
+                                       wg_error *err) {
   wg__curv_ws w;
-  wg_curvature *c = NULL;
-  double *vk = NULL;
   wg__curv_pt r;
-  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
-  int v, f, k;
-  if (s != WG_OK) return s;
-  s = wg__curv_alloc_result(&a, m->num_faces, 1, &c, err);
-  if (s != WG_OK) return s;
-  vk = WG__ALLOC(&a, double, 2 * (size_t)m->num_vertices);
-  if (!vk) {
-    wg_curvature_free(c);
+  wg__curv_sink out;
+  double *vk = WG__ALLOC(a, double, 2 * (size_t)m->num_vertices);
+  wg_status s;
+  int f, k;
+  if (!vk)
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "curvature: out of memory");
-  }
-  s = wg__curv_ws_init(&w, m, &cfg, &a, err);
+  s = wg__curv_ws_init(&w, m, cfg, a, err);
   if (s != WG_OK) {
-    wg__free(&a, vk);
-    wg_curvature_free(c);
+    wg__free(a, vk);
     return s;
   }
-  for (v = 0; v < m->num_vertices; v++) {
-    wg__curv_vertex(&w, v, &r);
-    vk[2 * v] = r.k1;
-    vk[2 * v + 1] = r.k2;
-  }
+  out.c = NULL;
+  out.vk = vk;
+  wg__curv_vertices_pass(&w, &out);
   for (f = 0; f < m->num_faces; f++) {
     int c0 = m->face_offsets[f], nc = m->face_offsets[f + 1] - c0;
     double s1 = 0, s2 = 0;
@@ -7735,10 +8234,88 @@ WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
     c->mean_k1[f] = nc > 0 ? s1 / nc : 0.0;
     c->mean_k2[f] = nc > 0 ? s2 / nc : 0.0;
   }
-  wg__curv_ws_free(&w, &a);
-  wg__free(&a, vk);
+  wg__curv_ws_free(&w, a);
+  wg__free(a, vk);
+  return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
+                                      const wg_curvature_options *o,
+                                      wg_curvature **out, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_curvature *c = NULL;
+  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_alloc_result(&a, m->num_vertices, 0, &c, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_fill_vertices(m, &cfg, &a, c, err);
+  if (s != WG_OK) {
+    wg_curvature_free(c);
+    return s;
+  }
   *out = c;
   return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
+                                   const wg_curvature_options *o,
+                                   wg_curvature **out, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_curvature *c = NULL;
+  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_alloc_result(&a, m->num_faces, 1, &c, err);
+  if (s != WG_OK) return s;
+  s = wg__curv_fill_faces(m, &cfg, &a, c, err);
+  if (s != WG_OK) {
+    wg_curvature_free(c);
+    return s;
+  }
+  *out = c;
+  return WG_OK;
+}
+
+/* c fits m for an _into call: the size and kind, and its arrays. */
+WG__PRIV wg_status wg__curv_check_into(const wg_mesh *m, const wg_curvature *c,
+                                       int faces, wg_error *err) {
+  int n = faces ? m->num_faces : m->num_vertices;
+  if (c->count != n)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: result holds %d %s, the mesh has %d",
+                    c->count, faces ? "faces" : "vertices", n);
+  if (faces != (c->mean_k1 != NULL))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: result is a %s result, not a %s one",
+                    faces ? "vertex" : "face", faces ? "face" : "vertex");
+  if (!c->k1 || !c->k2 || !c->H || !c->K || !c->d1 || !c->d2 || !c->normal ||
+      !c->flags || (faces && !c->mean_k2))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: result arrays missing");
+  return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_vertices_into(const wg_mesh *m,
+                                           const wg_curvature_options *o,
+                                           wg_curvature *c, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_status s = wg__curv_begin_call(m, o, c, &cfg, &a, err);
+  if (s == WG_OK) s = wg__curv_check_into(m, c, 0, err);
+  if (s == WG_OK) s = wg__curv_fill_vertices(m, &cfg, &a, c, err);
+  return s;
+}
+
+WGDEF wg_status wg_curvature_faces_into(const wg_mesh *m,
+                                        const wg_curvature_options *o,
+                                        wg_curvature *c, wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_status s = wg__curv_begin_call(m, o, c, &cfg, &a, err);
+  if (s == WG_OK) s = wg__curv_check_into(m, c, 1, err);
+  if (s == WG_OK) s = wg__curv_fill_faces(m, &cfg, &a, c, err);
+  return s;
 }
 /* WG-SECTION curvature implementation END */
 
