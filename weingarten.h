@@ -10002,92 +10002,138 @@ typedef struct wg__bend_chord_run {
  * tolerance). Stage 1 refactors once before stopping on a small step
  * after several chord steps: a fixed point of J0 is one of J only if
  * J0 = J there. */
+/* The state of one stage's chord loop. */
+typedef struct wg__bend_loop {
+  double cost, prev, rel, step; /* cost now and at the last accepted
+                                   step, its relative decrease, |dx| */
+  int refactored, checked, it, nfact0, stall;
+} wg__bend_loop;
+
+/* One chord step and its cost; an accelerated step that raises the cost
+ * is retried as the plain one, a fresh matrix's step is halved up to 40
+ * times while it does (backtracking, Kelley 1995, 8.1). */
+WG__PRIV wg_status wg__bend_chord_try(wg_bend *b, wg__bend_chord_run *c,
+                                      wg__bend_loop *l, wg_error *err) {
+  wg__bend_frozen *f = b->frozen;
+  int accel, h;
+  double t = 1.0;
+  wg_status st;
+  l->step = wg__bend_frozen_step(b, c->stage, &accel);
+  l->it++;
+  st = wg__bend_frozen_eval(b, c->stage, 0, &l->cost, err);
+  if (st == WG_OK && accel && !(l->cost <= l->prev * (1.0 + 1e-9))) {
+    l->step = wg__bend_frozen_move(b, f->aa); /* the plain step f_k */
+    wg__bend_aa_reset(f);
+    st = wg__bend_frozen_eval(b, c->stage, 0, &l->cost, err);
+  }
+  for (h = 0; st == WG_OK && h < (l->refactored ? 40 : 0) &&
+              !(l->cost <= l->prev * (1.0 + 1e-9));
+       h++) {
+    t *= 0.5;
+    l->step *= 0.5;
+    wg__bend_frozen_scale(b, t);
+    wg__bend_aa_reset(f);
+    st = wg__bend_frozen_eval(b, c->stage, 0, &l->cost, err);
+  }
+  return st;
+}
+
+/* (Re)factor the stage's matrix at b->x; the loop goes on from there. */
+WG__PRIV wg_status wg__bend_chord_refactor(wg_bend *b, wg__bend_chord_run *c,
+                                           wg__bend_loop *l, wg_error *err) {
+  wg_status st = wg__bend_frozen_factor(b, c->stage, &l->cost, err);
+  wg__bend_aa_reset(b->frozen);
+  l->refactored = 1;
+  l->prev = l->cost;
+  c->nfact++;
+  return st;
+}
+
+/* The step raised the cost: undo it; refactor a stale matrix, or stop
+ * (a fresh one's step halved 40 times without descent is below any step
+ * tolerance; stage 0 converged enough; the refactorisation cap).
+ * Returns 1 when the stage stops. */
+WG__PRIV int wg__bend_chord_reject(wg_bend *b, wg__bend_chord_run *c,
+                                   wg__bend_loop *l, wg_status *st,
+                                   wg_error *err) {
+  memcpy(b->x, b->frozen->xold,
+         (size_t)b->problem.num_vars * sizeof(double));
+  if (l->refactored || l->step <= c->step_stop ||
+      (c->step_stop > 0.0 && (l->rel <= 1e-3 || (c->lazy && l->it > 1))) ||
+      c->nfact - l->nfact0 >= WG__BEND_MAX_REFACTORS) {
+    l->cost = l->prev;
+    c->stop = WG_LM_STOP_STEP;
+    return 1;
+  }
+  *st = wg__bend_chord_refactor(b, c, l, err);
+  return 0;
+}
+
+/* After an accepted step: the stopping tests. Returns 1 when the stage
+ * stops (c->stop set); may refactor once (stage 1 before a step stop: a
+ * fixed point of J0 is one of J only if J0 = J there). */
+WG__PRIV int wg__bend_chord_done(wg_bend *b, wg__bend_chord_run *c,
+                                 wg__bend_loop *l, wg_status *st,
+                                 wg_error *err) {
+  l->refactored = 0;
+  l->rel = (l->prev - l->cost) / (l->prev > 0.0 ? l->prev : 1.0);
+  l->prev = l->cost;
+  /* stage 1 stalling far from r = 0: no isometry near (it would not be
+     accepted, wg__bend_projected), so stop early */
+  l->stall = c->stage == 1 && l->rel < 0.1 &&
+                     l->cost > 1e-3 * c->initial_cost
+                 ? l->stall + 1
+                 : 0;
+  if (l->stall >= 3) {
+    c->stop = WG_LM_STOP_STEP;
+    return 1;
+  }
+  if (l->step <= 1e-10 * (1.0 + wg__bend_free_norm(b)) ||
+      l->step <= c->step_stop || (c->step_stop > 0.0 && l->rel <= 1e-6)) {
+    if (c->stage == 1 && !l->checked && b->frozen->stage[1].steps > 1) {
+      l->checked = 1;
+      *st = wg__bend_chord_refactor(b, c, l, err);
+      return 0;
+    }
+    c->stop = WG_LM_STOP_STEP;
+    return 1;
+  }
+  if (c->measure && l->step <= 1e-3 * b->length_scale &&
+      wg__bend_within(b, b->resolve_tol)) {
+    c->stop = WG_LM_STOP_GRADIENT;
+    return 1;
+  }
+  return 0;
+}
+
 WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
                                   wg_error *err) {
-  wg__bend_frozen *f = b->frozen;
-  wg__bend_stage *s = &f->stage[c->stage];
+  wg__bend_loop l;
   wg_status st;
-  double cost = 0.0, prev, rel = 1.0;
-  int refactored = 0, checked = 0, it = 0, nfact0 = c->nfact, stall = 0;
-  size_t nx = (size_t)b->problem.num_vars * sizeof(double);
+  memset(&l, 0, sizeof l);
+  l.rel = 1.0;
+  l.nfact0 = c->nfact;
   wg__bend_stage_weight(b, c->stage);
   c->stop = WG_LM_STOP_MAX_ITERATIONS;
-  refactored = !s->valid;
-  if (refactored) c->nfact++;
-  st = refactored ? wg__bend_frozen_factor(b, c->stage, &cost, err)
-                  : wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
-  c->initial_cost = prev = cost;
-  wg__bend_aa_reset(f);
-  while (st == WG_OK && it < c->max_it) {
-    int accel, h;
-    double step = wg__bend_frozen_step(b, c->stage, &accel), t = 1.0;
-    it++;
-    st = wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
-    if (st == WG_OK && accel && !(cost <= prev * (1.0 + 1e-9))) {
-      step = wg__bend_frozen_move(b, f->aa); /* the plain step f_k */
-      wg__bend_aa_reset(f);
-      st = wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
-    }
-    for (h = 0; st == WG_OK && h < (refactored ? 40 : 0) &&
-                !(cost <= prev * (1.0 + 1e-9));
-         h++) {
-      t *= 0.5;
-      step *= 0.5;
-      wg__bend_frozen_scale(b, t);
-      wg__bend_aa_reset(f);
-      st = wg__bend_frozen_eval(b, c->stage, 0, &cost, err);
-    }
+  if (!b->frozen->stage[c->stage].valid) {
+    st = wg__bend_chord_refactor(b, c, &l, err);
+  } else {
+    st = wg__bend_frozen_eval(b, c->stage, 0, &l.cost, err);
+    l.prev = l.cost;
+    wg__bend_aa_reset(b->frozen);
+  }
+  c->initial_cost = l.cost;
+  while (st == WG_OK && l.it < c->max_it) {
+    st = wg__bend_chord_try(b, c, &l, err);
     if (st != WG_OK) break;
-    if (!(cost <= prev * (1.0 + 1e-9))) {
-      /* undo; refactor a stale matrix; a fresh one's step halved 40
-         times without descent: stop (below any step tolerance) */
-      memcpy(b->x, f->xold, nx);
-      if (refactored || step <= c->step_stop ||
-          (c->step_stop > 0.0 && (rel <= 1e-3 || (c->lazy && it > 1))) ||
-          c->nfact - nfact0 >= WG__BEND_MAX_REFACTORS) {
-        cost = prev;
-        c->stop = WG_LM_STOP_STEP;
-        break;
-      }
-      st = wg__bend_frozen_factor(b, c->stage, &cost, err);
-      wg__bend_aa_reset(f);
-      refactored = 1;
-      c->nfact++;
+    if (!(l.cost <= l.prev * (1.0 + 1e-9))) {
+      if (wg__bend_chord_reject(b, c, &l, &st, err)) break;
       continue;
     }
-    refactored = 0;
-    rel = (prev - cost) / (prev > 0.0 ? prev : 1.0);
-    prev = cost;
-    /* stage 1 stalling far from r = 0: no isometry near (it would not
-       be accepted, wg__bend_projected), so stop early */
-    stall = c->stage == 1 && rel < 0.1 && cost > 1e-3 * c->initial_cost
-                ? stall + 1
-                : 0;
-    if (stall >= 3) {
-      c->stop = WG_LM_STOP_STEP;
-      break;
-    }
-    if (step <= 1e-10 * (1.0 + wg__bend_free_norm(b)) ||
-        step <= c->step_stop || (c->step_stop > 0.0 && rel <= 1e-6)) {
-      if (c->stage == 1 && !checked && s->steps > 1) {
-        checked = refactored = 1;
-        c->nfact++;
-        st = wg__bend_frozen_factor(b, 1, &cost, err);
-        wg__bend_aa_reset(f);
-        prev = cost;
-        continue;
-      }
-      c->stop = WG_LM_STOP_STEP;
-      break;
-    }
-    if (c->measure && step <= 1e-3 * b->length_scale &&
-        wg__bend_within(b, b->resolve_tol)) {
-      c->stop = WG_LM_STOP_GRADIENT;
-      break;
-    }
+    if (wg__bend_chord_done(b, c, &l, &st, err)) break;
   }
-  c->it += it;
-  c->cost = cost;
+  c->it += l.it;
+  c->cost = l.cost;
   return st;
 }
 
