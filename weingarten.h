@@ -9985,7 +9985,8 @@ typedef struct wg__bend_chord_run {
                                  it, on a relative cost decrease below
                                  1e-6, or on a rise after a decrease
                                  below 1e-3 */
-  int lazy;                   /* stage 0: a rise after any accepted step
+  int lazy;                   /* stage 0: a rise after any accepted step,
+                                 or after a step below 1e-3 length scales,
                                  also stops it (the fair state need not be
                                  converged when the projection follows:
                                  the next re-solve goes on from it, and a
@@ -10060,6 +10061,7 @@ WG__PRIV int wg__bend_chord_reject(wg_bend *b, wg__bend_chord_run *c,
          (size_t)b->problem.num_vars * sizeof(double));
   if (l->refactored || l->step <= c->step_stop ||
       (c->step_stop > 0.0 && (l->rel <= 1e-3 || (c->lazy && l->it > 1))) ||
+      (c->lazy && l->step <= 1e-3 * b->length_scale) ||
       c->nfact - l->nfact0 >= WG__BEND_MAX_REFACTORS) {
     l->cost = l->prev;
     c->stop = WG_LM_STOP_STEP;
