@@ -1244,7 +1244,7 @@ static void test_gauss_drag(void) {
          r[0].error.angle_max_deg);
   CHECKF(r[1].error.diag_rel_max > 1e-5, "energy drag: diag %g",
          r[1].error.diag_rel_max);
-  /* measured: edges 2.6e-4 (isometric) and 5.9e-4, mean |dK| 0.013 and
+  /* measured: edges 2.7e-4 (isometric) and 5.9e-4, mean |dK| 0.015 and
    * 0.041 */
   CHECKF(r[0].error.edge_rel_max < 1e-3, "isometric drag: edges %g",
          r[0].error.edge_rel_max);
@@ -1269,8 +1269,8 @@ static void zone_image(int n, double c, double *y) {
  * patch fixed at a smooth isometric image: the discrete constraints are
  * then overdetermined, their least-squares floor about 1e-4): the
  * projection does not converge and the re-solve returns the fair state
- * (report.rounds 1), the energy mode's result to within the bias of its
- * frozen-Jacobian fixed point. */
+ * (report.rounds 1), finished with the fresh gradient: the energy mode's
+ * result. */
 static void test_frozen_no_isometry(void) {
   int n = 9, nh, i, mode, *verts;
   double c = 0.8, *y, *x[2] = {NULL, NULL}, d;
@@ -1305,8 +1305,10 @@ static void test_frozen_no_isometry(void) {
          "fair state returned: diag %g edges %g", rep[0].error.diag_rel_max,
          rep[0].error.edge_rel_max);
   d = x[0] && x[1] ? max_dist(x[0], x[1], n * n) : 1.0;
-  /* measured: 1.4e-4 apart (0.1 % of an edge), diag 5.5e-5 and 3.9e-5 */
-  CHECKF(d < 0.01 / (n - 1), "fair state %g from the energy mode's", d);
+  /* measured: 7.6e-7 apart (6e-6 of an edge), diag 3.854e-5 and
+   * 3.851e-5: the fallback finishes the fair state as the energy mode
+   * does */
+  CHECKF(d < 1e-4 / (n - 1), "fair state %g from the energy mode's", d);
   CHECKF(rep[0].error.diag_rel_max < 2.0 * rep[1].error.diag_rel_max,
          "diag %g against the energy mode's %g", rep[0].error.diag_rel_max,
          rep[1].error.diag_rel_max);
