@@ -1172,7 +1172,7 @@ static void test_frozen_isometric(void) {
         double d = fabs(xa[3 * v + k] - xe[3 * v + k]);
         if (d > dmax) dmax = d;
       }
-    /* near the fair shape (measured 1.3 % of an edge, 2 % more fairness
+    /* near the fair shape (measured 1.4 % of an edge, 2 % more fairness
      * energy than its minimiser): no half-lattice drift */
     CHECKF(dmax < 0.05 / (n - 1), "projection moved %g from the energy mode",
            dmax);
