@@ -291,9 +291,10 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
   /* the frozen matrix is factored here, outside the timed re-solves (an
    * editor does this once when the drag starts) */
   if (wg_bend_resolve_frozen(b, 50, &r, &e) != WG_OK) return 1;
-  printf("drag %dx%d: converged floor (frozen, %d steps): diag_rel_max %.3g "
-         "angle_max %.3g deg\n", n, n, r.iterations, r.error.diag_rel_max,
-         r.error.angle_max_deg);
+  printf("drag %dx%d: first frozen re-solve (factors its matrices; %d "
+         "steps, %d factorisations, %.3f s): diag_rel_max %.3g angle_max "
+         "%.3g deg\n", n, n, r.iterations, r.refactors, r.seconds,
+         r.error.diag_rel_max, r.error.angle_max_deg);
   memcpy(dir, m->positions + 3 * corner, sizeof dir); /* unit normal */
   memcpy(t, h[6].target, sizeof t);
   c0 = (double)clock() / CLOCKS_PER_SEC;
