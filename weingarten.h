@@ -8239,17 +8239,19 @@ WG__PRIV wg_status wg__curv_fill_faces(const wg_mesh *m,
   return WG_OK;
 }
 
-WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
-                                      const wg_curvature_options *o,
-                                      wg_curvature **out, wg_error *err) {
+/* A fresh result for the vertices (faces = 0) or the faces of m. */
+WG__PRIV wg_status wg__curv_new(const wg_mesh *m, const wg_curvature_options *o,
+                                int faces, wg_curvature **out, wg_error *err) {
   wg__curv_cfg cfg;
   wg_allocator a;
   wg_curvature *c = NULL;
   wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
   if (s != WG_OK) return s;
-  s = wg__curv_alloc_result(&a, m->num_vertices, 0, &c, err);
+  s = wg__curv_alloc_result(&a, faces ? m->num_faces : m->num_vertices, faces,
+                            &c, err);
   if (s != WG_OK) return s;
-  s = wg__curv_fill_vertices(m, &cfg, &a, c, err);
+  s = faces ? wg__curv_fill_faces(m, &cfg, &a, c, err)
+            : wg__curv_fill_vertices(m, &cfg, &a, c, err);
   if (s != WG_OK) {
     wg_curvature_free(c);
     return s;
@@ -8258,23 +8260,16 @@ WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
   return WG_OK;
 }
 
+WGDEF wg_status wg_curvature_vertices(const wg_mesh *m,
+                                      const wg_curvature_options *o,
+                                      wg_curvature **out, wg_error *err) {
+  return wg__curv_new(m, o, 0, out, err);
+}
+
 WGDEF wg_status wg_curvature_faces(const wg_mesh *m,
                                    const wg_curvature_options *o,
                                    wg_curvature **out, wg_error *err) {
-  wg__curv_cfg cfg;
-  wg_allocator a;
-  wg_curvature *c = NULL;
-  wg_status s = wg__curv_begin_call(m, o, out, &cfg, &a, err);
-  if (s != WG_OK) return s;
-  s = wg__curv_alloc_result(&a, m->num_faces, 1, &c, err);
-  if (s != WG_OK) return s;
-  s = wg__curv_fill_faces(m, &cfg, &a, c, err);
-  if (s != WG_OK) {
-    wg_curvature_free(c);
-    return s;
-  }
-  *out = c;
-  return WG_OK;
+  return wg__curv_new(m, o, 1, out, err);
 }
 
 /* c fits m for an _into call: the size and kind, and its arrays. */
