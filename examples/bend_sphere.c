@@ -62,7 +62,7 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
   wg_handle h[4 * N];
   wg_bend *b = NULL;
   wg_bend_options o;
-  wg_bend_report r;
+  wg_bend_report r, rp;
   wg_curvature_options co;
   wg_gauss_change gc;
   wg_error e;
@@ -85,8 +85,13 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
   o.fairness = 0.1;
   o.fairness_rounds = 2; /* 0.1, then 0.01: weaker fairness lets the
                             checkerboard modes of the quad constraints in */
+  /* the fair solve, then its projection onto the isometry constraints
+     (exact when the handles allow an isometry; otherwise the fair state
+     is kept, rp.rounds 1) */
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK ||
-      wg_bend_solve(b, &r, &e) != WG_OK || wg_mesh_copy(m, &out, &e) != WG_OK) {
+      wg_bend_solve(b, &r, &e) != WG_OK ||
+      wg_bend_resolve_frozen(b, 100, &rp, &e) != WG_OK ||
+      wg_mesh_copy(m, &out, &e) != WG_OK) {
     fprintf(stderr, "bend_sphere: %s: %s\n", s->name, e.what);
     wg_bend_free(b);
     return 1;
@@ -104,11 +109,12 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
     wg_bend_free(b);
     return 1;
   }
-  printf("%-12s %2d handles %4d it  diag max %.1e mean %.1e  angle max "
+  printf("%-12s %2d handles %4d it  diag max %.1e (fair %.1e%s)  angle max "
          "%.1e deg  edge max %.1e  |dK|/K mean %.1e max %.1e  %.2f s -> %s\n",
-         s->name, nh, r.iterations, r.error.diag_rel_max,
-         r.error.diag_rel_mean, r.error.angle_max_deg, r.error.edge_rel_max,
-         gc.mean_abs * R * R, gc.max_abs * R * R, r.seconds, path);
+         s->name, nh, r.iterations, rp.error.diag_rel_max,
+         r.error.diag_rel_max, rp.rounds == 2 ? ", projected" : "",
+         rp.error.angle_max_deg, rp.error.edge_rel_max, gc.mean_abs * R * R,
+         gc.max_abs * R * R, r.seconds + rp.seconds, path);
   wg_mesh_free(out);
   wg_bend_free(b);
   return 0;
