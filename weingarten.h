@@ -1088,18 +1088,25 @@ WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
  * A step that raises the cost by more than 1e-9 relative is undone and
  * the matrix refactored there; a step from a fresh matrix that raises it
  * is halved up to 40 times (backtracking), and if none of them lowers it
- * the stage stops (WG_LM_STOP_STEP). Before the first step the fair state
+ * the stage stops (WG_LM_STOP_STEP); a stage refactors at most 3 times
+ * per call (call again to go on). Before the first step the fair state
  * is moved by the previous re-solve's displacement scaled by the
  * projection of this handle move on the previous one (a linear
  * extrapolation along a drag; nothing on the first call or after
  * wg_bend_set_positions, wg_bend_solve or wg_bend_resolve). Each stage
  * runs until its relative step is below 1e-10 (WG_LM_STOP_STEP), or
  * max_iterations (0 -> 30) steps (WG_LM_STOP_MAX_ITERATIONS); with
- * resolve_tol > 0, stage 0 of the isometric mode also stops on a step
- * below resolve_tol length scales, and the last stage on the resolve_tol
- * test (WG_LM_STOP_GRADIENT). report: rounds = stages run, iterations and
- * refactors summed over them, cost and stop of the last; report->lm is
- * zero but for iterations.
+ * resolve_tol > 0 the last stage also stops on the resolve_tol test
+ * (WG_LM_STOP_GRADIENT). Stage 0 of the isometric mode also stops on a
+ * step below 1e-5 length scales, on a relative cost decrease below 1e-6,
+ * and on a step that raises the cost after one was accepted or after a
+ * step below 1e-3 length scales (its state need not be converged).
+ * Stage 1 gives up when it stalls far from zero residual; when it has not
+ * converged (no isometry near the fair state) the positions are the fair
+ * state, finished with the energy's exact gradient. report: rounds 2 when
+ * the positions are the projection, else 1; iterations and refactors
+ * summed over the stages, cost and stop of the last; report->lm is zero
+ * but for iterations.
  * Errors: WG_ERR_NOMEM, WG_ERR_NOT_POSDEF (from the factorisation), an
  * eval failure as WG_ERR_NONFINITE. */
 WGDEF wg_status wg_bend_resolve_frozen(wg_bend *b, int max_iterations,
@@ -9462,7 +9469,6 @@ WG__PRIV void wg__bend_frozen_free(wg_bend *b) {
   wg_cholesky_free(f->stage[1].chol);
   wg_sparse_free(f->A);
   wg__free(a, f->tslot);
-
   wg__free(a, f->fmap);
   wg__free(a, f->trow);
   wg__free(a, f->tcol);
@@ -9490,14 +9496,13 @@ WGDEF void wg_bend_refactor(wg_bend *b) {
   if (b && b->frozen) b->frozen->stage[0].valid = b->frozen->stage[1].valid = 0;
 }
 
-WG__PRIV void wg__bend_forget_drag(wg_bend *b) {
-  if (b->frozen)
-    b->frozen->have_targets = b->frozen->have_drag = b->frozen->have_fair =
-        b->frozen->have_proj = 0;
-}
-
 WG__PRIV void wg__bend_forget_fair(wg_bend *b) {
   if (b->frozen) b->frozen->have_fair = b->frozen->have_proj = 0;
+}
+
+WG__PRIV void wg__bend_forget_drag(wg_bend *b) {
+  if (b->frozen) b->frozen->have_targets = b->frozen->have_drag = 0;
+  wg__bend_forget_fair(b);
 }
 
 /* A fixed handle moved: the kept fair state moves with it. */
@@ -9540,7 +9545,6 @@ WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
   f->xstart = WG__ALLOC(a, double, nv);
   f->aa = WG__ALLOC(a, double, (size_t)(2 * WG__BEND_AA_M + 2) *
                                    (size_t)(f->nfree > 0 ? f->nfree : 1));
-  if (!f->aa) return 0;
   if (wg__bend_two_stages(b)) {
     f->jfix[0] = WG__ALLOC(a, double, njac);
     f->jfix[1] = WG__ALLOC(a, double, njac);
@@ -9548,11 +9552,10 @@ WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
     f->xproj = WG__ALLOC(a, double, nv);
   }
   return f->trow && f->tcol && f->tval && f->tslot && f->g && f->dx &&
-         f->xold &&
-         f->xb && f->rb && f->jb && f->tlast && f->tmove && f->dprev &&
-         f->xstart &&
-         (!wg__bend_two_stages(b) || (f->jfix[0] && f->jfix[1] && f->xfair &&
-                                     f->xproj));
+         f->xold && f->xb && f->rb && f->jb && f->tlast && f->tmove &&
+         f->dprev && f->xstart && f->aa &&
+         (!wg__bend_two_stages(b) ||
+          (f->jfix[0] && f->jfix[1] && f->xfair && f->xproj));
 }
 
 /* Allocate the frozen state and the triplet pattern (lower triangle of
