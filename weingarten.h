@@ -1016,6 +1016,19 @@ typedef struct wg_bend_options {
   double anchor_weight;   /* the projection's damping: weight of the
                              second differences of its step (divided by
                              the length scale); 0 -> 1e-4 */
+  double edge_weight;     /* weight e of the edge residuals, four per
+                             quad: e*(|x_i - x_j|^2 - |p_i - p_j|^2)/L2
+                             for its edges ij (an interior edge is in two
+                             quads); part of the energy like the
+                             fairness, never relaxed by the rounds, left
+                             out of the isometric re-solve's projection.
+                             Jiang's constraints join the two diagonal
+                             half-lattices of a quad mesh only through
+                             the angle; edges join them directly, so a
+                             smooth bending stays smooth when fairness
+                             is relaxed (K kept to the estimator's error,
+                             docs/isometry.md). 0 -> none (Jiang's
+                             constraints alone, as the paper) */
 } wg_bend_options;
 
 #define WG_BEND_RESOLVE_ISOMETRIC 0
@@ -1080,8 +1093,9 @@ WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
  *      previous re-solve kept;
  *   1. (options.resolve_mode WG_BEND_RESOLVE_ISOMETRIC, the default, and
  *      fairness on) the fair state is projected onto the isometry
- *      constraints: quad/face and handle residuals only, the fairness
- *      weighing the step (anchor_weight); the result, the positions,
+ *      constraints: quad/face and handle residuals only (no edge
+ *      residuals), the fairness weighing the step (anchor_weight); the
+ *      result, the positions,
  *      is an isometry to rounding when the handles allow one, and the
  *      next re-solve starts again from the fair state, so the projection
  *      never accumulates along a drag.
@@ -8336,6 +8350,9 @@ WGDEF wg_status wg_curvature_faces_into(const wg_mesh *m,
 typedef struct wg__bend_quad {
   double d13, d24, dot; /* reference |v1-v3|^2, |v2-v4|^2, (v1-v3).(v2-v4) */
   double scale;         /* isometry weight / L2 */
+  double e[4];          /* reference |v1-v2|^2, |v2-v3|^2, |v3-v4|^2,
+                           |v4-v1|^2 (the edge block) */
+  double edge_scale;    /* edge weight / L2 */
 } wg__bend_quad;
 
 /* r = scale * (|x1-x3|^2 - d13, |x2-x4|^2 - d24, (x1-x3).(x2-x4) - dot) */
@@ -8360,6 +8377,35 @@ WG__PRIV int wg__bend_eval_quad(const double *xb, double *r, double *jac,
       jac[24 + 6 + k] = -s * b[k];
       jac[24 + 3 + k] = s * a[k];
       jac[24 + 9 + k] = -s * a[k];
+    }
+  }
+  return 0;
+}
+
+/* Edge lengths of a quad, a regulariser beside Jiang's constraints: the
+ * diagonals v1v3 and v2v4 join vertices of the same parity (i + j on a
+ * grid), so the two diagonal half-lattices are tied only by the angle
+ * and can drift apart in a smooth offset field (the checkerboard modes
+ * Jiang et al. 2020, Sec. 3, control with fairness). An edge joins the
+ * two. Like the diagonals, the edges of a sampled smooth isometry keep
+ * their lengths to O(h^2) (chord against arc), so the term is consistent;
+ * it is the membrane term of discrete shells (Grinspun et al. 2003).
+ * r_k = edge_scale * (|x_k - x_k+1|^2 - e_k), k = 0..3 around the quad. */
+WG__PRIV int wg__bend_eval_edges(const double *xb, double *r, double *jac,
+                                 void *user) {
+  const wg__bend_quad *q = (const wg__bend_quad *)user;
+  double d[3], s = q->edge_scale;
+  int k, i, j;
+  if (jac) memset(jac, 0, 48 * sizeof(double));
+  for (k = 0; k < 4; k++) {
+    int a = k, b = (k + 1) & 3;
+    wg__sub3(d, xb + 3 * a, xb + 3 * b);
+    r[k] = s * (wg__dot3(d, d) - q->e[k]);
+    if (!jac) continue;
+    for (i = 0; i < 3; i++) {
+      j = 12 * k;
+      jac[j + 3 * a + i] = 2.0 * s * d[i];
+      jac[j + 3 * b + i] = -2.0 * s * d[i];
     }
   }
   return 0;
@@ -8918,7 +8964,8 @@ WG__PRIV wg_status wg__bend_resolve_options(const wg_bend_options *in,
       !(o->closeness >= 0.0) || !wg__isfinite(o->closeness) ||
       !(o->resolve_tol >= 0.0) || !wg__isfinite(o->resolve_tol) ||
       o->resolve_mode < 0 || o->resolve_mode > 1 ||
-      !(o->anchor_weight >= 0.0) || !wg__isfinite(o->anchor_weight))
+      !(o->anchor_weight >= 0.0) || !wg__isfinite(o->anchor_weight) ||
+      !(o->edge_weight >= 0.0) || !wg__isfinite(o->edge_weight))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_bend_options: a weight, decay, round count, "
                     "length scale or resolve mode is out of range");
@@ -8992,7 +9039,7 @@ WG__PRIV void wg__bend_count(const wg_mesh *m, const wg_handle *h, int nh,
     int n = m->face_offsets[f + 1] - m->face_offsets[f];
     if (n == 4) {
       c->quads++;
-      c->vars += 12;
+      c->vars += o->edge_weight > 0.0 ? 24 : 12;
     } else {
       c->polys++;
       c->pairs += n * (n - 1) / 2;
@@ -9009,7 +9056,8 @@ WG__PRIV void wg__bend_count(const wg_mesh *m, const wg_handle *h, int nh,
     if (!h[f].fixed) c->soft++;
   c->vars += (size_t)9 * (size_t)c->triples +
              (size_t)3 * (size_t)(c->soft + c->close);
-  c->blocks = c->quads + c->polys + c->triples + c->soft + c->close;
+  c->blocks = c->quads * (o->edge_weight > 0.0 ? 2 : 1) + c->polys +
+              c->triples + c->soft + c->close;
 }
 
 WG__PRIV void wg__bend_frozen_free(wg_bend *b);
@@ -9102,9 +9150,22 @@ WG__PRIV void wg__bend_add_block(wg_bend *b, int *nb, size_t *nvars,
   blk->has_jacobian = has_jac;
 }
 
-/* The isometry blocks, one per face. */
+/* A quad's reference squared edge lengths, for its edge block. */
+WG__PRIV void wg__bend_quad_edges(wg__bend_quad *q, const double *p,
+                                  const int *c, double edge_scale) {
+  double d[3];
+  int k;
+  for (k = 0; k < 4; k++) {
+    wg__sub3(d, p + 3 * c[k], p + 3 * c[(k + 1) & 3]);
+    q->e[k] = wg__dot3(d, d);
+  }
+  q->edge_scale = edge_scale;
+}
+
+/* The isometry blocks, one per face, and with edge_scale > 0 each quad's
+ * edge block after it. */
 WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
-                                  int *nb, size_t *nvars) {
+                                  double edge_scale, int *nb, size_t *nvars) {
   int f, nq = 0, np = 0, i, j;
   size_t pairs = 0;
   const double *p = m->positions;
@@ -9121,6 +9182,9 @@ WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
       q->dot = wg__dot3(a, d);
       q->scale = scale;
       wg__bend_add_block(b, nb, nvars, c, 4, 3, wg__bend_eval_quad, q, 1);
+      wg__bend_quad_edges(q, p, c, edge_scale);
+      if (edge_scale > 0.0)
+        wg__bend_add_block(b, nb, nvars, c, 4, 4, wg__bend_eval_edges, q, 1);
     } else {
       wg__bend_poly *pl = &b->polys[np++];
       pl->m = n;
@@ -9242,7 +9306,8 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   if (nh > 0) memcpy(b->handles, handles, (size_t)nh * sizeof(wg_handle));
   b->num_handles = nh;
-  wg__bend_fill_faces(b, m, o->isometry_weight / b->l2, &nb, &nvars);
+  wg__bend_fill_faces(b, m, o->isometry_weight / b->l2, o->edge_weight / b->l2,
+                      &nb, &nvars);
   wg__bend_fill_rest(b, m, o, &nb, &nvars);
   WG_ASSERT(nb == c.blocks && nvars == c.vars);
   b->problem.num_vars = (int)n3;
@@ -9667,7 +9732,8 @@ WG__PRIV void wg__bend_stage_weight(wg_bend *b, int stage) {
  * Stage 1 (the projection onto the constraints): the fairness blocks
  * measure the step from the current state, so they are 0 there and add
  * only to the matrix (a Levenberg-Marquardt damping matrix D^T D other
- * than the identity: Marquardt 1963, More 1978). */
+ * than the identity: Marquardt 1963, More 1978); the edge blocks are
+ * left out (zeros in their matrix slots). */
 WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
                                         double *cost, wg_error *err) {
   wg__bend_frozen *f = b->frozen;
@@ -9685,6 +9751,12 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
     double *jac = frozen_j && (normal || !fresh) ? f->jfix[stage] + off
                                                  : f->jb;
     off += (size_t)nv * (size_t)nr;
+    if (stage && bl->eval == wg__bend_eval_edges) { /* not in stage 1 */
+      if (!normal) continue;
+      memset(jac, 0, (size_t)nv * (size_t)nr * sizeof(double));
+      wg__bend_frozen_normal(f, bl, jac, &t); /* zeros in its slots */
+      continue;
+    }
     if (fair && !normal) continue;
     st = wg__bend_frozen_block(b, bl, k, normal || fresh ? jac : NULL, err);
     if (st != WG_OK) return st;

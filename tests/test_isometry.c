@@ -250,6 +250,22 @@ static void test_jacobians(void) {
     CHECK(p->var_block_size == 3);
   }
   wg_bend_free(b);
+  /* with edge residuals: one more block per quad, analytic */
+  o.edge_weight = 0.8;
+  b = NULL;
+  CHECK_STATUS(wg_bend_create(m, h, 3, &o, &b, NULL), WG_OK);
+  if (b) {
+    const wg_lm_problem *p = wg_bend_problem(b);
+    double e = jacobian_error(p, x, &nblk);
+    int k2, nedge = 0;
+    CHECKF(e < 1e-8, "jacobian relative error (edges) %g", e);
+    CHECK(nblk == p->num_blocks);
+    for (k2 = 0; k2 < p->num_blocks; k2++)
+      nedge += p->blocks[k2].num_residuals == 4;
+    CHECK(nedge == 9); /* the mesh's 9 quads */
+  }
+  wg_bend_free(b);
+  o.edge_weight = 0.0;
   /* the projection variant: blocks without Jacobian evaluate */
   o.project = project_sphere;
   b = NULL;
@@ -304,6 +320,28 @@ static void test_residual_values(void) {
     p->blocks[1].eval(xb, r, NULL, p->blocks[1].user);
     CHECK_NEAR(r[0], 0.0, 1e-15);
     CHECK_NEAR(r[2], 2.0 * 2.0 / sqrt(5.0), 1e-14);
+  }
+  wg_bend_free(b);
+  /* edge residuals: e * (|x_k - x_k+1|^2 - |p_k - p_k+1|^2) / L2, after the
+   * quad's block; edges of the 2 x 1 rectangle are 4, 1, 4, 1 */
+  memset(&o, 0, sizeof o);
+  o.fairness = -1;
+  o.edge_weight = 3.0;
+  b = NULL;
+  CHECK_STATUS(wg_bend_create(m, &h, 1, &o, &b, NULL), WG_OK);
+  if (b) {
+    const wg_lm_problem *p = wg_bend_problem(b);
+    double xb[12], r[4];
+    int i;
+    CHECK(p->num_blocks == 3);
+    CHECK(p->blocks[1].num_residuals == 4 && p->blocks[1].num_vars == 12);
+    for (i = 0; i < 12; i++) xb[i] = pos[i];
+    xb[3] = 3.0; /* v2 = (3,0,0): |v1v2|^2 = 9, |v2v3|^2 = 1 + 1 = 2 */
+    p->blocks[1].eval(xb, r, NULL, p->blocks[1].user);
+    CHECK_NEAR(r[0], 3.0 * (9.0 - 4.0) / 5.0, 1e-14);
+    CHECK_NEAR(r[1], 3.0 * (2.0 - 1.0) / 5.0, 1e-14);
+    CHECK_NEAR(r[2], 0.0, 1e-15);
+    CHECK_NEAR(r[3], 0.0, 1e-15);
   }
   wg_bend_free(b);
   /* fairness of a straight boundary-free strip: 3x3 grid, centre valence 4
@@ -937,7 +975,13 @@ static void test_gauss_curvature(void) {
     /* K = 1 kept to 1 % on average (a uniform 10 % scaling changes it by
      * 17 %, the fairness-only first round by about 11 %) */
     CHECKF(sol.mean_abs < 0.01, "mean |dK| %g", sol.mean_abs);
-    wgt_xfail(sol.max_abs <= 2.0 * est.max_abs, "gauss_within_estimator",
+    /* Fixed at a sampled smooth image, the whole boundary over-determines
+     * the discrete constraints (the image meets them only to O(h^2)): the
+     * misfit sits in the first rows inside, where |dK| does not shrink
+     * with h (with edge residuals too: 0.0076 at 17 x 17, 0.0066 at
+     * 33 x 33, estimator 0.0039 and 0.0010). test_gauss_bending has the
+     * well-posed smooth bending, with soft boundary handles. */
+    wgt_xfail(sol.max_abs <= 2.0 * est.max_abs, "gauss_fixed_boundary",
               "max |dK| %.3g, estimator error %.3g (mean %.3g vs %.3g)",
               sol.max_abs, est.max_abs, sol.mean_abs, est.mean_abs);
     CHECK(dk[0] == dk[0]);
@@ -956,6 +1000,163 @@ static void test_gauss_curvature(void) {
   wg_mesh_free(m);
 }
 
+
+/* The unit sphere's patch of test_gauss_curvature with its grid turned by
+ * *user radians about the x axis: at 0 the grid lines are the meridians
+ * and parallels of the zone's axis (every quad an isosceles trapezoid of
+ * the rotational structure), at pi/4 they cross them at 45 degrees. */
+static void surf_sphere_turned(double u, double v, void *user,
+                               double out[3]) {
+  double a = *(const double *)user, q[3];
+  surf_sphere(u, v, NULL, q);
+  out[0] = q[0];
+  out[1] = cos(a) * q[1] - sin(a) * q[2];
+  out[2] = sin(a) * q[1] + cos(a) * q[2];
+}
+
+/* The n x n patch turned by rot and, in y, its exact image under the zone
+ * isometry of test_gauss_curvature (latitude s = asin z, longitude u). */
+static wg_mesh *zone_patch(int n, double rot, double c, double *y) {
+  wg_grid_desc g;
+  wg_mesh *m = NULL;
+  int v;
+  memset(&g, 0, sizeof g);
+  g.nu = g.nv = n;
+  g.u0 = g.v0 = -0.5;
+  g.u1 = g.v1 = 0.5;
+  if (wg_mesh_grid(surf_sphere_turned, &rot, &g, &m, NULL) != WG_OK)
+    return NULL;
+  for (v = 0; v < n * n; v++) {
+    const double *p = m->positions + 3 * v;
+    double s = asin(p[2]), u = atan2(p[1], p[0]);
+    y[3 * v] = c * cos(s) * cos(u / c);
+    y[3 * v + 1] = c * cos(s) * sin(u / c);
+    y[3 * v + 2] = zone_z(c, s);
+  }
+  return m;
+}
+
+/* max |K - 1| at the interior vertices of m's connectivity at positions
+ * (the unit sphere's isometric images have K = 1: the estimator's error
+ * against the true value). */
+static double k_error(const wg_mesh *m, const double *positions,
+                      const wg_curvature_options *co) {
+  wg_mesh *mx = NULL;
+  wg_curvature *cv = NULL;
+  double worst = -1.0;
+  int v;
+  if (wg_mesh_copy(m, &mx, NULL) != WG_OK) return -1.0;
+  memcpy(mx->positions, positions, sizeof(double) * 3 * m->num_vertices);
+  if (wg_curvature_vertices(mx, co, &cv, NULL) == WG_OK)
+    for (v = 0, worst = 0.0; v < m->num_vertices; v++)
+      if (!wg_mesh_vertex_is_boundary(m, v) && fabs(cv->K[v] - 1.0) > worst)
+        worst = fabs(cv->K[v] - 1.0);
+  wg_curvature_free(cv);
+  wg_mesh_free(mx);
+  return worst;
+}
+
+/* One smooth bending: soft handles (weight 0.01) on the whole boundary at
+ * the exact image, fairness 0.1 relaxed over 4 rounds to 1e-4 (the
+ * homotopy start; ending at 0.01 leaves 4-6 x the estimator's error),
+ * edge residuals of weight edge. */
+typedef struct zone_run {
+  wg_gauss_change pair;  /* K' - K of the reference, both estimated */
+  double k_err;          /* max |K' - 1| */
+  double diag;           /* diag_rel_max */
+} zone_run;
+
+static int zone_solve(const wg_mesh *m, const double *y, double edge,
+                      const wg_curvature_options *co, zone_run *out) {
+  int nv = m->num_vertices, nh, *verts = (int *)calloc((size_t)nv, sizeof(int));
+  wg_handle *h;
+  wg_bend *b = NULL;
+  wg_bend_options o = tight_options(0.1);
+  wg_bend_report rep;
+  int ok = 0;
+  nh = boundary_vertices(m, verts);
+  h = handles_from(verts, nh, y, 0);
+  for (ok = 0; ok < nh; ok++) h[ok].weight = 0.01;
+  o.fairness_rounds = 4;
+  o.edge_weight = edge;
+  ok = wg_bend_create(m, h, nh, &o, &b, NULL) == WG_OK &&
+       wg_bend_solve(b, &rep, NULL) == WG_OK &&
+       wg_isometry_gauss_change(m, wg_bend_positions(b), co, 1, NULL,
+                                &out->pair, NULL) == WG_OK;
+  if (ok) {
+    out->k_err = k_error(m, wg_bend_positions(b), co);
+    out->diag = rep.error.diag_rel_max;
+  }
+  wg_bend_free(b);
+  free(h);
+  free(verts);
+  return ok;
+}
+
+/* K preserved within the estimator's error on a smooth bending: the
+ * sphere patch bent onto the zone surface (K = 1), the boundary handles
+ * soft, at 17 x 17 and 33 x 33. The estimator's error: on the exact image,
+ * both its difference from the reference's estimate (est, max and mean)
+ * and its distance from K = 1. */
+static void test_gauss_bending(void) {
+  const int sizes[2] = {17, 33};
+  const double turns[2] = {0.0, PI / 4};
+  wg_curvature_options co;
+  int t, r;
+  memset(&co, 0, sizeof co);
+  co.rings = 3;
+  for (t = 0; t < 2; t++)
+    for (r = 0; r < 2; r++) {
+      int n = sizes[t];
+      double *y = (double *)malloc(sizeof(double) * 3 * n * n), k_est;
+      wg_mesh *m = zone_patch(n, turns[r], 0.8, y);
+      wg_gauss_change est;
+      zone_run e, j;
+      CHECK(m != NULL);
+      if (!m) {
+        free(y);
+        continue;
+      }
+      CHECK_STATUS(wg_isometry_gauss_change(m, y, &co, 1, NULL, &est, NULL),
+                   WG_OK);
+      k_est = k_error(m, y, &co);
+      CHECK(zone_solve(m, y, 1.0, &co, &e));
+      printf("measured: zone %dx%d turned %.2f: edges 1: pair max %.3g "
+             "(est %.3g), |K-1| %.3g (est %.3g), diag %.2g\n",
+             n, n, turns[r], e.pair.max_abs, est.max_abs, e.k_err, k_est,
+             e.diag);
+      /* against K = 1: as close as the estimator comes on the exact
+       * image (measured 1.00-1.52 x) */
+      CHECKF(e.k_err <= 2.0 * k_est, "%dx%d turned %g: |K-1| %g, est %g", n,
+             n, turns[r], e.k_err, k_est);
+      if (r == 0) {
+        /* aligned grid: each estimate within twice the two exact
+         * samplings' difference (1.04 x, 1.07 x) */
+        CHECKF(e.pair.max_abs <= 2.0 * est.max_abs,
+               "%dx%d: max |dK| %g, estimator %g", n, n, e.pair.max_abs,
+               est.max_abs);
+        CHECKF(e.diag < 1e-6, "diag %g", e.diag);
+      } else {
+        /* turned grid: worst at the corners' inner neighbours (8.8 x,
+         * 12.5 x est, docs/isometry.md); the mean within it */
+        CHECKF(e.pair.mean_abs <= 2.5 * est.mean_abs,
+               "%dx%d turned: mean |dK| %g, estimator %g", n, n,
+               e.pair.mean_abs, est.mean_abs);
+      }
+      if (n == 33) {
+        /* Jiang's constraints alone (no edges) on the same bending: the
+         * half-lattice modes take K off (|K-1| measured 5.1 x and 9.0 x
+         * that with edges) */
+        CHECK(zone_solve(m, y, 0.0, &co, &j));
+        printf("measured: zone %dx%d turned %.2f: no edges: pair max %.3g, "
+               "|K-1| %.3g\n", n, n, turns[r], j.pair.max_abs, j.k_err);
+        CHECKF(j.k_err > 3.0 * e.k_err, "no edges %g, edges %g", j.k_err,
+               e.k_err);
+      }
+      wg_mesh_free(m);
+      free(y);
+    }
+}
 
 /* Fold of a flat 9 x 5 grid along its grid lines by the angle a per
  * column: an exact discrete isometry for every a. */
@@ -1107,7 +1308,8 @@ static double grid_fairness(const double *x, int n) {
 /* A sphere patch (n x n) pinned by three fixed vertices at its centre,
  * soft handles on its corners where they are; solved (fairness 0.1 then
  * 0.01), then corner n*n-1 moved by `move` along its normal. */
-static wg_bend *corner_drag(int n, int mode, double move, wg_error *e) {
+static wg_bend *corner_drag(int n, int mode, double move, double edge,
+                            wg_error *e) {
   wg_mesh *m = grid(surf_sphere, n, n, -0.5, 0.5, -0.5, 0.5, 0, 0);
   wg_handle h[7];
   wg_bend *b = NULL;
@@ -1130,6 +1332,7 @@ static wg_bend *corner_drag(int n, int mode, double move, wg_error *e) {
   }
   o.fairness_rounds = 2;
   o.resolve_mode = mode;
+  o.edge_weight = edge;
   if (wg_bend_create(m, h, 7, &o, &b, e) == WG_OK &&
       wg_bend_solve(b, &rep, e) == WG_OK) {
     for (k = 0; k < 3; k++) /* the unit sphere: the normal is p */
@@ -1146,8 +1349,8 @@ static wg_bend *corner_drag(int n, int mode, double move, wg_error *e) {
 static void test_frozen_isometric(void) {
   int n = 17, k, v;
   double move = 0.1 / (n - 1); /* a tenth of an edge */
-  wg_bend *ba = corner_drag(n, WG_BEND_RESOLVE_ISOMETRIC, move, NULL);
-  wg_bend *be = corner_drag(n, WG_BEND_RESOLVE_ENERGY, move, NULL);
+  wg_bend *ba = corner_drag(n, WG_BEND_RESOLVE_ISOMETRIC, move, 0.0, NULL);
+  wg_bend *be = corner_drag(n, WG_BEND_RESOLVE_ENERGY, move, 0.0, NULL);
   wg_bend_report ra, re;
   wg_bend_options o = tight_options(0.1);
   wg_mesh *m = grid(surf_sphere, 5, 5, -0.5, 0.5, -0.5, 0.5, 0, 0);
@@ -1184,6 +1387,24 @@ static void test_frozen_isometric(void) {
     CHECKF(fabs(sqrt(corner) - (1.0 + move)) < 1e-9, "corner at radius %.12g",
            sqrt(corner));
     CHECK(fabs(ra.fairness - 0.01) < 1e-15); /* the problem keeps its weight */
+  }
+  wg_bend_free(ba);
+  wg_bend_free(be);
+  /* with edge residuals in the energy: the projection (which leaves them
+   * out) still reaches an isometry, the energy mode does not */
+  ba = corner_drag(n, WG_BEND_RESOLVE_ISOMETRIC, move, 1.0, NULL);
+  be = corner_drag(n, WG_BEND_RESOLVE_ENERGY, move, 1.0, NULL);
+  CHECK(ba != NULL && be != NULL);
+  if (ba && be) {
+    CHECK_STATUS(wg_bend_resolve_frozen(ba, 200, &ra, NULL), WG_OK);
+    CHECK_STATUS(wg_bend_resolve_frozen(be, 200, &re, NULL), WG_OK);
+    CHECKF(ra.rounds == 2 && ra.error.diag_rel_max < 1e-9 &&
+               ra.error.angle_max_deg < 1e-7,
+           "isometric with edges: rounds %d diag %g angle %g deg",
+           ra.rounds, ra.error.diag_rel_max, ra.error.angle_max_deg);
+    printf("measured: corner drag with edges: isometric diag %.3g (%d steps), energy diag %.3g\n", ra.error.diag_rel_max, ra.iterations, re.error.diag_rel_max);
+    CHECKF(re.error.diag_rel_max > 1e-7, "energy mode with edges: diag %g",
+           re.error.diag_rel_max);
   }
   wg_bend_free(ba);
   wg_bend_free(be);
@@ -1230,7 +1451,7 @@ static void test_gauss_drag(void) {
   co.rings = 3;
   if (!m) return;
   for (mode = 0; mode < 2; mode++) {
-    wg_bend *b = corner_drag(n, mode, 0.0, NULL);
+    wg_bend *b = corner_drag(n, mode, 0.0, 0.0, NULL);
     CHECK(b != NULL);
     if (!b) continue;
     drag_two_corners(b, m, n, 5, &r[mode]);
@@ -1399,6 +1620,14 @@ static void test_errors(void) {
   o.fairness_rounds = -2;
   CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   o.fairness_rounds = 0;
+  o.edge_weight = -0.5;
+  CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
+  o.edge_weight = strtod("inf", NULL);
+  CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
+  o.edge_weight = strtod("nan", NULL);
+  CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
+  CHECK(b == NULL);
+  o.edge_weight = 0.0;
   o.allocator.alloc = wgt_count_alloc;
   CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   memset(&o.allocator, 0, sizeof o.allocator);
@@ -1434,6 +1663,7 @@ static void test_alloc_failure(void) {
     memset(&o, 0, sizeof o);
     o.closeness = 0.1;
     o.fairness_rounds = 2;
+    o.edge_weight = 0.5; /* the edge blocks too, in both stages */
     o.allocator = wgt_counting_allocator(&c, k);
     st = wg_bend_create(m, h, 2, &o, &b, NULL);
     if (st == WG_OK) st = wg_bend_solve(b, &rep, NULL);
@@ -1483,6 +1713,7 @@ int main(void) {
   test_mixed_faces();
   test_interactive();
   test_gauss_curvature();
+  test_gauss_bending();
   test_lm_checker();
   test_frozen();
   test_frozen_isometric();
