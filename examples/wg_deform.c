@@ -1,11 +1,12 @@
-/* wg deform MESH --handles FILE [--fairness W] [--rounds N] [--fixed]
- *           -o OUT.obj [--json]
+/* wg deform MESH --handles FILE [--fairness W] [--rounds N] [--edges E]
+ *           [--weight H] [--fixed] -o OUT.obj [--json]
  * Isometric bending by handles (section isometry, docs/isometry.md). */
 
 static void wgc_deform_help(FILE *f) {
   fprintf(f,
           "usage: wg deform MESH --handles FILE [--fairness W] [--rounds N] "
-          "[--fixed] -o OUT.obj [--json]\n"
+          "[--edges E]\n"
+          "                 [--weight H] [--fixed] -o OUT.obj [--json]\n"
           "  MESH        OBJ or OFF reference mesh (quads; other faces keep "
           "their pairwise distances)\n"
           "  --handles   one handle per line: 'i x y z' (0-based vertex "
@@ -15,6 +16,13 @@ static void wgc_deform_help(FILE *f) {
           "them off\n"
           "  --rounds    solve N times, dividing the fairness weight by 10 "
           "after each (default 2: W, W/10)\n"
+          "  --edges     weight of the quads' edge-length residuals "
+          "(default 0: Jiang's constraints\n"
+          "              alone); 1 with --rounds 4 keeps K of a smooth "
+          "bending (docs/isometry.md)\n"
+          "  --weight    weight of the soft handles (default 1); small "
+          "(0.01) lets a boundary\n"
+          "              full of handles settle on the nearest isometry\n"
           "  --fixed     hold the handle vertices at their targets exactly "
           "(default: soft, weight 1)\n"
           "  -o          the bent mesh (OBJ)\n"
@@ -74,7 +82,7 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
 
 static int wg_cmd_deform(int argc, char **argv) {
   const char *mesh_path = NULL, *handle_path = NULL, *out = NULL;
-  double fairness = WG_BEND_DEFAULT_FAIRNESS;
+  double fairness = WG_BEND_DEFAULT_FAIRNESS, edges = 0.0, weight = 1.0;
   int rounds = 2, fixed = 0, json = 0, i, rc = 0;
   wg_mesh *m = NULL;
   wg_handle_set *hs = NULL;
@@ -92,6 +100,13 @@ static int wg_cmd_deform(int argc, char **argv) {
       json = 1;
     } else if (strcmp(a, "--fixed") == 0) {
       fixed = 1;
+    } else if (strcmp(a, "--edges") == 0 || strcmp(a, "--weight") == 0) {
+      double *dst = a[2] == 'e' ? &edges : &weight;
+      if (i + 1 >= argc) return wgc_usage("deform", "%s needs a value", a);
+      if (!wgc_parse_double(argv[++i], dst) || *dst < 0.0 ||
+          (dst == &weight && !(*dst > 0.0)))
+        return wgc_usage("deform", "%s needs a number %s 0, not '%s'", a,
+                         dst == &weight ? ">" : ">=", argv[i]);
     } else if (strcmp(a, "--handles") == 0 || strcmp(a, "-o") == 0 ||
                strcmp(a, "--fairness") == 0 || strcmp(a, "--rounds") == 0) {
       if (i + 1 >= argc) return wgc_usage("deform", "%s needs a value", a);
@@ -122,10 +137,14 @@ static int wg_cmd_deform(int argc, char **argv) {
   if (st != WG_OK) return wgc_fail("deform", st, &e);
   st = wg_handles_read_file(handle_path, m->num_vertices, NULL, &hs, &e);
   if (st == WG_OK) {
-    for (i = 0; i < hs->count; i++) hs->handles[i].fixed = fixed;
+    for (i = 0; i < hs->count; i++) {
+      hs->handles[i].fixed = fixed;
+      hs->handles[i].weight = weight;
+    }
     memset(&o, 0, sizeof o);
     o.fairness = fairness > 0.0 ? fairness : -1.0;
     o.fairness_rounds = rounds;
+    o.edge_weight = edges;
     st = wg_bend_create(m, hs->handles, hs->count, &o, &b, &e);
   }
   if (st == WG_OK) st = wg_bend_solve(b, &r, &e);

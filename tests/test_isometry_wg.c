@@ -90,6 +90,19 @@ int main(void) {
     CHECK(fabs(r->positions[146] - m->positions[146]) > 0.005);
     wg_mesh_free(r);
   }
+  {
+    /* edge residuals and soft-handle weight reach the solve: edges keep
+     * their lengths better than with Jiang's constraints alone */
+    double edge0 = json_num(out_buf, "edge_rel_max"), edge1;
+    rc = run_wg("deform build/test_isometry_wg.obj --handles "
+                "build/test_isometry_wg.h -o build/test_isometry_wg_out.obj "
+                "--edges 1 --rounds 4 --weight 0.5 --json");
+    edge1 = json_num(out_buf, "edge_rel_max");
+    CHECKF(rc == 0 && edge1 >= 0.0 && edge1 < 0.5 * edge0,
+           "exit %d, edge_rel_max %g with edges, %g without", rc, edge1,
+           edge0);
+    CHECK(json_num(out_buf, "rounds") == 4);
+  }
   rc = run_wg("deform build/test_isometry_wg.obj --handles "
               "build/test_isometry_wg.h -o build/test_isometry_wg_out.obj "
               "--fairness 0.05 --rounds 1");
@@ -124,6 +137,14 @@ int main(void) {
                "--fairness -1") == 2);
   CHECK(run_wg("deform build/test_isometry_wg.obj --handles h.txt -o x.obj "
                "--bogus") == 2 && count_lines(err_buf) == 1);
+  CHECK(run_wg("deform build/test_isometry_wg.obj --handles h.txt -o x.obj "
+               "--edges -1") == 2 && strstr(err_buf, "--edges"));
+  CHECK(run_wg("deform build/test_isometry_wg.obj --handles h.txt -o x.obj "
+               "--edges nan") == 2);
+  CHECK(run_wg("deform build/test_isometry_wg.obj --handles h.txt -o x.obj "
+               "--weight 0") == 2 && strstr(err_buf, "--weight"));
+  CHECK(run_wg("deform build/test_isometry_wg.obj --handles h.txt -o x.obj "
+               "--weight") == 2);
   CHECK(run_wg("deform --help") == 0 && strstr(out_buf, "usage: wg deform"));
   remove("build/test_isometry_wg.obj");
   remove("build/test_isometry_wg_out.obj");
