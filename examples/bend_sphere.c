@@ -8,7 +8,10 @@
  * of radius R is isometric to rho = c R cos(s/R),
  * z = int_0^s sqrt(1 - c^2 sin^2(t/R)) dt, longitude u / c (spindles for
  * c < 1, bulges for c > 1); the solver only sees the handles (the whole
- * boundary, or 8 boundary points) and finds the interior itself.
+ * boundary, or 8 boundary points) and finds the interior itself. The last
+ * shape adds the edge residuals (wg_bend_options.edge_weight) with soft
+ * boundary handles: the smooth bending with K kept to the estimator's
+ * error (docs/isometry.md).
  *
  * usage: bend_sphere [OUTDIR]   (default out/) writes OUTDIR/sphere_*.obj
  * and prints each shape's isometry errors and the change of Gaussian
@@ -35,7 +38,8 @@
 typedef struct shape {
   const char *name;
   double c;  /* member of the isometric family */
-  int few;   /* 1: only 8 boundary handles (soft), 0: whole boundary */
+  int mode;  /* 0: whole boundary fixed; 1: 8 soft boundary handles;
+                2: whole boundary soft (weight 0.01), edge residuals */
 } shape;
 
 /* z of the family member c at arc length s (Simpson's rule). */
@@ -75,26 +79,36 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
       int side = i == 0 || j == 0 || i == N - 1 || j == N - 1;
       int key = (i == 0 || i == N - 1 || i == N / 2) &&
                 (j == 0 || j == N - 1 || j == N / 2) && !(i == N / 2 && j == N / 2);
-      if (!(s->few ? key : side)) continue;
+      if (!(s->mode == 1 ? key : side)) continue;
       h[nh].vertex = j * N + i;
       image(s->c, i, j, h[nh].target);
-      h[nh].fixed = !s->few;
+      h[nh].fixed = s->mode == 0;
+      h[nh].weight = s->mode == 2 ? 0.01 : 0.0;
       nh++;
     }
   memset(&o, 0, sizeof o);
   o.fairness = 0.1;
   o.fairness_rounds = 2; /* 0.1, then 0.01: weaker fairness lets the
                             checkerboard modes of the quad constraints in */
-  /* the fair solve, then its projection onto the isometry constraints
-     (exact when the handles allow an isometry; otherwise the fair state
-     is kept, rp.rounds 1) */
+  if (s->mode == 2) {    /* unless edges tie the half-lattices: then the
+                            fairness is only the homotopy, to 1e-4 */
+    o.edge_weight = 1.0;
+    o.fairness_rounds = 4;
+  }
+  /* the fair solve, then (no edges) its projection onto the isometry
+     constraints (exact when the handles allow an isometry; otherwise the
+     fair state is kept, rp.rounds 1) */
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK ||
       wg_bend_solve(b, &r, &e) != WG_OK ||
-      wg_bend_resolve_frozen(b, 100, &rp, &e) != WG_OK ||
+      (s->mode != 2 && wg_bend_resolve_frozen(b, 100, &rp, &e) != WG_OK) ||
       wg_mesh_copy(m, &out, &e) != WG_OK) {
     fprintf(stderr, "bend_sphere: %s: %s\n", s->name, e.what);
     wg_bend_free(b);
     return 1;
+  }
+  if (s->mode == 2) {
+    rp = r;
+    rp.seconds = 0.0;
   }
   memcpy(out->positions, wg_bend_positions(b), sizeof(double) * 3 * N * N);
   memset(&co, 0, sizeof co);
@@ -109,7 +123,7 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
     wg_bend_free(b);
     return 1;
   }
-  printf("%-12s %2d handles %4d it  diag max %.1e (fair %.1e%s)  angle max "
+  printf("%-13s %2d handles %4d it  diag max %.1e (fair %.1e%s)  angle max "
          "%.1e deg  edge max %.1e  |dK|/K mean %.1e max %.1e  %.2f s -> %s\n",
          s->name, nh, r.iterations, rp.error.diag_rel_max,
          r.error.diag_rel_max, rp.rounds == 2 ? ", projected" : "",
@@ -120,6 +134,22 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
   return 0;
 }
 
+/* The estimator's own |dK|: the exact image of family member c against
+ * the reference (the yardstick for the shapes' K change). */
+static void print_estimator(const wg_mesh *m, double c) {
+  static double y[3 * N * N];
+  wg_curvature_options co;
+  wg_gauss_change gc;
+  int i, j;
+  for (j = 0; j < N; j++)
+    for (i = 0; i < N; i++) image(c, i, j, y + 3 * (j * N + i));
+  memset(&co, 0, sizeof co);
+  co.rings = 3;
+  if (wg_isometry_gauss_change(m, y, &co, 1, NULL, &gc, NULL) == WG_OK)
+    printf("the estimator on the exact image (c = %.2f): |dK|/K mean %.1e "
+           "max %.1e\n", c, gc.mean_abs * R * R, gc.max_abs * R * R);
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "out";
   static const shape shapes[] = {
@@ -127,6 +157,7 @@ int main(int argc, char **argv) {
       {"slim", 0.9, 0},
       {"bulge", 1.15, 0},
       {"spindle8", 0.75, 1},
+      {"spindle_edges", 0.75, 2},
   };
   wg_surface_params sp;
   wg_grid_desc g;
@@ -156,6 +187,7 @@ int main(int argc, char **argv) {
          "handles:\n", R, N, N);
   for (k = 0; k < (int)(sizeof shapes / sizeof shapes[0]); k++)
     rc |= bend(m, &shapes[k], dir);
+  print_estimator(m, 0.75);
   wg_mesh_free(m);
   return rc;
 }
