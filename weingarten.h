@@ -1114,7 +1114,9 @@ WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
  * (WG_LM_STOP_GRADIENT). Stage 0 of the isometric mode also stops on a
  * step below 1e-5 length scales, on a relative cost decrease below 1e-6,
  * and on a step that raises the cost after one was accepted or after a
- * step below 1e-3 length scales (its state need not be converged).
+ * step below 1e-3 length scales, and along a drag (the predictor moved
+ * the state) after the last re-solve was projected it takes at most 2
+ * steps (its state need not be converged: the next call goes on).
  * Stage 1 gives up when it stalls far from zero residual; when it has not
  * converged (no isometry near the fair state) the positions are the fair
  * state, finished with the energy's exact gradient. report: rounds 2 when
@@ -10005,8 +10007,9 @@ WG__PRIV void wg__bend_frozen_scale(wg_bend *b, double t) {
  * start from x + a d0 with a = <m, m0>/<m0, m0> (in [-2, 2]): the linear
  * extrapolation of the solution along the drag (a secant predictor of
  * continuation methods, Allgower & Georg, "Introduction to Numerical
- * Continuation Methods", SIAM 2003, ch. 2). Records m for the next call. */
-WG__PRIV void wg__bend_predict(wg_bend *b) {
+ * Continuation Methods", SIAM 2003, ch. 2). Records m for the next call.
+ * Returns 1 when it moved the state (a drag is under way). */
+WG__PRIV int wg__bend_predict(wg_bend *b) {
   wg__bend_frozen *f = b->frozen;
   int i, nt = 3 * b->num_handles, moved = 0;
   double mm0 = 0.0, m0m0 = 0.0, a = 0.0;
@@ -10030,6 +10033,7 @@ WG__PRIV void wg__bend_predict(wg_bend *b) {
   for (i = 0; i < nt; i++) f->tlast[i] = b->handles[i / 3].target[i % 3];
   f->have_targets = 1;
   f->have_drag = moved ? -1 : f->have_drag; /* -1: record at the end */
+  return a != 0.0;
 }
 
 /* After a re-solve that followed a handle move: its displacement. */
@@ -10046,6 +10050,13 @@ WG__PRIV void wg__bend_record_drag(wg_bend *b) {
  * a stage that keeps needing fresh matrices, the projection onto
  * constraints that the handles do not allow, say, stops instead). */
 #define WG__BEND_MAX_REFACTORS 3
+/* Along a drag whose last re-solve was projected, stage 0 of the
+ * isometric mode takes at most this many steps per call: its fair state need not be converged (the projection
+ * makes the result isometric, and the next call goes on from it), and
+ * each step is a tenth of a frame (measured: 2 steps cut the drag's mean
+ * re-solve from 26-30 ms to 19-22 ms, edges within 10 % of the converged
+ * fair state's at the far end, docs/isometry.md). */
+#define WG__BEND_DRAG_STAGE0_STEPS 2
 
 /* One stage's chord iterations from b->x. */
 typedef struct wg__bend_chord_run {
@@ -10264,7 +10275,9 @@ WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
   memset(&c, 0, sizeof c);
   c.max_it = max_it;
   if (two && f->have_fair) memcpy(b->x, f->xfair, nx);
-  wg__bend_predict(b);
+  if (wg__bend_predict(b) && two && f->have_proj &&
+      max_it > WG__BEND_DRAG_STAGE0_STEPS)
+    c.max_it = WG__BEND_DRAG_STAGE0_STEPS; /* not after a fallback */
   c.measure = !two && b->resolve_tol > 0.0;
   c.step_stop = two ? 1e-5 * b->length_scale : 0.0;
   c.lazy = two;
@@ -10275,6 +10288,7 @@ WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
     wg__bend_proj_start(b);
     f->have_fair = 1;
     c.stage = 1;
+    c.max_it = max_it;
     c.measure = b->resolve_tol > 0.0;
     c.step_stop = 0.0;
     st = wg__bend_chord(b, &c, err);
