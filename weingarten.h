@@ -1014,8 +1014,9 @@ typedef struct wg_bend_options {
                              state itself (its isometry errors floor at
                              the fairness bias, about 1e-5 at 0.01) */
   double anchor_weight;   /* the projection's damping: weight of the
-                             second differences of its step (divided by
-                             the length scale); 0 -> 1e-4 */
+                             differences of its step along the face sides
+                             (divided by the length scale; its Laplacian);
+                             0 -> 1e-4 */
   double edge_weight;     /* weight e of the edge residuals, four per
                              quad: e*(|x_i - x_j|^2 - |p_i - p_j|^2)/L2
                              for its edges ij (an interior edge is in two
@@ -1093,9 +1094,9 @@ WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
  *      previous re-solve kept;
  *   1. (options.resolve_mode WG_BEND_RESOLVE_ISOMETRIC, the default, and
  *      fairness on) the fair state is projected onto the isometry
- *      constraints: quad/face and handle residuals only (no edge
- *      residuals), the fairness weighing the step (anchor_weight); the
- *      result, the positions,
+ *      constraints: quad/face and handle residuals only (no fairness or
+ *      edge residuals), the step damped by its differences along the face
+ *      sides (anchor_weight); the result, the positions,
  *      is an isometry to rounding when the handles allow one, and the
  *      next re-solve starts again from the fair state, so the projection
  *      never accumulates along a drag.
@@ -9500,8 +9501,21 @@ typedef struct wg__bend_stage {
   int valid, steps; /* factor usable; chord steps since it was made */
 } wg__bend_stage;
 
+/* A stage's normal matrix: the triplets of its lower triangle, made once
+ * (its blocks' entries in block order, then stage 1's damping entries,
+ * then the diagonal), their compressed matrix and each triplet's entry
+ * in it. Stage 0 has every block; stage 1 leaves out the fairness and
+ * edge blocks, so its pattern is the faces' (no second neighbours along
+ * the grid lines): half the factor and a third of the flops at 65 x 65. */
+typedef struct wg__bend_normal {
+  int ntrip;
+  int *row, *col, *slot;
+  double *val;
+  wg_sparse *A;
+} wg__bend_normal;
+
 typedef struct wg__bend_frozen {
-  int nfree, ntrip, max_vars, max_res;
+  int nfree, max_vars, max_res;
   int have_targets, have_drag; /* tlast set; dprev/tmove from a re-solve */
   int have_fair;          /* xfair: the last re-solve's stage-0 state */
   int have_proj;          /* xproj: its accepted projection */
@@ -9513,10 +9527,7 @@ typedef struct wg__bend_frozen {
   double *xfair, *xproj;  /* num_vars: the last re-solve's fair state and
                              its projection (the positions it returned) */
   int *fmap;              /* per variable: free index or -1 */
-  int *trow, *tcol;       /* triplets of the lower triangle of J^T J */
-  double *tval;
-  wg_sparse *A;           /* their compressed matrix, made once */
-  int *tslot;             /* per triplet: its entry in A->values */
+  wg__bend_normal nm[2];  /* per stage: its normal matrix */
   double *g, *dx, *xold;  /* nfree, nfree, num_vars */
   double *xb, *rb, *jb;   /* one block's gather, residuals, Jacobian */
   double *jfix[2];        /* two stages: per stage, every block's Jacobian
@@ -9531,15 +9542,18 @@ typedef struct wg__bend_frozen {
 WG__PRIV void wg__bend_frozen_free(wg_bend *b) {
   wg__bend_frozen *f = b->frozen;
   const wg_allocator *a = &b->allocator;
+  int k;
   if (!f) return;
   wg_cholesky_free(f->stage[0].chol);
   wg_cholesky_free(f->stage[1].chol);
-  wg_sparse_free(f->A);
-  wg__free(a, f->tslot);
+  for (k = 0; k < 2; k++) {
+    wg_sparse_free(f->nm[k].A);
+    wg__free(a, f->nm[k].row);
+    wg__free(a, f->nm[k].col);
+    wg__free(a, f->nm[k].slot);
+    wg__free(a, f->nm[k].val);
+  }
   wg__free(a, f->fmap);
-  wg__free(a, f->trow);
-  wg__free(a, f->tcol);
-  wg__free(a, f->tval);
   wg__free(a, f->g);
   wg__free(a, f->dx);
   wg__free(a, f->xold);
@@ -9578,8 +9592,8 @@ WG__PRIV void wg__bend_frozen_fix(wg_bend *b, int v, const double *p) {
     memcpy(b->frozen->xfair + 3 * v, p, 3 * sizeof(double));
 }
 
-/* Does the re-solve run stage 1? (Without fairness blocks both stages
- * minimise the same cost.) */
+/* Does the re-solve run stage 1? (Without fairness the fair state is
+ * the constraints' own least-squares point.) */
 WG__PRIV int wg__bend_two_stages(const wg_bend *b) {
   return b->resolve_mode == WG_BEND_RESOLVE_ISOMETRIC && b->has_fairness;
 }
@@ -9592,14 +9606,24 @@ WG__PRIV int wg__bend_block_free(const wg__bend_frozen *f, const wg_lm_block *bl
 }
 
 /* Allocate the frozen state's arrays (sizes counted by the caller). */
-WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
+WG__PRIV int wg__bend_normal_alloc(const wg_allocator *a, wg__bend_normal *n,
+                                   size_t ntrip) {
+  n->row = WG__ALLOC(a, int, ntrip);
+  n->col = WG__ALLOC(a, int, ntrip);
+  n->slot = WG__ALLOC(a, int, ntrip);
+  n->val = WG__CALLOC(a, double, ntrip);
+  return n->row && n->col && n->slot && n->val;
+}
+
+WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, const size_t *ntrip,
+                                   size_t njac) {
   wg__bend_frozen *f = b->frozen;
   const wg_allocator *a = &b->allocator;
   size_t nv = (size_t)b->problem.num_vars, nt = 3 * (size_t)b->num_handles + 1;
-  f->trow = WG__ALLOC(a, int, ntrip);
-  f->tcol = WG__ALLOC(a, int, ntrip);
-  f->tval = WG__CALLOC(a, double, ntrip);
-  f->tslot = WG__ALLOC(a, int, ntrip);
+  int two = wg__bend_two_stages(b);
+  if (!wg__bend_normal_alloc(a, &f->nm[0], ntrip[0]) ||
+      (two && !wg__bend_normal_alloc(a, &f->nm[1], ntrip[1])))
+    return 0;
   f->g = WG__ALLOC(a, double, f->nfree);
   f->dx = WG__ALLOC(a, double, f->nfree > f->max_res ? f->nfree : f->max_res);
   f->xold = WG__ALLOC(a, double, nv);
@@ -9618,21 +9642,98 @@ WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, size_t ntrip, size_t njac) {
     f->xfair = WG__ALLOC(a, double, nv);
     f->xproj = WG__ALLOC(a, double, nv);
   }
-  return f->trow && f->tcol && f->tval && f->tslot && f->g && f->dx &&
-         f->xold && f->xb && f->rb && f->jb && f->tlast && f->tmove &&
+  return f->g && f->dx && f->xold && f->xb && f->rb && f->jb && f->tlast && f->tmove &&
          f->dprev && f->xstart && f->aa &&
          (!wg__bend_two_stages(b) ||
           (f->jfix[0] && f->jfix[1] && f->xfair && f->xproj));
 }
 
-/* Allocate the frozen state and the triplet pattern (lower triangle of
- * J^T J over the free variables, plus the diagonal for the damping). */
+/* Does block bl count in stage `stage`? Stage 1 (the projection) leaves
+ * out the fairness and edge blocks: only the constraints and handles. */
+WG__PRIV int wg__bend_in_stage(const wg_lm_block *bl, int stage) {
+  return !stage ||
+         (bl->eval != wg__bend_eval_fair && bl->eval != wg__bend_eval_edges);
+}
+
+/* Stage 1's damping: the Laplacian of the step, w^2 |dx_u - dx_v|^2 over
+ * every face side uv (interior edges twice): per coordinate the entries
+ * (u,u), (v,v) and (u,v) of the free ones, which lie in the faces'
+ * pattern. A Levenberg-Marquardt damping D^T D other than the identity
+ * (Marquardt 1963, More 1978): it holds back the rough modes the quad
+ * constraints barely see (a checkerboard offset changes every edge) and
+ * keeps the pattern sparse. layout: write rows/columns from t; else
+ * write the values w2, -w2. Returns t past the entries. */
+WG__PRIV size_t wg__bend_damping(const wg_bend *b, wg__bend_normal *n,
+                                 int layout, size_t t, double w2) {
+  const wg_mesh *m = &b->view;
+  const int *fm = b->frozen->fmap;
+  int f, k, c;
+  for (f = 0; f < m->num_faces; f++) {
+    int o = m->face_offsets[f], nc = m->face_offsets[f + 1] - o;
+    for (k = 0; k < nc; k++) {
+      int u = m->face_vertices[o + k], v = m->face_vertices[o + (k + 1) % nc];
+      for (c = 0; c < 3; c++) {
+        int cu = fm[3 * u + c], cv = fm[3 * v + c], d[3], nd = 0, e;
+        if (cu >= 0) d[nd++] = cu;
+        if (cv >= 0) d[nd++] = cv;
+        for (e = 0; e < nd + (nd == 2); e++, t++) {
+          if (!layout) {
+            n->val[t] = e < nd ? w2 : -w2;
+          } else if (e < nd) {
+            n->row[t] = n->col[t] = d[e];
+          } else {
+            n->row[t] = cu > cv ? cu : cv;
+            n->col[t] = cu > cv ? cv : cu;
+          }
+        }
+      }
+    }
+  }
+  return t;
+}
+
+/* Lay out stage `stage`'s triplets: its blocks' lower-triangle J^T J
+ * entries over the free variables, stage 1's damping, the diagonal.
+ * With n NULL only counts them. */
+WG__PRIV size_t wg__bend_normal_layout(const wg_bend *b, int stage,
+                                       wg__bend_normal *n) {
+  const wg__bend_frozen *f = b->frozen;
+  const wg_lm_problem *p = &b->problem;
+  size_t t = 0;
+  int k, i, j;
+  for (k = 0; k < p->num_blocks; k++) {
+    const wg_lm_block *bl = &p->blocks[k];
+    if (!wg__bend_in_stage(bl, stage)) continue;
+    for (i = 0; i < bl->num_vars; i++)
+      for (j = 0; j < bl->num_vars; j++) {
+        int ci = f->fmap[bl->vars[i]], cj = f->fmap[bl->vars[j]];
+        if (ci < 0 || cj < 0 || ci < cj || (ci == cj && i < j)) continue;
+        if (ci == cj && i != j) continue;
+        if (n) {
+          n->row[t] = ci;
+          n->col[t] = cj;
+        }
+        t++;
+      }
+  }
+  if (stage) {
+    if (n)
+      t = wg__bend_damping(b, n, 1, t, 0.0);
+    else /* a bound: 3 entries per coordinate of each face side */
+      t += 9 * (size_t)b->view.face_offsets[b->view.num_faces];
+  }
+  for (i = 0; i < f->nfree; i++, t++)
+    if (n) n->row[t] = n->col[t] = i;
+  return t;
+}
+
+/* Allocate the frozen state and the stages' triplet patterns. */
 WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
   const wg_allocator *a = &b->allocator;
   const wg_lm_problem *p = &b->problem;
   wg__bend_frozen *f = WG__CALLOC(a, wg__bend_frozen, 1);
-  size_t ntrip = 0, njac = 0;
-  int k, i, j, t = 0;
+  size_t ntrip[2], njac = 0;
+  int k, i, two = wg__bend_two_stages(b);
   if (!f) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   b->frozen = f;
   f->fmap = WG__ALLOC(a, int, p->num_vars);
@@ -9641,31 +9742,18 @@ WG__PRIV wg_status wg__bend_frozen_setup(wg_bend *b, wg_error *err) {
     f->fmap[i] = p->fixed[i] ? -1 : f->nfree++;
   for (k = 0; k < p->num_blocks; k++) {
     const wg_lm_block *bl = &p->blocks[k];
-    size_t nf = (size_t)wg__bend_block_free(f, bl);
-    ntrip += nf * (nf + 1) / 2;
     njac += (size_t)bl->num_vars * (size_t)bl->num_residuals;
     if (bl->num_vars > f->max_vars) f->max_vars = bl->num_vars;
     if (bl->num_residuals > f->max_res) f->max_res = bl->num_residuals;
   }
-  ntrip += (size_t)f->nfree;
-  if (ntrip > 2147483647u)
+  ntrip[0] = wg__bend_normal_layout(b, 0, NULL);
+  ntrip[1] = two ? wg__bend_normal_layout(b, 1, NULL) : 0;
+  if (ntrip[0] > 2147483647u || ntrip[1] > 2147483647u)
     return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1, "problem too large");
   if (!wg__bend_frozen_alloc(b, ntrip, njac))
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
-  for (k = 0; k < p->num_blocks; k++) {
-    const wg_lm_block *bl = &p->blocks[k];
-    for (i = 0; i < bl->num_vars; i++)
-      for (j = 0; j < bl->num_vars; j++) {
-        int ci = f->fmap[bl->vars[i]], cj = f->fmap[bl->vars[j]];
-        if (ci < 0 || cj < 0 || ci < cj || (ci == cj && i < j)) continue;
-        if (ci == cj && i != j) continue;
-        f->trow[t] = ci;
-        f->tcol[t] = cj;
-        t++;
-      }
-  }
-  for (i = 0; i < f->nfree; i++, t++) f->trow[t] = f->tcol[t] = i;
-  f->ntrip = t; /* repeated variables in a block give fewer */
+  for (k = 0; k < 1 + two; k++) /* repeated variables give fewer */
+    f->nm[k].ntrip = (int)wg__bend_normal_layout(b, k, &f->nm[k]);
   return WG_OK;
 }
 
@@ -9696,7 +9784,8 @@ WG__PRIV wg_status wg__bend_frozen_block(wg_bend *b, const wg_lm_block *bl,
 }
 
 /* Add block bl's lower-triangle J^T J entries to the triplet values. */
-WG__PRIV void wg__bend_frozen_normal(wg__bend_frozen *f,
+WG__PRIV void wg__bend_frozen_normal(const wg__bend_frozen *f,
+                                     wg__bend_normal *nm,
                                      const wg_lm_block *bl, const double *jac,
                                      int *t) {
   int nv = bl->num_vars, nr = bl->num_residuals, i, j, r;
@@ -9707,17 +9796,17 @@ WG__PRIV void wg__bend_frozen_normal(wg__bend_frozen *f,
       if (ci < 0 || cj < 0 || ci < cj || (ci == cj && i < j)) continue;
       if (ci == cj && i != j) continue;
       for (r = 0; r < nr; r++) s += jac[r * nv + i] * jac[r * nv + j];
-      f->tval[(*t)++] = s;
+      nm->val[(*t)++] = s;
     }
 }
 
-/* The fairness weight of a stage: the last round's (stage 0), the anchor
- * weight (stage 1). Set into the blocks' shared scale. */
-WG__PRIV void wg__bend_stage_weight(wg_bend *b, int stage) {
+/* The fairness weight of the last round, into the blocks' shared scale
+ * (stage 1 has no fairness blocks). */
+WG__PRIV void wg__bend_stage_weight(wg_bend *b) {
   double w = b->fairness;
   int k;
   for (k = 0; k + 1 < b->rounds; k++) w /= b->decay;
-  b->fair_scale = (stage ? b->anchor_weight : w) / b->length_scale;
+  b->fair_scale = w / b->length_scale;
 }
 
 /* Evaluate all blocks at b->x: cost and gradient J^T r (free variables)
@@ -9731,11 +9820,9 @@ WG__PRIV void wg__bend_stage_weight(wg_bend *b, int stage) {
  * Ben-Israel 1966); for stage 0 a fair state within O(|x - x0| |r|) of
  * the energy's minimiser, which is all the projection needs when the
  * handles allow an isometry (r small).
- * Stage 1 (the projection onto the constraints): the fairness blocks
- * measure the step from the current state, so they are 0 there and add
- * only to the matrix (a Levenberg-Marquardt damping matrix D^T D other
- * than the identity: Marquardt 1963, More 1978); the edge blocks are
- * left out (zeros in their matrix slots). */
+ * Stage 1 (the projection onto the constraints): the fairness and edge
+ * blocks are left out; the matrix gets the damping of the step instead
+ * (wg__bend_damping), which is 0 at every iterate. */
 WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
                                         double *cost, wg_error *err) {
   wg__bend_frozen *f = b->frozen;
@@ -9749,21 +9836,13 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
   for (k = 0; k < p->num_blocks; k++) {
     const wg_lm_block *bl = &p->blocks[k];
     int nv = bl->num_vars, nr = bl->num_residuals;
-    int fair = stage && bl->eval == wg__bend_eval_fair;
     double *jac = frozen_j && (normal || !fresh) ? f->jfix[stage] + off
                                                  : f->jb;
     off += (size_t)nv * (size_t)nr;
-    if (stage && bl->eval == wg__bend_eval_edges) { /* not in stage 1 */
-      if (!normal) continue;
-      memset(jac, 0, (size_t)nv * (size_t)nr * sizeof(double));
-      wg__bend_frozen_normal(f, bl, jac, &t); /* zeros in its slots */
-      continue;
-    }
-    if (fair && !normal) continue;
+    if (!wg__bend_in_stage(bl, stage)) continue;
     st = wg__bend_frozen_block(b, bl, k, normal || fresh ? jac : NULL, err);
     if (st != WG_OK) return st;
-    if (normal) wg__bend_frozen_normal(f, bl, jac, &t);
-    if (fair) continue;
+    if (normal) wg__bend_frozen_normal(f, &f->nm[stage], bl, jac, &t);
     for (r = 0; r < nr; r++) {
       c += 0.5 * f->rb[r] * f->rb[r];
       for (i = 0; i < nv; i++) {
@@ -9772,64 +9851,70 @@ WG__PRIV wg_status wg__bend_frozen_eval(wg_bend *b, int stage, int normal,
       }
     }
   }
+  if (normal && stage) {
+    double w = b->anchor_weight / b->length_scale;
+    wg__bend_damping(b, &f->nm[1], 0, (size_t)t, w * w);
+  }
   if (!wg__isfinite(c))
     return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, -1, "cost not finite");
   *cost = c;
   return WG_OK;
 }
 
-/* The compressed matrix of the triplet pattern, made once, and each
+/* The compressed matrix of a stage's triplets, made once, and each
  * triplet's entry in it (rows are sorted in every column: binary
  * search), so that a refactorisation allocates nothing. */
-WG__PRIV wg_status wg__bend_frozen_pattern(wg_bend *b, wg_error *err) {
-  wg__bend_frozen *f = b->frozen;
+WG__PRIV wg_status wg__bend_frozen_pattern(wg_bend *b, wg__bend_normal *n,
+                                           wg_error *err) {
   wg_status st;
   int t;
-  memset(f->tval, 0, (size_t)f->ntrip * sizeof(double));
-  st = wg_sparse_from_triplets(f->nfree, f->nfree, f->ntrip, f->trow, f->tcol,
-                               f->tval, &b->allocator, &f->A, err);
-  for (t = 0; st == WG_OK && t < f->ntrip; t++) {
-    int lo = f->A->colptr[f->tcol[t]], hi = f->A->colptr[f->tcol[t] + 1] - 1;
+  memset(n->val, 0, (size_t)n->ntrip * sizeof(double));
+  st = wg_sparse_from_triplets(b->frozen->nfree, b->frozen->nfree, n->ntrip,
+                               n->row, n->col, n->val, &b->allocator, &n->A,
+                               err);
+  for (t = 0; st == WG_OK && t < n->ntrip; t++) {
+    int lo = n->A->colptr[n->col[t]], hi = n->A->colptr[n->col[t] + 1] - 1;
     while (lo < hi) {
       int mid = (lo + hi) / 2;
-      if (f->A->rowind[mid] < f->trow[t])
+      if (n->A->rowind[mid] < n->row[t])
         lo = mid + 1;
       else
         hi = mid;
     }
-    f->tslot[t] = lo;
+    n->slot[t] = lo;
   }
   return st;
 }
 
-/* Factor J^T J + mu max diag(J^T J) I of a stage at b->x (mu = 1e-10
- * keeps the null modes of the quad constraints from making it
- * singular). */
+/* Factor J^T J (+ stage 1's damping) + mu max diag I of a stage at b->x
+ * (mu = 1e-10 keeps the null modes of the quad constraints from making
+ * it singular). */
 WG__PRIV wg_status wg__bend_frozen_factor(wg_bend *b, int stage, double *cost,
                                           wg_error *err) {
   wg__bend_frozen *f = b->frozen;
   wg__bend_stage *s = &f->stage[stage];
+  wg__bend_normal *n = &f->nm[stage];
   wg_status st = WG_OK;
-  int i, t0 = f->ntrip - f->nfree;
+  int i, t0 = n->ntrip - f->nfree;
   double dmax = 0.0;
-  if (!f->A) st = wg__bend_frozen_pattern(b, err);
+  if (!n->A) st = wg__bend_frozen_pattern(b, n, err);
   if (st != WG_OK) return st;
-  memset(f->tval, 0, (size_t)f->ntrip * sizeof(double));
+  memset(n->val, 0, (size_t)n->ntrip * sizeof(double));
   st = wg__bend_frozen_eval(b, stage, 1, cost, err);
   if (st != WG_OK) return st;
   for (i = 0; i < t0; i++)
-    if (f->trow[i] == f->tcol[i] && f->tval[i] > dmax) dmax = f->tval[i];
-  for (i = 0; i < f->nfree; i++) f->tval[t0 + i] = 1e-10 * dmax + 1e-300;
-  memset(f->A->values, 0, (size_t)f->A->colptr[f->nfree] * sizeof(double));
-  for (i = 0; i < f->ntrip; i++) f->A->values[f->tslot[i]] += f->tval[i];
+    if (n->row[i] == n->col[i] && n->val[i] > dmax) dmax = n->val[i];
+  for (i = 0; i < f->nfree; i++) n->val[t0 + i] = 1e-10 * dmax + 1e-300;
+  memset(n->A->values, 0, (size_t)n->A->colptr[f->nfree] * sizeof(double));
+  for (i = 0; i < n->ntrip; i++) n->A->values[n->slot[i]] += n->val[i];
   if (!s->chol) {
     wg_cholesky_options co;
     memset(&co, 0, sizeof co);
     co.block_size = 3;
     co.allocator = b->allocator;
-    st = wg_cholesky_analyze(f->A, &co, &s->chol, err);
+    st = wg_cholesky_analyze(n->A, &co, &s->chol, err);
   }
-  if (st == WG_OK) st = wg_cholesky_factor(s->chol, f->A, err);
+  if (st == WG_OK) st = wg_cholesky_factor(s->chol, n->A, err);
   s->valid = st == WG_OK;
   s->steps = 0;
   return st;
@@ -10196,7 +10281,7 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
   memset(&l, 0, sizeof l);
   l.rel = 1.0;
   l.nfact0 = c->nfact;
-  wg__bend_stage_weight(b, c->stage);
+  wg__bend_stage_weight(b);
   c->stop = WG_LM_STOP_MAX_ITERATIONS;
   if (!b->frozen->stage[c->stage].valid) {
     st = wg__bend_chord_refactor(b, c, &l, err);
@@ -10298,7 +10383,7 @@ WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
     else if (st == WG_OK)
       st = wg__bend_fair_again(b, &c, err);
   }
-  wg__bend_stage_weight(b, 0); /* the problem's blocks: last round's */
+  wg__bend_stage_weight(b); /* the problem's blocks: last round's */
   r->rounds = two && f->have_proj ? 2 : 1;
   r->iterations = r->lm.iterations = c.it;
   r->refactors = c.nfact;

@@ -1375,6 +1375,9 @@ static void test_frozen_isometric(void) {
         double d = fabs(xa[3 * v + k] - xe[3 * v + k]);
         if (d > dmax) dmax = d;
       }
+    printf("measured: projection %.3g edges from the energy mode's state, "
+           "fairness energy %.4f of the minimiser's\n", dmax * (n - 1),
+           grid_fairness(xa, n) / grid_fairness(xe, n));
     /* near the fair shape (measured 1.4 % of an edge, 2 % more fairness
      * energy than its minimiser): no half-lattice drift */
     CHECKF(dmax < 0.05 / (n - 1), "projection moved %g from the energy mode",
@@ -1469,6 +1472,10 @@ static void test_gauss_drag(void) {
    * 0.041 */
   CHECKF(r[0].error.edge_rel_max < 1e-3, "isometric drag: edges %g",
          r[0].error.edge_rel_max);
+  printf("measured: two-corner drag: isometric diag %.2g edges %.2g mean "
+         "|dK| %.3g, energy diag %.2g mean |dK| %.3g\n",
+         r[0].error.diag_rel_max, r[0].error.edge_rel_max, dk[0].mean_abs,
+         r[1].error.diag_rel_max, dk[1].mean_abs);
   CHECKF(dk[0].mean_abs < dk[1].mean_abs, "mean |dK| %g isometric, %g energy",
          dk[0].mean_abs, dk[1].mean_abs);
   wg_mesh_free(m);

@@ -28,7 +28,8 @@
  *        10 back) on 65 x 65 with 2 fairness rounds (0.1, 0.01),
  *        resolve_tol 1e-6; --energy: 3. in the energy mode only).
  *        WG_BENCH_VERBOSE=1 prints every re-solve; WG_BENCH_REFACTOR=1
- *        drops the factorisation before each re-solve (wg_bend_refactor). */
+ *        drops the factorisation before each re-solve (wg_bend_refactor);
+ *        WG_BENCH_ANCHOR=W sets wg_bend_options.anchor_weight. */
 #define _XOPEN_SOURCE 700
 #define WEINGARTEN_IMPLEMENTATION
 #include "../../weingarten.h"
@@ -171,6 +172,7 @@ static int run_interactive(int n, int rounds, int moves, int frozen,
   o.lm.gradient_tol = 1e-12;
   o.resolve_tol = tol;
   o.resolve_mode = mode;
+  if (getenv("WG_BENCH_ANCHOR")) o.anchor_weight = atof(getenv("WG_BENCH_ANCHOR"));
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK) {
     printf("interactive: failed: %s\n", e.what);
     return 1;
@@ -279,6 +281,7 @@ static int run_drag(int n, int rounds, int moves, double tol, double dstep,
   o.lm.gradient_tol = 1e-14;
   o.resolve_tol = tol;
   o.resolve_mode = mode;
+  if (getenv("WG_BENCH_ANCHOR")) o.anchor_weight = atof(getenv("WG_BENCH_ANCHOR"));
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK ||
       wg_bend_solve(b, &r, &e) != WG_OK) {
     printf("drag: failed: %s\n", e.what);
