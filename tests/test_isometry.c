@@ -1378,7 +1378,7 @@ static void test_frozen_isometric(void) {
     printf("measured: projection %.3g edges from the energy mode's state, "
            "fairness energy %.4f of the minimiser's\n", dmax * (n - 1),
            grid_fairness(xa, n) / grid_fairness(xe, n));
-    /* near the fair shape (measured 1.4 % of an edge, 2 % more fairness
+    /* near the fair shape (measured 1.3 % of an edge, 2.1 % more fairness
      * energy than its minimiser): no half-lattice drift */
     CHECKF(dmax < 0.05 / (n - 1), "projection moved %g from the energy mode",
            dmax);
@@ -1468,8 +1468,7 @@ static void test_gauss_drag(void) {
          r[0].error.angle_max_deg);
   CHECKF(r[1].error.diag_rel_max > 1e-5, "energy drag: diag %g",
          r[1].error.diag_rel_max);
-  /* measured: edges 2.7e-4 (isometric) and 5.9e-4, mean |dK| 0.015 and
-   * 0.041 */
+  /* measured: edges 3.3e-4 (isometric), mean |dK| 0.016 and 0.041 */
   CHECKF(r[0].error.edge_rel_max < 1e-3, "isometric drag: edges %g",
          r[0].error.edge_rel_max);
   printf("measured: two-corner drag: isometric diag %.2g edges %.2g mean "
