@@ -1122,9 +1122,9 @@ static void test_gauss_bending(void) {
       k_est = k_error(m, y, &co);
       CHECK(zone_solve(m, y, 1.0, &co, &e));
       printf("measured: zone %dx%d turned %.2f: edges 1: pair max %.3g "
-             "(est %.3g), |K-1| %.3g (est %.3g), diag %.2g\n",
-             n, n, turns[r], e.pair.max_abs, est.max_abs, e.k_err, k_est,
-             e.diag);
+             "mean %.3g (est %.3g, %.3g), |K-1| %.3g (est %.3g), diag %.2g\n",
+             n, n, turns[r], e.pair.max_abs, e.pair.mean_abs, est.max_abs,
+             est.mean_abs, e.k_err, k_est, e.diag);
       /* against K = 1: as close as the estimator comes on the exact
        * image (measured 1.00-1.52 x) */
       CHECKF(e.k_err <= 2.0 * k_est, "%dx%d turned %g: |K-1| %g, est %g", n,
@@ -1138,8 +1138,9 @@ static void test_gauss_bending(void) {
         CHECKF(e.diag < 1e-6, "diag %g", e.diag);
       } else {
         /* turned grid: worst at the corners' inner neighbours (8.8 x,
-         * 12.5 x est, docs/isometry.md); the mean within it */
-        CHECKF(e.pair.mean_abs <= 2.5 * est.mean_abs,
+         * 12.5 x est, docs/isometry.md); the mean within twice its mean
+         * (1.89 x, 1.13 x) */
+        CHECKF(e.pair.mean_abs <= 2.0 * est.mean_abs,
                "%dx%d turned: mean |dK| %g, estimator %g", n, n,
                e.pair.mean_abs, est.mean_abs);
       }
