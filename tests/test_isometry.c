@@ -29,19 +29,7 @@ static void surf_torus(double u, double v, void *user, double out[3]) {
 
 static wg_mesh *grid(wg_surface_fn f, int nu, int nv, double u0, double u1,
                      double v0, double v1, int pu, int pv) {
-  wg_grid_desc g;
-  wg_mesh *m = NULL;
-  memset(&g, 0, sizeof g);
-  g.nu = nu;
-  g.nv = nv;
-  g.u0 = u0;
-  g.u1 = u1;
-  g.v0 = v0;
-  g.v1 = v1;
-  g.periodic_u = pu;
-  g.periodic_v = pv;
-  if (wg_mesh_grid(f, NULL, &g, &m, NULL) != WG_OK) return NULL;
-  return m;
+  return wgt_grid(f, NULL, nu, nv, u0, u1, v0, v1, pu, pv);
 }
 
 /* A quad sphere: the cube [-1,1]^3 with each face split into n x n quads,
@@ -1017,15 +1005,10 @@ static void surf_sphere_turned(double u, double v, void *user,
 /* The n x n patch turned by rot and, in y, its exact image under the zone
  * isometry of test_gauss_curvature (latitude s = asin z, longitude u). */
 static wg_mesh *zone_patch(int n, double rot, double c, double *y) {
-  wg_grid_desc g;
-  wg_mesh *m = NULL;
+  wg_mesh *m = wgt_grid(surf_sphere_turned, &rot, n, n, -0.5, 0.5, -0.5, 0.5,
+                        0, 0);
   int v;
-  memset(&g, 0, sizeof g);
-  g.nu = g.nv = n;
-  g.u0 = g.v0 = -0.5;
-  g.u1 = g.v1 = 0.5;
-  if (wg_mesh_grid(surf_sphere_turned, &rot, &g, &m, NULL) != WG_OK)
-    return NULL;
+  if (!m) return NULL;
   for (v = 0; v < n * n; v++) {
     const double *p = m->positions + 3 * v;
     double s = asin(p[2]), u = atan2(p[1], p[0]);

@@ -116,18 +116,7 @@ static void sphere(double u, double v, void *user, double o[3]) {
 
 static wg_mesh *grid(wg_surface_fn f, void *user, int nu, int nv, double u0,
                      double u1, double v0, double v1, int periodic_u) {
-  wg_grid_desc g;
-  wg_mesh *m = NULL;
-  memset(&g, 0, sizeof g);
-  g.nu = nu;
-  g.nv = nv;
-  g.u0 = u0;
-  g.u1 = u1;
-  g.v0 = v0;
-  g.v1 = v1;
-  g.periodic_u = periodic_u;
-  if (wg_mesh_grid(f, user, &g, &m, NULL) != WG_OK) return NULL;
-  return m;
+  return wgt_grid(f, user, nu, nv, u0, u1, v0, v1, periodic_u, 0);
 }
 
 /* A plane is paneled exactly by flat molds: no gap, no kink. */

@@ -28,6 +28,26 @@
 
 static int wgt_passed = 0, wgt_failed = 0, wgt_xfailed = 0;
 
+/* A grid mesh of the surface f over [u0,u1] x [v0,v1] (wg_mesh_grid,
+ * nu x nv vertices, periodic directions as flagged), or NULL. */
+WGT_FN wg_mesh *wgt_grid(wg_surface_fn f, void *user, int nu, int nv,
+                         double u0, double u1, double v0, double v1,
+                         int periodic_u, int periodic_v) {
+  wg_grid_desc g;
+  wg_mesh *m = NULL;
+  memset(&g, 0, sizeof g);
+  g.nu = nu;
+  g.nv = nv;
+  g.u0 = u0;
+  g.u1 = u1;
+  g.v0 = v0;
+  g.v1 = v1;
+  g.periodic_u = periodic_u;
+  g.periodic_v = periodic_v;
+  if (wg_mesh_grid(f, user, &g, &m, NULL) != WG_OK) return NULL;
+  return m;
+}
+
 WGT_FN void wgt_report(int ok, const char *file, int line, const char *fmt,
                        ...) {
   if (ok) {
