@@ -15,6 +15,7 @@
  *    input rejected with their statuses and the result left untouched,
  *    allocation failure at every k. */
 #include "wgtest.h"
+#include "wgt_surfaces.h"
 
 #include <stdint.h>
 
@@ -23,41 +24,6 @@
 #endif
 
 /* ---- surfaces and jittered grids --------------------------------------- */
-
-typedef void (*surf_fn)(double u, double v, double out[3]);
-
-typedef struct surface {
-  const char *name;
-  surf_fn X;
-  double u0, u1, v0, v1;
-  int periodic_u, periodic_v;
-} surface;
-
-static void s_ellipsoid(double u, double v, double o[3]) {
-  o[0] = 12 * cos(v) * cos(u);
-  o[1] = 9 * cos(v) * sin(u);
-  o[2] = 6 * sin(v);
-}
-static void s_torus(double u, double v, double o[3]) {
-  o[0] = (3 + cos(v)) * cos(u);
-  o[1] = (3 + cos(v)) * sin(u);
-  o[2] = sin(v);
-}
-static void s_saddle(double u, double v, double o[3]) {
-  o[0] = u;
-  o[1] = v;
-  o[2] = 0.5 * u * u - 0.3 * v * v + 0.2 * u * v;
-}
-static void s_helicoid(double u, double v, double o[3]) {
-  o[0] = u * cos(v);
-  o[1] = u * sin(v);
-  o[2] = v;
-}
-static void s_sphere(double u, double v, double o[3]) { /* R = 2 */
-  o[0] = 2 * cos(v) * cos(u);
-  o[1] = 2 * cos(v) * sin(u);
-  o[2] = 2 * sin(v);
-}
 
 static const surface SURFACES[5] = {
     {"ellipsoid", s_ellipsoid, -0.8, 0.8, -0.8, 0.8, 0, 0},
