@@ -841,6 +841,28 @@ static void test_mixed_faces(void) {
            "pairs %g diag %g", rep.error.pair_rel_max, rep.error.diag_rel_max);
   }
   wg_bend_free(b);
+  /* the frozen re-solve on triangles and a pentagon: a further turn of
+   * the fixed handles (a rigid motion, so an isometry meets them) is
+   * followed to isometry by the projection (its damping runs over every
+   * face side) */
+  o.fairness_rounds = 2;
+  b = NULL;
+  CHECK_STATUS(wg_bend_create(m, h, 4, &o, &b, NULL), WG_OK);
+  if (b) {
+    CHECK_STATUS(wg_bend_solve(b, &rep, NULL), WG_OK);
+    CHECK_STATUS(wg_bend_resolve_frozen(b, 100, &rep, NULL), WG_OK);
+    for (i = 0; i < 4; i++) {
+      double t[3];
+      rigid(AXIS, -0.72, SHIFT, m->positions + 3 * verts[i], t);
+      CHECK_STATUS(wg_bend_set_target(b, i, t, NULL), WG_OK);
+    }
+    CHECK_STATUS(wg_bend_resolve_frozen(b, 100, &rep, NULL), WG_OK);
+    CHECKF(rep.rounds == 2 && rep.error.pair_rel_max < 1e-9 &&
+               rep.error.diag_rel_max < 1e-9,
+           "frozen on mixed faces: rounds %d pairs %g diag %g", rep.rounds,
+           rep.error.pair_rel_max, rep.error.diag_rel_max);
+  }
+  wg_bend_free(b);
   free(h);
   free(y);
   wg_mesh_free(m);
