@@ -1164,6 +1164,54 @@ static void test_gauss_bending(void) {
     }
 }
 
+/* The same bending at 65 x 65, edges 1. The estimator's error falls like
+ * h^2 (0.0003 pair), the solution's does not everywhere: on the aligned
+ * grid the row next to the boundary is 2.9 x the pair error (edges 3
+ * bring it to 1.1 x: the weight that ties the half-lattices grows like
+ * 1/h), and on the turned grid the corners' inner neighbours are 2.25 x
+ * the estimator's error against K = 1 (edges 3 make the corners worse).
+ * Expected failure until both are within 2 x; the interior keeps K. */
+static void test_gauss_bending_fine(void) {
+  const int n = 65;
+  wg_curvature_options co;
+  zone_run e[2];
+  double k_est[2], pair_est[2], mean_est[2];
+  int r, ok = 1;
+  memset(&co, 0, sizeof co);
+  co.rings = 3;
+  for (r = 0; r < 2; r++) {
+    double *y = (double *)malloc(sizeof(double) * 3 * n * n);
+    wg_mesh *m = zone_patch(n, r ? PI / 4 : 0.0, 0.8, y);
+    wg_gauss_change est;
+    CHECK(m != NULL);
+    ok = ok && m && wg_isometry_gauss_change(m, y, &co, 1, NULL, &est,
+                                             NULL) == WG_OK &&
+         zone_solve(m, y, 1.0, &co, &e[r]);
+    CHECK(ok);
+    if (ok) {
+      k_est[r] = k_error(m, y, &co);
+      pair_est[r] = est.max_abs;
+      mean_est[r] = est.mean_abs;
+      /* what does hold: the mean, and the aligned grid against K = 1 */
+      CHECKF(e[r].pair.mean_abs <= 2.0 * mean_est[r],
+             "65x65 turned %d: mean |dK| %g, estimator %g", r,
+             e[r].pair.mean_abs, mean_est[r]);
+    }
+    wg_mesh_free(m);
+    free(y);
+    if (!ok) return;
+  }
+  CHECKF(e[0].k_err <= 2.0 * k_est[0], "65x65: |K-1| %g, estimator %g",
+         e[0].k_err, k_est[0]);
+  wgt_xfail(e[0].pair.max_abs <= 2.0 * pair_est[0] &&
+                e[1].k_err <= 2.0 * k_est[1],
+            "gauss_bending_65",
+            "aligned max |dK| %.3g = %.2f x the estimator's %.3g; turned "
+            "max |K-1| %.3g = %.2f x its %.3g",
+            e[0].pair.max_abs, e[0].pair.max_abs / pair_est[0], pair_est[0],
+            e[1].k_err, e[1].k_err / k_est[1], k_est[1]);
+}
+
 /* Fold of a flat 9 x 5 grid along its grid lines by the angle a per
  * column: an exact discrete isometry for every a. */
 static void fold_image(const wg_mesh *m, int nu, int nv, double a, double *y) {
@@ -1726,6 +1774,7 @@ int main(void) {
   test_interactive();
   test_gauss_curvature();
   test_gauss_bending();
+  test_gauss_bending_fine();
   test_lm_checker();
   test_frozen();
   test_frozen_isometric();
