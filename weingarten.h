@@ -9598,14 +9598,7 @@ WG__PRIV int wg__bend_two_stages(const wg_bend *b) {
   return b->resolve_mode == WG_BEND_RESOLVE_ISOMETRIC && b->has_fairness;
 }
 
-/* Free variables of block k, counted. */
-WG__PRIV int wg__bend_block_free(const wg__bend_frozen *f, const wg_lm_block *bl) {
-  int i, n = 0;
-  for (i = 0; i < bl->num_vars; i++) n += f->fmap[bl->vars[i]] >= 0;
-  return n;
-}
-
-/* Allocate the frozen state's arrays (sizes counted by the caller). */
+/* A stage's triplet arrays, ntrip of each. */
 WG__PRIV int wg__bend_normal_alloc(const wg_allocator *a, wg__bend_normal *n,
                                    size_t ntrip) {
   n->row = WG__ALLOC(a, int, ntrip);
@@ -9615,6 +9608,7 @@ WG__PRIV int wg__bend_normal_alloc(const wg_allocator *a, wg__bend_normal *n,
   return n->row && n->col && n->slot && n->val;
 }
 
+/* Allocate the frozen state's arrays (sizes counted by the caller). */
 WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, const size_t *ntrip,
                                    size_t njac) {
   wg__bend_frozen *f = b->frozen;
@@ -9642,8 +9636,8 @@ WG__PRIV int wg__bend_frozen_alloc(wg_bend *b, const size_t *ntrip,
     f->xfair = WG__ALLOC(a, double, nv);
     f->xproj = WG__ALLOC(a, double, nv);
   }
-  return f->g && f->dx && f->xold && f->xb && f->rb && f->jb && f->tlast && f->tmove &&
-         f->dprev && f->xstart && f->aa &&
+  return f->g && f->dx && f->xold && f->xb && f->rb && f->jb && f->tlast &&
+         f->tmove && f->dprev && f->xstart && f->aa &&
          (!wg__bend_two_stages(b) ||
           (f->jfix[0] && f->jfix[1] && f->xfair && f->xproj));
 }
@@ -9801,8 +9795,8 @@ WG__PRIV void wg__bend_frozen_normal(const wg__bend_frozen *f,
 }
 
 /* The fairness weight of the last round, into the blocks' shared scale
- * (stage 1 has no fairness blocks). */
-WG__PRIV void wg__bend_stage_weight(wg_bend *b) {
+ * (the frozen re-solve's stage 0; stage 1 has no fairness blocks). */
+WG__PRIV void wg__bend_last_fairness(wg_bend *b) {
   double w = b->fairness;
   int k;
   for (k = 0; k + 1 < b->rounds; k++) w /= b->decay;
@@ -10136,11 +10130,11 @@ WG__PRIV void wg__bend_record_drag(wg_bend *b) {
  * constraints that the handles do not allow, say, stops instead). */
 #define WG__BEND_MAX_REFACTORS 3
 /* Along a drag whose last re-solve was projected, stage 0 of the
- * isometric mode takes at most this many steps per call: its fair state need not be converged (the projection
- * makes the result isometric, and the next call goes on from it), and
- * each step is a tenth of a frame (measured: 2 steps cut the drag's mean
- * re-solve from 26-30 ms to 19-22 ms, edges within 10 % of the converged
- * fair state's at the far end, docs/isometry.md). */
+ * isometric mode takes at most this many steps per call: its fair state
+ * need not be converged (the projection makes the result isometric, and
+ * the next call goes on from it), and each of its steps costs 3-4 ms at
+ * 65 x 65 (measured when introduced: the drag's mean re-solve 26-30 ms
+ * -> 19-22 ms, docs/isometry.md). */
 #define WG__BEND_DRAG_STAGE0_STEPS 2
 
 /* One stage's chord iterations from b->x. */
@@ -10281,7 +10275,7 @@ WG__PRIV wg_status wg__bend_chord(wg_bend *b, wg__bend_chord_run *c,
   memset(&l, 0, sizeof l);
   l.rel = 1.0;
   l.nfact0 = c->nfact;
-  wg__bend_stage_weight(b);
+  wg__bend_last_fairness(b);
   c->stop = WG_LM_STOP_MAX_ITERATIONS;
   if (!b->frozen->stage[c->stage].valid) {
     st = wg__bend_chord_refactor(b, c, &l, err);
@@ -10383,7 +10377,7 @@ WG__PRIV wg_status wg__bend_frozen_stages(wg_bend *b, int max_it,
     else if (st == WG_OK)
       st = wg__bend_fair_again(b, &c, err);
   }
-  wg__bend_stage_weight(b); /* the problem's blocks: last round's */
+  wg__bend_last_fairness(b); /* the problem's blocks: last round's */
   r->rounds = two && f->have_proj ? 2 : 1;
   r->iterations = r->lm.iterations = c.it;
   r->refactors = c.nfact;
