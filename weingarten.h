@@ -668,6 +668,13 @@ typedef struct wg_lm_options {
                               (residual evaluations only) up to this many
                               halvings before the next factorisation;
                               0 -> 0 (off) */
+  double fd_typical;       /* typical size of a variable (typx of Dennis &
+                              Schnabel 1996, sec. 5.4): the FD step is
+                              fd_step * max(|x|, fd_typical), so a
+                              variable that is tiny but not 0 (a vertex
+                              coordinate rounded near 0) still gets a
+                              usable step; 0 -> fd_step * |x|, fd_step at
+                              x = 0 */
 } wg_lm_options;
 
 /* What a solve did. */
@@ -994,7 +1001,10 @@ typedef struct wg_bend_options {
                              differentiated by finite differences */
   void *project_user;
   wg_lm_options lm;       /* the LM solver's options (zero: defaults;
-                             lm.allocator unused: see allocator) */
+                             lm.allocator unused: see allocator;
+                             lm.fd_typical 0 -> the length scale, for the
+                             blocks differentiated by finite differences,
+                             also in wg_bend_resolve_frozen) */
   wg_allocator allocator; /* zero: defaults */
   double resolve_tol;     /* wg_bend_resolve_frozen also stops once the
                              measured isometry errors (diag_rel_max,
@@ -5754,8 +5764,9 @@ WG__PRIV wg_status wg__lm_resolve_options(const wg_lm_options *in,
       wg__lm_bad_double(o.geodesic_h) || wg__lm_bad_double(o.min_diagonal) ||
       wg__lm_bad_double(o.fd_step) || wg__lm_bad_double(o.accept_ratio) ||
       o.initial_lambda < 0 || o.geodesic_alpha < 0 || o.geodesic_h < 0 ||
-      o.min_diagonal < 0 || o.fd_step < 0 || o.extrapolate < 0 || o.backtrack < 0 ||
-      !wg__isfinite(o.initial_lambda))
+      o.min_diagonal < 0 || o.fd_step < 0 || o.extrapolate < 0 ||
+      o.backtrack < 0 || !wg__isfinite(o.initial_lambda) ||
+      !(o.fd_typical >= 0) || !wg__isfinite(o.fd_typical))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "lm: an option is NaN or out of range");
   if ((int)o.damping < 0 || (int)o.damping > (int)WG_LM_DAMPING_DELAYED ||
@@ -5840,13 +5851,24 @@ WG__PRIV void wg__lm_gather(const int *vars, int nv, const double *x,
   for (k = 0; k < nv; k++) xb[k] = x[vars[k]];
 }
 
+/* The central-difference step for a variable at x: rel * max(|x|, typ),
+ * rel when that is 0 (Dennis & Schnabel 1996, sec. 5.4, with typx = typ;
+ * rel = cbrt(eps) balances truncation and rounding for central
+ * differences, Nocedal & Wright 2006, sec. 8.1). */
+WG__PRIV double wg__fd_step(double x, double rel, double typ) {
+  double a = fabs(x);
+  if (typ > a) a = typ;
+  return rel * (a > 0 ? a : 1.0);
+}
+
 /* Central differences of one block at xb (restored on return), step
- * rel*|x| (rel when x = 0), taken as the representable difference.
+ * wg__fd_step, taken as the representable difference.
  * Columns whose variable is fixed (unk given, unk[var] < 0) are zeroed.
  * Returns nonzero when an evaluation fails. */
 WG__PRIV int wg__lm_block_fd(const wg_lm_block *blk, int nr, int nv,
                              const int *vars, const int *unk, double *xb,
-                             double *J, double *fp, double *fm, double rel) {
+                             double *J, double *fp, double *fm, double rel,
+                             double typ) {
   int c, i;
   for (c = 0; c < nv; c++) {
     double x0 = xb[c], h, xp, xm, d;
@@ -5854,7 +5876,7 @@ WG__PRIV int wg__lm_block_fd(const wg_lm_block *blk, int nr, int nv,
       for (i = 0; i < nr; i++) J[i * nv + c] = 0;
       continue;
     }
-    h = rel * (x0 != 0 ? fabs(x0) : 1.0);
+    h = wg__fd_step(x0, rel, typ);
     xp = x0 + h;
     xm = x0 - h;
     d = xp - xm;
@@ -5903,7 +5925,7 @@ WG__PRIV int wg__lm_eval_jacobian(wg_lm_solver *s, const double *x) {
       if (blk->eval(s->xb, rb, Jb, blk->user)) bad = b;
     } else if (blk->eval(s->xb, rb, NULL, blk->user) ||
                wg__lm_block_fd(blk, nr, nv, vars, s->unk, s->xb, Jb, s->fp,
-                               s->fm, s->opt.fd_step)) {
+                               s->fm, s->opt.fd_step, s->opt.fd_typical)) {
       bad = b;
     }
     if (bad < 0 && (!wg__lm_all_finite(rb, (size_t)nr) ||
@@ -6759,7 +6781,7 @@ WGDEF wg_status wg_lm_check_jacobian(const wg_lm_problem *p, const double *x,
     wg__lm_gather(blk->vars, blk->num_vars, x, xb);
     if (blk->eval(xb, r, J, blk->user) ||
         wg__lm_block_fd(blk, blk->num_residuals, blk->num_vars, blk->vars,
-                        NULL, xb, Jfd, fp, fm, 6.0554544523933395e-06) ||
+                        NULL, xb, Jfd, fp, fm, 6.0554544523933395e-06, 0.0) ||
         !wg__lm_all_finite(J, n) || !wg__lm_all_finite(Jfd, n)) {
       st = wg__fail(err, WG_ERR_NONFINITE, NULL, 0, b,
                     "lm: block %d cannot be evaluated at or near x", b);
@@ -9360,6 +9382,7 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
     b->fair_scale = b->fairness / b->length_scale;
     b->lm = o.lm;
     b->lm.allocator = al;
+    if (b->lm.fd_typical == 0.0) b->lm.fd_typical = b->length_scale;
     st = wg_lm_solver_create(&b->problem, &b->lm, &b->solver, err);
   }
   if (st != WG_OK) {
@@ -9764,7 +9787,10 @@ WG__PRIV wg_status wg__bend_frozen_block(wg_bend *b, const wg_lm_block *bl,
                     "residual block %d cannot be evaluated", k);
   if (!jac || bl->has_jacobian) return WG_OK;
   for (j = 0; j < nv; j++) {
-    double s = f->xb[j], h = 6e-6 * (1.0 + fabs(s));
+    double s = f->xb[j];
+    double h = wg__fd_step(s, b->lm.fd_step > 0.0 ? b->lm.fd_step
+                                                  : 6.0554544523933395e-06,
+                           b->lm.fd_typical);
     f->xb[j] = s + h;
     bl->eval(f->xb, f->dx, NULL, bl->user);
     for (r = 0; r < nr; r++) jac[r * nv + j] = f->dx[r];

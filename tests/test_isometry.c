@@ -1688,6 +1688,10 @@ static void test_errors(void) {
   CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   CHECK(b == NULL);
   o.edge_weight = 0.0;
+  o.lm.fd_typical = -1.0; /* the LM section's check, through create */
+  CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
+  CHECK(b == NULL);
+  o.lm.fd_typical = 0.0;
   o.allocator.alloc = wgt_count_alloc;
   CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   memset(&o.allocator, 0, sizeof o.allocator);

@@ -770,6 +770,43 @@ static void test_nonfinite_steps(void) {
   }
 }
 
+/* r = 1 + sin(x) - 1.5 (root asin(0.5)), no Jacobian: near x = 0 the
+ * residual's O(1) part swamps a step relative to a tiny x. */
+static int offset_sin_eval(const double *x, double *r, double *J, void *u) {
+  (void)u;
+  (void)J;
+  r[0] = 1.0 + sin(x[0]) - 1.5;
+  return 0;
+}
+
+/* fd_typical (Dennis & Schnabel's typx): from x = 1e-20 the relative step
+ * 6e-26 leaves 1 + sin(x) unchanged, so the FD Jacobian is 0 and the
+ * solve cannot move; with fd_typical = 1 the step is 6e-6 and it
+ * converges. Bad values are rejected. */
+static void test_fd_typical(void) {
+  static const int v[1] = {0};
+  wg_lm_block b;
+  wg_lm_problem p;
+  wg_lm_options o;
+  wg_lm_report rep;
+  double x = 1e-20;
+  block_init(&b, 1, 1, v, offset_sin_eval, NULL, 0);
+  problem_init(&p, 1, 1, &b);
+  memset(&o, 0, sizeof o);
+  CHECK_STATUS(wg_lm_solve(&p, &x, &o, &rep, NULL), WG_OK);
+  CHECKF(fabs(x - asin(0.5)) > 0.1, "relative step: x %g", x);
+  x = 1e-20;
+  o.fd_typical = 1.0;
+  CHECK_STATUS(wg_lm_solve(&p, &x, &o, &rep, NULL), WG_OK);
+  CHECKF(fabs(x - asin(0.5)) < 1e-9, "fd_typical 1: x %.17g", x);
+  o.fd_typical = -1.0;
+  CHECK_STATUS(wg_lm_solve(&p, &x, &o, &rep, NULL), WG_ERR_INVALID_ARG);
+  o.fd_typical = strtod("nan", NULL);
+  CHECK_STATUS(wg_lm_solve(&p, &x, &o, &rep, NULL), WG_ERR_INVALID_ARG);
+  o.fd_typical = strtod("inf", NULL);
+  CHECK_STATUS(wg_lm_solve(&p, &x, &o, &rep, NULL), WG_ERR_INVALID_ARG);
+}
+
 static int sum_eval(const double *x, double *r, double *J, void *u) {
   (void)u;
   r[0] = x[0] + x[1] - 1;
@@ -1069,6 +1106,7 @@ int main(void) {
   test_solver_reuse();
   test_check_jacobian();
   test_nonfinite_steps();
+  test_fd_typical();
   test_singular();
   test_stopping();
   test_bad_arguments();
