@@ -7321,22 +7321,19 @@ static const unsigned char wg__curv_mom_of[10][10] = {
     {8, 12, 13, 17, 18, 19, 23, 24, 25, 26},
     {9, 13, 14, 18, 19, 20, 24, 25, 26, 27}};
 
-/* Least-squares jet of the samples list[first..count) around the point o
- * in the frame fr; r2 = their mean squared distance to o (> 0), which
- * scales x and y. basic = 0: returns 1 if the fit is well conditioned
- * (and fills *jet), 0 if not; basic = 1: the last resort, a basic
- * solution that always succeeds (coefficient 0 for every unknown the
- * samples do not determine, see wg__curv_ldlt).
- *
- * The normal matrix of a polynomial basis only holds the weighted moments
+/* The normal matrix of a polynomial basis only holds the weighted moments
  * sum w X^a Y^b, a+b <= 2 degree (28 numbers for a cubic instead of 55
  * products), and the right-hand side sum w z X^a Y^b: both are summed
  * over the samples in chunks of WG__CURV_CHUNK stored by columns, with
  * loops of four independent lanes (chunks padded with zero-weight rows),
- * so the per-vertex work is small, fixed-size and allocation-free. */
-WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
-                          const double *fr, double r2, int first, int degree,
-                          int constant, int basic, wg__curv_jet *jet) {
+ * so the per-vertex work is small, fixed-size and allocation-free.
+ * Here the moments mom[0..nmom) and right-hand sides rhs[0..p) of the
+ * fit below (unknown 0 is monomial off: 1 without a constant); s =
+ * 1/sqrt(r2) scales x and y. */
+WG__PRIV void wg__curv_fit_moments(const wg__curv_ws *w, const double *o,
+                                   const double *fr, double r2, int first,
+                                   int nmom, int p, int off, double *mom,
+                                   double *rhs) {
   /* wg__curv_src[q], wg__curv_by_y[q]: column q of the moments is column
    * src times X (X^a Y^b from X^(a-1) Y^b) or, for a = 0, times Y. */
   static const unsigned char wg__curv_src[28] = {
@@ -7346,7 +7343,6 @@ WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
       0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0,
       1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
   const double *P = w->m->positions;
-  double A[WG__CURV_MAX_P + 1][WG__CURV_MAX_P + 1];
   /* column blocks: 28 moment columns, X, Y, Z; on the stack (so the
    * compiler knows they alias nothing else) but 64-byte aligned by hand,
    * not as the caller's frame happens to fall */
@@ -7358,14 +7354,8 @@ WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
   double *Dx = buf + WG__CURV_CHUNK, *Dy = Dx + WG__CURV_CHUNK;
   double *Dz = Dy + WG__CURV_CHUNK;
   double *Yc = Xc + WG__CURV_CHUNK, *Zc = Yc + WG__CURV_CHUNK;
-  double mom[28], rhs[WG__CURV_MAX_P];
-  double y[WG__CURV_MAX_P];
-  double s = 1.0 / sqrt(r2), inv_r2 = 1.0 / r2, dmin;
-  unsigned char drop[WG__CURV_MAX_P];
-  int p = (constant ? 1 : 0) + (degree >= 3 ? 9 : 5), c0 = constant ? 1 : 0;
-  int top = 2 * (degree >= 3 ? 3 : 2), nmom = (top + 1) * (top + 2) / 2;
-  int off = 1 - c0; /* monomial of unknown 0: X, or 1 with a constant */
-  int i, j, k, k0, q, weighting = w->cfg.weighting;
+  double s = 1.0 / sqrt(r2), inv_r2 = 1.0 / r2;
+  int i, k, k0, q, weighting = w->cfg.weighting;
   for (i = 0; i < nmom; i++) mom[i] = 0;
   for (i = 0; i < p; i++) rhs[i] = 0;
   for (k0 = first; k0 < w->count; k0 += WG__CURV_CHUNK) {
@@ -7396,6 +7386,27 @@ WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
     for (i = 0; i < p; i++) /* unknown i is monomial i + off = moment i + off */
       rhs[i] += wg__curv_dot4(buf + (i + off) * WG__CURV_CHUNK, Zc, n4);
   }
+}
+
+/* Least-squares jet of the samples list[first..count) around the point o
+ * in the frame fr; r2 = their mean squared distance to o (> 0), which
+ * scales x and y. basic = 0: returns 1 if the fit is well conditioned
+ * (and fills *jet), 0 if not; basic = 1: the last resort, a basic
+ * solution that always succeeds (coefficient 0 for every unknown the
+ * samples do not determine, see wg__curv_ldlt). */
+WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
+                          const double *fr, double r2, int first, int degree,
+                          int constant, int basic, wg__curv_jet *jet) {
+  double A[WG__CURV_MAX_P + 1][WG__CURV_MAX_P + 1];
+  double mom[28], rhs[WG__CURV_MAX_P];
+  double y[WG__CURV_MAX_P];
+  double s = 1.0 / sqrt(r2), dmin;
+  unsigned char drop[WG__CURV_MAX_P];
+  int p = (constant ? 1 : 0) + (degree >= 3 ? 9 : 5), c0 = constant ? 1 : 0;
+  int top = 2 * (degree >= 3 ? 3 : 2), nmom = (top + 1) * (top + 2) / 2;
+  int off = 1 - c0; /* monomial of unknown 0: X, or 1 with a constant */
+  int i, j, k;
+  wg__curv_fit_moments(w, o, fr, r2, first, nmom, p, off, mom, rhs);
   for (i = 0; i < p; i++) {
     const unsigned char *row = wg__curv_mom_of[i + off] + off;
     for (j = 0; j <= i; j++) /* lower half: all LDL^T reads */
