@@ -9218,9 +9218,10 @@ WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
       q->dot = wg__dot3(a, d);
       q->scale = scale;
       wg__bend_add_block(b, nb, nvars, c, 4, 3, wg__bend_eval_quad, q, 1);
-      wg__bend_quad_edges(q, p, c, edge_scale);
-      if (edge_scale > 0.0)
+      if (edge_scale > 0.0) {
+        wg__bend_quad_edges(q, p, c, edge_scale);
         wg__bend_add_block(b, nb, nvars, c, 4, 4, wg__bend_eval_edges, q, 1);
+      }
     } else {
       wg__bend_poly *pl = &b->polys[np++];
       pl->m = n;

@@ -101,12 +101,13 @@ static int wg_cmd_deform(int argc, char **argv) {
     } else if (strcmp(a, "--fixed") == 0) {
       fixed = 1;
     } else if (strcmp(a, "--edges") == 0 || strcmp(a, "--weight") == 0) {
-      double *dst = a[2] == 'e' ? &edges : &weight;
+      int is_edges = strcmp(a, "--edges") == 0; /* >= 0; weight > 0 */
+      double *dst = is_edges ? &edges : &weight;
       if (i + 1 >= argc) return wgc_usage("deform", "%s needs a value", a);
-      if (!wgc_parse_double(argv[++i], dst) || *dst < 0.0 ||
-          (dst == &weight && !(*dst > 0.0)))
+      if (!wgc_parse_double(argv[++i], dst) ||
+          (is_edges ? *dst < 0.0 : !(*dst > 0.0)))
         return wgc_usage("deform", "%s needs a number %s 0, not '%s'", a,
-                         dst == &weight ? ">" : ">=", argv[i]);
+                         is_edges ? ">=" : ">", argv[i]);
     } else if (strcmp(a, "--handles") == 0 || strcmp(a, "-o") == 0 ||
                strcmp(a, "--fairness") == 0 || strcmp(a, "--rounds") == 0) {
       if (i + 1 >= argc) return wgc_usage("deform", "%s needs a value", a);

@@ -1078,10 +1078,10 @@ static int zone_solve(const wg_mesh *m, const double *y, double edge,
   wg_bend *b = NULL;
   wg_bend_options o = tight_options(0.1);
   wg_bend_report rep;
-  int ok = 0;
+  int ok, k;
   nh = boundary_vertices(m, verts);
   h = handles_from(verts, nh, y, 0);
-  for (ok = 0; ok < nh; ok++) h[ok].weight = 0.01;
+  for (k = 0; k < nh; k++) h[k].weight = 0.01;
   o.fairness_rounds = 4;
   o.edge_weight = edge;
   ok = wg_bend_create(m, h, nh, &o, &b, NULL) == WG_OK &&
