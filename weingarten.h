@@ -1040,6 +1040,19 @@ typedef struct wg_bend_options {
                              is relaxed (K kept to the estimator's error,
                              docs/isometry.md). 0 -> none (Jiang's
                              constraints alone, as the paper) */
+  int arc_length;         /* 1: wg_bend_solve ends with one more LM solve
+                             in which every quad keeps the estimated arc
+                             lengths of its four edges and two diagonals,
+                             S = c^2 (1 + k^2 c^2 / 12) with k the
+                             curvature of the mesh polyline through the
+                             chord (weight isometry_weight / L2; Jiang's
+                             and the edge residuals are off in it).
+                             Chords of a sampled smooth isometry keep
+                             their lengths to O(h^2), these arcs to
+                             O(h^4), so K of a smooth bending converges
+                             with the estimator (docs/isometry.md). The
+                             interactive re-solves keep Jiang's chords.
+                             0 (default) -> chords only, as the paper */
 } wg_bend_options;
 
 #define WG_BEND_RESOLVE_ISOMETRIC 0
@@ -1148,8 +1161,11 @@ WGDEF wg_status wg_bend_set_positions(wg_bend *b, const double *positions,
                                       wg_error *err);
 /* The residual blocks (variables: 3 per vertex, xyz), e.g. for
  * wg_lm_check_jacobian; the fairness blocks use the current round's
- * weight. L2 and the length scale in use. */
+ * weight. wg_bend_arc_problem: the arc_length phase's (its arc blocks,
+ * then all others but Jiang's and the edges'), NULL without arc_length.
+ * L2 and the length scale in use. */
 WGDEF const wg_lm_problem *wg_bend_problem(const wg_bend *b);
+WGDEF const wg_lm_problem *wg_bend_arc_problem(const wg_bend *b);
 WGDEF double wg_bend_l2(const wg_bend *b);
 WGDEF double wg_bend_length_scale(const wg_bend *b);
 
@@ -8447,6 +8463,98 @@ WG__PRIV int wg__bend_eval_edges(const double *xb, double *r, double *jac,
   return 0;
 }
 
+/* Arc-length residuals (wg_bend_options.arc_length). A chord c across an
+ * arc s of a curve of curvature k is c = 2 sin(k s / 2) / k, so
+ * s^2 = c^2 (1 + k^2 c^2 / 12) + O(c^6) with k at the chord's midpoint.
+ * An isometry keeps the length of every curve on the surface, so it keeps
+ * S = c^2 (1 + k^2 c^2 / 12) to O(h^6) where it changes the chord's c^2
+ * at O(h^4) (the normal curvature changes): the discrete constraints of a
+ * sampled smooth isometry become consistent two orders higher. k^2 is a
+ * combination sum cf_t k_t^2 of Menger curvatures k = 4 area / (product
+ * of the sides) of mesh triples on the polyline through the chord or on
+ * parallel ones (wg__bend_arc_stencil places them). */
+#define WG__ARC_MAXV 11 /* the chord's 2 vertices + 3 triples */
+
+typedef struct wg__bend_arc {
+  double ref;          /* S at the reference */
+  const double *scale; /* the bend's arc scale: isometry weight / L2 */
+  int nv, nt;          /* block vertices (the chord's first), samples */
+  int t[3][3];         /* the samples' triples, as block vertex indices */
+  double cf[3];
+} wg__bend_arc;
+
+/* k^2 = 4 |u x v|^2 / (|u|^2 |v|^2 |w|^2), u = b - a, v = c - b,
+ * w = c - a (Menger's curvature of three points, squared); with g its
+ * gradient by a, b, c (9 doubles), from d|u x v|^2 = 2 du.(v x n) +
+ * 2 dv.(n x u), n = u x v. 0 when two points coincide. */
+WG__PRIV double wg__menger2(const double *a, const double *b, const double *c,
+                            double *g) {
+  double u[3], v[3], w[3], n[3], t1[3], t2[3], den, k2;
+  int i;
+  wg__sub3(u, b, a);
+  wg__sub3(v, c, b);
+  wg__sub3(w, c, a);
+  wg__cross3(n, u, v);
+  den = wg__dot3(u, u) * wg__dot3(v, v) * wg__dot3(w, w);
+  if (g) memset(g, 0, 9 * sizeof(double));
+  if (!(den > 0.0)) return 0.0;
+  k2 = 4.0 * wg__dot3(n, n) / den;
+  if (!g) return k2;
+  wg__cross3(t1, v, n);
+  wg__cross3(t2, n, u);
+  for (i = 0; i < 3; i++) {
+    double gu = 8.0 * t1[i] / den - 2.0 * k2 * u[i] / wg__dot3(u, u);
+    double gv = 8.0 * t2[i] / den - 2.0 * k2 * v[i] / wg__dot3(v, v);
+    double gw = -2.0 * k2 * w[i] / wg__dot3(w, w);
+    g[i] = -gu - gw;
+    g[3 + i] = gu - gv;
+    g[6 + i] = gv + gw;
+  }
+  return k2;
+}
+
+/* S of the block's chord (vertices 0 and 1); with g (3 per block vertex,
+ * zeroed by the caller) its gradient: dS = (1 + k2 c^2/6) dc^2 +
+ * (c^4/12) dk2. */
+WG__PRIV double wg__bend_arc_value(const wg__bend_arc *a, const double *xb,
+                                   double *g) {
+  double d[3], c2, k2 = 0.0, gk[3 * WG__ARC_MAXV], gm[9], f;
+  int t, i, j;
+  wg__sub3(d, xb, xb + 3);
+  c2 = wg__dot3(d, d);
+  if (g) memset(gk, 0, sizeof gk);
+  for (t = 0; t < a->nt; t++) {
+    const int *q = a->t[t];
+    k2 += a->cf[t] * wg__menger2(xb + 3 * q[0], xb + 3 * q[1],
+                                 xb + 3 * q[2], g ? gm : NULL);
+    if (g)
+      for (j = 0; j < 3; j++)
+        for (i = 0; i < 3; i++) gk[3 * q[j] + i] += a->cf[t] * gm[3 * j + i];
+  }
+  if (g) {
+    f = 2.0 * (1.0 + k2 * c2 / 6.0);
+    for (i = 0; i < 3; i++) {
+      g[i] += f * d[i];
+      g[3 + i] -= f * d[i];
+    }
+    for (i = 0; i < 3 * a->nv; i++) g[i] += c2 * c2 / 12.0 * gk[i];
+  }
+  return c2 * (1.0 + k2 * c2 / 12.0);
+}
+
+/* r = scale * (S(x) - S(reference)) */
+WG__PRIV int wg__bend_eval_arc(const double *xb, double *r, double *jac,
+                               void *user) {
+  const wg__bend_arc *a = (const wg__bend_arc *)user;
+  double s = *a->scale;
+  int i;
+  if (jac) memset(jac, 0, (size_t)(3 * a->nv) * sizeof(double));
+  r[0] = s * (wg__bend_arc_value(a, xb, jac) - a->ref);
+  if (jac)
+    for (i = 0; i < 3 * a->nv; i++) jac[i] *= s;
+  return 0;
+}
+
 /* A face with m != 4 corners keeps all m(m-1)/2 squared pairwise
  * distances (a point set is determined up to a rigid motion by them). */
 typedef struct wg__bend_poly {
@@ -8552,6 +8660,191 @@ WG__PRIV int wg__bend_vertex_triples(const wg_mesh *m, int v, int *tri) {
     return 1;
   }
   return 0;
+}
+
+/* ---- arc stencils: the polylines through a chord ----------------------- */
+
+/* The vertex after v on the polyline u -> v going straight on through v
+ * (the fairness polylines: v of valence 4 inside, or of valence 3 on the
+ * boundary along the boundary), or -1. */
+WG__PRIV int wg__bend_straight_on(const wg_mesh *m, int u, int v) {
+  int nb[5], n = wg_mesh_vertex_ring(m, v, nb, 5), k;
+  int boundary = wg_mesh_vertex_is_boundary(m, v);
+  if (!(n == 4 && !boundary) && !(n == 3 && boundary)) return -1;
+  for (k = 0; k < n && nb[k] != u; k++) {
+  }
+  if (k == n) return -1;
+  if (!boundary) return nb[(k + 2) & 3];
+  return k == 0 ? nb[2] : k == 2 ? nb[0] : -1;
+}
+
+/* h: the corner half-edge of X in a quad, Y the corner opposite X there.
+ * The diagonal polyline Y -> X goes on to Z, the corner opposite X in the
+ * quad across X (X inside, of valence 4); returns Z's corner half-edge in
+ * that quad, or -1. */
+WG__PRIV int wg__bend_diag_step(const wg_mesh *m, int h) {
+  int x = m->face_vertices[h], g;
+  if (wg_mesh_face_size(m, m->he_face[h]) != 4 ||
+      wg_mesh_vertex_is_boundary(m, x) || wg_mesh_vertex_valence(m, x) != 4)
+    return -1;
+  g = wg__mesh_rotate_ccw(m, wg__mesh_rotate_ccw(m, h));
+  if (g < 0 || wg_mesh_face_size(m, m->he_face[g]) != 4) return -1;
+  return m->he_next[m->he_next[g]];
+}
+
+WG__PRIV int wg__bend_corner_vertex(const wg_mesh *m, int h) {
+  return h < 0 ? -1 : m->face_vertices[h];
+}
+
+/* A stencil under construction: the block's vertices and its samples. */
+typedef struct wg__bend_stencil {
+  int v[WG__ARC_MAXV];
+  wg__bend_arc *a;
+} wg__bend_stencil;
+
+WG__PRIV int wg__bend_stencil_vertex(wg__bend_stencil *s, int id) {
+  int k;
+  for (k = 0; k < s->a->nv; k++)
+    if (s->v[k] == id) return k;
+  s->v[s->a->nv] = id;
+  return s->a->nv++;
+}
+
+/* Add the sample cf * k^2 of the triple p, q, r (distinct vertices, the
+ * caller checks); returns 1. */
+WG__PRIV int wg__bend_stencil_sample(wg__bend_stencil *s, int p, int q,
+                                     int r, double cf) {
+  int t = s->a->nt++;
+  s->a->t[t][0] = wg__bend_stencil_vertex(s, p);
+  s->a->t[t][1] = wg__bend_stencil_vertex(s, q);
+  s->a->t[t][2] = wg__bend_stencil_vertex(s, r);
+  s->a->cf[t] = cf;
+  return 1;
+}
+
+WG__PRIV int wg__bend_distinct3(int p, int q, int r) {
+  return p >= 0 && q >= 0 && r >= 0 && p != q && q != r && p != r;
+}
+
+/* The polyline through X (corner half-edge hx of a quad) parallel to that
+ * quad's diagonal not through X: X's opposite corners in the two quads
+ * beside it at X (X inside, of valence 4). Writes the triple; 0 if none. */
+WG__PRIV int wg__bend_parallel(const wg_mesh *m, int hx, int out[3]) {
+  int x = m->face_vertices[hx], t, u;
+  if (wg_mesh_vertex_is_boundary(m, x) || wg_mesh_vertex_valence(m, x) != 4)
+    return 0;
+  t = m->he_twin[hx];
+  u = m->he_twin[m->he_prev[hx]];
+  if (t < 0 || u < 0 || wg_mesh_face_size(m, m->he_face[t]) != 4 ||
+      wg_mesh_face_size(m, m->he_face[u]) != 4)
+    return 0;
+  out[0] = m->face_vertices[m->he_prev[t]]; /* X's corner there: next(t) */
+  out[1] = x;
+  out[2] = m->face_vertices[m->he_next[m->he_next[u]]];
+  return wg__bend_distinct3(out[0], out[1], out[2]);
+}
+
+/* The next parallel beyond X, as two triples through the corners qa, qb
+ * beside X in the quad across X (their polylines qb -> qa -> .. and
+ * qa -> qb -> ..); their mean sits twice as far from the chord as X. */
+WG__PRIV int wg__bend_parallel2(const wg_mesh *m, int hx, int t1[3],
+                                int t2[3]) {
+  int g = wg__mesh_rotate_ccw(m, wg__mesh_rotate_ccw(m, hx)), ha, hb;
+  if (g < 0 || wg_mesh_face_size(m, m->he_face[g]) != 4) return 0;
+  ha = m->he_next[g];
+  hb = m->he_prev[g];
+  t1[0] = m->face_vertices[hb];
+  t1[1] = m->face_vertices[ha];
+  t1[2] = wg__bend_corner_vertex(m, wg__bend_diag_step(m, ha));
+  t2[0] = t1[1];
+  t2[1] = t1[0];
+  t2[2] = wg__bend_corner_vertex(m, wg__bend_diag_step(m, hb));
+  return wg__bend_distinct3(t1[0], t1[1], t1[2]) &&
+         wg__bend_distinct3(t2[0], t2[1], t2[2]);
+}
+
+/* Samples from the parallels of a diagonal chord (hx, hy: the quad's other
+ * corners): both first parallels, their mean (second order); one, and
+ * the next beyond it, extrapolated 2 k(X)^2 - k(next)^2 to the chord
+ * (second order); with one_ok, the one alone (first order). */
+WG__PRIV int wg__bend_stencil_parallel(wg__bend_stencil *s, const wg_mesh *m,
+                                       int hx, int hy, int one_ok) {
+  int p[3], q[3], t1[3], t2[3], hp = wg__bend_parallel(m, hx, p);
+  int hq = wg__bend_parallel(m, hy, q);
+  if (hp && hq)
+    return wg__bend_stencil_sample(s, p[0], p[1], p[2], 0.5) &&
+           wg__bend_stencil_sample(s, q[0], q[1], q[2], 0.5);
+  if (!hp && hq) {
+    memcpy(p, q, sizeof p);
+    hx = hy;
+  }
+  if (!hp && !hq) return 0;
+  if (wg__bend_parallel2(m, hx, t1, t2))
+    return wg__bend_stencil_sample(s, p[0], p[1], p[2], 2.0) &&
+           wg__bend_stencil_sample(s, t1[0], t1[1], t1[2], -0.5) &&
+           wg__bend_stencil_sample(s, t2[0], t2[1], t2[2], -0.5);
+  return one_ok && wg__bend_stencil_sample(s, p[0], p[1], p[2], 1.0);
+}
+
+/* The stencil of the chord A B of quad f (corner half-edges ha, hb; for a
+ * diagonal, hx and hy are the other corners, else -1). k^2 at the chord's
+ * midpoint, best first: the mean of the polyline's curvature at A and B
+ * (second order); at B and the next vertex, extrapolated
+ * 1.5 k(B)^2 - 0.5 k(next)^2 (second order), or the same before A; the
+ * parallels (diagonals); one end alone (first order); none (the chord,
+ * S = c^2). Returns the block's vertex count. */
+WG__PRIV int wg__bend_arc_stencil(const wg_mesh *m, int ha, int hb, int hx,
+                                  int hy, int *v, wg__bend_arc *a) {
+  int A = m->face_vertices[ha], B = m->face_vertices[hb], fw[2], bk[2];
+  wg__bend_stencil s;
+  s.a = a;
+  a->nv = a->nt = 0;
+  wg__bend_stencil_vertex(&s, A);
+  wg__bend_stencil_vertex(&s, B);
+  if (hx >= 0) {
+    int h = wg__bend_diag_step(m, hb), g = wg__bend_diag_step(m, ha);
+    fw[0] = wg__bend_corner_vertex(m, h);
+    fw[1] = h < 0 ? -1 : wg__bend_corner_vertex(m, wg__bend_diag_step(m, h));
+    bk[0] = wg__bend_corner_vertex(m, g);
+    bk[1] = g < 0 ? -1 : wg__bend_corner_vertex(m, wg__bend_diag_step(m, g));
+  } else {
+    fw[0] = wg__bend_straight_on(m, A, B);
+    fw[1] = fw[0] < 0 ? -1 : wg__bend_straight_on(m, B, fw[0]);
+    bk[0] = wg__bend_straight_on(m, B, A);
+    bk[1] = bk[0] < 0 ? -1 : wg__bend_straight_on(m, A, bk[0]);
+  }
+  if (wg__bend_distinct3(bk[0], A, B) && wg__bend_distinct3(A, B, fw[0]) &&
+      bk[0] != fw[0]) {
+    wg__bend_stencil_sample(&s, bk[0], A, B, 0.5);
+    wg__bend_stencil_sample(&s, A, B, fw[0], 0.5);
+  } else if (wg__bend_distinct3(A, B, fw[0]) &&
+             wg__bend_distinct3(B, fw[0], fw[1])) {
+    wg__bend_stencil_sample(&s, A, B, fw[0], 1.5);
+    wg__bend_stencil_sample(&s, B, fw[0], fw[1], -0.5);
+  } else if (wg__bend_distinct3(bk[0], A, B) &&
+             wg__bend_distinct3(bk[1], bk[0], A)) {
+    wg__bend_stencil_sample(&s, bk[0], A, B, 1.5);
+    wg__bend_stencil_sample(&s, bk[1], bk[0], A, -0.5);
+  } else if (hx >= 0 && wg__bend_stencil_parallel(&s, m, hx, hy, 0)) {
+  } else if (wg__bend_distinct3(A, B, fw[0])) {
+    wg__bend_stencil_sample(&s, A, B, fw[0], 1.0);
+  } else if (wg__bend_distinct3(bk[0], A, B)) {
+    wg__bend_stencil_sample(&s, bk[0], A, B, 1.0);
+  } else if (hx >= 0) {
+    wg__bend_stencil_parallel(&s, m, hx, hy, 1);
+  }
+  memcpy(v, s.v, (size_t)a->nv * sizeof(int));
+  return a->nv;
+}
+
+/* The six chords of quad f (corner half-edges from h0): its edges, then
+ * its diagonals. */
+WG__PRIV int wg__bend_quad_stencil(const wg_mesh *m, int h0, int k, int *v,
+                                   wg__bend_arc *a) {
+  if (k < 4)
+    return wg__bend_arc_stencil(m, h0 + k, h0 + ((k + 1) & 3), -1, -1, v, a);
+  return wg__bend_arc_stencil(m, h0 + k - 4, h0 + k - 2, h0 + k - 3,
+                              h0 + ((k - 1) & 3), v, a);
 }
 
 /* ---- handle files -------------------------------------------------------- */
@@ -8961,6 +9254,13 @@ struct wg_bend {
   wg__bend_quad *quads;
   wg__bend_poly *polys;
   double *poly_d2;
+  wg__bend_arc *arcs;     /* arc_length: 6 per quad */
+  int arc_length;
+  double arc_scale;       /* isometry weight / L2 */
+  wg_lm_block *arc_blocks; /* the arc phase's problem: the arc blocks, then
+                             every block but Jiang's and the edges' */
+  wg_lm_problem arc_problem;
+  wg_lm_solver *arc_solver;
   wg__bend_project project;
   wg_lm_block *blocks;
   int *vars;
@@ -8976,7 +9276,7 @@ struct wg_bend {
 };
 
 typedef struct wg__bend_counts {
-  int quads, polys, pairs, triples, soft, close, blocks;
+  int quads, polys, pairs, triples, soft, close, blocks, arcs;
   size_t vars;
 } wg__bend_counts;
 
@@ -9001,10 +9301,12 @@ WG__PRIV wg_status wg__bend_resolve_options(const wg_bend_options *in,
       !(o->resolve_tol >= 0.0) || !wg__isfinite(o->resolve_tol) ||
       o->resolve_mode < 0 || o->resolve_mode > 1 ||
       !(o->anchor_weight >= 0.0) || !wg__isfinite(o->anchor_weight) ||
-      !(o->edge_weight >= 0.0) || !wg__isfinite(o->edge_weight))
+      !(o->edge_weight >= 0.0) || !wg__isfinite(o->edge_weight) ||
+      o->arc_length < 0 || o->arc_length > 1)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_bend_options: a weight, decay, round count, "
-                    "length scale or resolve mode is out of range");
+                    "length scale, resolve mode or arc_length is out of "
+                    "range");
   return WG_OK;
 }
 
@@ -9072,10 +9374,16 @@ WG__PRIV void wg__bend_count(const wg_mesh *m, const wg_handle *h, int nh,
   int f, v, tri[6];
   memset(c, 0, sizeof *c);
   for (f = 0; f < m->num_faces; f++) {
-    int n = m->face_offsets[f + 1] - m->face_offsets[f];
+    int n = m->face_offsets[f + 1] - m->face_offsets[f], k, sv[WG__ARC_MAXV];
+    wg__bend_arc a;
     if (n == 4) {
       c->quads++;
       c->vars += o->edge_weight > 0.0 ? 24 : 12;
+      for (k = 0; o->arc_length && k < 6; k++) {
+        c->arcs++;
+        c->vars += (size_t)(3 * wg__bend_quad_stencil(m, m->face_offsets[f],
+                                                      k, sv, &a));
+      }
     } else {
       c->polys++;
       c->pairs += n * (n - 1) / 2;
@@ -9104,6 +9412,7 @@ WG__PRIV void wg__bend_free_parts(wg_bend *b) {
   wg_allocator a = b->allocator;
   wg__bend_frozen_free(b);
   wg_lm_solver_free(b->solver);
+  wg_lm_solver_free(b->arc_solver);
   wg__free(&a, b->face_offsets);
   wg__free(&a, b->face_vertices);
   wg__free(&a, b->he_next);
@@ -9117,6 +9426,8 @@ WG__PRIV void wg__bend_free_parts(wg_bend *b) {
   wg__free(&a, b->quads);
   wg__free(&a, b->polys);
   wg__free(&a, b->poly_d2);
+  wg__free(&a, b->arcs);
+  wg__free(&a, b->arc_blocks);
   wg__free(&a, b->blocks);
   wg__free(&a, b->vars);
   wg__free(&a, b);
@@ -9166,11 +9477,13 @@ WG__PRIV int wg__bend_copy_mesh(wg_bend *b, const wg_mesh *m) {
   return 1;
 }
 
-/* Append a block reading the vertices vs[0..nv) (3 variables each). */
-WG__PRIV void wg__bend_add_block(wg_bend *b, int *nb, size_t *nvars,
-                                 const int *vs, int nv, int nres,
-                                 wg_lm_eval_fn fn, void *user, int has_jac) {
-  wg_lm_block *blk = &b->blocks[(*nb)++];
+/* Append a block to blocks[*nb] reading the vertices vs[0..nv) (3
+ * variables each, after the others in b->vars). */
+WG__PRIV void wg__bend_add_block(wg_bend *b, wg_lm_block *blocks, int *nb,
+                                 size_t *nvars, const int *vs, int nv,
+                                 int nres, wg_lm_eval_fn fn, void *user,
+                                 int has_jac) {
+  wg_lm_block *blk = &blocks[(*nb)++];
   int *vars = b->vars + *nvars, k;
   for (k = 0; k < nv; k++) {
     vars[3 * k] = 3 * vs[k];
@@ -9198,8 +9511,41 @@ WG__PRIV void wg__bend_quad_edges(wg__bend_quad *q, const double *p,
   q->edge_scale = edge_scale;
 }
 
+/* Quad f's six arc blocks (the nq-th quad) at the head of the arc
+ * problem's blocks, their S at the reference. */
+WG__PRIV void wg__bend_fill_arcs(wg_bend *b, const wg_mesh *m, int f, int nq,
+                                 size_t *nvars) {
+  int k, i, v[WG__ARC_MAXV], nb;
+  double xb[3 * WG__ARC_MAXV];
+  for (k = 0; k < 6; k++) {
+    wg__bend_arc *a = &b->arcs[6 * nq + k];
+    int n = wg__bend_quad_stencil(m, m->face_offsets[f], k, v, a);
+    for (i = 0; i < n; i++)
+      memcpy(xb + 3 * i, m->positions + 3 * v[i], 3 * sizeof(double));
+    a->ref = wg__bend_arc_value(a, xb, NULL);
+    a->scale = &b->arc_scale;
+    nb = 6 * nq + k;
+    wg__bend_add_block(b, b->arc_blocks, &nb, nvars, v, n, 1,
+                       wg__bend_eval_arc, a, 1);
+  }
+}
+
+/* The arc phase's problem: its arc blocks (filled), then the chord
+ * problem's blocks but Jiang's and the edges'. */
+WG__PRIV void wg__bend_arc_problem(wg_bend *b, int narcs) {
+  int k, n = narcs;
+  for (k = 0; k < b->problem.num_blocks; k++) {
+    const wg_lm_block *bl = &b->blocks[k];
+    if (bl->eval != wg__bend_eval_quad && bl->eval != wg__bend_eval_edges)
+      b->arc_blocks[n++] = *bl;
+  }
+  b->arc_problem = b->problem;
+  b->arc_problem.num_blocks = n;
+  b->arc_problem.blocks = b->arc_blocks;
+}
+
 /* The isometry blocks, one per face, and with edge_scale > 0 each quad's
- * edge block after it. */
+ * edge block after it, and with arc_length its arc blocks. */
 WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
                                   double edge_scale, int *nb, size_t *nvars) {
   int f, nq = 0, np = 0, i, j;
@@ -9217,11 +9563,12 @@ WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
       q->d24 = wg__dot3(d, d);
       q->dot = wg__dot3(a, d);
       q->scale = scale;
-      wg__bend_add_block(b, nb, nvars, c, 4, 3, wg__bend_eval_quad, q, 1);
+      wg__bend_add_block(b, b->blocks, nb, nvars, c, 4, 3, wg__bend_eval_quad, q, 1);
       if (edge_scale > 0.0) {
         wg__bend_quad_edges(q, p, c, edge_scale);
-        wg__bend_add_block(b, nb, nvars, c, 4, 4, wg__bend_eval_edges, q, 1);
+        wg__bend_add_block(b, b->blocks, nb, nvars, c, 4, 4, wg__bend_eval_edges, q, 1);
       }
+      if (b->arc_length) wg__bend_fill_arcs(b, m, f, nq - 1, nvars);
     } else {
       wg__bend_poly *pl = &b->polys[np++];
       pl->m = n;
@@ -9232,7 +9579,7 @@ WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
           wg__sub3(d, p + 3 * c[i], p + 3 * c[j]);
           b->poly_d2[pairs++] = wg__dot3(d, d);
         }
-      wg__bend_add_block(b, nb, nvars, c, n, n * (n - 1) / 2,
+      wg__bend_add_block(b, b->blocks, nb, nvars, c, n, n * (n - 1) / 2,
                          wg__bend_eval_poly, pl, 1);
     }
   }
@@ -9247,7 +9594,7 @@ WG__PRIV void wg__bend_fill_rest(wg_bend *b, const wg_mesh *m,
     for (v = 0; v < m->num_vertices; v++) {
       int t = wg__bend_vertex_triples(m, v, tri);
       for (k = 0; k < t; k++)
-        wg__bend_add_block(b, nb, nvars, tri + 3 * k, 3, 3,
+        wg__bend_add_block(b, b->blocks, nb, nvars, tri + 3 * k, 3, 3,
                            wg__bend_eval_fair, &b->fair_scale, 1);
     }
   for (k = 0; k < b->num_handles; k++) {
@@ -9261,7 +9608,7 @@ WG__PRIV void wg__bend_fill_rest(wg_bend *b, const wg_mesh *m,
     memcpy(b->points[np].target, h->target, 3 * sizeof(double));
     b->points[np].scale =
         (h->weight > 0.0 ? h->weight : 1.0) / b->length_scale;
-    wg__bend_add_block(b, nb, nvars, &h->vertex, 1, 3, wg__bend_eval_point,
+    wg__bend_add_block(b, b->blocks, nb, nvars, &h->vertex, 1, 3, wg__bend_eval_point,
                        &b->points[np], 1);
     np++;
   }
@@ -9272,7 +9619,7 @@ WG__PRIV void wg__bend_fill_rest(wg_bend *b, const wg_mesh *m,
   for (v = 0; v < m->num_vertices; v++) {
     if (b->fixed[3 * v]) continue;
     if (o->project) {
-      wg__bend_add_block(b, nb, nvars, &v, 1, 3, wg__bend_eval_project,
+      wg__bend_add_block(b, b->blocks, nb, nvars, &v, 1, 3, wg__bend_eval_project,
                          &b->project, 0);
       continue;
     }
@@ -9280,7 +9627,7 @@ WG__PRIV void wg__bend_fill_rest(wg_bend *b, const wg_mesh *m,
            (o->closeness_points ? o->closeness_points : m->positions) + 3 * v,
            3 * sizeof(double));
     b->points[np].scale = b->project.scale;
-    wg__bend_add_block(b, nb, nvars, &v, 1, 3, wg__bend_eval_point,
+    wg__bend_add_block(b, b->blocks, nb, nvars, &v, 1, 3, wg__bend_eval_point,
                        &b->points[np], 1);
     np++;
   }
@@ -9312,10 +9659,14 @@ WG__PRIV int wg__bend_alloc_blocks(wg_bend *b, const wg__bend_counts *c,
   b->quads = WG__ALLOC(a, wg__bend_quad, c->quads);
   b->polys = WG__ALLOC(a, wg__bend_poly, c->polys);
   b->poly_d2 = WG__ALLOC(a, double, c->pairs);
+  b->arcs = WG__ALLOC(a, wg__bend_arc, c->arcs);
+  b->arc_blocks = WG__ALLOC(a, wg_lm_block, c->arcs ? c->arcs + c->polys +
+                            c->triples + c->soft + c->close : 0);
   b->blocks = WG__ALLOC(a, wg_lm_block, c->blocks);
   b->vars = WG__ALLOC(a, int, c->vars);
   return b->handles && b->handle_point && b->points && b->quads &&
-         b->polys && b->poly_d2 && b->blocks && b->vars;
+         b->polys && b->poly_d2 && b->arcs && b->arc_blocks && b->blocks &&
+         b->vars;
 }
 
 WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
@@ -9343,6 +9694,8 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   if (nh > 0) memcpy(b->handles, handles, (size_t)nh * sizeof(wg_handle));
   b->num_handles = nh;
+  b->arc_length = o->arc_length;
+  b->arc_scale = o->isometry_weight / b->l2;
   wg__bend_fill_faces(b, m, o->isometry_weight / b->l2, o->edge_weight / b->l2,
                       &nb, &nvars);
   wg__bend_fill_rest(b, m, o, &nb, &nvars);
@@ -9352,6 +9705,7 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
   b->problem.blocks = b->blocks;
   b->problem.fixed = b->fixed;
   b->problem.var_block_size = 3;
+  if (b->arc_length) wg__bend_arc_problem(b, c.arcs);
   return WG_OK;
 }
 
@@ -9396,6 +9750,8 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
     b->lm.allocator = al;
     if (b->lm.fd_typical == 0.0) b->lm.fd_typical = b->length_scale;
     st = wg_lm_solver_create(&b->problem, &b->lm, &b->solver, err);
+    if (st == WG_OK && b->arc_length)
+      st = wg_lm_solver_create(&b->arc_problem, &b->lm, &b->arc_solver, err);
   }
   if (st != WG_OK) {
     wg__bend_free_parts(b);
@@ -9464,6 +9820,10 @@ WGDEF wg_status wg_bend_set_positions(wg_bend *b, const double *positions,
   return WG_OK;
 }
 
+WGDEF const wg_lm_problem *wg_bend_arc_problem(const wg_bend *b) {
+  return b && b->arc_length ? &b->arc_problem : NULL;
+}
+
 WGDEF const wg_lm_problem *wg_bend_problem(const wg_bend *b) {
   return b ? &b->problem : NULL;
 }
@@ -9473,13 +9833,13 @@ WGDEF double wg_bend_length_scale(const wg_bend *b) {
 }
 
 /* One LM solve with fairness weight w; accumulates into r. */
-WG__PRIV wg_status wg__bend_round(wg_bend *b, double w, wg_bend_report *r,
-                                  wg_error *err) {
+WG__PRIV wg_status wg__bend_round(wg_bend *b, wg_lm_solver *solver, double w,
+                                  wg_bend_report *r, wg_error *err) {
   wg_lm_report lr;
   wg_status st;
   b->fair_scale = w / b->length_scale;
   memset(&lr, 0, sizeof lr);
-  st = wg_lm_solver_run(b->solver, b->x, &lr, err);
+  st = wg_lm_solver_run(solver, b->x, &lr, err);
   if (st != WG_OK) return st;
   if (r->rounds == 0) r->initial_cost = lr.initial_cost;
   r->rounds++;
@@ -9506,9 +9866,14 @@ WG__PRIV wg_status wg__bend_run(wg_bend *b, int first_round,
   w = b->fairness;
   for (k = 0; k < first_round; k++) w /= b->decay;
   for (k = first_round; k < b->rounds && st == WG_OK; k++) {
-    st = wg__bend_round(b, w, &r, err);
+    st = wg__bend_round(b, b->solver, w, &r, err);
     w /= b->decay;
   }
+  /* arc_length: from the chords' solution (the homotopy's end: started
+   * from the reference, the arcs' curvature terms can fold a corner), one
+   * more solve at the last fairness */
+  if (st == WG_OK && b->arc_length)
+    st = wg__bend_round(b, b->arc_solver, w * b->decay, &r, err);
   if (st == WG_OK) st = wg_isometry_measure(&b->view, b->x, NULL, &r.error, err);
   r.seconds = wg__seconds() - t0;
   if (st == WG_OK && report) *report = r;

@@ -253,6 +253,24 @@ static void test_jacobians(void) {
     CHECK(nedge == 9); /* the mesh's 9 quads */
   }
   wg_bend_free(b);
+  /* the arc phase's problem: 6 arc blocks per quad (analytic), the others
+   * but Jiang's and the edges' */
+  o.arc_length = 1;
+  b = NULL;
+  CHECK_STATUS(wg_bend_create(m, h, 3, &o, &b, NULL), WG_OK);
+  if (b) {
+    const wg_lm_problem *p = wg_bend_arc_problem(b);
+    int k2, narc = 0;
+    double e = p ? jacobian_error(p, x, &nblk) : 1.0;
+    CHECKF(e < 1e-8, "jacobian relative error (arcs) %g", e);
+    CHECK(p && nblk == p->num_blocks);
+    for (k2 = 0; p && k2 < p->num_blocks; k2++)
+      narc += p->blocks[k2].num_residuals == 1;
+    CHECK(narc == 54);
+    CHECK(p && p->num_blocks == wg_bend_problem(b)->num_blocks - 18 + 54);
+  }
+  wg_bend_free(b);
+  o.arc_length = 0;
   o.edge_weight = 0.0;
   /* the projection variant: blocks without Jacobian evaluate */
   o.project = project_sphere;
@@ -266,6 +284,100 @@ static void test_jacobians(void) {
   }
   wg_bend_free(b);
   free(x);
+  wg_mesh_free(m);
+}
+
+/* ---- arc-length residuals ------------------------------------------------ */
+
+/* An arc block's relative change at x: r / scale = S(x) - S(p), scale =
+ * 1 / L2 (isometry weight 1), against the reference chord c_p^2 (its
+ * vertices are the block's first two). */
+static double arc_rel(const wg_lm_block *bl, const double *x, const double *p,
+                      double l2) {
+  double xb[64], r = 0.0, d[3];
+  int i;
+  for (i = 0; i < bl->num_vars && i < 64; i++) xb[i] = x[bl->vars[i]];
+  if (bl->num_vars > 64 || bl->eval(xb, &r, NULL, bl->user) != 0) return 1e300;
+  for (i = 0; i < 3; i++) d[i] = p[bl->vars[i]] - p[bl->vars[3 + i]];
+  return r * l2 / (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+/* Arc residuals in closed form: a flat 9 x 7 grid (spacing 0.25) rolled
+ * onto the cylinder of radius 1 around its rows, an exact isometry. The
+ * rows become circles, and Menger's curvature of any three points of a
+ * circle is exactly 1, so an edge along a row has S = c^2 (1 + c^2 / 12),
+ * c = 2 sin(h / 2), whichever stencil (two-sided, extrapolated at the
+ * ends): S / h^2 - 1 = -h^4 / 90 + O(h^6). The columns stay straight
+ * (S = c^2, unchanged); the diagonals become helices, their arcs kept to
+ * O(h^4) where their chords change at O(h^2). */
+static void test_arc_values(void) {
+  const int nu = 9, nv = 7;
+  const double hs = 0.25;
+  wg_mesh *m = grid(surf_plane, nu, nv, 0.0, hs * (nu - 1), 0.0,
+                    hs * (nv - 1), 0, 0);
+  wg_bend *b = NULL;
+  wg_bend_options o;
+  wg_handle h;
+  double *y, c = 2.0 * sin(hs / 2.0), row = c * c * (1.0 + c * c / 12.0);
+  double row_err = 0.0, col_err = 0.0, diag_arc = 0.0, diag_chord = 0.0;
+  int i, k, nrow = 0, ncol = 0, ndiag = 0;
+  CHECK(m != NULL);
+  if (!m) return;
+  y = (double *)malloc(sizeof(double) * 3 * m->num_vertices);
+  for (i = 0; i < m->num_vertices; i++) {
+    const double *q = m->positions + 3 * i;
+    y[3 * i] = sin(q[0]);
+    y[3 * i + 1] = q[1];
+    y[3 * i + 2] = 1.0 - cos(q[0]);
+  }
+  memset(&h, 0, sizeof h);
+  memset(&o, 0, sizeof o);
+  o.fairness = -1.0;
+  o.arc_length = 1;
+  CHECK_STATUS(wg_bend_create(m, &h, 1, &o, &b, NULL), WG_OK);
+  if (b) {
+    const wg_lm_problem *p = wg_bend_arc_problem(b);
+    double l2 = wg_bend_l2(b);
+    CHECK(p != NULL);
+    for (k = 0; p && k < p->num_blocks; k++) {
+      const wg_lm_block *bl = &p->blocks[k];
+      const double *a, *e;
+      double rel, d[3], dy[3];
+      if (bl->num_residuals != 1) continue; /* an arc block */
+      a = m->positions + bl->vars[0];
+      e = m->positions + bl->vars[3];
+      rel = arc_rel(bl, y, m->positions, l2);
+      if (fabs(a[1] - e[1]) < 1e-12) {
+        row_err = fmax(row_err, fabs(rel - (row / (hs * hs) - 1.0)));
+        nrow++;
+      } else if (fabs(a[0] - e[0]) < 1e-12) {
+        col_err = fmax(col_err, fabs(rel));
+        ncol++;
+      } else {
+        for (i = 0; i < 3; i++) {
+          d[i] = a[i] - e[i];
+          dy[i] = y[bl->vars[i]] - y[bl->vars[3 + i]];
+        }
+        diag_arc = fmax(diag_arc, fabs(rel));
+        diag_chord = fmax(diag_chord, fabs((dy[0] * dy[0] + dy[1] * dy[1] +
+                                            dy[2] * dy[2]) /
+                                               (d[0] * d[0] + d[1] * d[1]) -
+                                           1.0));
+        ndiag++;
+      }
+    }
+    /* two row edges, two column edges and two diagonals per quad */
+    CHECK(nrow == 96 && ncol == 96 && ndiag == 96);
+    printf("measured: arcs on the rolled grid: rows %.2g off the closed "
+           "form (%.3g), columns %.2g, diagonals %.3g (chords %.3g)\n",
+           row_err, row / (hs * hs) - 1.0, col_err, diag_arc, diag_chord);
+    CHECKF(row_err < 1e-12, "row edges: %g from the closed form", row_err);
+    CHECKF(col_err < 1e-13, "column edges: %g", col_err);
+    CHECKF(diag_arc < 0.05 * diag_chord, "diagonals: arcs %g, chords %g",
+           diag_arc, diag_chord);
+  }
+  wg_bend_free(b);
+  free(y);
   wg_mesh_free(m);
 }
 
@@ -815,6 +927,69 @@ static void test_closed(void) {
   }
 }
 
+/* The arc phase on closed meshes (the quad sphere's valence-3 vertices
+ * end the polylines: one-sided and chord stencils) and a torus: arc
+ * lengths are invariant under rigid motions and these meshes admit no
+ * other isometry, so a rigid motion of the handles is still reached
+ * exactly, and the interactive re-solve after it (Jiang's chords) stays.
+ * The mixed faces bend: there the arc phase must meet its own residuals
+ * (an exact isometry exists) and keep the other faces' distances. */
+static void test_arc_rigid(void) {
+  int t;
+  for (t = 0; t < 3; t++) {
+    wg_mesh *m = t == 0 ? cube_sphere(3)
+                 : t == 1 ? grid(surf_torus, 12, 8, 0.0, 2.0 * PI, 0.0,
+                                 2.0 * PI, 1, 1)
+                          : mixed_mesh();
+    wg_bend *b = NULL;
+    wg_bend_options o = tight_options(0.1);
+    wg_bend_report rep;
+    wg_handle *h;
+    double *y, d = 1e300;
+    int verts[3], i;
+    CHECK(m != NULL);
+    if (!m) continue;
+    verts[0] = 0;
+    verts[1] = m->num_vertices / 3;
+    verts[2] = 2 * m->num_vertices / 3 + 1;
+    y = (double *)malloc(sizeof(double) * 3 * m->num_vertices);
+    for (i = 0; i < m->num_vertices; i++)
+      rigid(AXIS, 1.0, SHIFT, m->positions + 3 * i, y + 3 * i);
+    h = handles_from(verts, 3, y, t == 2);
+    o.fairness_rounds = 8;
+    o.arc_length = 1;
+    CHECK_STATUS(wg_bend_create(m, h, 3, &o, &b, NULL), WG_OK);
+    if (b && t == 2) {
+      const wg_lm_problem *p = wg_bend_arc_problem(b);
+      double worst = 0.0;
+      int k;
+      CHECK_STATUS(wg_bend_solve(b, &rep, NULL), WG_OK);
+      for (k = 0; k < p->num_blocks; k++)
+        if (p->blocks[k].num_residuals == 1)
+          worst = fmax(worst, fabs(arc_rel(&p->blocks[k], wg_bend_positions(b),
+                                           m->positions, wg_bend_l2(b))));
+      CHECKF(worst < 1e-8 && rep.error.pair_rel_max < 1e-8,
+             "mixed faces: arcs %g, other faces' pairs %g", worst,
+             rep.error.pair_rel_max);
+    } else if (b) {
+      CHECK_STATUS(wg_bend_solve(b, &rep, NULL), WG_OK);
+      d = max_dist(wg_bend_positions(b), y, m->num_vertices);
+      CHECKF(rep.rounds == 9 && d < 1e-6,
+             "mesh %d: rounds %d, distance to the rigid image %g", t,
+             rep.rounds, d);
+      CHECKF(rep.error.diag_rel_max < 1e-6, "mesh %d: diag %g", t,
+             rep.error.diag_rel_max);
+      CHECK_STATUS(wg_bend_resolve_frozen(b, 50, &rep, NULL), WG_OK);
+      d = max_dist(wg_bend_positions(b), y, m->num_vertices);
+      CHECKF(d < 1e-6, "mesh %d: frozen re-solve: distance %g", t, d);
+    }
+    wg_bend_free(b);
+    free(h);
+    free(y);
+    wg_mesh_free(m);
+  }
+}
+
 /* Mixed faces (triangle, pentagon, irregular vertices): a rigid motion of
  * three handles with fairness off is reachable exactly. */
 static void test_mixed_faces(void) {
@@ -986,16 +1161,43 @@ static void test_gauss_curvature(void) {
      * 17 %, the fairness-only first round by about 11 %) */
     CHECKF(sol.mean_abs < 0.01, "mean |dK| %g", sol.mean_abs);
     /* Fixed at a sampled smooth image, the whole boundary over-determines
-     * the discrete constraints (the image meets them only to O(h^2)): the
-     * misfit sits in the first rows inside, where |dK| does not shrink
-     * with h (with edge residuals too: 0.0076 at 17 x 17, 0.0066 at
-     * 33 x 33, estimator 0.0039 and 0.0010). test_gauss_bending has the
-     * well-posed smooth bending, with soft boundary handles. */
-    wgt_xfail(sol.max_abs <= 2.0 * est.max_abs, "gauss_fixed_boundary",
-              "max |dK| %.3g, estimator error %.3g (mean %.3g vs %.3g)",
-              sol.max_abs, est.max_abs, sol.mean_abs, est.mean_abs);
+     * Jiang's chord constraints (the image meets them only to O(h^2)):
+     * the misfit sits in the first rows inside, where |dK| does not
+     * shrink with h (measured 4 x the estimator's error; with edge
+     * residuals 0.0076 at 17 x 17, 0.0066 at 33 x 33, estimator 0.0039
+     * and 0.0010). The arc lengths below meet the bar. */
+    printf("measured: fixed boundary, chords: max |dK| %.3g, estimator "
+           "%.3g (mean %.3g vs %.3g)\n", sol.max_abs, est.max_abs,
+           sol.mean_abs, est.mean_abs);
+    CHECKF(sol.max_abs > 2.0 * est.max_abs, "chords now meet the bar "
+           "(%g vs %g): update docs/isometry.md", sol.max_abs, est.max_abs);
     CHECK(dk[0] == dk[0]);
     free(dk);
+  }
+  wg_bend_free(b);
+  b = NULL;
+  /* K within the estimator's error with the same fixed boundary: the arc
+   * lengths (consistent to O(h^4)) after the chords' homotopy with edges,
+   * fairness relaxed to 1e-6 over 6 rounds (measured 1.03 x) */
+  {
+    wg_handle *h = handles_from(verts, nh, y, 1);
+    o.fairness_rounds = 6;
+    o.edge_weight = 1.0;
+    o.arc_length = 1;
+    CHECK_STATUS(wg_bend_create(m, h, nh, &o, &b, NULL), WG_OK);
+    free(h);
+  }
+  if (b) {
+    CHECK_STATUS(wg_bend_solve(b, &rep, NULL), WG_OK);
+    CHECK(rep.rounds == 7); /* 6 fairness rounds and the arc solve */
+    CHECK_STATUS(wg_isometry_gauss_change(m, wg_bend_positions(b), &co, 1,
+                                          NULL, &sol, NULL),
+                 WG_OK);
+    printf("measured: fixed boundary, arcs: max |dK| %.3g, estimator %.3g "
+           "(mean %.3g vs %.3g)\n", sol.max_abs, est.max_abs, sol.mean_abs,
+           est.mean_abs);
+    CHECKF(sol.max_abs <= 2.0 * est.max_abs, "max |dK| %g, estimator %g",
+           sol.max_abs, est.max_abs);
   }
   /* a non-isometry is seen: scaling by 1.1 gives K / 1.21 */
   for (i = 0; i < 3 * n * n; i++) y[i] = 1.1 * m->positions[i];
@@ -1061,10 +1263,59 @@ static double k_error(const wg_mesh *m, const double *positions,
   return worst;
 }
 
+/* The arc stencils' consistency on the exact zone image (a smooth isometry
+ * of the sphere patch): every arc residual, the boundary's and corners'
+ * one-sided stencils too, falls like h^4 from 17 x 17 to 33 x 33 (16 x;
+ * measured 14-15 x), Jiang's chords like h^2 (4 x). */
+static void test_arc_order(void) {
+  const int sizes[2] = {17, 33};
+  double arc[2][2], diag[2][2];
+  int r, t, k;
+  for (r = 0; r < 2; r++)
+    for (t = 0; t < 2; t++) {
+      int n = sizes[t];
+      double *y = (double *)malloc(sizeof(double) * 3 * n * n);
+      wg_mesh *m = zone_patch(n, r ? PI / 4 : 0.0, 0.8, y);
+      wg_bend *b = NULL;
+      wg_bend_options o;
+      wg_handle h;
+      wg_isometry_error ie;
+      arc[r][t] = diag[r][t] = -1.0;
+      memset(&h, 0, sizeof h);
+      memset(&o, 0, sizeof o);
+      o.arc_length = 1;
+      if (m && wg_bend_create(m, &h, 1, &o, &b, NULL) == WG_OK) {
+        const wg_lm_problem *p = wg_bend_arc_problem(b);
+        for (k = 0, arc[r][t] = 0.0; k < p->num_blocks; k++)
+          if (p->blocks[k].num_residuals == 1)
+            arc[r][t] = fmax(arc[r][t], fabs(arc_rel(&p->blocks[k], y,
+                                                     m->positions,
+                                                     wg_bend_l2(b))));
+        if (wg_isometry_measure(m, y, NULL, &ie, NULL) == WG_OK)
+          diag[r][t] = ie.diag_rel_max;
+      }
+      wg_bend_free(b);
+      wg_mesh_free(m);
+      free(y);
+    }
+  for (r = 0; r < 2; r++) {
+    printf("measured: zone turned %d: arcs %.3g -> %.3g (%.1f x), chords' "
+           "diagonals %.3g -> %.3g (%.1f x)\n", r, arc[r][0], arc[r][1],
+           arc[r][0] / arc[r][1], diag[r][0], diag[r][1],
+           diag[r][0] / diag[r][1]);
+    CHECKF(arc[r][1] > 0.0 && arc[r][0] >= 12.0 * arc[r][1],
+           "turned %d: arcs %g -> %g", r, arc[r][0], arc[r][1]);
+    CHECKF(diag[r][1] > 0.0 && diag[r][0] < 6.0 * diag[r][1],
+           "turned %d: chords %g -> %g", r, diag[r][0], diag[r][1]);
+  }
+}
+
 /* One smooth bending: soft handles (weight 0.01) on the whole boundary at
  * the exact image, fairness 0.1 relaxed over 4 rounds to 1e-4 (the
  * homotopy start; ending at 0.01 leaves 4-6 x the estimator's error),
- * edge residuals of weight edge. */
+ * edge residuals of weight edge. With arc: the arc lengths after it, and
+ * 6 rounds (to 1e-6: the fairness' bias, about w^2 of the length scale
+ * whatever h, stays below the O(h^4) the arcs reach at 129 x 129). */
 typedef struct zone_run {
   wg_gauss_change pair;  /* K' - K of the reference, both estimated */
   double k_err;          /* max |K' - 1| */
@@ -1072,7 +1323,8 @@ typedef struct zone_run {
 } zone_run;
 
 static int zone_solve(const wg_mesh *m, const double *y, double edge,
-                      const wg_curvature_options *co, zone_run *out) {
+                      int arc, const wg_curvature_options *co,
+                      zone_run *out) {
   int nv = m->num_vertices, nh, *verts = (int *)calloc((size_t)nv, sizeof(int));
   wg_handle *h;
   wg_bend *b = NULL;
@@ -1082,8 +1334,9 @@ static int zone_solve(const wg_mesh *m, const double *y, double edge,
   nh = boundary_vertices(m, verts);
   h = handles_from(verts, nh, y, 0);
   for (k = 0; k < nh; k++) h[k].weight = 0.01;
-  o.fairness_rounds = 4;
+  o.fairness_rounds = arc ? 6 : 4;
   o.edge_weight = edge;
+  o.arc_length = arc;
   ok = wg_bend_create(m, h, nh, &o, &b, NULL) == WG_OK &&
        wg_bend_solve(b, &rep, NULL) == WG_OK &&
        wg_isometry_gauss_change(m, wg_bend_positions(b), co, 1, NULL,
@@ -1102,7 +1355,8 @@ static int zone_solve(const wg_mesh *m, const double *y, double edge,
  * sphere patch bent onto the zone surface (K = 1), the boundary handles
  * soft, at 17 x 17 and 33 x 33. The estimator's error: on the exact image,
  * both its difference from the reference's estimate (est, max and mean)
- * and its distance from K = 1. */
+ * and its distance from K = 1. Jiang's chords with edges meet it on the
+ * aligned grid and in the mean; the arc lengths everywhere. */
 static void test_gauss_bending(void) {
   const int sizes[2] = {17, 33};
   const double turns[2] = {0.0, PI / 4};
@@ -1116,7 +1370,7 @@ static void test_gauss_bending(void) {
       double *y = (double *)malloc(sizeof(double) * 3 * n * n), k_est;
       wg_mesh *m = zone_patch(n, turns[r], 0.8, y);
       wg_gauss_change est;
-      zone_run e, j;
+      zone_run e, j, a;
       CHECK(m != NULL);
       if (!m) {
         free(y);
@@ -1125,7 +1379,7 @@ static void test_gauss_bending(void) {
       CHECK_STATUS(wg_isometry_gauss_change(m, y, &co, 1, NULL, &est, NULL),
                    WG_OK);
       k_est = k_error(m, y, &co);
-      CHECK(zone_solve(m, y, 1.0, &co, &e));
+      CHECK(zone_solve(m, y, 1.0, 0, &co, &e));
       printf("measured: zone %dx%d turned %.2f: edges 1: pair max %.3g "
              "mean %.3g (est %.3g, %.3g), |K-1| %.3g (est %.3g), diag %.2g\n",
              n, n, turns[r], e.pair.max_abs, e.pair.mean_abs, est.max_abs,
@@ -1153,29 +1407,42 @@ static void test_gauss_bending(void) {
         /* Jiang's constraints alone (no edges) on the same bending: the
          * half-lattice modes take K off (|K-1| measured 5.1 x and 9.0 x
          * that with edges) */
-        CHECK(zone_solve(m, y, 0.0, &co, &j));
+        CHECK(zone_solve(m, y, 0.0, 0, &co, &j));
         printf("measured: zone %dx%d turned %.2f: no edges: pair max %.3g, "
                "|K-1| %.3g\n", n, n, turns[r], j.pair.max_abs, j.k_err);
         CHECKF(j.k_err > 3.0 * e.k_err, "no edges %g, edges %g", j.k_err,
                e.k_err);
       }
+      /* the arc lengths: every vertex within twice the estimator's error,
+       * both ways (measured 1.00-1.08 x) */
+      CHECK(zone_solve(m, y, 1.0, 1, &co, &a));
+      printf("measured: zone %dx%d turned %.2f: arcs: pair max %.3g "
+             "(%.2f x), |K-1| %.3g (%.2f x)\n", n, n, turns[r],
+             a.pair.max_abs, a.pair.max_abs / est.max_abs, a.k_err,
+             a.k_err / k_est);
+      CHECKF(a.pair.max_abs <= 2.0 * est.max_abs,
+             "%dx%d turned %g: arcs: max |dK| %g, estimator %g", n, n,
+             turns[r], a.pair.max_abs, est.max_abs);
+      CHECKF(a.k_err <= 2.0 * k_est, "%dx%d turned %g: arcs: |K-1| %g, "
+             "est %g", n, n, turns[r], a.k_err, k_est);
       wg_mesh_free(m);
       free(y);
     }
 }
 
-/* The same bending at 65 x 65, edges 1. The estimator's error falls like
- * h^2 (0.0003 pair), the solution's does not everywhere: on the aligned
- * grid the row next to the boundary is 2.9 x the pair error (edges 3
- * bring it to 1.1 x: the weight that ties the half-lattices grows like
- * 1/h), and on the turned grid the corners' inner neighbours are 2.25 x
- * the estimator's error against K = 1 (edges 3 make the corners worse).
- * Expected failure until both are within 2 x; the interior keeps K. */
+/* The same bending at 65 x 65. The estimator's error falls like h^2
+ * (0.0003 pair), Jiang's chords with edges 1 do not everywhere: on the
+ * aligned grid the row next to the boundary is 2.9 x the pair error, on
+ * the turned grid the corners' inner neighbours are 2.25 x the
+ * estimator's error against K = 1 (measured; no edge or handle weight
+ * meets both, docs/isometry.md). The arc lengths meet both, with every
+ * vertex within twice the estimator's error (measured 1.00-1.01 x; at
+ * 129 x 129 1.00 x, docs/PERFORMANCE.md). */
 static void test_gauss_bending_fine(void) {
   const int n = 65;
   wg_curvature_options co;
-  zone_run e[2];
-  double k_est[2], pair_est[2], mean_est[2];
+  zone_run e[2], a[2];
+  double k_est[2], pair_est[2], mean_est[2], chord = 0.0, arc = 0.0;
   int r, ok = 1;
   memset(&co, 0, sizeof co);
   co.rings = 3;
@@ -1186,16 +1453,31 @@ static void test_gauss_bending_fine(void) {
     CHECK(m != NULL);
     ok = ok && m && wg_isometry_gauss_change(m, y, &co, 1, NULL, &est,
                                              NULL) == WG_OK &&
-         zone_solve(m, y, 1.0, &co, &e[r]);
+         zone_solve(m, y, 1.0, 0, &co, &e[r]) &&
+         zone_solve(m, y, 1.0, 1, &co, &a[r]);
     CHECK(ok);
     if (ok) {
       k_est[r] = k_error(m, y, &co);
       pair_est[r] = est.max_abs;
       mean_est[r] = est.mean_abs;
-      /* what does hold: the mean, and the aligned grid against K = 1 */
+      /* chords: the mean holds */
       CHECKF(e[r].pair.mean_abs <= 2.0 * mean_est[r],
              "65x65 turned %d: mean |dK| %g, estimator %g", r,
              e[r].pair.mean_abs, mean_est[r]);
+      printf("measured: zone 65x65 turned %d: chords: pair max %.2f x, "
+             "|K-1| %.2f x; arcs: pair max %.2f x, |K-1| %.2f x\n", r,
+             e[r].pair.max_abs / pair_est[r], e[r].k_err / k_est[r],
+             a[r].pair.max_abs / pair_est[r], a[r].k_err / k_est[r]);
+      CHECKF(a[r].pair.max_abs <= 2.0 * pair_est[r],
+             "65x65 turned %d: arcs: max |dK| %g, estimator %g", r,
+             a[r].pair.max_abs, pair_est[r]);
+      CHECKF(a[r].k_err <= 2.0 * k_est[r],
+             "65x65 turned %d: arcs: |K-1| %g, estimator %g", r, a[r].k_err,
+             k_est[r]);
+      chord = fmax(chord, fmax(e[r].pair.max_abs / pair_est[r],
+                                     e[r].k_err / k_est[r]));
+      arc = fmax(arc, fmax(a[r].pair.max_abs / pair_est[r],
+                                 a[r].k_err / k_est[r]));
     }
     wg_mesh_free(m);
     free(y);
@@ -1203,13 +1485,9 @@ static void test_gauss_bending_fine(void) {
   }
   CHECKF(e[0].k_err <= 2.0 * k_est[0], "65x65: |K-1| %g, estimator %g",
          e[0].k_err, k_est[0]);
-  wgt_xfail(e[0].pair.max_abs <= 2.0 * pair_est[0] &&
-                e[1].k_err <= 2.0 * k_est[1],
-            "gauss_bending_65",
-            "aligned max |dK| %.3g = %.2f x the estimator's %.3g; turned "
-            "max |K-1| %.3g = %.2f x its %.3g",
-            e[0].pair.max_abs, e[0].pair.max_abs / pair_est[0], pair_est[0],
-            e[1].k_err, e[1].k_err / k_est[1], k_est[1]);
+  /* the arcs are what meets the bar here: twice as close as the chords
+   * (measured 2.9 x against 1.0 x) */
+  CHECKF(chord >= 2.0 * arc, "chords %.2f x, arcs %.2f x", chord, arc);
 }
 
 /* Fold of a flat 9 x 5 grid along its grid lines by the angle a per
@@ -1688,6 +1966,12 @@ static void test_errors(void) {
   CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   CHECK(b == NULL);
   o.edge_weight = 0.0;
+  o.arc_length = 2;
+  CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
+  o.arc_length = -1;
+  CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
+  CHECK(b == NULL);
+  o.arc_length = 0;
   o.lm.fd_typical = -1.0; /* the LM section's check, through create */
   CHECK_STATUS(wg_bend_create(m, h, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   CHECK(b == NULL);
@@ -1700,7 +1984,9 @@ static void test_errors(void) {
   CHECK_STATUS(wg_bend_create(m, NULL, 2, &o, &b, &e), WG_ERR_INVALID_ARG);
   CHECK_STATUS(wg_bend_solve(NULL, NULL, &e), WG_ERR_INVALID_ARG);
   CHECK(wg_bend_problem(NULL) == NULL && wg_bend_positions(NULL) == NULL);
+  CHECK(wg_bend_arc_problem(NULL) == NULL);
   CHECK_STATUS(wg_bend_create(m, h, 2, NULL, &b, &e), WG_OK);
+  CHECK(b && wg_bend_arc_problem(b) == NULL); /* no arc_length */
   wg_bend_free(b);
   wg_mesh_free(m);
 }
@@ -1728,6 +2014,7 @@ static void test_alloc_failure(void) {
     o.closeness = 0.1;
     o.fairness_rounds = 2;
     o.edge_weight = 0.5; /* the edge blocks too, in both stages */
+    o.arc_length = 1;    /* and the arc phase's problem and solver */
     o.allocator = wgt_counting_allocator(&c, k);
     st = wg_bend_create(m, h, 2, &o, &b, NULL);
     if (st == WG_OK) st = wg_bend_solve(b, &rep, NULL);
@@ -1766,6 +2053,7 @@ static void test_alloc_failure(void) {
 
 int main(void) {
   test_residual_values();
+  test_arc_values();
   test_jacobians();
   test_handles_parse();
   test_handles_file();
@@ -1775,8 +2063,10 @@ int main(void) {
   test_rigid_equivariance();
   test_closed();
   test_mixed_faces();
+  test_arc_rigid();
   test_interactive();
   test_gauss_curvature();
+  test_arc_order();
   test_gauss_bending();
   test_gauss_bending_fine();
   test_lm_checker();
