@@ -1,12 +1,13 @@
 /* wg deform MESH --handles FILE [--fairness W] [--rounds N] [--edges E]
- *           [--weight H] [--fixed] -o OUT.obj [--json]
+ *           [--weight H] [--arc] [--fixed] -o OUT.obj [--json]
  * Isometric bending by handles (section isometry, docs/isometry.md). */
 
 static void wgc_deform_help(FILE *f) {
   fprintf(f,
           "usage: wg deform MESH --handles FILE [--fairness W] [--rounds N] "
           "[--edges E]\n"
-          "                 [--weight H] [--fixed] -o OUT.obj [--json]\n"
+          "                 [--weight H] [--arc] [--fixed] -o OUT.obj "
+          "[--json]\n"
           "  MESH        OBJ or OFF reference mesh (quads; other faces keep "
           "their pairwise distances)\n"
           "  --handles   one handle per line: 'i x y z' (0-based vertex "
@@ -23,6 +24,12 @@ static void wgc_deform_help(FILE *f) {
           "  --weight    weight of the soft handles (default 1); small "
           "(0.01) lets a boundary\n"
           "              full of handles settle on the nearest isometry\n"
+          "  --arc       end with a solve that keeps the quads' estimated "
+          "arc lengths (edges and\n"
+          "              diagonals, curvature-corrected chords): K of a "
+          "smooth bending converges\n"
+          "              with the mesh (with --edges 1 --rounds 6 --weight "
+          "0.01, docs/isometry.md)\n"
           "  --fixed     hold the handle vertices at their targets exactly "
           "(default: soft, weight 1)\n"
           "  -o          the bent mesh (OBJ)\n"
@@ -38,7 +45,7 @@ static void wgc_deform_help(FILE *f) {
 }
 
 static void wgc_deform_print(const wg_bend_report *r, const char *out,
-                             int json) {
+                             int arc, int json) {
   if (json) {
     printf("{\"iterations\": %d, \"cost\": ", r->iterations);
     wgc_json_num(stdout, r->cost);
@@ -58,7 +65,8 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
     wgc_json_num(stdout, r->error.edge_rel_max);
     printf(", \"area_rel_max\": ");
     wgc_json_num(stdout, r->error.area_rel_max);
-    printf(", \"quads\": %d, \"output\": \"", r->error.quads);
+    printf(", \"quads\": %d, \"arc_length\": %d, \"output\": \"",
+           r->error.quads, arc);
     {
       const char *s;
       for (s = out; *s; s++) {
@@ -69,8 +77,9 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
     printf("\"}\n");
     return;
   }
-  printf("iterations     %d (%d rounds, final fairness %g)\n", r->iterations,
-         r->rounds, r->fairness);
+  printf("iterations     %d (%d rounds%s, final fairness %g)\n",
+         r->iterations, r->rounds, arc ? " with the arc solve" : "",
+         r->fairness);
   printf("cost           %.6g\n", r->cost);
   printf("diag_rel_max   %.3g\n", r->error.diag_rel_max);
   printf("diag_rel_mean  %.3g\n", r->error.diag_rel_mean);
@@ -83,7 +92,7 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
 static int wg_cmd_deform(int argc, char **argv) {
   const char *mesh_path = NULL, *handle_path = NULL, *out = NULL;
   double fairness = WG_BEND_DEFAULT_FAIRNESS, edges = 0.0, weight = 1.0;
-  int rounds = 2, fixed = 0, json = 0, i, rc = 0;
+  int rounds = 2, fixed = 0, json = 0, arc = 0, i, rc = 0;
   wg_mesh *m = NULL;
   wg_handle_set *hs = NULL;
   wg_bend *b = NULL;
@@ -100,6 +109,8 @@ static int wg_cmd_deform(int argc, char **argv) {
       json = 1;
     } else if (strcmp(a, "--fixed") == 0) {
       fixed = 1;
+    } else if (strcmp(a, "--arc") == 0) {
+      arc = 1;
     } else if (strcmp(a, "--edges") == 0 || strcmp(a, "--weight") == 0) {
       int is_edges = strcmp(a, "--edges") == 0; /* >= 0; weight > 0 */
       double *dst = is_edges ? &edges : &weight;
@@ -146,6 +157,7 @@ static int wg_cmd_deform(int argc, char **argv) {
     o.fairness = fairness > 0.0 ? fairness : -1.0;
     o.fairness_rounds = rounds;
     o.edge_weight = edges;
+    o.arc_length = arc;
     st = wg_bend_create(m, hs->handles, hs->count, &o, &b, &e);
   }
   if (st == WG_OK) st = wg_bend_solve(b, &r, &e);
@@ -157,7 +169,7 @@ static int wg_cmd_deform(int argc, char **argv) {
   if (st != WG_OK)
     rc = wgc_fail("deform", st, &e);
   else
-    wgc_deform_print(&r, out, json);
+    wgc_deform_print(&r, out, arc, json);
   wg_bend_free(b);
   wg_handle_set_free(hs);
   wg_mesh_free(m);

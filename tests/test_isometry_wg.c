@@ -102,6 +102,20 @@ int main(void) {
            "exit %d, edge_rel_max %g with edges, %g without", rc, edge1,
            edge0);
     CHECK(json_num(out_buf, "rounds") == 4);
+    CHECK(json_num(out_buf, "arc_length") == 0);
+    /* --arc: one more solve, on the arc lengths */
+    rc = run_wg("deform build/test_isometry_wg.obj --handles "
+                "build/test_isometry_wg.h -o build/test_isometry_wg_out.obj "
+                "--edges 1 --rounds 4 --weight 0.5 --arc --json");
+    CHECKF(rc == 0 && json_num(out_buf, "rounds") == 5 &&
+               json_num(out_buf, "arc_length") == 1 &&
+               json_num(out_buf, "diag_rel_max") >= 0.0 &&
+               json_num(out_buf, "diag_rel_max") < 1e-2,
+           "exit %d: %s", rc, out_buf);
+    rc = run_wg("deform build/test_isometry_wg.obj --handles "
+                "build/test_isometry_wg.h -o build/test_isometry_wg_out.obj "
+                "--arc");
+    CHECK(rc == 0 && strstr(out_buf, "with the arc solve"));
   }
   rc = run_wg("deform build/test_isometry_wg.obj --handles "
               "build/test_isometry_wg.h -o build/test_isometry_wg_out.obj "
