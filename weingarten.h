@@ -1060,7 +1060,8 @@ typedef struct wg_bend_options {
 
 /* Report of a bending solve. */
 typedef struct wg_bend_report {
-  int rounds;             /* LM solves run (fairness rounds) */
+  int rounds;             /* LM solves run (fairness rounds, and the arc
+                             solve with arc_length) */
   int iterations;         /* LM iterations, all rounds */
   double initial_cost;    /* cost 1/2 sum r^2 at the start (first round) */
   double cost;            /* at the end (last round's weights) */
@@ -1098,11 +1099,13 @@ WGDEF wg_status wg_bend_set_target(wg_bend *b, int k, const double *target,
 WGDEF wg_status wg_bend_set_weight(wg_bend *b, int k, double weight,
                                    wg_error *err);
 /* Full solve from the current state: fairness_rounds LM solves with the
- * fairness weight divided by fairness_decay after each. */
+ * fairness weight divided by fairness_decay after each; with arc_length
+ * then the arc solve at the last round's weight. */
 WGDEF wg_status wg_bend_solve(wg_bend *b, wg_bend_report *report,
                               wg_error *err);
 /* Warm re-solve for interactive editing: one LM solve from the current
- * state with the last round's (relaxed) fairness weight. */
+ * state with the last round's (relaxed) fairness weight (and the arc
+ * solve after it with arc_length). */
 WGDEF wg_status wg_bend_resolve(wg_bend *b, wg_bend_report *report,
                                 wg_error *err);
 /* Fast warm re-solve for interactive dragging: Gauss-Newton steps with the

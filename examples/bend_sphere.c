@@ -8,10 +8,12 @@
  * of radius R is isometric to rho = c R cos(s/R),
  * z = int_0^s sqrt(1 - c^2 sin^2(t/R)) dt, longitude u / c (spindles for
  * c < 1, bulges for c > 1); the solver only sees the handles (the whole
- * boundary, or 8 boundary points) and finds the interior itself. The last
- * shape adds the edge residuals (wg_bend_options.edge_weight) with soft
- * boundary handles: the smooth bending with K kept to the estimator's
- * error (docs/isometry.md).
+ * boundary, or 8 boundary points) and finds the interior itself. The
+ * fifth shape adds the edge residuals (wg_bend_options.edge_weight) with
+ * soft boundary handles: the smooth bending with K kept to the
+ * estimator's error at this size; the last one the arc-length solve
+ * (wg_bend_options.arc_length), which keeps it at every size
+ * (docs/isometry.md).
  *
  * usage: bend_sphere [OUTDIR]   (default out/) writes OUTDIR/sphere_*.obj
  * and prints each shape's isometry errors and the change of Gaussian
@@ -39,7 +41,8 @@ typedef struct shape {
   const char *name;
   double c;  /* member of the isometric family */
   int mode;  /* 0: whole boundary fixed; 1: 8 soft boundary handles;
-                2: whole boundary soft (weight 0.01), edge residuals */
+                2: whole boundary soft (weight 0.01), edge residuals;
+                3: as 2, then the arc-length solve */
 } shape;
 
 /* z of the family member c at arc length s (Simpson's rule). */
@@ -83,30 +86,34 @@ static int bend(const wg_mesh *m, const shape *s, const char *dir) {
       h[nh].vertex = j * N + i;
       image(s->c, i, j, h[nh].target);
       h[nh].fixed = s->mode == 0;
-      h[nh].weight = s->mode == 2 ? 0.01 : 0.0;
+      h[nh].weight = s->mode >= 2 ? 0.01 : 0.0;
       nh++;
     }
   memset(&o, 0, sizeof o);
   o.fairness = 0.1;
   o.fairness_rounds = 2; /* 0.1, then 0.01: weaker fairness lets the
                             checkerboard modes of the quad constraints in */
-  if (s->mode == 2) {    /* unless edges tie the half-lattices: then the
+  if (s->mode >= 2) {    /* unless edges tie the half-lattices: then the
                             fairness is only the homotopy, to 1e-4 */
     o.edge_weight = 1.0;
     o.fairness_rounds = 4;
+  }
+  if (s->mode == 3) {    /* and the arc lengths after it, to 1e-6 */
+    o.arc_length = 1;
+    o.fairness_rounds = 6;
   }
   /* the fair solve, then (no edges) its projection onto the isometry
      constraints (exact when the handles allow an isometry; otherwise the
      fair state is kept, rp.rounds 1) */
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK ||
       wg_bend_solve(b, &r, &e) != WG_OK ||
-      (s->mode != 2 && wg_bend_resolve_frozen(b, 100, &rp, &e) != WG_OK) ||
+      (s->mode < 2 && wg_bend_resolve_frozen(b, 100, &rp, &e) != WG_OK) ||
       wg_mesh_copy(m, &out, &e) != WG_OK) {
     fprintf(stderr, "bend_sphere: %s: %s\n", s->name, e.what);
     wg_bend_free(b);
     return 1;
   }
-  if (s->mode == 2) {
+  if (s->mode >= 2) {
     rp = r;
     rp.seconds = 0.0;
   }
@@ -158,6 +165,7 @@ int main(int argc, char **argv) {
       {"bulge", 1.15, 0},
       {"spindle8", 0.75, 1},
       {"spindle_edges", 0.75, 2},
+      {"spindle_arcs", 0.75, 3},
   };
   wg_surface_params sp;
   wg_grid_desc g;
