@@ -8492,13 +8492,16 @@ typedef struct wg__bend_arc {
  * 2 dv.(n x u), n = u x v. 0 when two points coincide. */
 WG__PRIV double wg__menger2(const double *a, const double *b, const double *c,
                             double *g) {
-  double u[3], v[3], w[3], n[3], t1[3], t2[3], den, k2;
+  double u[3], v[3], w[3], n[3], t1[3], t2[3], lu, lv, lw, den, k2;
   int i;
   wg__sub3(u, b, a);
   wg__sub3(v, c, b);
   wg__sub3(w, c, a);
   wg__cross3(n, u, v);
-  den = wg__dot3(u, u) * wg__dot3(v, v) * wg__dot3(w, w);
+  lu = wg__dot3(u, u);
+  lv = wg__dot3(v, v);
+  lw = wg__dot3(w, w);
+  den = lu * lv * lw;
   if (g) memset(g, 0, 9 * sizeof(double));
   if (!(den > 0.0)) return 0.0;
   k2 = 4.0 * wg__dot3(n, n) / den;
@@ -8506,9 +8509,9 @@ WG__PRIV double wg__menger2(const double *a, const double *b, const double *c,
   wg__cross3(t1, v, n);
   wg__cross3(t2, n, u);
   for (i = 0; i < 3; i++) {
-    double gu = 8.0 * t1[i] / den - 2.0 * k2 * u[i] / wg__dot3(u, u);
-    double gv = 8.0 * t2[i] / den - 2.0 * k2 * v[i] / wg__dot3(v, v);
-    double gw = -2.0 * k2 * w[i] / wg__dot3(w, w);
+    double gu = 8.0 * t1[i] / den - 2.0 * k2 * u[i] / lu;
+    double gv = 8.0 * t2[i] / den - 2.0 * k2 * v[i] / lv;
+    double gw = -2.0 * k2 * w[i] / lw;
     g[i] = -gu - gw;
     g[3 + i] = gu - gv;
     g[6 + i] = gv + gw;
