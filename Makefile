@@ -63,7 +63,7 @@ define VARIANT_RULES
 $(B)/$(1)/impl.o: tests/impl.c weingarten.h
 	@mkdir -p $(B)/$(1)
 	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(POSIX) $(WARN) -c -o $$@ tests/impl.c
-$(B)/$(1)/%: tests/%.c $(B)/$(1)/impl.o tests/wgtest.h tests/wgt_surfaces.h weingarten.h
+$(B)/$(1)/%: tests/%.c $(B)/$(1)/impl.o tests/wgtest.h tests/wgt_surfaces.h tests/wgt_zone.h weingarten.h
 	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(POSIX) $(WARN) -c -o $$@.o $$<
 	$(V_$(1)_CC) $(LINKFLAGS_$(1)) -o $$@ $$@.o $(B)/$(1)/impl.o -lm
 endef
@@ -96,7 +96,7 @@ bench: $(B)/wg $(BENCHES)
 	@for b in $(BENCHES); do echo "== $$b"; WG_SHARED=$(SHARED) $$b || exit 1; done
 	$(B)/wg bench iso
 
-$(B)/bench/%: tests/bench/%.c weingarten.h
+$(B)/bench/%: tests/bench/%.c weingarten.h tests/wgt_zone.h
 	@mkdir -p $(B)/bench
 	$(CC) -std=c99 -O2 -march=native $(POSIX) $(WARN) -o $@ $< -lm
 

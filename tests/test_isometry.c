@@ -3,6 +3,7 @@
  * reachable targets, rigid motions, closed meshes, irregular vertices),
  * error paths and allocation failure. */
 #include "wgtest.h"
+#include "wgt_zone.h"
 
 #define PI 3.14159265358979323846
 
@@ -1103,17 +1104,9 @@ static void test_interactive(void) {
  * A smooth isometry with known image: a spherical zone (radius 1, latitude
  * s, longitude u) onto the surface of revolution rho = c cos s,
  * z = int_0^s sqrt(1 - c^2 sin^2 t) dt, longitude u / c (same metric
- * ds^2 + cos^2 s du^2, so K = 1 everywhere). Boundary handles from the
- * image; the solve's K (estimated) must stay that of the sphere. */
-static double zone_z(double c, double s) {
-  int k, n = 200;
-  double h = s / n, sum = 0.0;
-  for (k = 0; k <= n; k++) {
-    double t = k * h, f = sqrt(1.0 - c * c * sin(t) * sin(t));
-    sum += (k == 0 || k == n ? 1.0 : (k % 2 ? 4.0 : 2.0)) * f;
-  }
-  return sum * h / 3.0;
-}
+ * ds^2 + cos^2 s du^2, so K = 1 everywhere; wgt_zone.h). Boundary
+ * handles from the image; the solve's K (estimated) must stay that of
+ * the sphere. */
 
 static void test_gauss_curvature(void) {
   int n = 17, i, j, nh = 0, *verts;
@@ -1134,7 +1127,7 @@ static void test_gauss_curvature(void) {
       double *p = y + 3 * (j * n + i);
       p[0] = c * cos(s) * cos(u / c);
       p[1] = c * cos(s) * sin(u / c);
-      p[2] = zone_z(c, s);
+      p[2] = wgt_zone_z(c, s);
     }
   nh = boundary_vertices(m, verts);
   memset(&co, 0, sizeof co);
@@ -1233,34 +1226,9 @@ static wg_mesh *zone_patch(int n, double rot, double c, double *y) {
                         0, 0);
   int v;
   if (!m) return NULL;
-  for (v = 0; v < n * n; v++) {
-    const double *p = m->positions + 3 * v;
-    double s = asin(p[2]), u = atan2(p[1], p[0]);
-    y[3 * v] = c * cos(s) * cos(u / c);
-    y[3 * v + 1] = c * cos(s) * sin(u / c);
-    y[3 * v + 2] = zone_z(c, s);
-  }
+  for (v = 0; v < n * n; v++)
+    wgt_zone_map(c, m->positions + 3 * v, y + 3 * v);
   return m;
-}
-
-/* max |K - 1| at the interior vertices of m's connectivity at positions
- * (the unit sphere's isometric images have K = 1: the estimator's error
- * against the true value). */
-static double k_error(const wg_mesh *m, const double *positions,
-                      const wg_curvature_options *co) {
-  wg_mesh *mx = NULL;
-  wg_curvature *cv = NULL;
-  double worst = -1.0;
-  int v;
-  if (wg_mesh_copy(m, &mx, NULL) != WG_OK) return -1.0;
-  memcpy(mx->positions, positions, sizeof(double) * 3 * m->num_vertices);
-  if (wg_curvature_vertices(mx, co, &cv, NULL) == WG_OK)
-    for (v = 0, worst = 0.0; v < m->num_vertices; v++)
-      if (!wg_mesh_vertex_is_boundary(m, v) && fabs(cv->K[v] - 1.0) > worst)
-        worst = fabs(cv->K[v] - 1.0);
-  wg_curvature_free(cv);
-  wg_mesh_free(mx);
-  return worst;
 }
 
 /* The arc stencils' consistency on the exact zone image (a smooth isometry
@@ -1342,7 +1310,7 @@ static int zone_solve(const wg_mesh *m, const double *y, double edge,
        wg_isometry_gauss_change(m, wg_bend_positions(b), co, 1, NULL,
                                 &out->pair, NULL) == WG_OK;
   if (ok) {
-    out->k_err = k_error(m, wg_bend_positions(b), co);
+    out->k_err = wgt_k_error(m, wg_bend_positions(b), co);
     out->diag = rep.error.diag_rel_max;
   }
   wg_bend_free(b);
@@ -1378,7 +1346,7 @@ static void test_gauss_bending(void) {
       }
       CHECK_STATUS(wg_isometry_gauss_change(m, y, &co, 1, NULL, &est, NULL),
                    WG_OK);
-      k_est = k_error(m, y, &co);
+      k_est = wgt_k_error(m, y, &co);
       CHECK(zone_solve(m, y, 1.0, 0, &co, &e));
       printf("measured: zone %dx%d turned %.2f: edges 1: pair max %.3g "
              "mean %.3g (est %.3g, %.3g), |K-1| %.3g (est %.3g), diag %.2g\n",
@@ -1457,7 +1425,7 @@ static void test_gauss_bending_fine(void) {
          zone_solve(m, y, 1.0, 1, &co, &a[r]);
     CHECK(ok);
     if (ok) {
-      k_est[r] = k_error(m, y, &co);
+      k_est[r] = wgt_k_error(m, y, &co);
       pair_est[r] = est.max_abs;
       mean_est[r] = est.mean_abs;
       /* chords: the mean holds */
@@ -1579,7 +1547,7 @@ static void test_frozen(void) {
     double u = -0.5 + (i % n) / (n - 1.0), s = -0.5 + (i / n) / (n - 1.0);
     y[3 * i] = c * cos(s) * cos(u / c);
     y[3 * i + 1] = c * cos(s) * sin(u / c);
-    y[3 * i + 2] = zone_z(c, s);
+    y[3 * i + 2] = wgt_zone_z(c, s);
   }
   nh = boundary_vertices(m, verts);
   h = handles_from(verts, nh, y, 0);
@@ -1820,7 +1788,7 @@ static void zone_image(int n, double c, double *y) {
     double u = -0.5 + (i % n) / (n - 1.0), s = -0.5 + (i / n) / (n - 1.0);
     y[3 * i] = c * cos(s) * cos(u / c);
     y[3 * i + 1] = c * cos(s) * sin(u / c);
-    y[3 * i + 2] = zone_z(c, s);
+    y[3 * i + 2] = wgt_zone_z(c, s);
   }
 }
 

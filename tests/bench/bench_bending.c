@@ -16,6 +16,7 @@
 #define _XOPEN_SOURCE 700
 #define WEINGARTEN_IMPLEMENTATION
 #include "../../weingarten.h"
+#include "../wgt_zone.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,17 +38,6 @@ static void turned_sphere(double u, double v, void *user, double out[3]) {
   out[2] = sin(a) * q[1] + cos(a) * q[2];
 }
 
-/* z(s) = int_0^s sqrt(1 - c^2 sin^2 t) dt (Simpson, 200 panels) */
-static double zone_z(double c, double s) {
-  int k, n = 200;
-  double h = s / n, sum = 0.0;
-  for (k = 0; k <= n; k++) {
-    double t = k * h, f = sqrt(1.0 - c * c * sin(t) * sin(t));
-    sum += (k == 0 || k == n ? 1.0 : (k % 2 ? 4.0 : 2.0)) * f;
-  }
-  return sum * h / 3.0;
-}
-
 static wg_mesh *zone_mesh(int n, zone_case *zc, double *y) {
   wg_grid_desc g;
   wg_mesh *m = NULL;
@@ -57,32 +47,9 @@ static wg_mesh *zone_mesh(int n, zone_case *zc, double *y) {
   g.u0 = g.v0 = -0.5;
   g.u1 = g.v1 = 0.5;
   if (wg_mesh_grid(turned_sphere, zc, &g, &m, NULL) != WG_OK) return NULL;
-  for (v = 0; v < n * n; v++) {
-    const double *p = m->positions + 3 * v;
-    double s = asin(p[2]), u = atan2(p[1], p[0]), c = zc->c;
-    y[3 * v] = c * cos(s) * cos(u / c);
-    y[3 * v + 1] = c * cos(s) * sin(u / c);
-    y[3 * v + 2] = zone_z(c, s);
-  }
+  for (v = 0; v < n * n; v++)
+    wgt_zone_map(zc->c, m->positions + 3 * v, y + 3 * v);
   return m;
-}
-
-/* max |K - 1| over the interior vertices of m's connectivity at x */
-static double k_error(const wg_mesh *m, const double *x,
-                      const wg_curvature_options *co) {
-  wg_mesh *mx = NULL;
-  wg_curvature *cv = NULL;
-  double worst = -1.0;
-  int v;
-  if (wg_mesh_copy(m, &mx, NULL) != WG_OK) return -1.0;
-  memcpy(mx->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
-  if (wg_curvature_vertices(mx, co, &cv, NULL) == WG_OK)
-    for (v = 0, worst = 0.0; v < m->num_vertices; v++)
-      if (!wg_mesh_vertex_is_boundary(m, v) && fabs(cv->K[v] - 1.0) > worst)
-        worst = fabs(cv->K[v] - 1.0);
-  wg_curvature_free(cv);
-  wg_mesh_free(mx);
-  return worst;
 }
 
 /* One solve; prints its figures against the estimator's (pair, k1). */
@@ -118,7 +85,7 @@ static int run(const wg_mesh *m, const double *y, int arc, double pair,
        wg_isometry_gauss_change(m, wg_bend_positions(b), &co, 1, NULL, &g,
                                 NULL) == WG_OK;
   if (ok) {
-    double ke = k_error(m, wg_bend_positions(b), &co);
+    double ke = wgt_k_error(m, wg_bend_positions(b), &co);
     printf("  %-6s pair max %.3g (%.2f x)  |K-1| %.3g (%.2f x)  diag %.2g  "
            "%d rounds %d iterations %.2f s\n", label, g.max_abs,
            g.max_abs / pair, ke, ke / k1, r.error.diag_rel_max, r.rounds,
@@ -165,7 +132,7 @@ int main(int argc, char **argv) {
         wg_mesh_free(m);
         return 1;
       }
-      k1 = k_error(m, y, &co);
+      k1 = wgt_k_error(m, y, &co);
       printf("%dx%d %s: estimator on the exact image: pair max %.3g, "
              "|K-1| %.3g\n", n, n, t ? "turned" : "aligned", est.max_abs, k1);
       if ((n <= 65 && !run(m, y, 0, est.max_abs, k1, "chords")) ||
