@@ -8480,7 +8480,7 @@ WG__PRIV int wg__bend_eval_edges(const double *xb, double *r, double *jac,
 
 typedef struct wg__bend_arc {
   double ref;          /* S at the reference */
-  const double *scale; /* the bend's arc scale: isometry weight / L2 */
+  double scale;        /* isometry weight / L2 */
   int nv, nt;          /* block vertices (the chord's first), samples */
   int t[3][3];         /* the samples' triples, as block vertex indices */
   double cf[3];
@@ -8552,7 +8552,7 @@ WG__PRIV double wg__bend_arc_value(const wg__bend_arc *a, const double *xb,
 WG__PRIV int wg__bend_eval_arc(const double *xb, double *r, double *jac,
                                void *user) {
   const wg__bend_arc *a = (const wg__bend_arc *)user;
-  double s = *a->scale;
+  double s = a->scale;
   int i;
   if (jac) memset(jac, 0, (size_t)(3 * a->nv) * sizeof(double));
   r[0] = s * (wg__bend_arc_value(a, xb, jac) - a->ref);
@@ -9262,7 +9262,6 @@ struct wg_bend {
   double *poly_d2;
   wg__bend_arc *arcs;     /* arc_length: 6 per quad */
   int arc_length;
-  double arc_scale;       /* isometry weight / L2 */
   wg_lm_block *arc_blocks; /* the arc phase's problem: the arc blocks, then
                              every block but Jiang's and the edges' */
   wg_lm_problem arc_problem;
@@ -9520,7 +9519,7 @@ WG__PRIV void wg__bend_quad_edges(wg__bend_quad *q, const double *p,
 /* Quad f's six arc blocks (the nq-th quad) at the head of the arc
  * problem's blocks, their S at the reference. */
 WG__PRIV void wg__bend_fill_arcs(wg_bend *b, const wg_mesh *m, int f, int nq,
-                                 size_t *nvars) {
+                                 double scale, size_t *nvars) {
   int k, i, v[WG__ARC_MAXV], nb;
   double xb[3 * WG__ARC_MAXV];
   for (k = 0; k < 6; k++) {
@@ -9529,7 +9528,7 @@ WG__PRIV void wg__bend_fill_arcs(wg_bend *b, const wg_mesh *m, int f, int nq,
     for (i = 0; i < n; i++)
       memcpy(xb + 3 * i, m->positions + 3 * v[i], 3 * sizeof(double));
     a->ref = wg__bend_arc_value(a, xb, NULL);
-    a->scale = &b->arc_scale;
+    a->scale = scale;
     nb = 6 * nq + k;
     wg__bend_add_block(b, b->arc_blocks, &nb, nvars, v, n, 1,
                        wg__bend_eval_arc, a, 1);
@@ -9574,7 +9573,7 @@ WG__PRIV void wg__bend_fill_faces(wg_bend *b, const wg_mesh *m, double scale,
         wg__bend_quad_edges(q, p, c, edge_scale);
         wg__bend_add_block(b, b->blocks, nb, nvars, c, 4, 4, wg__bend_eval_edges, q, 1);
       }
-      if (b->arc_length) wg__bend_fill_arcs(b, m, f, nq - 1, nvars);
+      if (b->arc_length) wg__bend_fill_arcs(b, m, f, nq - 1, scale, nvars);
     } else {
       wg__bend_poly *pl = &b->polys[np++];
       pl->m = n;
@@ -9701,7 +9700,6 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
   if (nh > 0) memcpy(b->handles, handles, (size_t)nh * sizeof(wg_handle));
   b->num_handles = nh;
   b->arc_length = o->arc_length;
-  b->arc_scale = o->isometry_weight / b->l2;
   wg__bend_fill_faces(b, m, o->isometry_weight / b->l2, o->edge_weight / b->l2,
                       &nb, &nvars);
   wg__bend_fill_rest(b, m, o, &nb, &nvars);
