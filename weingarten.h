@@ -602,7 +602,8 @@ typedef int (*wg_lm_progress_fn)(const wg_lm_iteration *it, void *user);
 /* Why a solve stopped. */
 typedef enum wg_lm_stop {
   WG_LM_STOP_NONE = 0,
-  WG_LM_STOP_GRADIENT,       /* |J^T r|_inf <= gradient_tol */
+  WG_LM_STOP_GRADIENT,       /* max_j |(J^T r)_j| / (|J_j| |r|) <=
+                                gradient_tol (r orthogonal to J) */
   WG_LM_STOP_STEP,           /* |h| <= step_tol (|x| + step_tol) */
   WG_LM_STOP_COST,           /* accepted step lowered the cost by less than
                                 cost_tol relative */
@@ -610,6 +611,14 @@ typedef enum wg_lm_stop {
   WG_LM_STOP_CALLBACK,       /* progress callback returned nonzero */
   WG_LM_STOP_LAMBDA          /* damping blew up (> 1e32): no descent found */
 } wg_lm_stop;
+
+/* A stop reason's short name, for reports and JSON: "none", "gradient",
+ * "step", "cost", "max_iterations", "callback", "lambda" ("unknown" for a
+ * value outside the enum). Static storage; thread-safe. */
+WGDEF const char *wg_lm_stop_string(wg_lm_stop stop);
+/* 1 when the stop is a convergence test (gradient, step, cost), 0 when
+ * the solve was cut short (iteration cap, callback, damping blow-up). */
+WGDEF int wg_lm_stop_converged(wg_lm_stop stop);
 
 /* Damping schedules (how lambda changes after a trial step). */
 typedef enum wg_lm_damping {
@@ -643,7 +652,9 @@ typedef enum wg_lm_scaling {
  * negative tolerance switches that test off. */
 typedef struct wg_lm_options {
   int max_iterations;    /* 0 -> 100 trial steps; negative is an error */
-  double gradient_tol;   /* 0 -> 1e-10 (absolute, inf-norm of J^T r) */
+  double gradient_tol;   /* 0 -> 1e-10: the largest cosine between r and
+                            a column of J (MINPACK's gtol; invariant to
+                            the units of r and x) */
   double step_tol;       /* 0 -> 1e-12 (relative step) */
   double cost_tol;       /* 0 -> 1e-12 (relative cost decrease) */
   double initial_lambda; /* 0 -> 1e-3 (relative: D carries the scale) */
@@ -1367,6 +1378,8 @@ typedef struct wg_panel_result {
   wg_seam_report baseline; /* one mold per panel (if computed) */
   int have_baseline;
   int lm_iterations;
+  wg_lm_stop lm_stop;      /* why the joint solve stopped (WG_LM_STOP_NONE
+                              when it did not run or failed) */
   wg_status lm_status;     /* status of the joint solve (WG_OK, or why the
                               per-cluster fit was kept) */
   double tol_ref, tol_gap, tol_kink, seam_spacing; /* resolved */
@@ -5761,6 +5774,19 @@ struct wg_lm_solver {
   double t_eval;
 };
 
+WGDEF const char *wg_lm_stop_string(wg_lm_stop stop) {
+  static const char *const names[] = {"none", "gradient", "step", "cost",
+                                      "max_iterations", "callback",
+                                      "lambda"};
+  if ((int)stop < 0 || (int)stop > (int)WG_LM_STOP_LAMBDA) return "unknown";
+  return names[stop];
+}
+
+WGDEF int wg_lm_stop_converged(wg_lm_stop stop) {
+  return stop == WG_LM_STOP_GRADIENT || stop == WG_LM_STOP_STEP ||
+         stop == WG_LM_STOP_COST;
+}
+
 /* ---- options and validation --------------------------------------------- */
 
 WG__PRIV int wg__lm_bad_double(double v) { return !(v == v); }
@@ -6573,6 +6599,23 @@ typedef struct wg__lm_run {
   double cost, gnorm, noise_prev, step_norm;
 } wg__lm_run;
 
+/* The gradient test of MINPACK's lmder (Moré, Garbow, Hillstrom 1980,
+ * User guide for MINPACK-1, sec. 2.3 "gtol"): the largest cosine between
+ * r and a column of J, |(J^T r)_j| / (|J_j| |r|) <= gradient_tol. Unlike
+ * |J^T r| itself it does not change when the residuals or the variables
+ * are rescaled, so the same default serves any unit. Columns with J_j = 0
+ * have (J^T r)_j = 0 and are left out; r = 0 passes. */
+WG__PRIV int wg__lm_gradient_small(const wg_lm_solver *s, const wg__lm_run *u) {
+  double rnorm = sqrt(2.0 * u->cost), worst = 0;
+  int j;
+  if (!(s->opt.gradient_tol > 0)) return 0;
+  for (j = 0; j < s->nu; j++) {
+    double c = s->jd[j] > 0 ? fabs(s->g[j]) / sqrt(s->jd[j]) : 0.0;
+    if (c > worst) worst = c;
+  }
+  return worst <= s->opt.gradient_tol * rnorm;
+}
+
 /* x has moved (after wg__lm_accept): new cost, normal equations, scaling,
  * gradient, and the stopping tests on the accepted step. */
 WG__PRIV void wg__lm_moved(wg_lm_solver *s, wg__lm_run *u) {
@@ -6582,8 +6625,8 @@ WG__PRIV void wg__lm_moved(wg_lm_solver *s, wg__lm_run *u) {
   wg__lm_assemble(s);
   wg__lm_update_scaling(s);
   u->gnorm = wg__lm_inf_norm(s->g, s->nu);
-  if (old - u->cost <= s->opt.cost_tol * old) u->rep.stop = WG_LM_STOP_COST;
-  if (u->gnorm <= s->opt.gradient_tol) u->rep.stop = WG_LM_STOP_GRADIENT;
+  if (s->opt.cost_tol > 0 && old - u->cost <= s->opt.cost_tol * old) u->rep.stop = WG_LM_STOP_COST;
+  if (wg__lm_gradient_small(s, u)) u->rep.stop = WG_LM_STOP_GRADIENT;
 }
 
 /* Evaluate the trial x + step and accept or reject it (gain ratio, MNT
@@ -6650,7 +6693,8 @@ WG__PRIV wg_status wg__lm_iterate(wg_lm_solver *s, double *x, wg__lm_run *u,
   }
   wg_cholesky_solve(s->chol, s->v, s->v);
   u->step_norm = wg__lm_norm(s->v, s->nu);
-  if (u->step_norm <= s->opt.step_tol * (sqrt(xnorm) + s->opt.step_tol)) {
+  if (s->opt.step_tol > 0 &&
+      u->step_norm <= s->opt.step_tol * (sqrt(xnorm) + s->opt.step_tol)) {
     u->rep.stop = WG_LM_STOP_STEP; /* MNT 2004 eq. 3.15b */
     return WG_OK;
   }
@@ -6691,7 +6735,7 @@ WG__PRIV wg_status wg__lm_start(wg_lm_solver *s, const double *x,
     wg__lm_update_scaling(s);
     u->gnorm = wg__lm_inf_norm(s->g, s->nu);
   }
-  if (u->gnorm <= s->opt.gradient_tol || s->nu == 0)
+  if (s->nu == 0 || wg__lm_gradient_small(s, u))
     u->rep.stop = WG_LM_STOP_GRADIENT;
   return WG_OK;
 }
@@ -13177,7 +13221,8 @@ WG__PRIV double wg__jac_check(const wg__pctx *c, const wg_lm_block *blocks,
 /* One solve over all coefficients and motions from the current state;
  * the state is updated (motions re-based) on success. */
 WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
-                            double *jac_error, wg_error *err) {
+                            wg_lm_stop *stop, double *jac_error,
+                            wg_error *err) {
   int n = c->n, nc = c->nc, nm = c->nmolds, p, j, s, nv = 0, nvi = 0;
   int *pvar = NULL, *mvar = NULL, *cnt = NULL, *vars = NULL;
   double *x = NULL;
@@ -13278,6 +13323,7 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
       memcpy(c->coef + (size_t)nc * j, x + mvar[j],
              sizeof(double) * (size_t)nc);
     *iters = rep.iterations;
+    if (stop) *stop = rep.stop;
   }
 done:
   wg__free(&c->al, pvar);
@@ -13636,7 +13682,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   t_mark = wg__seconds();
   res->lm_status = WG_OK;
   if (o.max_it > 0) {
-    st = wg__joint(&c, o.max_it, &iters,
+    st = wg__joint(&c, o.max_it, &iters, &res->lm_stop,
                    options->check_jacobian ? &res->jacobian_error : NULL, err);
     if (st == WG_ERR_NOMEM) goto fail;
     res->lm_status = st;
@@ -13685,7 +13731,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
     memcpy(c.R0, c.alone_R, sizeof(double) * 9 * (size_t)n);
     memcpy(c.t0, c.alone_t, sizeof(double) * 3 * (size_t)n);
     if (o.base_it > 0) {
-      st = wg__joint(&c, o.base_it, &iters, NULL, err);
+      st = wg__joint(&c, o.base_it, &iters, NULL, NULL, err);
       if (st == WG_ERR_NOMEM) goto fail;
       st = WG_OK;
       wg__clear_error(err);

@@ -39,15 +39,57 @@ static void wgc_deform_help(FILE *f) {
           "Prints iterations, cost and the isometry errors: max and mean "
           "relative change of the\n"
           "quad diagonals, max change of the angle between them in degrees. "
-          "Exit status 2 with\n"
-          "one line on stderr for a bad argument or file.\n",
+          "Exit status 1 with\n"
+          "a warning when the solve did not converge or the result is not "
+          "isometric to 1e-2\n"
+          "(the mesh is still written); 2 with one line on stderr for a bad "
+          "argument or file.\n",
           WG_BEND_DEFAULT_FAIRNESS);
+}
+
+/* A bend counts as converged when its last LM solve stopped on a
+ * convergence test and the result is isometric to WGC_ISOMETRY_TOL:
+ * quad diagonals (and other faces' distances) within 1e-2 relative, the
+ * angle between the diagonals within 1e-2 rad: "far from isometric" is
+ * 10x the 1e-3 a good bend reaches (an arc-length or soft-handle result
+ * may differ from its chords by about 1e-3 on a coarse mesh). Otherwise
+ * exit 1. */
+#define WGC_ISOMETRY_TOL 1e-2
+static int wgc_bend_converged(const wg_bend_report *r) {
+  return wg_lm_stop_converged(r->stop) &&
+         r->error.diag_rel_max <= WGC_ISOMETRY_TOL &&
+         r->error.pair_rel_max <= WGC_ISOMETRY_TOL &&
+         r->error.angle_max_deg <= WGC_ISOMETRY_TOL * 180.0 / 3.14159265358979;
+}
+
+/* The warning for a bend that did not converge; returns exit status 1. */
+static int wgc_deform_warn(const wg_bend_report *r, const char *out) {
+  if (!wg_lm_stop_converged(r->stop))
+    fprintf(stderr,
+            "wg deform: warning: the solve did not converge (stopped on %s "
+            "after %d iterations); diagonals change by up to %.3g, "
+            "tolerance %g; %s written anyway\n",
+            wg_lm_stop_string(r->stop), r->iterations, r->error.diag_rel_max,
+            WGC_ISOMETRY_TOL, out);
+  else
+    fprintf(stderr,
+            "wg deform: warning: the result is not isometric: diagonals "
+            "change by up to %.3g, distances by %.3g, angles by %.3g deg "
+            "(tolerance %g); the handles may ask for more than a bending; "
+            "%s written anyway\n",
+            r->error.diag_rel_max, r->error.pair_rel_max,
+            r->error.angle_max_deg, WGC_ISOMETRY_TOL, out);
+  return 1;
 }
 
 static void wgc_deform_print(const wg_bend_report *r, const char *out,
                              int arc, int json) {
+  int conv = wgc_bend_converged(r);
   if (json) {
-    printf("{\"iterations\": %d, \"cost\": ", r->iterations);
+    printf("{\"iterations\": %d, \"converged\": %s, \"stop_reason\": "
+           "\"%s\", \"cost\": ",
+           r->iterations, conv ? "true" : "false",
+           wg_lm_stop_string(r->stop));
     wgc_json_num(stdout, r->cost);
     printf(", \"diag_rel_max\": ");
     wgc_json_num(stdout, r->error.diag_rel_max);
@@ -86,6 +128,8 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
   printf("angle_max_deg  %.3g\n", r->error.angle_max_deg);
   printf("edge_rel_max   %.3g\n", r->error.edge_rel_max);
   printf("seconds        %.3f\n", r->seconds);
+  printf("converged      %s (%s)\n", conv ? "yes" : "NO",
+         wg_lm_stop_string(r->stop));
   printf("wrote %s\n", out);
 }
 
@@ -168,8 +212,10 @@ static int wg_cmd_deform(int argc, char **argv) {
   }
   if (st != WG_OK)
     rc = wgc_fail("deform", st, &e);
-  else
+  else {
     wgc_deform_print(&r, out, arc, json);
+    if (!wgc_bend_converged(&r)) rc = wgc_deform_warn(&r, out);
+  }
   wg_bend_free(b);
   wg_handle_set_free(hs);
   wg_mesh_free(m);

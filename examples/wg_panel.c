@@ -25,7 +25,10 @@ static const char *wgp_usage_text =
     "             report.json, gaps.svg, kinks.svg, panels.obj (fitted panels)\n"
     "  --json     print the report as one JSON object (keys panels, molds,\n"
     "             gap_median, gap_max, kink_median_deg, kink_max_deg,\n"
-    "             seam_samples, baseline {same keys}, ...)\n";
+    "             seam_samples, converged, stop_reason, baseline {same\n"
+    "             keys}, ...)\n"
+    "  Exit status 1 with a warning when the joint fit did not converge (the\n"
+    "  result is still printed and written), 2 for a bad argument or file.\n";
 
 /* Colour of mold j: hues spread by the golden ratio, full saturation. */
 static void wgp_mold_rgb(int j, unsigned char *rgb) {
@@ -84,10 +87,38 @@ static void wgp_json_report(FILE *f, const wg_seam_report *r) {
   wgc_json_num(f, r->cost);
 }
 
+/* The joint fit converged: it ran, succeeded and stopped on a convergence
+ * test (not on its iteration cap). No joint fit asked for: converged. */
+static int wgp_converged(const wg_panel_result *r) {
+  if (r->lm_iterations == 0 && r->lm_stop == WG_LM_STOP_NONE &&
+      r->lm_status == WG_OK)
+    return 1;
+  return r->lm_status == WG_OK && wg_lm_stop_converged(r->lm_stop);
+}
+
+/* The warning for a fit that did not converge; returns exit status 1. */
+static int wgp_warn(const wg_panel_result *r) {
+  if (r->lm_status != WG_OK)
+    fprintf(stderr,
+            "wg panel: warning: the joint fit failed (%s); the per-cluster "
+            "fit is reported and written\n",
+            wg_status_string(r->lm_status));
+  else
+    fprintf(stderr,
+            "wg panel: warning: the joint fit did not converge (stopped on "
+            "%s after %d iterations); the result is reported and written "
+            "anyway\n",
+            wg_lm_stop_string(r->lm_stop), r->lm_iterations);
+  return 1;
+}
+
 static void wgp_json(FILE *f, const wg_panel_result *r) {
   int i;
   fputs("{", f);
   wgp_json_report(f, &r->report);
+  fprintf(f, ", \"converged\": %s, \"stop_reason\": \"%s\"",
+          wgp_converged(r) ? "true" : "false",
+          r->lm_status != WG_OK ? "failed" : wg_lm_stop_string(r->lm_stop));
   fprintf(f, ", \"shape\": \"%s\"",
           r->shape == WG_MOLD_PARABOLOID ? "paraboloid" : "cubic");
   fputs(", \"cluster_spread_rms\": ", f);
@@ -324,6 +355,7 @@ static int wg_cmd_panel(int argc, char **argv) {
              "panels.obj\n",
              dir);
   }
+  if (!rc && !wgp_converged(r)) rc = wgp_warn(r);
   wg_panel_result_free(r);
   wg_mesh_free(m);
   return rc;

@@ -122,6 +122,28 @@ int main(void) {
               "--fairness 0.05 --rounds 1");
   CHECK(rc == 0 && strstr(out_buf, "diag_rel_max") &&
         strstr(out_buf, "angle_max_deg"));
+  CHECK(strstr(out_buf, "converged      yes") != NULL);
+  /* handles that ask for a stretch: no bending reaches them; the result is
+     written, with one warning line and exit 1 */
+  snprintf(text, sizeof text, "0 %.17g %.17g %.17g\n48 %.17g %.17g %.17g\n",
+           1.3 * m->positions[0], 1.3 * m->positions[1], m->positions[2],
+           1.3 * m->positions[144], 1.3 * m->positions[145],
+           m->positions[146]);
+  write_text("build/test_isometry_wg_stretch.h", text);
+  remove("build/test_isometry_wg_stretch.obj");
+  rc = run_wg("deform build/test_isometry_wg.obj --handles "
+              "build/test_isometry_wg_stretch.h -o "
+              "build/test_isometry_wg_stretch.obj --json");
+  CHECKF(rc == 1 && count_lines(err_buf) == 1 &&
+             strstr(err_buf, "warning") && strstr(err_buf, "tolerance 0.01"),
+         "exit %d: %s", rc, err_buf);
+  CHECK(strstr(out_buf, "\"converged\": false") != NULL &&
+        json_num(out_buf, "diag_rel_max") > 1e-2);
+  {
+    FILE *w = fopen("build/test_isometry_wg_stretch.obj", "rb");
+    CHECK(w != NULL);
+    if (w) fclose(w);
+  }
   /* bad handle files: exit 2, one line naming the file and the line */
   write_text("build/test_isometry_wg.h", "0 0 0 0\n1 2 3\n");
   rc = run_wg("deform build/test_isometry_wg.obj --handles "

@@ -894,7 +894,6 @@ static void test_stopping(void) {
   CHECK_STATUS(wg_lm_solve(&p, x, &o, &rep, NULL), WG_OK);
   CHECK(rep.stop == WG_LM_STOP_GRADIENT || rep.stop == WG_LM_STOP_STEP ||
         rep.stop == WG_LM_STOP_COST);
-  CHECK(rep.gradient_norm <= 1e-10 || rep.stop != WG_LM_STOP_GRADIENT);
   CHECK_NEAR(x[0], 1, 1e-5);
   /* already at the minimum: stops on the gradient before any step */
   x[0] = 1;
@@ -912,6 +911,35 @@ static void test_stopping(void) {
     CHECK(x[0] == -1.2 && x[1] == 1);
     CHECK_NEAR(rep.final_cost, 12.1, 1e-12);
   }
+  /* a negative step_tol switches the step test off (it used to fire
+     whenever |h| <= 1 - |x|: Rosenbrock stopped at |x| = 0.27); with every
+     test off only the iteration cap or the damping limit ends the run */
+  p.fixed = NULL;
+  memset(&o, 0, sizeof o);
+  o.step_tol = -1;
+  o.max_iterations = 500;
+  x[0] = -1.2;
+  x[1] = 1;
+  CHECK_STATUS(wg_lm_solve(&p, x, &o, &rep, NULL), WG_OK);
+  CHECKF(rep.stop != WG_LM_STOP_STEP && fabs(x[0] - 1) < 1e-8 &&
+             fabs(x[1] - 1) < 1e-8,
+         "step_tol -1: stop %s at x = %g %g", wg_lm_stop_string(rep.stop),
+         x[0], x[1]);
+  o.gradient_tol = o.cost_tol = -1;
+  o.max_iterations = 60;
+  x[0] = -1.2;
+  x[1] = 1;
+  CHECK_STATUS(wg_lm_solve(&p, x, &o, &rep, NULL), WG_OK);
+  CHECKF(rep.stop == WG_LM_STOP_MAX_ITERATIONS ||
+             rep.stop == WG_LM_STOP_LAMBDA,
+         "all tests off: stop %s", wg_lm_stop_string(rep.stop));
+  CHECK(strcmp(wg_lm_stop_string(WG_LM_STOP_MAX_ITERATIONS),
+               "max_iterations") == 0 &&
+        strcmp(wg_lm_stop_string(WG_LM_STOP_GRADIENT), "gradient") == 0 &&
+        strcmp(wg_lm_stop_string((wg_lm_stop)99), "unknown") == 0);
+  CHECK(wg_lm_stop_converged(WG_LM_STOP_COST) &&
+        !wg_lm_stop_converged(WG_LM_STOP_MAX_ITERATIONS) &&
+        !wg_lm_stop_converged(WG_LM_STOP_LAMBDA));
   /* the step strategies all reach the minimum of Rosenbrock */
   {
     int g, d;

@@ -71,7 +71,8 @@ int main(void) {
 
   /* text: header, the row, the baseline row */
   snprintf(args, sizeof args, "panel %s --shape paraboloid", mesh);
-  CHECK(run_wg(args) == 0);
+  CHECKF(run_wg(args) == 0, "%s", err_buf); /* converges (cost test) */
+  CHECK(err_buf[0] == '\0');
   CHECK(count_lines(out_buf) == 3);
   CHECK(strncmp(out_buf,
                 "molds panels gap_median gap_max kink_median_deg "
@@ -81,12 +82,23 @@ int main(void) {
                &panels, &gm, &gx, &km, &kx) == 6);
   CHECK(molds == 6 && panels == 30); /* ceil(sqrt(30)) = 6 */
   CHECK(gm >= 0 && gm <= gx && km >= 0 && km <= kx && kx < 90);
+  snprintf(args, sizeof args, "panel %s --shape paraboloid --json", mesh);
+  CHECK(run_wg(args) == 0 &&
+        strstr(out_buf, "\"converged\": true, \"stop_reason\": ") != NULL);
 
   /* JSON with the contract's keys, and the output files */
   snprintf(args, sizeof args, "panel %s --molds 4 --json --out %s", mesh,
            dir);
   rc = run_wg(args);
-  CHECK(rc == 0);
+  /* 4 cubic molds: the joint fit is still gaining when it reaches its
+     100-iteration cap (it stops on its cost test after ~310): exit 1, one
+     warning line, the result printed and written all the same */
+  CHECKF(rc == 1, "exit %d", rc);
+  CHECK(count_lines(err_buf) == 1 && strstr(err_buf, "warning") &&
+        strstr(err_buf, "did not converge") &&
+        strstr(err_buf, "max_iterations"));
+  CHECK(strstr(out_buf, "\"converged\": false, \"stop_reason\": "
+                        "\"max_iterations\"") != NULL);
   CHECK(out_buf[0] == '{' && count_lines(out_buf) == 1);
   CHECK(json_num(out_buf, "panels") == 30 && json_num(out_buf, "molds") == 4);
   CHECK(json_num(out_buf, "gap_median") >= 0);
