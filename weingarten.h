@@ -5749,6 +5749,7 @@ WGDEF wg_status wg_cholesky_solve(const wg_cholesky *c, const double *b,
 
 #define WG__LM_LAMBDA_MAX 1e32
 #define WG__LM_LAMBDA_MIN 1e-100
+#define WG__LM_PROBE_LAMBDA 1e-12 /* lambda of wg__lm_probe's trial */
 
 struct wg_lm_solver {
   wg_allocator allocator;
@@ -6597,7 +6598,24 @@ typedef struct wg__lm_run {
   wg_lm_report rep;
   wg__lm_state t;
   double cost, gnorm, noise_prev, step_norm;
+  int probed; /* the last trial was wg__lm_probe's nearly undamped step */
 } wg__lm_run;
+
+/* Before the step or the cost test ends a run, one nearly undamped
+ * (Gauss-Newton) trial: under heavy damping a tiny step or a tiny
+ * decrease says that lambda D is too strong for some direction, not that
+ * x has converged. With D = c I a column 1e8 smaller than the largest
+ * (Powell's badly scaled function from 10 x0, MGH 1981 problem 3) gets
+ * steps of 1e-12 |x| and stopped the run at f = 4e-9 after 3 steps.
+ * Returns 1 when the probe is set up (the run goes on), 0 when the test
+ * may stop the run: the probe was just tried, or lambda is already at the
+ * probe's 1e-12. Our own safeguard, measured in docs/lm.md. */
+WG__PRIV int wg__lm_probe(wg__lm_run *u, int was_probe) {
+  if (was_probe || u->t.lambda <= WG__LM_PROBE_LAMBDA) return 0;
+  u->probed = 1;
+  u->t.lambda = WG__LM_PROBE_LAMBDA;
+  return 1;
+}
 
 /* The gradient test of MINPACK's lmder (Moré, Garbow, Hillstrom 1980,
  * User guide for MINPACK-1, sec. 2.3 "gtol"): the largest cosine between
@@ -6620,12 +6638,16 @@ WG__PRIV int wg__lm_gradient_small(const wg_lm_solver *s, const wg__lm_run *u) {
  * gradient, and the stopping tests on the accepted step. */
 WG__PRIV void wg__lm_moved(wg_lm_solver *s, wg__lm_run *u) {
   double old = u->cost;
+  int was_probe = u->probed;
+  u->probed = 0;
   u->cost = wg__lm_cost(s->r, s->nres);
   u->rep.accepted_iterations++;
   wg__lm_assemble(s);
   wg__lm_update_scaling(s);
   u->gnorm = wg__lm_inf_norm(s->g, s->nu);
-  if (s->opt.cost_tol > 0 && old - u->cost <= s->opt.cost_tol * old) u->rep.stop = WG_LM_STOP_COST;
+  if (s->opt.cost_tol > 0 && old - u->cost <= s->opt.cost_tol * old &&
+      !wg__lm_probe(u, was_probe))
+    u->rep.stop = WG_LM_STOP_COST;
   if (wg__lm_gradient_small(s, u)) u->rep.stop = WG_LM_STOP_GRADIENT;
 }
 
@@ -6695,7 +6717,8 @@ WG__PRIV wg_status wg__lm_iterate(wg_lm_solver *s, double *x, wg__lm_run *u,
   u->step_norm = wg__lm_norm(s->v, s->nu);
   if (s->opt.step_tol > 0 &&
       u->step_norm <= s->opt.step_tol * (sqrt(xnorm) + s->opt.step_tol)) {
-    u->rep.stop = WG_LM_STOP_STEP; /* MNT 2004 eq. 3.15b */
+    if (!wg__lm_probe(u, u->probed))
+      u->rep.stop = WG_LM_STOP_STEP; /* MNT 2004 eq. 3.15b */
     return WG_OK;
   }
   if (s->opt.geodesic == WG_LM_GEODESIC_ON) {
