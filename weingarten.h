@@ -13498,9 +13498,121 @@ WG__PRIV void wg__pctx_free(wg__pctx *c) {
   wg__free(&c->al, c->ws);
 }
 
+/* Mean edge length h of a mesh (each edge once); 1 when there is none. */
+WG__PRIV double wg__panel_mean_edge(const wg_mesh *m) {
+  double hsum = 0;
+  long ne = 0;
+  int i;
+  for (i = 0; i < m->num_halfedges; i++) {
+    double e[3];
+    int t = m->he_twin[i];
+    if (t >= 0 && t < i) continue;
+    wg__sub3(e, m->positions + 3 * (size_t)m->face_vertices[m->he_next[i]],
+             m->positions + 3 * (size_t)m->face_vertices[i]);
+    hsum += wg__norm3(e);
+    ne++;
+  }
+  return ne && hsum > 0 ? hsum / ne : 1;
+}
+
+WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
+                                        const wg_panel_options *options,
+                                        wg_panel_result **out, wg_error *err);
+
+/* A report measured on the mesh scaled by 1/s, in the mesh's units. */
+WG__PRIV void wg__seam_report_scale(wg_seam_report *r, double s) {
+  r->gap_median *= s;
+  r->gap_max *= s;
+  r->gap_mean *= s;
+  r->ref_rms *= s;
+  r->ref_max *= s;
+  r->gap_bin_width *= s;
+}
+
+/* A result solved on the mesh scaled by 1/s, back in the mesh's units:
+ * lengths times s, curvature coefficients (1/length) over s, cubic ones
+ * (1/length^2) over s^2, features by their dimension. */
+WG__PRIV void wg__panel_result_scale(wg_panel_result *r, double s) {
+  double fs = r->feature_dim == 1 ? 1.0 / (s * s) : 1.0 / s;
+  size_t k, nc = (size_t)r->num_coeffs, n = (size_t)r->num_panels;
+  for (k = 0; k < (size_t)r->num_molds * nc; k++)
+    r->coeffs[k] /= (k % nc) < 3 ? s : s * s;
+  for (k = 0; k < 3 * n; k++) r->translation[k] *= s;
+  for (k = 0; k < n * (size_t)r->feature_dim; k++) r->features[k] *= fs;
+  r->cluster_spread_rms *= fs;
+  r->cluster_spread_max *= fs;
+  for (k = 0; k < (size_t)r->num_seam_samples; k++) r->seam_gap[k] *= s;
+  for (k = 0; k < 3 * (size_t)r->num_seam_samples; k++)
+    r->seam_points[k] *= s;
+  for (k = 0; k < 3 * (size_t)r->face_offsets[n]; k++) r->corners[k] *= s;
+  wg__seam_report_scale(&r->report, s);
+  wg__seam_report_scale(&r->initial, s);
+  wg__seam_report_scale(&r->baseline, s);
+  r->tol_ref *= s;
+  r->tol_gap *= s;
+  r->seam_spacing *= s;
+}
+
+/* The solve runs on the mesh scaled by 1/s, s the power of two nearest
+ * its mean edge length, so that every constant inside (finite-difference
+ * steps, ridges, the LM's damping of lengths against curvatures) sees the
+ * same numbers in any unit: a roof in millimetres gets the clusters, the
+ * fits and the iteration counts it gets in metres (issue: results used to
+ * depend on the unit, a largest kink of 15.6 deg at 0.001 against 0.52).
+ * A power of two scales without rounding. */
 WGDEF wg_status wg_panel_solve(const wg_mesh *m,
                                const wg_panel_options *options,
                                wg_panel_result **out, wg_error *err) {
+  wg_panel_options o;
+  wg_allocator al;
+  wg_mesh ms;
+  double s, *buf = NULL;
+  size_t nv3, nk;
+  wg_status st;
+  if (!m || !out || m->num_faces <= 0 || !m->positions)
+    return wg__panel_solve_unit(m, options, out, err);
+  s = wg__panel_mean_edge(m);
+  s = wg__isfinite(s) && s > 0 ? ldexp(1.0, (int)floor(log2(s) + 0.5)) : 1.0;
+  if (s == 1.0) return wg__panel_solve_unit(m, options, out, err);
+  if (options)
+    o = *options;
+  else
+    memset(&o, 0, sizeof o);
+  if (!wg__resolve_allocator(&o.allocator, &al))
+    return wg__panel_solve_unit(m, options, out, err); /* reports it */
+  nv3 = 3 * (size_t)m->num_vertices;
+  nk = o.face_k1 && o.face_k2 ? (size_t)m->num_faces : 0;
+  buf = WG__ALLOC(&al, double, nv3 + 2 * nk);
+  if (!buf) {
+    if (out) *out = NULL;
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+  }
+  ms = *m;
+  ms.positions = buf;
+  for (nv3 = 0; nv3 < 3 * (size_t)m->num_vertices; nv3++)
+    buf[nv3] = m->positions[nv3] / s;
+  if (nk) {
+    double *k1 = buf + nv3, *k2 = k1 + nk;
+    size_t f;
+    for (f = 0; f < nk; f++) {
+      k1[f] = o.face_k1[f] * s;
+      k2[f] = o.face_k2[f] * s;
+    }
+    o.face_k1 = k1;
+    o.face_k2 = k2;
+  }
+  o.tol_ref /= s;
+  o.tol_gap /= s;
+  o.seam_spacing /= s;
+  st = wg__panel_solve_unit(&ms, &o, out, err);
+  if (st == WG_OK) wg__panel_result_scale(*out, s);
+  wg__free(&al, buf);
+  return st;
+}
+
+WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
+                                        const wg_panel_options *options,
+                                        wg_panel_result **out, wg_error *err) {
   wg_panel_options zero;
   wg__panel_opts o;
   wg__pctx c;
@@ -13509,8 +13621,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   int *vf_off = NULL, *vf = NULL, *stamp = NULL, *cnt = NULL;
   double *tmp = NULL, *gtmp = NULL, *ktmp = NULL;
   int n, i, p, nv, ncorner, dim, iters = 0, nint, maxmc;
-  double t_start, t_mark, L, hsum = 0;
-  long ne = 0;
+  double t_start, t_mark, L;
   wg_status st = WG_OK;
 
   wg__clear_error(err);
@@ -13536,16 +13647,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   c.n = n;
   c.nc = wg__mold_ncoeffs(o.shape);
   c.nmolds = o.molds;
-  for (i = 0; i < m->num_halfedges; i++) {
-    double e[3];
-    int t = m->he_twin[i];
-    if (t >= 0 && t < i) continue;
-    wg__sub3(e, m->positions + 3 * (size_t)m->face_vertices[m->he_next[i]],
-             m->positions + 3 * (size_t)m->face_vertices[i]);
-    hsum += wg__norm3(e);
-    ne++;
-  }
-  c.h = ne && hsum > 0 ? hsum / ne : 1;
+  c.h = wg__panel_mean_edge(m);
   c.tol_ref = o.tol_ref > 0 ? o.tol_ref : 1e-3 * c.h;
   c.tol_gap = o.tol_gap > 0 ? o.tol_gap : 1e-3 * c.h;
   c.tol_kink = o.tol_kink;
