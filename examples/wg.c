@@ -14,11 +14,31 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+/* the tool's own unused-helper marker (the header's is private) */
+#if defined(__GNUC__) || defined(__clang__)
+#define WGC_UNUSED __attribute__((unused))
+#else
+#define WGC_UNUSED
+#endif
 
 /* ---- helpers shared by the subcommands ---------------------------------- */
 
+/* Wall-clock seconds where POSIX is declared (the Makefile does), else
+ * processor time. */
+WGC_UNUSED static double wgc_seconds(void) {
+#if defined(_POSIX_C_SOURCE) && _POSIX_C_SOURCE >= 199309L
+  struct timespec ts;
+  if (clock_gettime(CLOCK_MONOTONIC, &ts) == 0)
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+#endif
+  return (double)clock() / CLOCKS_PER_SEC;
+}
+
+
 /* One line on stderr for a usage problem; returns exit status 2. */
-WG__MAYBE_UNUSED static int wgc_usage(const char *cmd, const char *fmt, ...) {
+WGC_UNUSED static int wgc_usage(const char *cmd, const char *fmt, ...) {
   va_list ap;
   fprintf(stderr, "wg %s: ", cmd);
   va_start(ap, fmt);
@@ -29,7 +49,7 @@ WG__MAYBE_UNUSED static int wgc_usage(const char *cmd, const char *fmt, ...) {
 }
 
 /* One line on stderr for a library failure: file:line: what (status). */
-WG__MAYBE_UNUSED static int wgc_fail(const char *cmd, wg_status s, const wg_error *e) {
+WGC_UNUSED static int wgc_fail(const char *cmd, wg_status s, const wg_error *e) {
   fprintf(stderr, "wg %s: ", cmd);
   if (e && e->file[0]) {
     if (e->line > 0)
@@ -49,7 +69,7 @@ static int wgc_is_help(const char *a) {
 }
 
 /* Parse a whole string as a finite double / an int in [lo, hi]; 0 on failure. */
-WG__MAYBE_UNUSED static int wgc_parse_double(const char *s, double *out) {
+WGC_UNUSED static int wgc_parse_double(const char *s, double *out) {
   double v;
   /* the library's parser: locale-independent and correctly rounded */
   if (!s || !*s || wg_parse_double(s, strlen(s), &v) != WG_OK) return 0;
@@ -57,7 +77,7 @@ WG__MAYBE_UNUSED static int wgc_parse_double(const char *s, double *out) {
   *out = v;
   return 1;
 }
-WG__MAYBE_UNUSED static int wgc_parse_int(const char *s, int lo, int hi, int *out) {
+WGC_UNUSED static int wgc_parse_int(const char *s, int lo, int hi, int *out) {
   char *end;
   long v;
   if (!s || !*s) return 0;
@@ -68,7 +88,7 @@ WG__MAYBE_UNUSED static int wgc_parse_int(const char *s, int lo, int hi, int *ou
 }
 
 /* JSON number: finite values with 17 significant digits, else null. */
-WG__MAYBE_UNUSED static void wgc_json_num(FILE *f, double v) {
+WGC_UNUSED static void wgc_json_num(FILE *f, double v) {
   if (v - v == 0.0)
     fprintf(f, "%.17g", v);
   else

@@ -6,6 +6,14 @@
  * so that the benchmark is exactly the reference problem. */
 #include <sys/resource.h>
 
+static double wgb_dot3(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+static void wgb_sub3(double *o, const double *a, const double *b) {
+  o[0] = a[0] - b[0];
+  o[1] = a[1] - b[1];
+  o[2] = a[2] - b[2];
+}
 typedef struct wgb_quad {
   double c13, c24, c1324; /* reference |p1-p3|^2, |p2-p4|^2, (p1-p3).(p2-p4) */
   double inv_l2;
@@ -25,9 +33,9 @@ static int wgb_quad_eval(const double *x, double *r, double *J, void *user) {
     d13[k] = x[k] - x[6 + k];
     d24[k] = x[3 + k] - x[9 + k];
   }
-  r[0] = (wg__dot3(d13, d13) - q->c13) * s;
-  r[1] = (wg__dot3(d24, d24) - q->c24) * s;
-  r[2] = (wg__dot3(d13, d24) - q->c1324) * s;
+  r[0] = (wgb_dot3(d13, d13) - q->c13) * s;
+  r[1] = (wgb_dot3(d24, d24) - q->c24) * s;
+  r[2] = (wgb_dot3(d13, d24) - q->c1324) * s;
   if (J) {
     memset(J, 0, 36 * sizeof(double));
     for (k = 0; k < 3; k++) {
@@ -146,11 +154,11 @@ static int wgb_iso_build(wgb_iso *b, int n) {
                    *p3 = b->p + 3 * ((j + 1) * n + i + 1), *p4 = p3 - 3;
       wgb_quad *q = &b->quads[j * (n - 1) + i];
       double d13[3], d24[3];
-      wg__sub3(d13, p1, p3);
-      wg__sub3(d24, p2, p4);
-      q->c13 = wg__dot3(d13, d13);
-      q->c24 = wg__dot3(d24, d24);
-      q->c1324 = wg__dot3(d13, d24);
+      wgb_sub3(d13, p1, p3);
+      wgb_sub3(d24, p2, p4);
+      q->c13 = wgb_dot3(d13, d13);
+      q->c24 = wgb_dot3(d24, d24);
+      q->c1324 = wgb_dot3(d13, d24);
       l2 += 0.5 * (q->c13 + q->c24);
       wgb_vertex_vars(vp, n, i, j);
       wgb_vertex_vars(vp + 3, n, i + 1, j);
@@ -289,9 +297,9 @@ static int wgb_factor_alone(const wgb_iso *b, wgb_factor *out) {
   if (wg_cholesky_analyze(A, &co, &c, NULL)) goto done;
   out->seconds = 1e300;
   for (rep = 0; rep < 3; rep++) {
-    double t0 = wg__seconds(), t;
+    double t0 = wgc_seconds(), t;
     if (wg_cholesky_factor(c, A, NULL)) goto done;
-    t = wg__seconds() - t0;
+    t = wgc_seconds() - t0;
     if (t < out->seconds) out->seconds = t;
   }
   wg_cholesky_get_info(c, &info);

@@ -47,7 +47,7 @@ static int wg_cmd_demo(int argc, char **argv) {
       return wgc_usage("demo", "unknown argument '%s'", argv[i]);
     }
   }
-  t0 = wg__seconds();
+  t0 = wgc_seconds();
   memset(&g, 0, sizeof g);
   g.nu = 33;
   g.nv = 31;
@@ -99,7 +99,7 @@ static int wg_cmd_demo(int argc, char **argv) {
            "labels.csv report.json gaps.svg kinks.svg panels.obj\n"
            "(rerun on them: build/wg panel %s/surface.obj --out %s)\n",
            dir, dir, dir);
-  printf("total %.1f s\n", wg__seconds() - t0);
+  printf("total %.1f s\n", wgc_seconds() - t0);
   wg_panel_result_free(r);
   wg_mesh_free(m);
   return rc;
