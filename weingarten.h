@@ -6626,7 +6626,7 @@ WG__PRIV int wg__lm_probe(wg__lm_run *u, int was_probe) {
 WG__PRIV int wg__lm_gradient_small(const wg_lm_solver *s, const wg__lm_run *u) {
   double rnorm = sqrt(2.0 * u->cost), worst = 0;
   int j;
-  if (!(s->opt.gradient_tol > 0)) return 0;
+  if (!(s->opt.gradient_tol > 0) || !wg__isfinite(rnorm)) return 0;
   for (j = 0; j < s->nu; j++) {
     double c = s->jd[j] > 0 ? fabs(s->g[j]) / sqrt(s->jd[j]) : 0.0;
     if (c > worst) worst = c;
