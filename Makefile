@@ -1,21 +1,51 @@
 # weingarten.h - build, test, bench, fuzz.
 #   make            build/wg and the examples
+#                   needs: a C99 compiler (CC, default gcc) and make
 #   make test       every test program in every build variant, one summary
+#                   (built in parallel, -j$(JOBS) unless -j is given)
+#                   needs: CC (gcc) and CXX (g++); clang and clang++ for the
+#                   clang variants, which are skipped, saying so, when
+#                   missing (apt-get install clang adds them); ../shared
+#                   (or SHARED=DIR) for the tests on shared data, which
+#                   skip, saying so, when it is absent. Installs nothing.
 #   make demo       the main job on a built-in surface (writes out/)
+#                   needs: CC
 #   make bench      benchmarks (figures go to docs/PERFORMANCE.md by hand)
+#                   needs: CC (with -march=native), ../shared for the NIST
+#                   and mesh benchmarks. Installs nothing.
 #   make fuzz SECONDS=N   libFuzzer on the OBJ and OFF readers (clang)
+#                   needs: clang with its fuzzer runtime; installs both
+#                   (apt-get install clang libclang-rt-VERSION-dev, as root)
+#                   when missing.
+#
+# Compilers: CC and CXX are taken from the command line or the environment
+# (make CC=clang CXX=clang++); make's built-in defaults (cc, g++) become
+# gcc and g++. The gcc and asan variants use CC, the gxx variant CXX, the
+# clang variants CLANG and CLANGXX.
 
-CC     ?= gcc
-CXX    ?= g++
-CLANG  := $(shell command -v clang 2>/dev/null)
-CLANGXX:= $(shell command -v clang++ 2>/dev/null)
+ifeq ($(origin CC),default)
+CC := gcc
+endif
+ifeq ($(origin CXX),default)
+CXX := g++
+endif
+CLANG   ?= clang
+CLANGXX ?= clang++
+HAVE_CLANG   := $(shell command -v $(CLANG) 2>/dev/null)
+HAVE_CLANGXX := $(shell command -v $(CLANGXX) 2>/dev/null)
 WARN   := -Wall -Wextra -Wpedantic -Werror -Wshadow
 # POSIX clock_gettime for wall-clock seconds in the solver reports (the
 # header falls back to clock() where a host does not ask for POSIX).
 POSIX  := -D_POSIX_C_SOURCE=200809L
 SHARED ?= ../shared
 SECONDS ?= 60
+JOBS   ?= 2
 B      := build
+
+# A compiler the target needs, or stop saying which and how to get it.
+need = $(if $(shell command -v $(firstword $(1)) 2>/dev/null),,$(error $(2)))
+need_cc = $(call need,$(1),the compiler $(1) is not found: install it (apt-get install gcc g++ for the defaults) or name another with CC=... CXX=...)
+TEST_HDRS := tests/wgtest.h $(wildcard tests/wgt_*.h) weingarten.h
 
 TEST_SRCS := $(sort $(wildcard tests/test_*.c))
 TEST_NAMES:= $(patsubst tests/%.c,%,$(TEST_SRCS))
@@ -25,34 +55,44 @@ WG_SRCS   := examples/wg.c $(wildcard examples/wg_*.c)
 BENCH_SRCS:= $(sort $(wildcard tests/bench/bench_*.c))
 BENCHES   := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 
-# Build variants of the test programs: name, compiler, flags.
-V_gcc_CC     := gcc
+# Build variants of the test programs: name, compiler, flags. The slow
+# numerical cases run at full size in FULL_VARIANT only; the others run
+# them smaller (WGT_QUICK, tests/wgtest.h).
+V_gcc_CC     := $(CC)
 V_gcc_FLAGS  := -std=c99 -O2 -g
-V_gxx_CC     := g++
+V_gxx_CC     := $(CXX)
 V_gxx_FLAGS  := -x c++ -std=c++11 -O2 -g
-V_asan_CC    := gcc
+V_asan_CC    := $(CC)
 V_asan_FLAGS := -std=c99 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-V_clang_CC   := clang
+V_clang_CC   := $(CLANG)
 V_clang_FLAGS:= -std=c99 -O2 -g
-V_clangxx_CC := clang++
+V_clangxx_CC := $(CLANGXX)
 V_clangxx_FLAGS := -x c++ -std=c++11 -O2 -g
+FULL_VARIANT := gcc
 VARIANTS := gcc gxx asan
-ifneq ($(CLANG),)
+MISSING_VARIANTS :=
+ifneq ($(HAVE_CLANG),)
 VARIANTS += clang
+else
+MISSING_VARIANTS += clang: $(CLANG) not found (apt-get install clang adds it);
 endif
-ifneq ($(CLANGXX),)
+ifneq ($(HAVE_CLANGXX),)
 VARIANTS += clangxx
+else
+MISSING_VARIANTS += clangxx: $(CLANGXX) not found (apt-get install clang adds it);
 endif
 LINKFLAGS_asan := -fsanitize=address,undefined
 
-.PHONY: all test demo bench fuzz clean check-static
+.PHONY: all test test-build check-tools demo bench fuzz clean check-static
 all: $(B)/wg $(EXAMPLES)
 
 $(B)/wg: $(WG_SRCS) weingarten.h
+	$(call need_cc,$(CC))
 	@mkdir -p $(B)
 	$(CC) -std=c99 -O2 $(POSIX) $(WARN) -o $@ examples/wg.c -lm
 
 $(B)/examples/%: examples/%.c weingarten.h
+	$(call need_cc,$(CC))
 	@mkdir -p $(B)/examples
 	$(CC) -std=c99 -O2 $(POSIX) $(WARN) -o $@ $< -lm
 
@@ -61,9 +101,10 @@ $(B)/examples/%: examples/%.c weingarten.h
 # only the declarations and links against it (two translation units).
 define VARIANT_RULES
 $(B)/$(1)/impl.o: tests/impl.c weingarten.h
+	$$(call need_cc,$(V_$(1)_CC))
 	@mkdir -p $(B)/$(1)
 	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(POSIX) $(WARN) -c -o $$@ tests/impl.c
-$(B)/$(1)/%: tests/%.c $(B)/$(1)/impl.o tests/wgtest.h tests/wgt_surfaces.h tests/wgt_zone.h weingarten.h
+$(B)/$(1)/%: tests/%.c $(B)/$(1)/impl.o $(TEST_HDRS)
 	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(POSIX) $(WARN) -c -o $$@.o $$<
 	$(V_$(1)_CC) $(LINKFLAGS_$(1)) -o $$@ $$@.o $(B)/$(1)/impl.o -lm
 endef
@@ -72,21 +113,47 @@ $(foreach v,$(VARIANTS),$(eval $(call VARIANT_RULES,$(v))))
 TEST_BINS := $(foreach v,$(VARIANTS),$(addprefix $(B)/$(v)/,$(TEST_NAMES)))
 
 # WEINGARTEN_STATIC: the implementation private to one file, as C and C++;
-# WG_NO_STDIO (C and C++) and host allocator macros.
-check-static: tests/static_build.c tests/config_build.c weingarten.h
+# WG_NO_STDIO (C and C++) and host allocator macros. One target per
+# program, so that they build in parallel with the rest.
+STATIC_BINS := $(addprefix $(B)/static/,static_c static_cxx no_stdio no_stdio_cxx host_alloc)
+$(B)/static/static_c: tests/static_build.c weingarten.h
 	@mkdir -p $(B)/static
-	gcc -std=c99 -O1 $(WARN) -o $(B)/static/static_c tests/static_build.c -lm
-	g++ -x c++ -std=c++11 -O1 $(WARN) -o $(B)/static/static_cxx tests/static_build.c -lm
+	$(CC) -std=c99 -O1 $(WARN) -o $@ $< -lm
+$(B)/static/static_cxx: tests/static_build.c weingarten.h
+	@mkdir -p $(B)/static
+	$(CXX) -x c++ -std=c++11 -O1 $(WARN) -o $@ $< -lm
+$(B)/static/no_stdio: tests/config_build.c weingarten.h
+	@mkdir -p $(B)/static
+	$(CC) -std=c99 -O1 $(WARN) -DWG_NO_STDIO -o $@ $< -lm
+$(B)/static/no_stdio_cxx: tests/config_build.c weingarten.h
+	@mkdir -p $(B)/static
+	$(CXX) -x c++ -std=c++11 -O1 $(WARN) -DWG_NO_STDIO -o $@ $< -lm
+$(B)/static/host_alloc: tests/config_build.c weingarten.h
+	@mkdir -p $(B)/static
+	$(CC) -std=c99 -O1 $(WARN) -DCONFIG_HOST_ALLOCATOR -o $@ $< -lm
+
+check-static: $(STATIC_BINS)
 	$(B)/static/static_c > $(B)/static/static_c.out
 	$(B)/static/static_cxx > $(B)/static/static_cxx.out
-	gcc -std=c99 -O1 $(WARN) -DWG_NO_STDIO -o $(B)/static/no_stdio tests/config_build.c -lm
-	g++ -x c++ -std=c++11 -O1 $(WARN) -DWG_NO_STDIO -o $(B)/static/no_stdio_cxx tests/config_build.c -lm
-	gcc -std=c99 -O1 $(WARN) -DCONFIG_HOST_ALLOCATOR -o $(B)/static/host_alloc tests/config_build.c -lm
 	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null
 
-test: $(TEST_BINS) check-static $(B)/wg $(EXAMPLES)
+# Plain `make test` builds with -j$(JOBS); `make -jN test` keeps N.
+test: check-tools
+	@echo "make test: variants $(VARIANTS) (gcc and asan: $(CC), gxx: $(CXX)$(if $(HAVE_CLANG),$(comma) clang: $(CLANG))$(if $(HAVE_CLANGXX),$(comma) clangxx: $(CLANGXX))); full size in $(FULL_VARIANT), quick in the others"
+	$(if $(MISSING_VARIANTS),@echo "make test: variants not built: $(MISSING_VARIANTS)")
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(JOBS)) test-build
+	@$(MAKE) --no-print-directory check-static
 	@WG_SHARED=$(SHARED) B=$(B) VARIANTS="$(VARIANTS)" TESTS="$(TEST_NAMES)" \
+	  FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
 	  bash tests/run.sh
+
+test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/wg $(EXAMPLES)
+
+comma := ,
+check-tools:
+	$(call need,$(CC),make test needs a C compiler: CC=$(CC) not found (apt-get install gcc$(comma) or make CC=...))
+	$(call need,$(CXX),make test needs a C++ compiler: CXX=$(CXX) not found (apt-get install g++$(comma) or make CXX=...))
+	@command -v bash > /dev/null || { echo "make test needs bash (tests/run.sh)"; exit 1; }
 
 # ---- demo, bench ----------------------------------------------------------
 demo: $(B)/wg
@@ -96,7 +163,8 @@ bench: $(B)/wg $(BENCHES)
 	@for b in $(BENCHES); do echo "== $$b"; WG_SHARED=$(SHARED) $$b || exit 1; done
 	$(B)/wg bench iso
 
-$(B)/bench/%: tests/bench/%.c weingarten.h tests/wgt_zone.h
+$(B)/bench/%: tests/bench/%.c $(TEST_HDRS) tests/test_lm_nist.c
+	$(call need_cc,$(CC))
 	@mkdir -p $(B)/bench
 	$(CC) -std=c99 -O2 -march=native $(POSIX) $(WARN) -o $@ $< -lm
 
@@ -104,13 +172,16 @@ $(B)/bench/%: tests/bench/%.c weingarten.h tests/wgt_zone.h
 FUZZ_SRCS := $(wildcard tests/fuzz/fuzz_*.c)
 FUZZ_TARGETS := $(patsubst tests/fuzz/%.c,%,$(FUZZ_SRCS))
 fuzz:
+	@command -v $(CLANG) > /dev/null || { echo "make fuzz needs clang: installing it (apt-get install clang)"; \
+	  (apt-get update -qq && apt-get install -y -qq clang) > /dev/null || exit 1; }
 	@if ! printf 'int LLVMFuzzerTestOneInput(const char*d,unsigned long n){(void)d;(void)n;return 0;}' | \
-	    clang -fsanitize=fuzzer -x c - -o /dev/null 2>/dev/null; then \
-	  echo "installing clang's fuzzer runtime (libclang-rt-14-dev)"; \
-	  (apt-get update -qq && apt-get install -y -qq libclang-rt-14-dev clang) >/dev/null; fi
+	    $(CLANG) -fsanitize=fuzzer -x c - -o /dev/null 2>/dev/null; then \
+	  v=$$($(CLANG) -dumpversion | cut -d. -f1); \
+	  echo "make fuzz needs clang's fuzzer runtime: installing it (apt-get install libclang-rt-$$v-dev)"; \
+	  (apt-get update -qq && apt-get install -y -qq libclang-rt-$$v-dev) > /dev/null || exit 1; fi
 	@mkdir -p $(B)/fuzz
 	@for t in $(FUZZ_TARGETS); do \
-	  clang -std=c99 -O1 -g -fsanitize=fuzzer,address,undefined $(WARN) \
+	  $(CLANG) -std=c99 -O1 -g -fsanitize=fuzzer,address,undefined $(WARN) \
 	    -o $(B)/fuzz/$$t tests/fuzz/$$t.c -lm || exit 1; \
 	  mkdir -p $(B)/fuzz/corpus_$$t; cp tests/fuzz/corpus/$$t/* $(B)/fuzz/corpus_$$t/ 2>/dev/null; \
 	  $(B)/fuzz/$$t -max_total_time=$(SECONDS) -max_len=4096 $(B)/fuzz/corpus_$$t || exit 1; \

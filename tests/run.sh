@@ -1,18 +1,49 @@
 #!/usr/bin/env bash
 # Runs every test program of every build variant and adds their closing
-# lines up. Prints the failing checks, the skips and the expected failures
-# as the programs print them, then "K expected failures: ..." and, last,
-# exactly one line "N passed, M failed".
+# lines up ("N passed, M failed" or "N passed, M failed, K skipped").
+# Prints the failing checks, the skips and the expected failures as the
+# programs print them, one line per program with its time, then: the
+# variants not built, the skips and the programs that skipped everything,
+# the quick cases, the expected failures, the time per variant and the
+# slowest programs, and last exactly one line "N passed, M failed" or
+# "N passed, M failed, K skipped".
+#
+# Environment (set by `make test`): B (build directory), VARIANTS, TESTS,
+# FULL_VARIANT (the variant that runs the slow cases at full size, gcc;
+# every other one gets WGT_QUICK=1), MISSING_VARIANTS (lines "variant:
+# reason;" for variants not built), WG_SHARED.
 set -u
 B=${B:-build}
-passed=0; failed=0; xnames=(); xcount=0
+FULL_VARIANT=${FULL_VARIANT:-gcc}
+MISSING_VARIANTS=${MISSING_VARIANTS:-}
+passed=0; failed=0; skipped=0
+xnames=(); xcount=0
+skiplines=(); allskipped=(); quicklines=(); times=()
+declare -A vtime=()
+now() { if [ -n "${EPOCHREALTIME-}" ]; then echo "${EPOCHREALTIME/,/.}"; else date +%s.%N; fi; }
+# keep one copy of each line in the array named $1
+add_once() {
+  local -n arr=$1
+  local x
+  for x in "${arr[@]}"; do [ "$x" = "$2" ] && return; done
+  arr+=("$2")
+}
+mkdir -p build # the programs' scratch files (tests/wgtest.h)
 for v in $VARIANTS; do
+  vtime[$v]=0
+  quick=1; [ "$v" = "$FULL_VARIANT" ] && quick=
   for t in $TESTS; do
     bin="$B/$v/$t"
-    out=$("$bin" 2>&1); rc=$?
+    t0=$(now)
+    out=$(WGT_VARIANT=$v WGT_QUICK=$quick WGT_WG="$B/wg" "$bin" 2>&1); rc=$?
+    t1=$(now)
+    secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
+    times+=("$secs $v/$t")
+    vtime[$v]=$(awk -v a="${vtime[$v]}" -v b="$secs" 'BEGIN { printf "%.2f", a + b }')
     last=$(printf '%s\n' "$out" | tail -n 1)
-    if [[ "$last" =~ ^([0-9]+)\ passed,\ ([0-9]+)\ failed$ ]]; then
-      p=${BASH_REMATCH[1]}; f=${BASH_REMATCH[2]}
+    k=0
+    if [[ "$last" =~ ^([0-9]+)\ passed,\ ([0-9]+)\ failed(,\ ([0-9]+)\ skipped)?$ ]]; then
+      p=${BASH_REMATCH[1]}; f=${BASH_REMATCH[2]}; k=${BASH_REMATCH[4]:-0}
     else
       p=0; f=1
       echo "FAIL [$v] $t: crashed or ended without a summary (exit $rc)"
@@ -21,19 +52,58 @@ for v in $VARIANTS; do
     if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
       f=1; echo "FAIL [$v] $t: exit status $rc with no failed check"
     fi
-    printf '%s\n' "$out" | grep -E '^(FAIL|skip:)' | sed "s/^/[$v $t] /"
+    if [ "$p" -eq 0 ] && [ "$f" -eq 0 ] && [ "$k" -eq 0 ]; then
+      f=1; echo "FAIL [$v] $t: ran no check and skipped none"
+    fi
+    printf '%s\n' "$out" | grep -E '^(FAIL|skip:|skipped everything|note:)' | sed "s/^/[$v $t] /"
+    while IFS= read -r line; do
+      add_once skiplines "$t: ${line#skip: }"
+    done < <(printf '%s\n' "$out" | grep -E '^skip: ')
+    if printf '%s\n' "$out" | grep -q '^skipped everything'; then
+      allskipped+=("$v/$t")
+    fi
+    while IFS= read -r line; do
+      add_once quicklines "$t: ${line#quick: }"
+    done < <(printf '%s\n' "$out" | grep -E '^quick: ')
     while IFS= read -r line; do
       echo "[$v $t] $line"
       name=${line#expected failure: }; name=${name%%:*}
-      case " ${xnames[*]-} " in *" $name "*) ;; *) xnames+=("$name") ;; esac
+      add_once xnames "$name"
       xcount=$((xcount + 1))
     done < <(printf '%s\n' "$out" | grep -E '^expected failure: ')
-    echo "  $v/$t: $p passed, $f failed"
-    passed=$((passed + p)); failed=$((failed + f))
+    if [ "$k" -gt 0 ]; then
+      echo "  $v/$t: $p passed, $f failed, $k skipped ($secs s)"
+    else
+      echo "  $v/$t: $p passed, $f failed ($secs s)"
+    fi
+    passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + k))
   done
 done
+echo "---"
+if [ -n "$MISSING_VARIANTS" ]; then
+  printf '%s\n' "$MISSING_VARIANTS" | tr ';' '\n' | sed 's/^ *//; /^$/d; s/^/variant not built: /'
+fi
+if [ ${#skiplines[@]} -gt 0 ]; then
+  echo "skipped ($skipped skips over the variants; program: reason):"
+  printf '  %s\n' "${skiplines[@]}"
+fi
+if [ ${#allskipped[@]} -gt 0 ]; then
+  echo "programs that skipped everything (no check ran): ${allskipped[*]}"
+fi
+if [ ${#quicklines[@]} -gt 0 ]; then
+  echo "quick (smaller sizes) in every variant but $FULL_VARIANT, full size in $FULL_VARIANT:"
+  printf '  %s\n' "${quicklines[@]}"
+fi
 if [ ${#xnames[@]} -gt 0 ]; then
   echo "${#xnames[@]} expected failures: ${xnames[*]} ($xcount runs over the variants, each printed above with its figure)"
 fi
-echo "$passed passed, $failed failed"
+line="time per variant (s):"
+for v in $VARIANTS; do line="$line $v ${vtime[$v]}"; done
+echo "$line"
+echo "slowest: $(printf '%s\n' "${times[@]}" | sort -rn | head -n 6 | awk '{ printf "%s%s %s s", (NR > 1 ? ", " : ""), $2, $1 }')"
+if [ "$skipped" -gt 0 ]; then
+  echo "$passed passed, $failed failed, $skipped skipped"
+else
+  echo "$passed passed, $failed failed"
+fi
 [ "$failed" -eq 0 ]

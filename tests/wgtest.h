@@ -2,13 +2,30 @@
  *
  * Each tests/test_*.c is one program: it runs its checks, prints one line
  * per failing check, one line per expected failure and per skip, and ends
- * with exactly one line "N passed, M failed". tests/run.sh adds the
+ * with exactly one line "N passed, M failed", or "N passed, M failed,
+ * K skipped" when it skipped something (wgt_skip). tests/run.sh adds the
  * programs' lines up across build variants.
  *
- * Expected failures (known shortfalls) go through WGT_XFAIL: a shortfall
- * still failing prints "expected failure: NAME: FIGURE" and counts as
- * neither passed nor failed; the day it passes it counts as a FAILURE
- * ("unexpected pass"), so that its name is taken off the list. */
+ * Expected failures (known shortfalls) are a fixed list of names in the
+ * test's source, defined before this header is included, each name a
+ * string literal followed by a comma:
+ *
+ *   #define WGT_EXPECTED_FAILURES "nist_MGH10_start1", "chords_65",
+ *   #include "wgtest.h"
+ *
+ * A named case (CHECK_NAMED, or wgt_xfail, its older spelling) whose name
+ * is listed and still fails prints "expected failure: NAME: FIGURE" and
+ * counts as neither passed nor failed; the day it passes it is a FAILURE
+ * ("unexpected pass"), so the list can only shrink. A named case that is
+ * not listed is an ordinary check: a miss is a FAILURE. A listed name that
+ * never runs (in a full run without skips) is a FAILURE too. Whether a
+ * case is expected to fail is never decided at run time.
+ *
+ * Quick runs: tests/run.sh sets WGT_VARIANT (gcc, gxx, asan, clang,
+ * clangxx) and, in every variant but the full one (gcc), WGT_QUICK=1;
+ * wgt_quick() then lets a slow numerical case run at a smaller size,
+ * saying so with wgt_quick_note ("quick: ..."). The full sizes run once,
+ * in the gcc variant. */
 #ifndef WGTEST_H
 #define WGTEST_H
 
@@ -26,7 +43,14 @@
 #define WGT_FN static
 #endif
 
-static int wgt_passed = 0, wgt_failed = 0, wgt_xfailed = 0;
+static int wgt_passed = 0, wgt_failed = 0, wgt_xfailed = 0, wgt_skipped = 0;
+
+#ifndef WGT_EXPECTED_FAILURES
+#define WGT_EXPECTED_FAILURES /* none */
+#endif
+/* The program's expected failures (NULL-terminated) and how often each ran. */
+static const char *const wgt_expected[] = {WGT_EXPECTED_FAILURES NULL};
+static int wgt_expected_ran[sizeof wgt_expected / sizeof wgt_expected[0]];
 
 /* A grid mesh of the surface f over [u0,u1] x [v0,v1] (wg_mesh_grid,
  * nu x nv vertices, periodic directions as flagged), or NULL. */
@@ -93,27 +117,80 @@ WGT_FN void wgt_report(int ok, const char *file, int line, const char *fmt,
                wg_status_string(wgt_s_), #want);                             \
   } while (0)
 
-/* Known shortfall: ok says whether the bar is met now; figure says the
- * measured value. */
-WGT_FN void wgt_xfail(int ok, const char *name, const char *fmt, ...) {
-  char fig[512];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(fig, sizeof fig, fmt, ap);
-  va_end(ap);
-  if (ok) {
-    wgt_failed++;
-    printf("FAIL unexpected pass of expected failure %s (%s): take it off "
-           "the list\n",
-           name, fig);
-  } else {
-    wgt_xfailed++;
-    printf("expected failure: %s: %s\n", name, fig);
-  }
+/* Quick run (WGT_QUICK set and not "0"): slow cases at smaller sizes. */
+WGT_FN int wgt_quick(void) {
+  const char *q = getenv("WGT_QUICK");
+  return q && *q && strcmp(q, "0") != 0;
 }
 
+/* The build variant run.sh names (WGT_VARIANT), "" outside run.sh. */
+WGT_FN const char *wgt_variant(void) {
+  const char *v = getenv("WGT_VARIANT");
+  return v ? v : "";
+}
+
+/* One line "quick: ..." saying what a quick run does at a smaller size. */
+WGT_FN void wgt_quick_note(const char *fmt, ...) {
+  va_list ap;
+  printf("quick: ");
+  va_start(ap, fmt);
+  vprintf(fmt, ap);
+  va_end(ap);
+  printf("\n");
+}
+
+/* A named case: ok says whether the bar is met, the figure (printf-style)
+ * what was measured. Listed in WGT_EXPECTED_FAILURES: an expected failure
+ * while it misses, a failure when it passes; not listed: an ordinary
+ * check. Returns ok. */
+WGT_FN int wgt_named_v(int ok, const char *file, int line, const char *name,
+                       const char *fmt, va_list ap) {
+  char fig[512];
+  int i, listed = -1;
+  vsnprintf(fig, sizeof fig, fmt, ap);
+  for (i = 0; wgt_expected[i]; i++)
+    if (strcmp(wgt_expected[i], name) == 0) listed = i;
+  if (listed >= 0) {
+    wgt_expected_ran[listed]++;
+    if (ok) {
+      wgt_failed++;
+      printf("FAIL %s:%d: unexpected pass of expected failure %s (%s): take "
+             "it off WGT_EXPECTED_FAILURES\n", file, line, name, fig);
+    } else {
+      wgt_xfailed++;
+      printf("expected failure: %s: %s\n", name, fig);
+    }
+  } else if (ok) {
+    wgt_passed++;
+  } else {
+    wgt_failed++;
+    printf("FAIL %s:%d: %s: %s\n", file, line, name, fig);
+  }
+  return ok;
+}
+WGT_FN int wgt_named(int ok, const char *file, int line, const char *name,
+                     const char *fmt, ...) {
+  va_list ap;
+  int r;
+  va_start(ap, fmt);
+  r = wgt_named_v(ok, file, line, name, fmt, ap);
+  va_end(ap);
+  return r;
+}
+
+/* CHECK_NAMED(cond, "name", "figure %g", x): a case with a fixed name, so
+ * that it can be listed in WGT_EXPECTED_FAILURES. */
+#define CHECK_NAMED(cond, ...) \
+  wgt_named((cond) ? 1 : 0, __FILE__, __LINE__, __VA_ARGS__)
+/* The older spelling: wgt_xfail(ok, "name", "figure", ...). The list, not
+ * the call, says whether the case is expected to fail. */
+#define wgt_xfail(ok, ...) wgt_named((ok) ? 1 : 0, __FILE__, __LINE__, __VA_ARGS__)
+
+/* A check not run (missing data, missing tool): counted, and the reason
+ * printed as "skip: REASON". */
 WGT_FN void wgt_skip(const char *fmt, ...) {
   va_list ap;
+  wgt_skipped++;
   printf("skip: ");
   va_start(ap, fmt);
   vprintf(fmt, ap);
@@ -121,8 +198,27 @@ WGT_FN void wgt_skip(const char *fmt, ...) {
   printf("\n");
 }
 
+/* The closing line; returns the exit status (1 if anything failed). */
 WGT_FN int wgt_summary(void) {
-  printf("%d passed, %d failed\n", wgt_passed, wgt_failed);
+  int i;
+  for (i = 0; wgt_expected[i]; i++) {
+    if (wgt_expected_ran[i]) continue;
+    if (wgt_skipped || wgt_quick()) {
+      printf("note: expected failure %s not run (%s)\n", wgt_expected[i],
+             wgt_skipped ? "checks skipped" : "quick run");
+    } else {
+      wgt_failed++;
+      printf("FAIL expected failure %s is listed but never ran: take it off "
+             "WGT_EXPECTED_FAILURES\n", wgt_expected[i]);
+    }
+  }
+  if (wgt_skipped && wgt_passed + wgt_failed + wgt_xfailed == 0)
+    printf("skipped everything: no check ran (%d skipped)\n", wgt_skipped);
+  if (wgt_skipped)
+    printf("%d passed, %d failed, %d skipped\n", wgt_passed, wgt_failed,
+           wgt_skipped);
+  else
+    printf("%d passed, %d failed\n", wgt_passed, wgt_failed);
   return wgt_failed ? 1 : 0;
 }
 
@@ -192,7 +288,21 @@ WGT_FN wg_allocator wgt_counting_allocator(wgt_counting *c, long fail_at) {
 }
 
 /* ---- running the wg tool ------------------------------------------------
- * The tests run from the repository root, after build/wg is built. */
+ * The tests run from the repository root and write their scratch files in
+ * build/. The tool under test is $WGT_WG (tests/run.sh sets it to $B/wg,
+ * the build directory's own), build/wg outside run.sh. */
+WGT_FN const char *wgt_wg(void) {
+  const char *w = getenv("WGT_WG");
+  return w && *w ? w : "build/wg";
+}
+
+/* Whether the wg tool is there to test. */
+WGT_FN int wgt_wg_built(void) {
+  FILE *f = fopen(wgt_wg(), "rb");
+  if (!f) return 0;
+  fclose(f);
+  return 1;
+}
 
 /* A whole file into buf, NUL-terminated (at most cap - 1 bytes; empty when
  * the file is absent). */
@@ -203,15 +313,15 @@ WGT_FN void wgt_slurp(const char *path, char *buf, size_t cap) {
   buf[n] = '\0';
 }
 
-/* Run `build/wg ARGS`, its stdout and stderr captured through
+/* Run `$WGT_WG ARGS` (build/wg), its stdout and stderr captured through
  * build/TAG.out and build/TAG.err into out and err; returns its exit
  * status, -1 if it could not be run. */
 WGT_FN int wgt_run_wg(const char *tag, const char *args, char *out,
                       size_t outcap, char *err, size_t errcap) {
   char cmd[2048], path[256], rc[32];
   snprintf(cmd, sizeof cmd,
-           "build/wg %s > build/%s.out 2> build/%s.err; echo $? > build/%s.rc",
-           args, tag, tag, tag);
+           "%s %s > build/%s.out 2> build/%s.err; echo $? > build/%s.rc",
+           wgt_wg(), args, tag, tag, tag);
   if (system(cmd) == -1) return -1;
   snprintf(path, sizeof path, "build/%s.out", tag);
   wgt_slurp(path, out, outcap);
