@@ -60,13 +60,13 @@ static int csv_matches(const char *text, const wg_curvature *c, const char *firs
 }
 
 int main(void) {
-  FILE *f = fopen("build/wg", "rb");
+  FILE *f = fopen(wgt_wg(), "rb");
   wg_grid_desc g;
   wg_mesh *m = NULL, *back = NULL;
   wg_curvature *cv = NULL, *cf = NULL;
   int rc;
   if (!f) {
-    wgt_skip("build/wg not built: run from the repository root after make");
+    wgt_skip("%s not built: run from the repository root after make", wgt_wg());
     return wgt_summary();
   }
   fclose(f);

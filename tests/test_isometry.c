@@ -1,7 +1,19 @@
 /* Tests of section 6 (isometry): residual blocks and their Jacobians,
  * handle files, the measured isometry error, bending solves (exactly
  * reachable targets, rigid motions, closed meshes, irregular vertices),
- * error paths and allocation failure. */
+ * error paths and allocation failure.
+ *
+ * Quick runs (WGT_QUICK, every build variant but gcc): the zone bending of
+ * test_gauss_bending at 17 and 25 instead of 17 and 33, and
+ * test_gauss_bending_fine at 17 instead of 65 (same checks), so that the
+ * 33 x 33 and 65 x 65 solves (90 % of this program's time, nearly all of
+ * it in the sparse Cholesky factorisations of the LM steps) run once, in
+ * the gcc variant. */
+/* Expected failures, by name (wgtest.h):
+ * gauss_fixed_boundary_chords: Jiang's chords alone, the whole boundary
+ *   fixed at a sampled smooth image, keep max |dK| 4 x the estimator's
+ *   error (the bar is 2 x; the arc-length solve meets it, 1.00 x). */
+#define WGT_EXPECTED_FAILURES "gauss_fixed_boundary_chords",
 #include "wgtest.h"
 #include "wgt_zone.h"
 
@@ -1162,8 +1174,11 @@ static void test_gauss_curvature(void) {
     printf("measured: fixed boundary, chords: max |dK| %.3g, estimator "
            "%.3g (mean %.3g vs %.3g)\n", sol.max_abs, est.max_abs,
            sol.mean_abs, est.mean_abs);
-    CHECKF(sol.max_abs > 2.0 * est.max_abs, "chords now meet the bar "
-           "(%g vs %g): update docs/isometry.md", sol.max_abs, est.max_abs);
+    /* the day the chords meet the bar: off the list, docs/isometry.md */
+    CHECK_NAMED(sol.max_abs <= 2.0 * est.max_abs,
+                "gauss_fixed_boundary_chords",
+                "max |dK| %.3g > 2 x the estimator's %.3g", sol.max_abs,
+                est.max_abs);
     CHECK(dk[0] == dk[0]);
     free(dk);
   }
@@ -1326,12 +1341,16 @@ static int zone_solve(const wg_mesh *m, const double *y, double edge,
  * and its distance from K = 1. Jiang's chords with edges meet it on the
  * aligned grid and in the mean; the arc lengths everywhere. */
 static void test_gauss_bending(void) {
-  const int sizes[2] = {17, 33};
+  const int full[2] = {17, 33}, quick[2] = {17, 25};
+  const int *sizes = wgt_quick() ? quick : full;
   const double turns[2] = {0.0, PI / 4};
   wg_curvature_options co;
   int t, r;
   memset(&co, 0, sizeof co);
   co.rings = 3;
+  if (wgt_quick())
+    wgt_quick_note("test_gauss_bending at 17 x 17 and 25 x 25 (33 x 33 in "
+                   "the full run; every check holds at all three, measured)");
   for (t = 0; t < 2; t++)
     for (r = 0; r < 2; r++) {
       int n = sizes[t];
@@ -1371,10 +1390,11 @@ static void test_gauss_bending(void) {
                "%dx%d turned: mean |dK| %g, estimator %g", n, n,
                e.pair.mean_abs, est.mean_abs);
       }
-      if (n == 33) {
+      if (n == sizes[1]) {
         /* Jiang's constraints alone (no edges) on the same bending: the
          * half-lattice modes take K off (|K-1| measured 5.1 x and 9.0 x
-         * that with edges) */
+         * that with edges at 33 x 33; at 17 x 17 only 1.8 x on the
+         * aligned grid, so not checked there) */
         CHECK(zone_solve(m, y, 0.0, 0, &co, &j));
         printf("measured: zone %dx%d turned %.2f: no edges: pair max %.3g, "
                "|K-1| %.3g\n", n, n, turns[r], j.pair.max_abs, j.k_err);
@@ -1407,13 +1427,16 @@ static void test_gauss_bending(void) {
  * vertex within twice the estimator's error (measured 1.00-1.01 x; at
  * 129 x 129 1.00 x, docs/PERFORMANCE.md). */
 static void test_gauss_bending_fine(void) {
-  const int n = 65;
+  const int n = wgt_quick() ? 17 : 65;
   wg_curvature_options co;
   zone_run e[2], a[2];
   double k_est[2], pair_est[2], mean_est[2], chord = 0.0, arc = 0.0;
   int r, ok = 1;
   memset(&co, 0, sizeof co);
   co.rings = 3;
+  if (wgt_quick())
+    wgt_quick_note("test_gauss_bending_fine at 17 x 17 (65 x 65 in the full "
+                   "run; every check holds at both, measured)");
   for (r = 0; r < 2; r++) {
     double *y = (double *)malloc(sizeof(double) * 3 * n * n);
     wg_mesh *m = zone_patch(n, r ? PI / 4 : 0.0, 0.8, y);
@@ -1430,18 +1453,18 @@ static void test_gauss_bending_fine(void) {
       mean_est[r] = est.mean_abs;
       /* chords: the mean holds */
       CHECKF(e[r].pair.mean_abs <= 2.0 * mean_est[r],
-             "65x65 turned %d: mean |dK| %g, estimator %g", r,
+             "%dx%d turned %d: mean |dK| %g, estimator %g", n, n, r,
              e[r].pair.mean_abs, mean_est[r]);
-      printf("measured: zone 65x65 turned %d: chords: pair max %.2f x, "
-             "|K-1| %.2f x; arcs: pair max %.2f x, |K-1| %.2f x\n", r,
+      printf("measured: zone %dx%d turned %d: chords: pair max %.2f x, "
+             "|K-1| %.2f x; arcs: pair max %.2f x, |K-1| %.2f x\n", n, n, r,
              e[r].pair.max_abs / pair_est[r], e[r].k_err / k_est[r],
              a[r].pair.max_abs / pair_est[r], a[r].k_err / k_est[r]);
       CHECKF(a[r].pair.max_abs <= 2.0 * pair_est[r],
-             "65x65 turned %d: arcs: max |dK| %g, estimator %g", r,
+             "%dx%d turned %d: arcs: max |dK| %g, estimator %g", n, n, r,
              a[r].pair.max_abs, pair_est[r]);
       CHECKF(a[r].k_err <= 2.0 * k_est[r],
-             "65x65 turned %d: arcs: |K-1| %g, estimator %g", r, a[r].k_err,
-             k_est[r]);
+             "%dx%d turned %d: arcs: |K-1| %g, estimator %g", n, n, r,
+             a[r].k_err, k_est[r]);
       chord = fmax(chord, fmax(e[r].pair.max_abs / pair_est[r],
                                      e[r].k_err / k_est[r]));
       arc = fmax(arc, fmax(a[r].pair.max_abs / pair_est[r],
@@ -1451,8 +1474,8 @@ static void test_gauss_bending_fine(void) {
     free(y);
     if (!ok) return;
   }
-  CHECKF(e[0].k_err <= 2.0 * k_est[0], "65x65: |K-1| %g, estimator %g",
-         e[0].k_err, k_est[0]);
+  CHECKF(e[0].k_err <= 2.0 * k_est[0], "%dx%d: |K-1| %g, estimator %g", n,
+         n, e[0].k_err, k_est[0]);
   /* the arcs are what meets the bar here: twice as close as the chords
    * (measured 2.9 x against 1.0 x) */
   CHECKF(chord >= 2.0 * arc, "chords %.2f x, arcs %.2f x", chord, arc);

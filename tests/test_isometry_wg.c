@@ -42,13 +42,13 @@ static void sphere(double u, double v, void *user, double out[3]) {
 }
 
 int main(void) {
-  FILE *f = fopen("build/wg", "rb");
+  FILE *f = fopen(wgt_wg(), "rb");
   wg_grid_desc g;
   wg_mesh *m = NULL, *r = NULL;
   char text[512];
   int rc;
   if (!f) {
-    wgt_skip("build/wg not built");
+    wgt_skip("%s not built", wgt_wg());
     return wgt_summary();
   }
   fclose(f);

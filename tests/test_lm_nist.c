@@ -5,14 +5,21 @@
  * Score per run (NIST's "log relative error"): LRE = -log10(|b - c| / |c|)
  * for every parameter b against its certified value c and for the residual
  * sum of squares, capped at the number of certified digits; a run passes
- * when the smallest of them is >= 6. A run that misses stays visible as an
- * expected failure with its measured LRE.
+ * when the smallest of them is >= 6. Each run is a named case
+ * (nist_NAME_startK); a run that misses is a failure unless its name is in
+ * the fixed list below, and a listed run that passes is a failure too.
  *
  * The models are evaluated in long double, the Lanczos ones in
  * double-double from the data's exact decimals, so that the residuals
  * handed to the solver are correct to double precision even where they
  * are tiny (Lanczos1: residuals near 1e-13 against data near 1); the
  * solver itself works in double. */
+/* Expected failures: none. Every one of the 54 runs reaches LRE 6 with the
+ * present solver in every build variant (measured: LRE 7.41-11.00, mean
+ * 10.59). A run that falls short later is listed here by name, e.g.
+ *   #define WGT_EXPECTED_FAILURES "nist_MGH10_start1",
+ * with its figure in docs/PERFORMANCE.md. */
+#define WGT_EXPECTED_FAILURES /* none */
 #include "wgtest.h"
 
 #define NIST_MAXP 9
@@ -451,7 +458,7 @@ static double nist_lre(double x, double c, int digits) {
 typedef struct nist_totals {
   int runs, solved;
   double sum_lre;
-  char failed_names[512];
+  char failed_names[512]; /* the runs below LRE 6 (bench_lm) */
   int failed_names_len;
 } nist_totals;
 
@@ -513,11 +520,23 @@ WGT_FN void nist_options(wg_lm_options *opt) {
   opt->step_tol = 1e-15;
 }
 
-/* All 54 runs with the given options; assert_runs: print and check each. */
-static void nist_all(const wg_lm_options *base, int assert_runs,
+/* All 54 runs with the given options. check_runs: print each and check it
+ * as the named case nist_NAME_startK (the test); 0: only count them and
+ * name the misses in tot (tests/bench/bench_lm.c). */
+static void nist_all(const wg_lm_options *base, int check_runs,
                      nist_totals *tot) {
-  int d, start;
+  int d, start, present = 0;
   memset(tot, 0, sizeof *tot);
+  for (d = 0; d < NIST_NUM; d++) {
+    char rel[128], path[512];
+    snprintf(rel, sizeof rel, "data/nist/%s.dat", nist_files[d].name);
+    present += wgt_shared_path(rel, path, sizeof path);
+  }
+  if (!present) { /* one skip, not 27 */
+    wgt_skip("NIST: no data/nist/*.dat in the shared folder (../shared or "
+             "$WG_SHARED): the 54 runs not made");
+    return;
+  }
   for (d = 0; d < NIST_NUM; d++) {
     static nist_set s;
     char rel[128], path[512];
@@ -540,7 +559,7 @@ static void nist_all(const wg_lm_options *base, int assert_runs,
       tot->runs++;
       tot->sum_lre += lre;
       if (lre >= 6) tot->solved++;
-      if (!assert_runs) {
+      if (!check_runs) {
         if (lre < 6 && tot->failed_names_len < (int)sizeof tot->failed_names - 24)
           tot->failed_names_len += snprintf(
               tot->failed_names + tot->failed_names_len,
@@ -552,10 +571,7 @@ static void nist_all(const wg_lm_options *base, int assert_runs,
              nist_files[d].name, start + 1, lre, iters);
       snprintf(name, sizeof name, "nist_%s_start%d", nist_files[d].name,
                start + 1);
-      if (lre >= 6)
-        CHECK(lre >= 6);
-      else
-        wgt_xfail(0, name, "LRE %.2f < 6", lre);
+      CHECK_NAMED(lre >= 6, name, "LRE %.2f < 6 (%d iterations)", lre, iters);
     }
   }
 }
@@ -570,6 +586,8 @@ int main(void) {
            "(targets 54/54, mean >= 9)\n",
            def.solved, def.runs, def.sum_lre / def.runs);
     CHECKF(def.runs == 54, "NIST: %d runs, expected 54", def.runs);
+    CHECKF(def.sum_lre / def.runs >= 9, "NIST: mean LRE %.2f < 9",
+           def.sum_lre / def.runs);
   }
   return wgt_summary();
 }

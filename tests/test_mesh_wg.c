@@ -40,12 +40,12 @@ static void write_text(const char *path, const char *text) {
 
 int main(void) {
   const double pi = 3.14159265358979323846;
-  FILE *f = fopen("build/wg", "rb");
+  FILE *f = fopen(wgt_wg(), "rb");
   wg_grid_desc g;
   wg_mesh *m = NULL;
   int rc;
   if (!f) {
-    wgt_skip("build/wg not built: wg info not tested");
+    wgt_skip("%s not built: wg info not tested", wgt_wg());
     return wgt_summary();
   }
   fclose(f);

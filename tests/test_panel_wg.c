@@ -41,7 +41,7 @@ static int file_exists(const char *path) {
 }
 
 int main(void) {
-  FILE *f = fopen("build/wg", "rb");
+  FILE *f = fopen(wgt_wg(), "rb");
   wg_grid_desc g;
   wg_mesh *m = NULL;
   const char *mesh = "build/test_panel_wg_mesh.obj";
@@ -55,7 +55,7 @@ int main(void) {
   int i, rc, molds, panels;
   double gm, gx, km, kx;
   if (!f) {
-    wgt_skip("build/wg not built");
+    wgt_skip("%s not built", wgt_wg());
     return wgt_summary();
   }
   fclose(f);
