@@ -5749,7 +5749,9 @@ WGDEF wg_status wg_cholesky_solve(const wg_cholesky *c, const double *b,
 
 #define WG__LM_LAMBDA_MAX 1e32
 #define WG__LM_LAMBDA_MIN 1e-100
-#define WG__LM_PROBE_LAMBDA 1e-12 /* lambda of wg__lm_probe's trial */
+#define WG__LM_PROBE_LAMBDA 1e-12 /* wg__lm_probe's damping, relative */
+#define WG__LM_PROBES 1           /* probes in a run: one is enough (more
+                                    made bends crawl to their cap) */
 
 struct wg_lm_solver {
   wg_allocator allocator;
@@ -6598,7 +6600,11 @@ typedef struct wg__lm_run {
   wg_lm_report rep;
   wg__lm_state t;
   double cost, gnorm, noise_prev, step_norm;
-  int probed; /* the last trial was wg__lm_probe's nearly undamped step */
+  int probed; /* 1: the trials since the last accepted step are
+                 wg__lm_probe's nearly undamped ones; 2: given up (the
+                 damped matrix would not factor) */
+  double probe_from; /* lambda before the probe */
+  int probes;        /* probes made in this run */
 } wg__lm_run;
 
 /* Before the step or the cost test ends a run, one nearly undamped
@@ -6607,13 +6613,27 @@ typedef struct wg__lm_run {
  * x has converged. With D = c I a column 1e8 smaller than the largest
  * (Powell's badly scaled function from 10 x0, MGH 1981 problem 3) gets
  * steps of 1e-12 |x| and stopped the run at f = 4e-9 after 3 steps.
+ * The probe's lambda leaves even the weakest column all but undamped;
+ * one probe per run (a second sent an arc-length bend to its cap).
  * Returns 1 when the probe is set up (the run goes on), 0 when the test
- * may stop the run: the probe was just tried, or lambda is already at the
- * probe's 1e-12. Our own safeguard, measured in docs/lm.md. */
-WG__PRIV int wg__lm_probe(wg__lm_run *u, int was_probe) {
-  if (was_probe || u->t.lambda <= WG__LM_PROBE_LAMBDA) return 0;
+ * may stop the run: the probe was just tried or already spent, or lambda
+ * is already that small. Our own safeguard, measured in docs/lm.md. */
+WG__PRIV int wg__lm_probe(const wg_lm_solver *s, wg__lm_run *u,
+                          int was_probe) {
+  double lp = HUGE_VAL;
+  int j;
+  /* lambda D_j <= 1e-12 (J^T J)_jj for every column that J reaches, so the
+     weakest column too is all but undamped */
+  for (j = 0; j < s->nu; j++)
+    if (s->jd[j] > 0 && s->jd[j] / wg__lm_scale(s, j) < lp)
+      lp = s->jd[j] / wg__lm_scale(s, j);
+  lp = lp < HUGE_VAL ? WG__LM_PROBE_LAMBDA * lp : WG__LM_PROBE_LAMBDA;
+  if (lp < WG__LM_LAMBDA_MIN) lp = WG__LM_LAMBDA_MIN;
+  if (was_probe || u->probes >= WG__LM_PROBES || u->t.lambda <= lp) return 0;
+  u->probes++;
   u->probed = 1;
-  u->t.lambda = WG__LM_PROBE_LAMBDA;
+  u->probe_from = u->t.lambda;
+  u->t.lambda = lp;
   return 1;
 }
 
@@ -6646,7 +6666,7 @@ WG__PRIV void wg__lm_moved(wg_lm_solver *s, wg__lm_run *u) {
   wg__lm_update_scaling(s);
   u->gnorm = wg__lm_inf_norm(s->g, s->nu);
   if (s->opt.cost_tol > 0 && old - u->cost <= s->opt.cost_tol * old &&
-      !wg__lm_probe(u, was_probe))
+      !wg__lm_probe(s, u, was_probe))
     u->rep.stop = WG_LM_STOP_COST;
   if (wg__lm_gradient_small(s, u)) u->rep.stop = WG_LM_STOP_GRADIENT;
 }
@@ -6703,7 +6723,14 @@ WG__PRIV wg_status wg__lm_iterate(wg_lm_solver *s, double *x, wg__lm_run *u,
   fst = wg_cholesky_factor(s->chol, s->A, NULL);
   u->rep.seconds_factor += wg__seconds() - tf;
   if (fst == WG_ERR_NOT_POSDEF) {
-    wg__lm_raise(s, &u->t); /* not an error: more damping makes it definite */
+    /* not an error: more damping makes it definite; a probe too weakly
+       damped to factor goes back to the damping it left (the next stop
+       test then ends the run) */
+    if (u->probed == 1) {
+      u->t.lambda = u->probe_from;
+      u->probed = 2;
+    }
+    wg__lm_raise(s, &u->t);
     return WG_OK;
   }
   if (fst != WG_OK)
@@ -6717,7 +6744,7 @@ WG__PRIV wg_status wg__lm_iterate(wg_lm_solver *s, double *x, wg__lm_run *u,
   u->step_norm = wg__lm_norm(s->v, s->nu);
   if (s->opt.step_tol > 0 &&
       u->step_norm <= s->opt.step_tol * (sqrt(xnorm) + s->opt.step_tol)) {
-    if (!wg__lm_probe(u, u->probed))
+    if (!wg__lm_probe(s, u, u->probed))
       u->rep.stop = WG_LM_STOP_STEP; /* MNT 2004 eq. 3.15b */
     return WG_OK;
   }

@@ -36,11 +36,10 @@
 #include <float.h>
 #include <time.h>
 
-/* Expected failures: the bars the lm section of 2026-12-20 misses in every
- * build variant (measured: analytic 46 / 45 / 37 of 46, FD 46 / 45 / 39-40
- * from x0 / 10 x0 / 100 x0; per run: tests/bench/bench_mgh.c). The other
- * five bars are ordinary named checks. */
-#define WGT_EXPECTED_FAILURES "mgh_analytic_100x0",
+/* No expected failures: every bar is met in every build variant
+ * (measured 2026-12-20: analytic 46 / 45 / 38 of 46, FD 46 / 45 / 39-40
+ * from x0 / 10 x0 / 100 x0; per run: tests/bench/bench_mgh.c). The six
+ * bars are named checks. */
 #include "wgtest.h"
 #include "wgt_mgh.h"
 
@@ -437,8 +436,8 @@ static void test_solver(void) {
               count[0][0]);
   CHECKF(count[1][0] >= bar[1], "mgh_analytic_10x0: %d of 46 (bar 42)",
               count[1][0]);
-  wgt_xfail(count[2][0] >= bar[2], "mgh_analytic_100x0", "%d of 46 (bar 38)",
-            count[2][0]);
+  CHECK_NAMED(count[2][0] >= bar[2], "mgh_analytic_100x0", "%d of 46 (bar 38)",
+              count[2][0]);
   CHECKF(count[0][1] >= bar[0], "mgh_fd_x0: %d of 46 (bar 45)",
               count[0][1]);
   CHECKF(count[1][1] >= bar[1], "mgh_fd_10x0: %d of 46 (bar 42)",
