@@ -115,7 +115,7 @@ TEST_BINS := $(foreach v,$(VARIANTS),$(addprefix $(B)/$(v)/,$(TEST_NAMES)))
 # WEINGARTEN_STATIC: the implementation private to one file, as C and C++;
 # WG_NO_STDIO (C and C++) and host allocator macros. One target per
 # program, so that they build in parallel with the rest.
-STATIC_BINS := $(addprefix $(B)/static/,static_c static_cxx no_stdio no_stdio_cxx host_alloc)
+STATIC_BINS := $(addprefix $(B)/static/,static_c static_cxx no_stdio no_stdio_cxx host_alloc no_simd)
 $(B)/static/static_c: tests/static_build.c weingarten.h
 	@mkdir -p $(B)/static
 	$(CC) -std=c99 -O1 $(WARN) -o $@ $< -lm
@@ -132,10 +132,14 @@ $(B)/static/host_alloc: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
 	$(CC) -std=c99 -O1 $(WARN) -DCONFIG_HOST_ALLOCATOR -o $@ $< -lm
 
+$(B)/static/no_simd: tests/config_build.c weingarten.h
+	@mkdir -p $(B)/static
+	$(CC) -std=c99 -O1 $(WARN) -DWG_NO_SIMD -o $@ $< -lm
+
 check-static: $(STATIC_BINS)
 	$(B)/static/static_c > $(B)/static/static_c.out
 	$(B)/static/static_cxx > $(B)/static/static_cxx.out
-	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null
+	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null && $(B)/static/no_simd > /dev/null
 
 # Plain `make test` builds with -j$(JOBS); `make -jN test` keeps N.
 test: check-tools

@@ -22,6 +22,12 @@
  *   WG_ASSERT(x)           internal consistency checks (default assert())
  *   WG_NO_STDIO            drop the file functions (wg_mesh_read_obj_file,
  *                          ...); the in-memory ones stay
+ *   WG_NO_SIMD             portable C kernels only (no AVX2 / AVX-512
+ *                          tiles in the Cholesky): results independent
+ *                          of the CPU
+ *   WGDEF                  linkage of the public functions (default
+ *                          extern); WG_SHARED_LIBRARY exports them from a
+ *                          shared library / DLL
  *   Timing in the solver reports is wall-clock through POSIX clock_gettime
  *   when the host compiles with it declared (_POSIX_C_SOURCE >= 199309L or
  *   the compiler's default GNU mode), CPU time through clock() otherwise.
@@ -73,8 +79,13 @@
 #define WG_VERSION_PATCH 0
 #define WG_VERSION_STRING "0.1.0"
 
+/* Standard headers first, outside extern "C" (C++ hosts may get their
+ * own declarations from them). */
 #include <stddef.h>
 #include <stdint.h>
+#ifndef WG_NO_STDIO
+#include <stdio.h>
+#endif
 
 #if defined(__GNUC__) || defined(__clang__)
 #define WG__MAYBE_UNUSED __attribute__((unused))
@@ -82,10 +93,25 @@
 #define WG__MAYBE_UNUSED
 #endif
 
-#ifdef WEINGARTEN_STATIC
+/* WGDEF: the linkage of every public function. A host may define it
+ * itself; WEINGARTEN_STATIC makes the implementation private to one file;
+ * WG_SHARED_LIBRARY (with WEINGARTEN_IMPLEMENTATION in the library's own
+ * source) exports the functions from a shared library or DLL, and the
+ * same macro without the implementation imports them on Windows. */
+#ifndef WGDEF
+#if defined(WEINGARTEN_STATIC)
 #define WGDEF static WG__MAYBE_UNUSED
+#elif defined(WG_SHARED_LIBRARY) && defined(_WIN32)
+#ifdef WEINGARTEN_IMPLEMENTATION
+#define WGDEF extern __declspec(dllexport)
+#else
+#define WGDEF extern __declspec(dllimport)
+#endif
+#elif defined(WG_SHARED_LIBRARY) && (defined(__GNUC__) || defined(__clang__))
+#define WGDEF extern __attribute__((visibility("default")))
 #else
 #define WGDEF extern
+#endif
 #endif
 
 #ifdef __cplusplus
@@ -423,7 +449,6 @@ WGDEF wg_status wg_mesh_write_ply_memory(const wg_mesh *m,
                                          size_t *length, wg_error *err);
 
 #ifndef WG_NO_STDIO
-#include <stdio.h>
 /* Files: the path is the name in error messages; WG_ERR_IO when it cannot
  * be opened, read or written (the message has strerror). */
 WGDEF wg_status wg_mesh_read_obj_file(const char *path,
@@ -1453,6 +1478,12 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <float.h> /* FLT_EVAL_METHOD for the fast path of wg_parse_double */
+#if !defined(WG_NO_SIMD) && (defined(__GNUC__) || defined(__clang__)) && \
+    (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h> /* the sparse section's AVX2 / AVX-512 tiles */
+#define WG__SP_X86 1
+#endif
 
 #if defined(WG_MALLOC) && defined(WG_REALLOC) && defined(WG_FREE)
 /* all three given */
@@ -1750,8 +1781,6 @@ WGDEF double wg_rng_normal(wg_rng *r) {
  * ========================================================================== */
 
 /* WG-SECTION mesh implementation BEGIN */
-#include <float.h> /* FLT_EVAL_METHOD for the fast path of wg_parse_double */
-
 /* Where the arrays came from, so validation errors can name a file line. */
 typedef struct wg__mesh_src {
   const char *file;        /* NULL: not from a file */
@@ -4328,10 +4357,7 @@ fail:
  * AVX2/FMA and 16 x 4 with AVX-512, compiled through target attributes and
  * chosen at run time from the CPU (so no -march flag is needed). */
 
-#if (defined(__GNUC__) || defined(__clang__)) && \
-    (defined(__x86_64__) || defined(__i386__))
-#include <immintrin.h>
-#define WG__SP_X86 1
+#ifdef WG__SP_X86
 /* Keep a loaded vector in a register: some -mtune settings would fold the
    load into each of the four FMAs that use it, quadrupling the loads. */
 #define WG__SP_IN_REGISTER(v) __asm__("" : "+v"(v))

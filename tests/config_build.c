@@ -1,5 +1,6 @@
 /* Configuration builds (part of `make check-static`): the header with
- * WG_NO_STDIO, and with the allocator macros of the host (all three). */
+ * WG_NO_STDIO, with WG_NO_SIMD (portable kernels only), and with the
+ * allocator macros of the host (all three). */
 #ifdef CONFIG_HOST_ALLOCATOR
 #include <stdlib.h>
 static long config_allocs = 0;
@@ -10,6 +11,9 @@ static long config_allocs = 0;
 #define WEINGARTEN_IMPLEMENTATION
 #include "../weingarten.h"
 #include <stdio.h>
+#if defined(WG_NO_SIMD) && defined(WG__SP_X86)
+#error "WG_NO_SIMD left the AVX2/AVX-512 Cholesky tiles in"
+#endif
 
 int main(void) {
   wg_mesh *m = NULL;
