@@ -713,6 +713,14 @@ typedef struct wg_lm_options {
                               x = 0 */
 } wg_lm_options;
 
+/* The options as a solve uses them: every zero replaced by its default,
+ * negative tolerances kept (test off), the allocator filled in (sokol's
+ * query-defaults: wg_lm_resolve_options(NULL, &o, NULL) gives the
+ * defaults). The one place where the defaults are decided. Errors:
+ * WG_ERR_INVALID_ARG for an option out of range (as wg_lm_solve). */
+WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
+                                      wg_lm_options *out, wg_error *err);
+
 /* What a solve did. */
 typedef struct wg_lm_report {
   wg_lm_stop stop;
@@ -5821,10 +5829,13 @@ WGDEF int wg_lm_stop_converged(wg_lm_stop stop) {
 WG__PRIV int wg__lm_bad_double(double v) { return !(v == v); }
 
 /* The one place where zero-means-default is resolved. */
-WG__PRIV wg_status wg__lm_resolve_options(const wg_lm_options *in,
+WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
                                           wg_lm_options *out,
                                           wg_error *err) {
   wg_lm_options o;
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "lm: NULL out for the resolved options");
   if (in)
     o = *in;
   else
@@ -6398,7 +6409,7 @@ WGDEF wg_status wg_lm_solver_create(const wg_lm_problem *p,
   wg__clear_error(err);
   if (!out) return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "lm: NULL out");
   *out = NULL;
-  st = wg__lm_resolve_options(o, &opt, err);
+  st = wg_lm_resolve_options(o, &opt, err);
   if (st) return st;
   st = wg__lm_validate(p, NULL, err);
   if (st) return st;

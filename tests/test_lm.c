@@ -940,6 +940,25 @@ static void test_stopping(void) {
   CHECK(wg_lm_stop_converged(WG_LM_STOP_COST) &&
         !wg_lm_stop_converged(WG_LM_STOP_MAX_ITERATIONS) &&
         !wg_lm_stop_converged(WG_LM_STOP_LAMBDA));
+  /* the resolved defaults, as documented */
+  {
+    wg_lm_options d, in;
+    CHECK_STATUS(wg_lm_resolve_options(NULL, &d, NULL), WG_OK);
+    CHECK(d.max_iterations == 100 && d.gradient_tol == 1e-10 &&
+          d.step_tol == 1e-12 && d.cost_tol == 1e-12 &&
+          d.initial_lambda == 1e-3 && d.damping == WG_LM_DAMPING_NIELSEN &&
+          d.scaling == WG_LM_SCALING_IDENTITY &&
+          d.geodesic == WG_LM_GEODESIC_OFF && d.accept_ratio == 1e-4 &&
+          d.allocator.alloc != NULL && d.allocator.free != NULL);
+    memset(&in, 0, sizeof in);
+    in.step_tol = -1;
+    in.max_iterations = 7;
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_OK);
+    CHECK(d.step_tol == -1 && d.max_iterations == 7 && d.cost_tol == 1e-12);
+    in.max_iterations = -1;
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+    CHECK_STATUS(wg_lm_resolve_options(NULL, NULL, NULL), WG_ERR_INVALID_ARG);
+  }
   /* the step strategies all reach the minimum of Rosenbrock */
   {
     int g, d;
