@@ -1046,6 +1046,9 @@ typedef struct wg_bend_options {
   void *project_user;
   wg_lm_options lm;       /* the LM solver's options (zero: defaults;
                              lm.allocator unused: see allocator;
+                             lm.initial_lambda 0 -> 1e-5 and
+                             lm.backtrack 0 -> 4 (-1: none), so that large
+                             bends converge (docs/isometry.md);
                              lm.fd_typical 0 -> the length scale, for the
                              blocks differentiated by finite differences,
                              also in wg_bend_resolve_frozen) */
@@ -9844,6 +9847,25 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
   return WG_OK;
 }
 
+/* The bend's own LM defaults (zero fields only). A bend starts at the
+ * reference, where the quad residuals vanish and only the handles pull,
+ * so its first steps should be nearly Gauss-Newton: from the LM's
+ * initial lambda 1e-3 the damping settled near 0.5 on a strong twist
+ * (gain ratios about 0.5) and a 65 x 65 catenoid bent to its associate
+ * surface at pi/4 ended on the cap with diagonals 35 % off. From 1e-5
+ * it converges, and backtracking (a rejected step halved up to 4 times
+ * along its direction before the damping is raised) keeps a long
+ * Gauss-Newton step from throwing a large rigid turn into a fold (the
+ * torus turned by 2 rad of test_isometry; measured in docs/isometry.md).
+ * lm.backtrack -1 switches backtracking off. */
+WG__PRIV void wg__bend_lm_defaults(wg_lm_options *lm) {
+  if (lm->initial_lambda == 0.0) lm->initial_lambda = 1e-5;
+  if (lm->backtrack == 0)
+    lm->backtrack = 4;
+  else if (lm->backtrack == -1)
+    lm->backtrack = 0;
+}
+
 WGDEF wg_status wg_bend_create(const wg_mesh *reference,
                                const wg_handle *handles, int num_handles,
                                const wg_bend_options *options, wg_bend **out,
@@ -9884,6 +9906,7 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
     b->lm = o.lm;
     b->lm.allocator = al;
     if (b->lm.fd_typical == 0.0) b->lm.fd_typical = b->length_scale;
+    wg__bend_lm_defaults(&b->lm);
     st = wg_lm_solver_create(&b->problem, &b->lm, &b->solver, err);
     if (st == WG_OK && b->arc_length)
       st = wg_lm_solver_create(&b->arc_problem, &b->lm, &b->arc_solver, err);

@@ -7,10 +7,12 @@
  *   -sinh v cos u, u),
  * an exact isometric image (a strong twist): every boundary vertex is a
  * soft handle (weight 1) at its image; fairness, rounds and LM options as
- * `wg deform` leaves them. Printed per n and per initial damping (the
- * bend's default, then 1e-5): iterations, the last round's stop, the
+ * `wg deform` leaves them. Printed per n, with the bend's defaults and
+ * with the LM's plain ones: iterations, the last round's stop, the
  * largest relative change of a quad diagonal, the largest distance to the
- * exact image over the bounding-box diagonal, wall seconds. The bar:
+ * exact image over the bounding-box diagonal, wall seconds; "plain" is
+ * the LM's own defaults (initial lambda 1e-3, no backtracking) instead of
+ * the bend's (1e-5, 4 halvings). The bar:
  * diagonals within 1e-3 and distance within 1e-3 at 33, 65 and 129 in
  * under 30 s at 129.
  *
@@ -44,7 +46,7 @@ static double bbox_diagonal(const wg_mesh *m) {
   return sqrt(d);
 }
 
-static void run(int n, double lambda0) {
+static void run(int n, int plain) {
   double t0 = 0, t1 = 0.78539816339744831, dmax = 0;
   wg_grid_desc g;
   wg_mesh *m = NULL, *img = NULL;
@@ -75,7 +77,10 @@ static void run(int n, double lambda0) {
   memset(&o, 0, sizeof o); /* wg deform's defaults: */
   o.fairness = WG_BEND_DEFAULT_FAIRNESS;
   o.fairness_rounds = 2;
-  o.lm.initial_lambda = lambda0;
+  if (plain) {
+    o.lm.initial_lambda = 1e-3;
+    o.lm.backtrack = -1;
+  }
   if (wg_bend_create(m, h, nh, &o, &b, &e) != WG_OK ||
       wg_bend_solve(b, &r, &e) != WG_OK) {
     printf("%4d: %s\n", n, e.what);
@@ -93,7 +98,7 @@ static void run(int n, double lambda0) {
     }
   }
   printf("| %d | %s | %d | %s | %.3g | %.3g | %.2f |\n", n,
-         lambda0 == 0 ? "default" : "1e-5", r.iterations,
+         plain ? "plain LM" : "bend default", r.iterations,
          wg_lm_stop_string(r.stop), r.error.diag_rel_max,
          dmax / bbox_diagonal(img), r.seconds);
   fflush(stdout);
@@ -106,7 +111,7 @@ static void run(int n, double lambda0) {
 int main(int argc, char **argv) {
   static const int def[] = {33, 65, 129};
   int i, count = argc > 1 ? argc - 1 : 3;
-  printf("| n | initial lambda | iterations | stop | diag_rel_max | "
+  printf("| n | LM options | iterations | stop | diag_rel_max | "
          "distance / diagonal | seconds |\n|---|---|---|---|---|---|---|\n");
   for (i = 0; i < count; i++) {
     int n = argc > 1 ? atoi(argv[i + 1]) : def[i];
@@ -115,7 +120,7 @@ int main(int argc, char **argv) {
       return 2;
     }
     run(n, 0);
-    run(n, 1e-5);
+    run(n, 1);
   }
   return 0;
 }
