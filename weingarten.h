@@ -13654,7 +13654,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   wg_allocator al;
   wg_mesh ms;
   double s, *buf = NULL;
-  size_t nv3, nk;
+  size_t nv3, nk, i;
   wg_status st;
   if (!m || !out || m->num_faces <= 0 || !m->positions)
     return wg__panel_solve_unit(m, options, out, err);
@@ -13676,8 +13676,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   }
   ms = *m;
   ms.positions = buf;
-  for (nv3 = 0; nv3 < 3 * (size_t)m->num_vertices; nv3++)
-    buf[nv3] = m->positions[nv3] / s;
+  for (i = 0; i < nv3; i++) buf[i] = m->positions[i] / s;
   if (nk) {
     double *k1 = buf + nv3, *k2 = k1 + nk;
     size_t f;
