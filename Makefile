@@ -13,6 +13,8 @@
 #   make bench      benchmarks (figures go to docs/PERFORMANCE.md by hand)
 #                   needs: CC (with -march=native), ../shared for the NIST
 #                   and mesh benchmarks. Installs nothing.
+#   make lib        build/libweingarten.so for hosts (ctypes, Blender):
+#                   only the wg_ functions exported; needs: CC
 #   make fuzz SECONDS=N   libFuzzer on the OBJ and OFF readers (clang)
 #                   needs: clang with its fuzzer runtime; installs both
 #                   (apt-get install clang libclang-rt-VERSION-dev, as root)
@@ -83,7 +85,7 @@ MISSING_VARIANTS += clangxx: $(CLANGXX) not found (apt-get install clang adds it
 endif
 LINKFLAGS_asan := -fsanitize=address,undefined
 
-.PHONY: all test test-build check-tools demo bench fuzz clean check-static
+.PHONY: all test test-build check-tools demo bench fuzz clean check-static lib
 all: $(B)/wg $(EXAMPLES)
 
 $(B)/wg: $(WG_SRCS) weingarten.h
@@ -136,10 +138,23 @@ $(B)/static/no_simd: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
 	$(CC) -std=c99 -O1 $(WARN) -DWG_NO_SIMD -o $@ $< -lm
 
-check-static: $(STATIC_BINS)
+# The shared library for hosts (Python's ctypes, Blender): only wg_ names
+# exported (-fvisibility=hidden, WGDEF with WG_SHARED_LIBRARY).
+lib: $(B)/libweingarten.so
+$(B)/libweingarten.so: tests/shared_lib.c weingarten.h
+	@mkdir -p $(B)
+	$(CC) -std=c99 -O2 -fPIC -shared -fvisibility=hidden -DWG_SHARED_LIBRARY $(POSIX) $(WARN) -o $@ $< -lm
+
+check-static: $(STATIC_BINS) $(B)/libweingarten.so
 	$(B)/static/static_c > $(B)/static/static_c.out
 	$(B)/static/static_cxx > $(B)/static/static_cxx.out
 	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null && $(B)/static/no_simd > /dev/null
+	@if command -v nm > /dev/null; then \
+	  n=$$(nm -D --defined-only $(B)/libweingarten.so | awk 'NF == 3 {print $$3}' | grep -c '^wg_'); \
+	  bad=$$(nm -D --defined-only $(B)/libweingarten.so | awk 'NF == 3 {print $$3}' | grep -v '^wg_' | head -3); \
+	  if [ -n "$$bad" ] || [ "$$n" -lt 50 ]; then echo "libweingarten.so exports $$n wg_ functions and: $$bad"; exit 1; fi; \
+	  echo "libweingarten.so: $$n wg_ functions exported, nothing else"; \
+	else echo "skip: nm not found (binutils): export list of libweingarten.so not checked"; fi
 
 # Plain `make test` builds with -j$(JOBS); `make -jN test` keeps N.
 test: check-tools
@@ -151,7 +166,7 @@ test: check-tools
 	  FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
 	  bash tests/run.sh
 
-test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/wg $(EXAMPLES)
+test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/wg $(EXAMPLES)
 
 comma := ,
 check-tools:
