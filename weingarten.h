@@ -1468,6 +1468,260 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
  * ========================================================================== */
 
 /* WG-SECTION weingarten declarations BEGIN */
+
+/* Weingarten surfaces (PAPER.md 3.1, 4.1): the principal curvatures obey
+ * one relation F(k1, k2) = 0 everywhere. This section moves a mesh as
+ * little as possible so that they do ("layout-free design": any quad or
+ * polygon mesh, one residual per interior vertex), and measures how close
+ * to a Weingarten surface a mesh is. docs/weingarten.md has the maths,
+ * the choices and the measured figures.
+ *
+ * Every relation is written as a smooth function F(H, K) of the mean and
+ * Gaussian curvature, i.e. a symmetric function of k1 and k2, so that it
+ * stays differentiable at umbilics where the labels k1 >= k2 swap. A
+ * relation between labelled curvatures such as a k1 + b k2 = c becomes
+ * the product of both labellings,
+ *     (a k1 + b k2 - c)(b k1 + a k2 - c)
+ *       = 4ab H^2 + (a-b)^2 K - 2c(a+b) H + c^2,
+ * which vanishes where either labelling satisfies it: its zero set in the
+ * half-plane k1 >= k2 is the line and its mirror image in k1 = k2. */
+
+typedef enum wg_relation_kind {
+  WG_RELATION_NONE = 0,
+  WG_RELATION_MINIMAL,  /* H = 0 */
+  WG_RELATION_CMC,      /* H = c (constant mean curvature) */
+  WG_RELATION_GAUSS,    /* K = c (constant Gaussian curvature) */
+  WG_RELATION_HK,       /* a H + b K = c (Tellier's linear Weingarten) */
+  WG_RELATION_LINEAR,   /* a k1 + b k2 = c (Pellis et al. 2020), as the
+                           product above; a = b is a H = c / 2 ... kept as
+                           (a + b) H = c */
+  WG_RELATION_RATIO,    /* k1 = c k2: linear with a = 1, b = -c, c = 0
+                           (c = -1 is minimal; c = 1, umbilic everywhere,
+                           is rejected: use cmc) */
+  WG_RELATION_TUBE,     /* one principal curvature = c:
+                           (k1 - c)(k2 - c) = K - 2cH + c^2 */
+  WG_RELATION_CALLBACK  /* F(H, K) = 0 by the caller's fn */
+} wg_relation_kind;
+
+/* A caller's relation: F at (H, K); when dF_dH and dF_dK are not NULL and
+ * the relation has has_gradient, also its partial derivatives (else the
+ * library takes central differences). Return a finite value. */
+typedef double (*wg_relation_fn)(double H, double K, double *dF_dH,
+                                 double *dF_dK, void *user);
+
+typedef struct wg_relation {
+  wg_relation_kind kind;
+  double a, b, c;     /* the coefficients the kind uses (see above) */
+  wg_relation_fn fn;  /* WG_RELATION_CALLBACK */
+  void *user;
+  int has_gradient;   /* fn writes the derivatives */
+} wg_relation;
+
+/* Values a relation spec left out (wg_relation_parse), to be filled from a
+ * mesh by wg_relation_fill: bit k set = coefficient k (a, b, c) missing. */
+enum { WG_RELATION_MISSING_A = 1, WG_RELATION_MISSING_B = 2,
+       WG_RELATION_MISSING_C = 4 };
+
+/* Checks kind and coefficients: WG_ERR_INVALID_ARG for an unknown kind, a
+ * missing callback, a relation with no curvature term (a = b = 0), ratio
+ * c = 1; WG_ERR_NONFINITE for NaN/Inf coefficients. */
+WGDEF wg_status wg_relation_check(const wg_relation *r, wg_error *err);
+/* F(H, K) and (if not NULL) its partial derivatives. r must pass
+ * wg_relation_check. */
+WGDEF double wg_relation_eval(const wg_relation *r, double H, double K,
+                              double *dF_dH, double *dF_dK);
+/* Distance of (k1, k2) from the relation's zero set in the curvature
+ * plane, to first order: |F| / |grad F| with the gradient taken in
+ * (k1, k2) (the same for every way of writing F, in units of curvature).
+ * A point where grad F = 0 and F != 0 gives |F| over a curvature scale:
+ * sqrt(|F|) for the quadratic forms, |F| for the linear ones. */
+WGDEF double wg_relation_distance(const wg_relation *r, double k1,
+                                  double k2);
+/* Parse a spec of `wg weingarten --relation`: minimal | cmc[:H] |
+ * gauss[:K] | hk:a,b,c | linear[:a,b,c] | ratio[:c] | tube[:c]. Values
+ * left out are flagged in *missing (may be NULL; then all are required).
+ * snet and emergent are recognised and rejected with WG_ERR_UNSUPPORTED
+ * (not in this version). Errors: WG_ERR_PARSE (unknown name, bad number,
+ * wrong count; err->what says which), the errors of wg_relation_check. */
+WGDEF wg_status wg_relation_parse(const char *spec, wg_relation *out,
+                                  int *missing, wg_error *err);
+/* The relation as a spec with every value filled in ("cmc:0.5", ...;
+ * "callback" for a callback), into buf (NUL-terminated, truncated to
+ * size). Returns the length it needed. */
+WGDEF int wg_relation_format(const wg_relation *r, char *buf, size_t size);
+/* Fill the coefficients flagged in missing from n curvature pairs (the
+ * best fit: cmc the mean H, gauss the mean K, linear the total
+ * least-squares line, ratio the least-squares line through 0 in the
+ * direction of the largest spread, tube the mean of whichever of k1, k2
+ * varies less; hk needs all values). Errors: WG_ERR_INVALID_ARG (hk with
+ * a missing value, n < 2), WG_ERR_SINGULAR (the pairs do not determine
+ * the value), and wg_relation_check's. */
+WGDEF wg_status wg_relation_fill(wg_relation *r, int missing,
+                                 const double *k1, const double *k2, int n,
+                                 wg_error *err);
+
+/* ---- measurement ---------------------------------------------------------
+ * How Weingarten a set of curvature pairs is (k1 >= k2 each): the best
+ * fitting smooth curve is a cubic w = p(s) in the principal axes (s, w) of
+ * the pairs (s along the direction of largest spread), by least squares;
+ * width W = rms orthogonal distance of the pairs from it (to first order,
+ * |w - p(s)| / sqrt(1 + p'(s)^2)); spread S = the standard deviation of
+ * the arc length along the curve; rho = W / S (0 on a curve; about 1 for
+ * a round blob; infinite when S = 0). */
+#define WG_MEASURE_CURVE_POINTS 9
+
+typedef struct wg_weingarten_measure {
+  int vertices_used;
+  double rho, width, width_p90, spread;
+  double linear[3];   /* a, b, c of the total least-squares line
+                         a k1 + b k2 = c, a^2 + b^2 = 1, a >= 0 */
+  double linear_width; /* rms distance of the pairs from that line */
+  double curve[2 * WG_MEASURE_CURVE_POINTS]; /* (k1, k2) points of the
+                         fitted curve, from the 5th to the 95th percentile
+                         of s */
+  double k_median;    /* median of sqrt((k1^2 + k2^2) / 2) */
+  double residual;    /* with a relation: median wg_relation_distance over
+                         k_median (unit-free); else 0 */
+  double residual_p90; /* its 90th percentile, over k_median */
+} wg_weingarten_measure;
+
+/* Measure n pairs. rel may be NULL. Errors: WG_ERR_INVALID_ARG (NULL
+ * arrays or out, n < 3), WG_ERR_NONFINITE, WG_ERR_NOMEM (scratch of 3n
+ * doubles with the default allocator). */
+WGDEF wg_status wg_weingarten_measure_pairs(const double *k1,
+                                            const double *k2, int n,
+                                            const wg_relation *rel,
+                                            wg_weingarten_measure *out,
+                                            wg_error *err);
+/* Measure a mesh with the curvature estimator o (NULL: the default, 2
+ * rings, degree 3) over the vertices at least `min_rings` face rings from
+ * the boundary (0 -> 2; every vertex of a closed mesh). Errors: as above,
+ * WG_ERR_EMPTY when fewer than 3 vertices are that far inside, and the
+ * curvature section's. */
+WGDEF wg_status wg_weingarten_measure_mesh(const wg_mesh *m,
+                                           const wg_curvature_options *o,
+                                           int min_rings,
+                                           const wg_relation *rel,
+                                           wg_weingarten_measure *out,
+                                           wg_error *err);
+/* Face-ring distance of every vertex from the boundary into dist
+ * (num_vertices ints: 0 on the boundary, 1 on the faces touching it, ...;
+ * INT_MAX on a closed component; -1 for an isolated vertex). Errors:
+ * WG_ERR_INVALID_ARG, WG_ERR_NOMEM. */
+WGDEF wg_status wg_mesh_boundary_distance(const wg_mesh *m, int *dist,
+                                          wg_error *err);
+
+/* ---- layout-free design --------------------------------------------------
+ * Unknowns: one offset t_v per free vertex along its normal n_v, x_v = p_v
+ * + t_v n_v, where p and n are the positions and unit normals at the start
+ * of a round (a relation constrains the shape, not the parametrisation,
+ * and normal offsets keep the normal equations three times smaller than
+ * free points; each round starts again from the moved mesh). Residual
+ * blocks (all dimensionless, lengths over the mean edge length l):
+ *   relation, one per vertex not on the boundary whose fit is well posed:
+ *     w_F * F(H_v, K_v) / F_scale, H and K of the jet fitted to the
+ *     vertex's rings (Cazals & Pouget 2005, as the curvature section: the
+ *     graph through x_v over the tangent frame of n_v) - its Jacobian in
+ *     closed form, the derivatives of the least-squares fit with respect
+ *     to the sample heights and tangent coordinates (Golub & Pereyra 1973
+ *     give the derivative of a pseudo-inverse); F_scale = kappa or
+ *     kappa^2 for F of degree 1 or 2 in curvature, kappa the median of
+ *     sqrt((k1^2 + k2^2) / 2) over the input;
+ *   fairness, compulsory, for each polyline a-v-b of the mesh (as the
+ *     isometry section): w * (x_a - 2 x_v + x_b) / l, the weight divided
+ *     by fairness_decay after each round;
+ *   closeness: w_c * n_in . (x_v - q_v) / l to the input's tangent plane
+ *     at q_v (the input point), or w_c * (x_v - P(x_v)) / l to a caller's
+ *     projection P (finite differences);
+ *   soft handles: w_h * (x_v - target) / l; fixed handles are moved to
+ *     their targets first and held. */
+
+typedef struct wg_design_options {
+  int rings;             /* the design estimator's rings 1..3; 0 -> 2
+                            (1 when degree is 2) */
+  int degree;            /* its degree 2 or 3; 0 -> 3 (2 when rings is
+                            1). Vertices whose cubic is ill-posed drop to
+                            degree 2, then are left out */
+  double relation_weight; /* w_F; 0 -> 1 */
+  double fairness;       /* 0 -> 0.1; must not be negative (fairness is
+                            never off: an optimiser pushes the curvature
+                            into the estimator's blind spots) */
+  int rounds;            /* LM solves, each from the moved mesh; 0 -> 4 */
+  double fairness_decay; /* 0 -> 4; >= 1 */
+  double closeness;      /* w_c; 0 -> 0.01, negative -> none */
+  double boundary_closeness; /* closeness weight at the free vertices
+                            that carry no relation residual (the
+                            boundary, where one-sided fits leave the
+                            normal offset to closeness and fairness
+                            alone, so that it would absorb the
+                            estimator's error); 0 -> 1, negative -> the
+                            same as closeness */
+  wg_bend_project_fn project; /* NULL: the input's tangent planes */
+  void *project_user;
+  int fixed_rings;       /* vertices fewer than this many face rings from
+                            the boundary are held (1: the boundary
+                            itself); 0 -> none */
+  double cross_weight;    /* weight of a second relation residual per
+                            vertex by the other estimator (the 2-ring
+                            cubic where the design estimator is the
+                            1-ring quadric and vice versa), relative to
+                            w_F; 0 -> 0.75, negative -> none */
+  int finite_differences; /* 1: the relation blocks by finite differences
+                            (the reference the closed form is tested
+                            against); 0 -> closed form */
+  wg_lm_options lm;      /* per round; zero: defaults, max_iterations 0 ->
+                            50 per round; lm.allocator unused */
+  wg_allocator allocator;
+} wg_design_options;
+
+typedef struct wg_design_report {
+  int rounds, iterations;
+  int relation_vertices;  /* vertices with a relation residual */
+  int free_vertices;
+  double initial_cost, cost;
+  wg_lm_stop stop;        /* of the last round */
+  int converged;          /* the last round stopped on a convergence test */
+  double seconds;
+  double kappa;           /* the curvature scale */
+  double length_scale;    /* l */
+  double residual_before, residual_after; /* median |F| distance over
+                            median |k| by the design estimator */
+  double deviation_max, deviation_rms; /* distance moved, over the
+                            bounding-box diagonal */
+  wg_lm_report lm;        /* the last round's */
+} wg_design_report;
+
+/* The design problem, built once; its positions start at the mesh's. */
+typedef struct wg_design wg_design;
+/* Errors: WG_ERR_INVALID_ARG (NULL mesh or out, bad options), the
+ * relation's (wg_relation_check), WG_ERR_INDEX_RANGE (a handle's vertex;
+ * err->index = handle), WG_ERR_NONFINITE, WG_ERR_EMPTY (no vertex can
+ * carry a relation residual), WG_ERR_SINGULAR (zero edge lengths),
+ * WG_ERR_NOMEM and the lm section's. */
+WGDEF wg_status wg_design_create(const wg_mesh *m, const wg_relation *rel,
+                                 const wg_handle *handles, int num_handles,
+                                 const wg_design_options *o, wg_design **out,
+                                 wg_error *err);
+WGDEF void wg_design_free(wg_design *d);
+/* All rounds from the current positions. */
+WGDEF wg_status wg_design_solve(wg_design *d, wg_design_report *report,
+                                wg_error *err);
+/* Current positions (3 per vertex), valid until the next call on d. */
+WGDEF const double *wg_design_positions(const wg_design *d);
+/* The current round's problem: variables are the normal offsets t (one
+ * per vertex, 0 at the round's start; fixed vertices flagged), e.g. for
+ * wg_lm_check_jacobian. */
+WGDEF const wg_lm_problem *wg_design_problem(const wg_design *d);
+/* Design estimator's H and K at vertex v for offsets t of the current
+ * round (num_vertices values); 0 when v carries no relation residual. */
+WGDEF int wg_design_vertex_curvature(const wg_design *d, const double *t,
+                                     int v, double *H, double *K);
+/* One call: create, solve, copy the positions into out (3 per vertex). */
+WGDEF wg_status wg_weingarten_design(const wg_mesh *m, const wg_relation *rel,
+                                     const wg_handle *handles,
+                                     int num_handles,
+                                     const wg_design_options *o, double *out,
+                                     wg_design_report *report, wg_error *err);
 /* WG-SECTION weingarten declarations END */
 
 #ifdef __cplusplus
@@ -1483,6 +1737,7 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
 #ifndef WEINGARTEN_IMPLEMENTATION_DONE
 #define WEINGARTEN_IMPLEMENTATION_DONE
 
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -13977,6 +14232,1527 @@ done:
  * ========================================================================== */
 
 /* WG-SECTION weingarten implementation BEGIN */
+
+/* ---- relations ------------------------------------------------------------ */
+
+/* Linear a k1 + b k2 = c as the symmetric product (PAPER.md 3.1 writes the
+ * relation in labelled curvatures; the product of both labellings is a
+ * polynomial in H and K, smooth at umbilics). a = b: (a + b) H = c. */
+WG__PRIV double wg__rel_linear(double a, double b, double c, double H,
+                               double K, double *dH, double *dK) {
+  if (fabs(a - b) <= 1e-12 * (fabs(a) + fabs(b))) {
+    *dH = a + b;
+    *dK = 0.0;
+    return (a + b) * H - c;
+  }
+  *dH = 8.0 * a * b * H - 2.0 * c * (a + b);
+  *dK = (a - b) * (a - b);
+  return 4.0 * a * b * H * H + (a - b) * (a - b) * K - 2.0 * c * (a + b) * H +
+         c * c;
+}
+
+/* A caller's F by central differences where it has no gradient; the step
+ * follows the curvature's own scale (max(|H|, sqrt|K|)), since units are
+ * the caller's. */
+WG__PRIV double wg__rel_callback(const wg_relation *r, double H, double K,
+                                 double *dH, double *dK) {
+  double f, sc, hH, hK, fp, fm;
+  if (r->has_gradient) {
+    *dH = *dK = 0.0;
+    return r->fn(H, K, dH, dK, r->user);
+  }
+  f = r->fn(H, K, NULL, NULL, r->user);
+  sc = fabs(H) > sqrt(fabs(K)) ? fabs(H) : sqrt(fabs(K));
+  if (!(sc > 0.0)) sc = 1e-8;
+  hH = 6.0554544523933395e-06 * sc; /* cbrt(DBL_EPSILON) */
+  hK = hH * 2.0 * sc;
+  fp = r->fn(H + hH, K, NULL, NULL, r->user);
+  fm = r->fn(H - hH, K, NULL, NULL, r->user);
+  *dH = (fp - fm) / (2.0 * hH);
+  fp = r->fn(H, K + hK, NULL, NULL, r->user);
+  fm = r->fn(H, K - hK, NULL, NULL, r->user);
+  *dK = (fp - fm) / (2.0 * hK);
+  return f;
+}
+
+WGDEF double wg_relation_eval(const wg_relation *r, double H, double K,
+                              double *dF_dH, double *dF_dK) {
+  double dH = 0.0, dK = 0.0, f = 0.0;
+  switch (r->kind) {
+  case WG_RELATION_MINIMAL: f = H; dH = 1.0; break;
+  case WG_RELATION_CMC: f = H - r->c; dH = 1.0; break;
+  case WG_RELATION_GAUSS: f = K - r->c; dK = 1.0; break;
+  case WG_RELATION_HK:
+    f = r->a * H + r->b * K - r->c;
+    dH = r->a;
+    dK = r->b;
+    break;
+  case WG_RELATION_LINEAR:
+    f = wg__rel_linear(r->a, r->b, r->c, H, K, &dH, &dK);
+    break;
+  case WG_RELATION_RATIO:
+    f = wg__rel_linear(1.0, -r->c, 0.0, H, K, &dH, &dK);
+    break;
+  case WG_RELATION_TUBE:
+    f = K - 2.0 * r->c * H + r->c * r->c;
+    dH = -2.0 * r->c;
+    dK = 1.0;
+    break;
+  case WG_RELATION_CALLBACK: f = wg__rel_callback(r, H, K, &dH, &dK); break;
+  default: break;
+  }
+  if (dF_dH) *dF_dH = dH;
+  if (dF_dK) *dF_dK = dK;
+  return f;
+}
+
+/* 2 when F is quadratic in curvature, 1 when linear (callbacks: 1). */
+WG__PRIV int wg__rel_degree(const wg_relation *r) {
+  if (r->kind == WG_RELATION_GAUSS || r->kind == WG_RELATION_TUBE) return 2;
+  if (r->kind == WG_RELATION_HK) return r->b != 0.0 ? 2 : 1;
+  if (r->kind == WG_RELATION_LINEAR)
+    return fabs(r->a - r->b) <= 1e-12 * (fabs(r->a) + fabs(r->b)) ? 1 : 2;
+  if (r->kind == WG_RELATION_RATIO) return r->c == -1.0 ? 1 : 2;
+  return 1;
+}
+
+/* |grad F| in (k1, k2): dF/dk1 = F_H / 2 + F_K k2 (H = (k1+k2)/2,
+ * K = k1 k2), dF/dk2 likewise. */
+WG__PRIV double wg__rel_grad_k(double dH, double dK, double k1, double k2) {
+  return sqrt((0.5 * dH + dK * k2) * (0.5 * dH + dK * k2) +
+              (0.5 * dH + dK * k1) * (0.5 * dH + dK * k1));
+}
+
+WGDEF double wg_relation_distance(const wg_relation *r, double k1,
+                                  double k2) {
+  double dH, dK, f = wg_relation_eval(r, 0.5 * (k1 + k2), k1 * k2, &dH, &dK);
+  double g = wg__rel_grad_k(dH, dK, k1, k2);
+  if (f == 0.0) return 0.0;
+  if (g > 0.0 && wg__isfinite(f / g)) return fabs(f / g);
+  return wg__rel_degree(r) == 2 ? sqrt(fabs(f)) : fabs(f);
+}
+
+WGDEF wg_status wg_relation_check(const wg_relation *r, wg_error *err) {
+  if (!r)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: NULL relation");
+  if ((int)r->kind <= (int)WG_RELATION_NONE ||
+      (int)r->kind > (int)WG_RELATION_CALLBACK)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: unknown kind %d", (int)r->kind);
+  if (!wg__isfinite(r->a) || !wg__isfinite(r->b) || !wg__isfinite(r->c))
+    return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, -1,
+                    "relation: coefficient a, b or c is NaN or infinite");
+  if (r->kind == WG_RELATION_CALLBACK && !r->fn)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: callback relation without a function");
+  if ((r->kind == WG_RELATION_HK || r->kind == WG_RELATION_LINEAR) &&
+      r->a == 0.0 && r->b == 0.0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: a = b = 0 leaves no curvature term");
+  if (r->kind == WG_RELATION_RATIO && r->c == 1.0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: ratio 1 (k1 = k2 everywhere) is a sphere or "
+                    "a plane: use cmc");
+  return WG_OK;
+}
+
+/* Numbers after "name:", comma-separated; *count of them, at most 3. */
+WG__PRIV wg_status wg__rel_numbers(const char *s, double *v, int *count,
+                                   wg_error *err) {
+  *count = 0;
+  while (*s) {
+    const char *e = s;
+    wg_status st;
+    while (*e && *e != ',') e++;
+    if (*count == 3)
+      return wg__fail(err, WG_ERR_PARSE, NULL, 0, -1,
+                      "relation: more than 3 values");
+    st = wg_parse_double(s, (size_t)(e - s), v + *count);
+    if (st != WG_OK)
+      return wg__fail(err, st == WG_ERR_NONFINITE ? st : WG_ERR_PARSE, NULL,
+                      0, *count, "relation: value %d ('%.*s') is not a "
+                      "finite number", *count + 1, (int)(e - s), s);
+    (*count)++;
+    s = *e ? e + 1 : e;
+    if (*e && !*s)
+      return wg__fail(err, WG_ERR_PARSE, NULL, 0, -1,
+                      "relation: trailing comma");
+  }
+  return WG_OK;
+}
+
+typedef struct wg__rel_name {
+  const char *name;
+  wg_relation_kind kind;
+  int nvalues; /* values the spec carries when complete */
+} wg__rel_name;
+
+WGDEF wg_status wg_relation_parse(const char *spec, wg_relation *out,
+                                  int *missing, wg_error *err) {
+  static const wg__rel_name names[] = {
+      {"minimal", WG_RELATION_MINIMAL, 0}, {"cmc", WG_RELATION_CMC, 1},
+      {"gauss", WG_RELATION_GAUSS, 1},     {"hk", WG_RELATION_HK, 3},
+      {"linear", WG_RELATION_LINEAR, 3},   {"ratio", WG_RELATION_RATIO, 1},
+      {"tube", WG_RELATION_TUBE, 1}};
+  double v[3] = {0, 0, 0};
+  const char *colon;
+  size_t len;
+  int k, n = 0, miss = 0;
+  wg_status st;
+  wg__clear_error(err);
+  if (!spec || !out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: NULL spec or output");
+  colon = strchr(spec, ':');
+  len = colon ? (size_t)(colon - spec) : strlen(spec);
+  if ((len == 4 && !strncmp(spec, "snet", 4)) ||
+      (len == 8 && !strncmp(spec, "emergent", 8)))
+    return wg__fail(err, WG_ERR_UNSUPPORTED, NULL, 0, -1,
+                    "relation: '%.*s' is not implemented in this version",
+                    (int)len, spec);
+  for (k = 0; k < (int)(sizeof names / sizeof names[0]); k++)
+    if (strlen(names[k].name) == len && !strncmp(spec, names[k].name, len))
+      break;
+  if (k == (int)(sizeof names / sizeof names[0]))
+    return wg__fail(err, WG_ERR_PARSE, NULL, 0, -1,
+                    "relation: unknown relation '%.*s' (minimal, cmc, gauss, "
+                    "hk, linear, ratio, tube)", (int)len, spec);
+  if (colon) {
+    st = wg__rel_numbers(colon + 1, v, &n, err);
+    if (st != WG_OK) return st;
+  }
+  if (n != 0 && n != names[k].nvalues)
+    return wg__fail(err, WG_ERR_PARSE, NULL, 0, -1,
+                    "relation: %s takes %d value(s), got %d", names[k].name,
+                    names[k].nvalues, n);
+  if (n == 0 && names[k].nvalues > 0) {
+    if (!missing || names[k].kind == WG_RELATION_HK)
+      return wg__fail(err, WG_ERR_PARSE, NULL, 0, -1,
+                      "relation: %s needs its value(s) here", names[k].name);
+    miss = names[k].nvalues == 3 ? 7 : WG_RELATION_MISSING_C;
+  }
+  memset(out, 0, sizeof *out);
+  out->kind = names[k].kind;
+  if (names[k].nvalues == 3) {
+    out->a = v[0];
+    out->b = v[1];
+    out->c = v[2];
+  } else {
+    out->c = v[0];
+  }
+  if (missing) *missing = miss;
+  if (miss) return WG_OK; /* checked once filled */
+  return wg_relation_check(out, err);
+}
+
+WGDEF int wg_relation_format(const wg_relation *r, char *buf, size_t size) {
+  char tmp[160];
+  int n;
+  if (!r) return 0;
+  switch (r->kind) {
+  case WG_RELATION_MINIMAL: n = snprintf(tmp, sizeof tmp, "minimal"); break;
+  case WG_RELATION_CMC: n = snprintf(tmp, sizeof tmp, "cmc:%.17g", r->c); break;
+  case WG_RELATION_GAUSS:
+    n = snprintf(tmp, sizeof tmp, "gauss:%.17g", r->c);
+    break;
+  case WG_RELATION_HK:
+  case WG_RELATION_LINEAR:
+    n = snprintf(tmp, sizeof tmp, "%s:%.17g,%.17g,%.17g",
+                 r->kind == WG_RELATION_HK ? "hk" : "linear", r->a, r->b,
+                 r->c);
+    break;
+  case WG_RELATION_RATIO:
+    n = snprintf(tmp, sizeof tmp, "ratio:%.17g", r->c);
+    break;
+  case WG_RELATION_TUBE: n = snprintf(tmp, sizeof tmp, "tube:%.17g", r->c); break;
+  case WG_RELATION_CALLBACK: n = snprintf(tmp, sizeof tmp, "callback"); break;
+  default: n = snprintf(tmp, sizeof tmp, "none"); break;
+  }
+  if (buf && size > 0) {
+    size_t c = (size_t)n < size - 1 ? (size_t)n : size - 1;
+    memcpy(buf, tmp, c);
+    buf[c] = '\0';
+  }
+  return n;
+}
+
+/* Mean and 2x2 covariance of the pairs; the principal axes (Golub & Van
+ * Loan 8.5: the symmetric 2x2 eigenproblem by one rotation). e_major,
+ * e_minor unit; lam[0] >= lam[1]. With origin != 0 the second moments are
+ * about 0 instead of the mean (a line through the origin). */
+WG__PRIV void wg__pairs_axes(const double *x, const double *y, int n,
+                             int origin, double *mean, double *e_major,
+                             double *e_minor, double *lam) {
+  double mx = 0, my = 0, sxx = 0, sxy = 0, syy = 0, tr, det, disc, th;
+  int i;
+  for (i = 0; !origin && i < n; i++) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= n;
+  my /= n;
+  for (i = 0; i < n; i++) {
+    double dx = x[i] - mx, dy = y[i] - my;
+    sxx += dx * dx;
+    sxy += dx * dy;
+    syy += dy * dy;
+  }
+  sxx /= n;
+  sxy /= n;
+  syy /= n;
+  tr = sxx + syy;
+  det = sxx * syy - sxy * sxy;
+  disc = sqrt(fmax(0.25 * tr * tr - det, 0.0));
+  lam[0] = 0.5 * tr + disc;
+  lam[1] = fmax(0.5 * tr - disc, 0.0);
+  th = 0.5 * atan2(2.0 * sxy, sxx - syy); /* angle of the major axis */
+  e_major[0] = cos(th);
+  e_major[1] = sin(th);
+  e_minor[0] = -e_major[1];
+  e_minor[1] = e_major[0];
+  mean[0] = mx;
+  mean[1] = my;
+}
+
+WGDEF wg_status wg_relation_fill(wg_relation *r, int missing,
+                                 const double *k1, const double *k2, int n,
+                                 wg_error *err) {
+  double mean[2], ea[2], eb[2], lam[2], s1 = 0, s2 = 0, q1 = 0, q2 = 0;
+  int i;
+  if (!r || (missing && (!k1 || !k2)))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: NULL relation or curvature");
+  if (!missing) return wg_relation_check(r, err);
+  if (n < 2)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: %d curvature pairs cannot fill a value", n);
+  for (i = 0; i < n; i++) {
+    double H = 0.5 * (k1[i] + k2[i]), K = k1[i] * k2[i];
+    s1 += H;
+    s2 += K;
+    q1 += k1[i];
+    q2 += k2[i];
+  }
+  switch (r->kind) {
+  case WG_RELATION_CMC: r->c = s1 / n; break;
+  case WG_RELATION_GAUSS: r->c = s2 / n; break;
+  case WG_RELATION_LINEAR:
+    if (missing & (WG_RELATION_MISSING_A | WG_RELATION_MISSING_B)) {
+      /* total least squares: the normal is the minor axis */
+      wg__pairs_axes(k1, k2, n, 0, mean, ea, eb, lam);
+      if (eb[0] < 0 || (eb[0] == 0 && eb[1] < 0)) {
+        eb[0] = -eb[0];
+        eb[1] = -eb[1];
+      }
+      r->a = eb[0];
+      r->b = eb[1];
+    }
+    r->c = (r->a * q1 + r->b * q2) / n;
+    break;
+  case WG_RELATION_RATIO:
+    wg__pairs_axes(k1, k2, n, 1, mean, ea, eb, lam);
+    if (!(fabs(ea[1]) > 1e-12 * fabs(ea[0])))
+      return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
+                      "relation: k2 is 0 along the pairs: no ratio k1/k2");
+    r->c = ea[0] / ea[1];
+    break;
+  case WG_RELATION_TUBE: {
+    double v1 = 0, v2 = 0;
+    for (i = 0; i < n; i++) {
+      v1 += (k1[i] - q1 / n) * (k1[i] - q1 / n);
+      v2 += (k2[i] - q2 / n) * (k2[i] - q2 / n);
+    }
+    r->c = v1 <= v2 ? q1 / n : q2 / n;
+    break;
+  }
+  default:
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "relation: %s values cannot be filled from a mesh",
+                    r->kind == WG_RELATION_HK ? "hk" : "this relation's");
+  }
+  return wg_relation_check(r, err);
+}
+
+/* ---- measurement ---------------------------------------------------------- */
+
+/* The q-quantile (0..1) of v[0..n), sorting v in place. */
+WG__PRIV double wg__quantile_sort(double *v, int n, double q) {
+  double pos;
+  int i;
+  if (n <= 0) return 0.0;
+  qsort(v, (size_t)n, sizeof(double), wg__dcmp);
+  pos = q * (n - 1);
+  i = (int)pos;
+  if (i >= n - 1) return v[n - 1];
+  return v[i] + (pos - i) * (v[i + 1] - v[i]);
+}
+
+/* Least-squares polynomial w = sum c_j (s/ss)^j of degree deg <= 3 (s
+ * scaled by ss for conditioning); 0 when the normal matrix is singular. */
+WG__PRIV int wg__poly_fit(const double *s, const double *w, int n, int deg,
+                          double ss, double *c) {
+  double A[16], b[4];
+  int i, j, k, p = deg + 1;
+  memset(A, 0, sizeof A);
+  memset(b, 0, sizeof b);
+  for (i = 0; i < n; i++) {
+    double t = s[i] / ss, pw[7];
+    pw[0] = 1.0;
+    for (k = 1; k < 2 * p - 1; k++) pw[k] = pw[k - 1] * t;
+    for (j = 0; j < p; j++) {
+      b[j] += w[i] * pw[j];
+      for (k = 0; k < p; k++) A[j * p + k] += pw[j + k];
+    }
+  }
+  for (j = 0; j < 4; j++) c[j] = 0.0;
+  if (!wg__chol_solve(A, b, p)) return 0;
+  for (j = 0; j < p; j++) c[j] = b[j];
+  return 1;
+}
+
+WG__PRIV double wg__poly_val(const double *c, double t) {
+  return ((c[3] * t + c[2]) * t + c[1]) * t + c[0];
+}
+WG__PRIV double wg__poly_der(const double *c, double t) {
+  return (3.0 * c[3] * t + 2.0 * c[2]) * t + c[1];
+}
+
+/* Arc length of the graph of the fitted polynomial from s = 0 to s (in
+ * units of s; the polynomial takes t = s / ss): composite Simpson, 16
+ * panels (the integrand sqrt(1 + p'^2) is smooth). */
+WG__PRIV double wg__poly_arc(const double *c, double ss, double s) {
+  double h = s / 16.0, sum = 0.0;
+  int i;
+  for (i = 0; i <= 16; i++) {
+    double d = wg__poly_der(c, i * h / ss) / ss;
+    double f = sqrt(1.0 + d * d);
+    sum += (i == 0 || i == 16) ? f : (i % 2 ? 4.0 * f : 2.0 * f);
+  }
+  return sum * h / 3.0;
+}
+
+/* Relation residuals of the pairs into m (median and p90 of the distance
+ * over the median |k|). tmp: n doubles. */
+WG__PRIV void wg__measure_relation(const double *k1, const double *k2, int n,
+                                   const wg_relation *rel, double *tmp,
+                                   wg_weingarten_measure *m) {
+  int i;
+  double km;
+  for (i = 0; i < n; i++)
+    tmp[i] = sqrt(0.5 * (k1[i] * k1[i] + k2[i] * k2[i]));
+  km = wg__quantile_sort(tmp, n, 0.5);
+  m->k_median = km;
+  if (!rel) return;
+  for (i = 0; i < n; i++) tmp[i] = wg_relation_distance(rel, k1[i], k2[i]);
+  m->residual = wg__quantile_sort(tmp, n, 0.5);
+  m->residual_p90 = wg__quantile_sort(tmp, n, 0.9);
+  if (km > 0.0) {
+    m->residual /= km;
+    m->residual_p90 /= km;
+  }
+}
+
+/* Width, spread and curve of the pairs in their principal axes (mean, ea,
+ * eb). tmp: 3n doubles. */
+WG__PRIV void wg__measure_curve(const double *k1, const double *k2, int n,
+                                const double *mean, const double *ea,
+                                const double *eb, double *tmp,
+                                wg_weingarten_measure *m) {
+  double *s = tmp, *w = tmp + n, *d = tmp + 2 * n, c[4], ss = 0, sum = 0,
+         sum2 = 0, lo, hi;
+  int i, deg = n >= 10 ? 3 : 1;
+  for (i = 0; i < n; i++) {
+    double x = k1[i] - mean[0], y = k2[i] - mean[1];
+    s[i] = x * ea[0] + y * ea[1];
+    w[i] = x * eb[0] + y * eb[1];
+    ss += s[i] * s[i];
+  }
+  ss = sqrt(ss / n);
+  if (!(ss > 0.0)) { /* every pair in one point or on the minor axis */
+    for (i = 0; i < n; i++) sum2 += w[i] * w[i];
+    m->width = sqrt(sum2 / n);
+    m->spread = 0.0;
+    m->rho = m->width > 0.0 ? HUGE_VAL : 0.0;
+    for (i = 0; i < WG_MEASURE_CURVE_POINTS; i++) {
+      m->curve[2 * i] = mean[0];
+      m->curve[2 * i + 1] = mean[1];
+    }
+    for (i = 0; i < n; i++) d[i] = fabs(w[i]);
+    m->width_p90 = wg__quantile_sort(d, n, 0.9);
+    return;
+  }
+  while (!wg__poly_fit(s, w, n, deg, ss, c) && deg > 0) deg--;
+  for (i = 0; i < n; i++) {
+    double t = s[i] / ss, dp = wg__poly_der(c, t) / ss;
+    double di = fabs(w[i] - wg__poly_val(c, t)) / sqrt(1.0 + dp * dp);
+    double a = wg__poly_arc(c, ss, s[i]);
+    sum2 += di * di;
+    d[i] = di;
+    sum += a;
+    w[i] = a; /* w now holds the arc length */
+  }
+  m->width = sqrt(sum2 / n);
+  m->width_p90 = wg__quantile_sort(d, n, 0.9);
+  sum /= n;
+  sum2 = 0.0;
+  for (i = 0; i < n; i++) sum2 += (w[i] - sum) * (w[i] - sum);
+  m->spread = sqrt(sum2 / n);
+  m->rho = m->spread > 0.0 ? m->width / m->spread : HUGE_VAL;
+  lo = wg__quantile_sort(s, n, 0.05);
+  hi = wg__quantile_sort(s, n, 0.95);
+  for (i = 0; i < WG_MEASURE_CURVE_POINTS; i++) {
+    double si = lo + (hi - lo) * i / (WG_MEASURE_CURVE_POINTS - 1);
+    double wi = wg__poly_val(c, si / ss);
+    m->curve[2 * i] = mean[0] + si * ea[0] + wi * eb[0];
+    m->curve[2 * i + 1] = mean[1] + si * ea[1] + wi * eb[1];
+  }
+}
+
+WGDEF wg_status wg_weingarten_measure_pairs(const double *k1,
+                                            const double *k2, int n,
+                                            const wg_relation *rel,
+                                            wg_weingarten_measure *out,
+                                            wg_error *err) {
+  wg_allocator a;
+  double mean[2], ea[2], eb[2], lam[2], *tmp;
+  int i;
+  wg_status st;
+  wg__clear_error(err);
+  if (!k1 || !k2 || !out || n < 3)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "measure: NULL arrays or fewer than 3 pairs (%d)", n);
+  for (i = 0; i < n; i++)
+    if (!wg__isfinite(k1[i]) || !wg__isfinite(k2[i]))
+      return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, i,
+                      "measure: curvature pair %d is not finite", i);
+  if (rel && (st = wg_relation_check(rel, err)) != WG_OK) return st;
+  wg__resolve_allocator(NULL, &a);
+  tmp = WG__ALLOC(&a, double, 3 * (size_t)n);
+  if (!tmp)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "measure: out of memory for %d pairs", n);
+  memset(out, 0, sizeof *out);
+  out->vertices_used = n;
+  wg__pairs_axes(k1, k2, n, 0, mean, ea, eb, lam);
+  if (eb[0] < 0 || (eb[0] == 0 && eb[1] < 0)) {
+    eb[0] = -eb[0];
+    eb[1] = -eb[1];
+  }
+  out->linear[0] = eb[0];
+  out->linear[1] = eb[1];
+  out->linear[2] = eb[0] * mean[0] + eb[1] * mean[1];
+  out->linear_width = sqrt(lam[1]);
+  wg__measure_curve(k1, k2, n, mean, ea, eb, tmp, out);
+  wg__measure_relation(k1, k2, n, rel, tmp, out);
+  wg__free(&a, tmp);
+  return WG_OK;
+}
+
+/* Multi-source breadth-first search over "shares a face" from the
+ * boundary vertices, on a vertex -> faces table. */
+WG__PRIV wg_status wg__boundary_distance(const wg_mesh *m, int *dist,
+                                         wg_allocator a, wg_error *err) {
+  int *off, *vf, *queue, v, f, h, head = 0, tail = 0, nv, nf;
+  nv = m->num_vertices;
+  nf = m->num_faces;
+  off = WG__CALLOC(&a, int, (size_t)nv + 1);
+  vf = WG__ALLOC(&a, int, (size_t)m->num_halfedges);
+  queue = WG__ALLOC(&a, int, (size_t)nv);
+  if (!off || !vf || !queue) {
+    wg__free(&a, off);
+    wg__free(&a, vf);
+    wg__free(&a, queue);
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "boundary distance: out of memory");
+  }
+  for (h = 0; h < m->num_halfedges; h++) off[m->face_vertices[h] + 1]++;
+  for (v = 0; v < nv; v++) off[v + 1] += off[v];
+  for (f = 0; f < nf; f++)
+    for (h = m->face_offsets[f]; h < m->face_offsets[f + 1]; h++)
+      vf[off[m->face_vertices[h]]++] = f;
+  for (v = nv; v > 0; v--) off[v] = off[v - 1];
+  off[0] = 0;
+  for (v = 0; v < nv; v++) {
+    dist[v] = m->vertex_halfedge[v] < 0 ? -1 : INT_MAX;
+    if (dist[v] == INT_MAX && wg_mesh_vertex_is_boundary(m, v)) {
+      dist[v] = 0;
+      queue[tail++] = v;
+    }
+  }
+  while (head < tail) {
+    int u = queue[head++], k;
+    for (k = off[u]; k < off[u + 1]; k++)
+      for (h = m->face_offsets[vf[k]]; h < m->face_offsets[vf[k] + 1]; h++) {
+        int w = m->face_vertices[h];
+        if (dist[w] == INT_MAX) {
+          dist[w] = dist[u] + 1;
+          queue[tail++] = w;
+        }
+      }
+  }
+  wg__free(&a, off);
+  wg__free(&a, vf);
+  wg__free(&a, queue);
+  return WG_OK;
+}
+
+WGDEF wg_status wg_mesh_boundary_distance(const wg_mesh *m, int *dist,
+                                          wg_error *err) {
+  if (!m || !dist)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "boundary distance: NULL mesh or output");
+  return wg__boundary_distance(m, dist, m->allocator, err);
+}
+
+WGDEF wg_status wg_weingarten_measure_mesh(const wg_mesh *m,
+                                           const wg_curvature_options *o,
+                                           int min_rings,
+                                           const wg_relation *rel,
+                                           wg_weingarten_measure *out,
+                                           wg_error *err) {
+  wg_curvature *c = NULL;
+  wg_allocator a;
+  double *k1, *k2;
+  int *dist, v, n = 0;
+  wg_status st;
+  wg__clear_error(err);
+  if (!m || !out || min_rings < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "measure: NULL mesh or output, or negative min_rings");
+  if (!min_rings) min_rings = 2;
+  a = m->allocator;
+  st = wg_curvature_vertices(m, o, &c, err);
+  if (st != WG_OK) return st;
+  k1 = WG__ALLOC(&a, double, (size_t)m->num_vertices);
+  k2 = WG__ALLOC(&a, double, (size_t)m->num_vertices);
+  dist = WG__ALLOC(&a, int, (size_t)m->num_vertices);
+  if (!k1 || !k2 || !dist) {
+    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "measure: out of memory");
+  } else if ((st = wg_mesh_boundary_distance(m, dist, err)) == WG_OK) {
+    for (v = 0; v < m->num_vertices; v++)
+      if (dist[v] >= min_rings) {
+        k1[n] = c->k1[v];
+        k2[n++] = c->k2[v];
+      }
+    if (n < 3)
+      st = wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1,
+                    "measure: only %d vertices are %d rings from the "
+                    "boundary (3 needed)", n, min_rings);
+    else
+      st = wg_weingarten_measure_pairs(k1, k2, n, rel, out, err);
+  }
+  wg__free(&a, k1);
+  wg__free(&a, k2);
+  wg__free(&a, dist);
+  wg_curvature_free(c);
+  return st;
+}
+
+/* ---- layout-free design: the jet of a neighbourhood ----------------------- */
+
+#define WG__WD_MAXS 96 /* samples of one relation neighbourhood */
+
+/* The least-squares jet z ~ sum_j c_j phi_j(X, Y) through the centre
+ * (Cazals & Pouget 2005; the basis without a constant, X = s u, Y = s v
+ * scaled so the columns are of order one; the fit is independent of s). */
+typedef struct wg__wd_fit {
+  int k, p;
+  double s;
+  double A[WG__WD_MAXS * 9]; /* k x p, row-major */
+  double G[81];              /* A^T A */
+  double c[9];
+  double jet[5];             /* fx, fy, fxx, fxy, fyy in (u, v) */
+} wg__wd_fit;
+
+/* Basis phi(X, Y) (p = 5: degree 2, 9: degree 3) and, with du/dv, its
+ * derivatives in X and Y. */
+WG__PRIV void wg__wd_basis(double X, double Y, int p, double *phi,
+                           double *dX, double *dY) {
+  phi[0] = X; phi[1] = Y; phi[2] = X * X; phi[3] = X * Y; phi[4] = Y * Y;
+  if (p == 9) {
+    phi[5] = X * X * X; phi[6] = X * X * Y; phi[7] = X * Y * Y;
+    phi[8] = Y * Y * Y;
+  }
+  if (!dX) return;
+  dX[0] = 1; dX[1] = 0; dX[2] = 2 * X; dX[3] = Y; dX[4] = 0;
+  dY[0] = 0; dY[1] = 1; dY[2] = 0; dY[3] = X; dY[4] = 2 * Y;
+  if (p == 9) {
+    dX[5] = 3 * X * X; dX[6] = 2 * X * Y; dX[7] = Y * Y; dX[8] = 0;
+    dY[5] = 0; dY[6] = X * X; dY[7] = 2 * X * Y; dY[8] = 3 * Y * Y;
+  }
+}
+
+/* Fit to samples (u, v, z) (3 per sample); 0 when the normal matrix is
+ * not positive definite. */
+WG__PRIV int wg__wd_fit_jet(const double *uvz, int k, int p, wg__wd_fit *f) {
+  double r2 = 0.0, L[81], b[9];
+  int i, j, l;
+  f->k = k;
+  f->p = p;
+  for (i = 0; i < k; i++)
+    r2 += uvz[3 * i] * uvz[3 * i] + uvz[3 * i + 1] * uvz[3 * i + 1];
+  if (!(r2 > 0.0)) return 0;
+  f->s = 1.0 / sqrt(r2 / k);
+  memset(f->G, 0, sizeof f->G);
+  memset(b, 0, sizeof b);
+  for (i = 0; i < k; i++) {
+    double *a = f->A + (size_t)i * p;
+    wg__wd_basis(f->s * uvz[3 * i], f->s * uvz[3 * i + 1], p, a, NULL, NULL);
+    for (j = 0; j < p; j++) {
+      b[j] += a[j] * uvz[3 * i + 2];
+      for (l = 0; l <= j; l++) f->G[j * p + l] += a[j] * a[l];
+    }
+  }
+  for (j = 0; j < p; j++)
+    for (l = 0; l < j; l++) f->G[l * p + j] = f->G[j * p + l];
+  memcpy(L, f->G, sizeof(double) * (size_t)(p * p));
+  if (!wg__chol_solve(L, b, p)) return 0;
+  memcpy(f->c, b, sizeof(double) * (size_t)p);
+  f->jet[0] = f->s * b[0];
+  f->jet[1] = f->s * b[1];
+  f->jet[2] = 2.0 * f->s * f->s * b[2];
+  f->jet[3] = f->s * f->s * b[3];
+  f->jet[4] = 2.0 * f->s * f->s * b[4];
+  return 1;
+}
+
+/* H and K of the graph z = f(u, v) at 0 from its jet (do Carmo 3-3, as
+ * the curvature section: H = -((1+q^2) f_uu - 2pq f_uv + (1+p^2) f_vv) /
+ * (2 w^3), K = (f_uu f_vv - f_uv^2) / w^4, w^2 = 1 + p^2 + q^2; the minus:
+ * positive where the surface bends away from the normal), and with gH, gK
+ * their gradients in the jet. */
+WG__PRIV void wg__wd_hk(const double *jet, double *H, double *K, double *gH,
+                        double *gK) {
+  double p = jet[0], q = jet[1], fuu = jet[2], fuv = jet[3], fvv = jet[4];
+  double w2 = 1.0 + p * p + q * q, w = sqrt(w2), w3 = w2 * w, w4 = w2 * w2;
+  double N = (1.0 + q * q) * fuu - 2.0 * p * q * fuv + (1.0 + p * p) * fvv;
+  double D = fuu * fvv - fuv * fuv;
+  *H = -N / (2.0 * w3);
+  *K = D / w4;
+  if (!gH) return;
+  gH[0] = -(-2.0 * q * fuv + 2.0 * p * fvv) / (2.0 * w3) +
+          3.0 * p * N / (2.0 * w3 * w2);
+  gH[1] = -(2.0 * q * fuu - 2.0 * p * fuv) / (2.0 * w3) +
+          3.0 * q * N / (2.0 * w3 * w2);
+  gH[2] = -(1.0 + q * q) / (2.0 * w3);
+  gH[3] = 2.0 * p * q / (2.0 * w3);
+  gH[4] = -(1.0 + p * p) / (2.0 * w3);
+  gK[0] = -4.0 * p * D / (w4 * w2);
+  gK[1] = -4.0 * q * D / (w4 * w2);
+  gK[2] = fvv / w4;
+  gK[3] = -2.0 * fuv / w4;
+  gK[4] = fuu / w4;
+}
+
+/* Derivatives of a function r(jet) of the fit with respect to every
+ * sample's u, v, z, given g = dr/djet. The fit c = G^-1 A^T z: with
+ * beta = dr/dc and gamma = G^-1 beta (one solve),
+ *   dr/dz_i = gamma . a_i,
+ *   dr/du_i = e_i gamma . a_i,u - (gamma . a_i)(a_i,u . c),
+ * e_i = z_i - a_i . c the sample's fit residual and a_i,u the row's
+ * derivative (the derivative of a least-squares solution, Golub & Pereyra,
+ * SIAM J. Numer. Anal. 10(2), 1973). out: 3 per sample (u, v, z). */
+WG__PRIV int wg__wd_fit_deriv(const wg__wd_fit *f, const double *uvz,
+                              const double *g, double *out) {
+  double beta[9], L[81], s = f->s;
+  int i, j, p = f->p;
+  memset(beta, 0, sizeof beta);
+  beta[0] = s * g[0];
+  beta[1] = s * g[1];
+  beta[2] = 2.0 * s * s * g[2];
+  beta[3] = s * s * g[3];
+  beta[4] = 2.0 * s * s * g[4];
+  memcpy(L, f->G, sizeof(double) * (size_t)(p * p));
+  if (!wg__chol_solve(L, beta, p)) return 0; /* beta is gamma now */
+  for (i = 0; i < f->k; i++) {
+    const double *a = f->A + (size_t)i * p;
+    double phi[9], dX[9], dY[9], ga = 0, gx = 0, gy = 0, ac = 0, xc = 0,
+           yc = 0, e;
+    wg__wd_basis(s * uvz[3 * i], s * uvz[3 * i + 1], p, phi, dX, dY);
+    for (j = 0; j < p; j++) {
+      ga += beta[j] * a[j];
+      gx += beta[j] * dX[j];
+      gy += beta[j] * dY[j];
+      ac += a[j] * f->c[j];
+      xc += dX[j] * f->c[j];
+      yc += dY[j] * f->c[j];
+    }
+    e = uvz[3 * i + 2] - ac;
+    out[3 * i] = s * (e * gx - ga * xc);
+    out[3 * i + 1] = s * (e * gy - ga * yc);
+    out[3 * i + 2] = ga;
+  }
+  return 1;
+}
+
+/* ---- layout-free design: the problem --------------------------------------- */
+
+typedef struct wg__wd_ref {
+  struct wg_design *d;
+  int i; /* relation vertex / closeness vertex / handle index */
+} wg__wd_ref;
+
+struct wg_design {
+  wg_allocator a;
+  wg_design_options o;
+  wg_relation rel;
+  const wg_mesh *mesh_in; /* not kept: only during create */
+  int nv, nf;
+  int *face_offsets, *face_vertices;
+  double *x, *x0, *n0, *xin, *nin, *t; /* 3nv, 3nv, 3nv, 3nv, 3nv, nv */
+  unsigned char *fixed;                /* nv */
+  unsigned char *has_rel;              /* nv: carries a relation residual */
+  int nrel, nprim, *rel_v, *rel_p, *nb_off, *nb; /* relation neighbourhoods:
+                                  nb[nb_off[i]] the centre; entries from
+                                  nprim on: the cross-check estimator */
+  int ntri, *tri;                      /* fairness triples a, v, b */
+  int nclose, *close_v;
+  int nsoft, *soft_v;
+  double *soft_target, *soft_weight;
+  wg__wd_ref *refs;                    /* nrel + nclose + nsoft */
+  wg_lm_block *blocks;
+  int nblocks;
+  wg_lm_problem prob;
+  wg_lm_solver *solver;
+  double ell, diag, kappa, fscale;     /* scales */
+  double rel_scale, fair_scale, close_scale, bclose_scale, soft_scale;
+  wg__bend_project proj;
+};
+
+/* x_j = x0_j + t_j n0_j. */
+WG__PRIV void wg__wd_point(const wg_design *d, int v, double t, double *x) {
+  x[0] = d->x0[3 * v] + t * d->n0[3 * v];
+  x[1] = d->x0[3 * v + 1] + t * d->n0[3 * v + 1];
+  x[2] = d->x0[3 * v + 2] + t * d->n0[3 * v + 2];
+}
+
+/* Samples (u, v, z) of relation vertex i in the frame (t1, t2, n0) of its
+ * centre, for offsets tb (in the neighbourhood's order); fr gets the frame. */
+WG__PRIV int wg__wd_samples(const wg_design *d, int i, const double *tb,
+                            double *uvz, double *fr) {
+  const int *vs = d->nb + d->nb_off[i];
+  int k = d->nb_off[i + 1] - d->nb_off[i], j;
+  double o[3];
+  wg__curv_frame(d->n0 + 3 * vs[0], fr);
+  wg__wd_point(d, vs[0], tb[0], o);
+  for (j = 1; j < k; j++) {
+    double q[3], e[3];
+    wg__wd_point(d, vs[j], tb[j], q);
+    wg__sub3(e, q, o);
+    uvz[3 * (j - 1)] = wg__dot3(e, fr);
+    uvz[3 * (j - 1) + 1] = wg__dot3(e, fr + 3);
+    uvz[3 * (j - 1) + 2] = wg__dot3(e, fr + 6);
+  }
+  return k - 1;
+}
+
+/* Relation residual w_F F(H, K) / F_scale at relation vertex i; with jac
+ * its exact gradient in the offsets (wg__wd_fit_deriv, chained through
+ * d(u, v, z)_j / dt_j = (t1, t2, n) . n0_j, and the centre moving every
+ * sample by -n0_c = (0, 0, -1) in its own frame). */
+WG__PRIV int wg__wd_eval_rel(const double *tb, double *r, double *jac,
+                             void *user) {
+  const wg__wd_ref *ref = (const wg__wd_ref *)user;
+  const wg_design *d = ref->d;
+  const int *vs = d->nb + d->nb_off[ref->i];
+  double uvz[3 * WG__WD_MAXS], du[3 * WG__WD_MAXS], fr[9], H, K, gH[5],
+         gK[5], g[5], FH, FK, F;
+  double sc = d->rel_scale * (ref->i < d->nprim ? 1.0 : d->o.cross_weight);
+  wg__wd_fit fit;
+  int k = wg__wd_samples(d, ref->i, tb, uvz, fr), j;
+  if (!wg__wd_fit_jet(uvz, k, d->rel_p[ref->i], &fit)) return 1;
+  wg__wd_hk(fit.jet, &H, &K, gH, gK);
+  F = wg_relation_eval(&d->rel, H, K, &FH, &FK);
+  r[0] = sc * F;
+  if (!wg__isfinite(r[0])) return 1;
+  if (!jac) return 0;
+  for (j = 0; j < 5; j++) g[j] = sc * (FH * gH[j] + FK * gK[j]);
+  if (!wg__wd_fit_deriv(&fit, uvz, g, du)) return 1;
+  jac[0] = 0.0;
+  for (j = 1; j <= k; j++) {
+    const double *nj = d->n0 + 3 * vs[j];
+    jac[j] = du[3 * (j - 1)] * wg__dot3(fr, nj) +
+             du[3 * (j - 1) + 1] * wg__dot3(fr + 3, nj) +
+             du[3 * (j - 1) + 2] * wg__dot3(fr + 6, nj);
+    jac[0] -= du[3 * (j - 1) + 2];
+  }
+  return 0;
+}
+
+/* Fairness w (x_a - 2 x_v + x_b) / l along a polyline (as the isometry
+ * section's, on offsets). */
+WG__PRIV int wg__wd_eval_fair(const double *tb, double *r, double *jac,
+                              void *user) {
+  const wg__wd_ref *ref = (const wg__wd_ref *)user;
+  const wg_design *d = ref->d;
+  const int *tri = d->tri + 3 * ref->i;
+  double xa[3], xv[3], xb[3], s = d->fair_scale;
+  int k;
+  wg__wd_point(d, tri[0], tb[0], xa);
+  wg__wd_point(d, tri[1], tb[1], xv);
+  wg__wd_point(d, tri[2], tb[2], xb);
+  for (k = 0; k < 3; k++) r[k] = s * (xa[k] - 2.0 * xv[k] + xb[k]);
+  if (jac)
+    for (k = 0; k < 3; k++) {
+      jac[3 * k] = s * d->n0[3 * tri[0] + k];
+      jac[3 * k + 1] = -2.0 * s * d->n0[3 * tri[1] + k];
+      jac[3 * k + 2] = s * d->n0[3 * tri[2] + k];
+    }
+  return 0;
+}
+
+/* Closeness to the input's tangent plane at the vertex's input point. */
+WG__PRIV int wg__wd_eval_plane(const double *tb, double *r, double *jac,
+                               void *user) {
+  const wg__wd_ref *ref = (const wg__wd_ref *)user;
+  const wg_design *d = ref->d;
+  int v = d->close_v[ref->i];
+  double x[3], e[3];
+  wg__wd_point(d, v, tb[0], x);
+  wg__sub3(e, x, d->xin + 3 * v);
+  double s = d->has_rel[v] ? d->close_scale : d->bclose_scale;
+  r[0] = s * wg__dot3(d->nin + 3 * v, e);
+  if (jac) jac[0] = s * wg__dot3(d->nin + 3 * v, d->n0 + 3 * v);
+  return 0;
+}
+
+/* Closeness to the caller's projection (finite differences). */
+WG__PRIV int wg__wd_eval_project(const double *tb, double *r, double *jac,
+                                 void *user) {
+  const wg__wd_ref *ref = (const wg__wd_ref *)user;
+  const wg_design *d = ref->d;
+  int v = d->close_v[ref->i], k, st;
+  double x[3];
+  (void)jac;
+  wg__wd_point(d, v, tb[0], x);
+  st = wg__bend_eval_project(x, r, NULL, (void *)&d->proj);
+  if (!d->has_rel[v])
+    for (k = 0; k < 3; k++) r[k] *= d->bclose_scale / d->close_scale;
+  return st;
+}
+
+/* A soft handle w_h (x - target) / l. */
+WG__PRIV int wg__wd_eval_soft(const double *tb, double *r, double *jac,
+                              void *user) {
+  const wg__wd_ref *ref = (const wg__wd_ref *)user;
+  const wg_design *d = ref->d;
+  int v = d->soft_v[ref->i], k;
+  double x[3], s = d->soft_scale * d->soft_weight[ref->i];
+  wg__wd_point(d, v, tb[0], x);
+  for (k = 0; k < 3; k++) {
+    r[k] = s * (x[k] - d->soft_target[3 * ref->i + k]);
+    if (jac) jac[k] = s * d->n0[3 * v + k];
+  }
+  return 0;
+}
+
+/* Unit corner-weighted normals (the curvature section's initial normal:
+ * (next - v) x (prev - v) summed over the corners at v); a zero normal
+ * where the faces around v are degenerate. */
+WG__PRIV void wg__wd_normals(const wg_design *d, const double *X, double *N) {
+  int f, h;
+  memset(N, 0, sizeof(double) * 3 * (size_t)d->nv);
+  for (f = 0; f < d->nf; f++) {
+    int b = d->face_offsets[f], n = d->face_offsets[f + 1] - b;
+    for (h = 0; h < n; h++) {
+      int v = d->face_vertices[b + h];
+      int vn = d->face_vertices[b + (h + 1) % n];
+      int vp = d->face_vertices[b + (h + n - 1) % n];
+      double e1[3], e2[3], c[3];
+      wg__sub3(e1, X + 3 * vn, X + 3 * v);
+      wg__sub3(e2, X + 3 * vp, X + 3 * v);
+      wg__cross3(c, e1, e2);
+      N[3 * v] += c[0];
+      N[3 * v + 1] += c[1];
+      N[3 * v + 2] += c[2];
+    }
+  }
+  for (f = 0; f < d->nv; f++) {
+    double l = wg__norm3(N + 3 * f);
+    if (l > 0.0) {
+      N[3 * f] /= l;
+      N[3 * f + 1] /= l;
+      N[3 * f + 2] /= l;
+    }
+  }
+}
+
+/* Start a round at the current positions: x0 = x, n0 = their normals,
+ * t = 0. */
+WG__PRIV void wg__wd_rebase(wg_design *d) {
+  memcpy(d->x0, d->x, sizeof(double) * 3 * (size_t)d->nv);
+  wg__wd_normals(d, d->x, d->n0);
+  memset(d->t, 0, sizeof(double) * (size_t)d->nv);
+}
+
+/* x = x0 + t n0 after a round. */
+WG__PRIV void wg__wd_apply(wg_design *d) {
+  int v;
+  for (v = 0; v < d->nv; v++) wg__wd_point(d, v, d->t[v], d->x + 3 * v);
+}
+
+WGDEF int wg_design_vertex_curvature(const wg_design *d, const double *t,
+                                     int v, double *H, double *K) {
+  double tb[WG__WD_MAXS + 1], uvz[3 * WG__WD_MAXS], fr[9];
+  wg__wd_fit fit;
+  int lo = 0, hi, i, j, k;
+  if (!d || !t || v < 0 || v >= d->nv) return 0;
+  hi = d->nprim - 1;
+  while (lo <= hi) { /* rel_v is increasing */
+    i = (lo + hi) / 2;
+    if (d->rel_v[i] == v) break;
+    if (d->rel_v[i] < v) lo = i + 1; else hi = i - 1;
+  }
+  if (lo > hi) return 0;
+  k = d->nb_off[i + 1] - d->nb_off[i];
+  for (j = 0; j < k; j++) tb[j] = t[d->nb[d->nb_off[i] + j]];
+  k = wg__wd_samples(d, i, tb, uvz, fr);
+  if (!wg__wd_fit_jet(uvz, k, d->rel_p[i], &fit)) return 0;
+  wg__wd_hk(fit.jet, H, K, NULL, NULL);
+  return 1;
+}
+
+/* Median relation distance over median |k| at t (the design estimator);
+ * kappa (may be NULL) gets the median |k| = sqrt(2H^2 - K). tmp: nrel. */
+WG__PRIV double wg__wd_residual(const wg_design *d, const double *t,
+                                double *tmp, double *kappa) {
+  double km, dm;
+  int i, n = 0;
+  for (i = 0; i < d->nprim; i++) {
+    double H, K;
+    if (wg_design_vertex_curvature(d, t, d->rel_v[i], &H, &K))
+      tmp[n++] = sqrt(fmax(2.0 * H * H - K, 0.0));
+  }
+  km = wg__quantile_sort(tmp, n, 0.5);
+  if (kappa) *kappa = km;
+  n = 0;
+  for (i = 0; i < d->nprim; i++) {
+    double H, K, r;
+    if (wg_design_vertex_curvature(d, t, d->rel_v[i], &H, &K)) {
+      r = sqrt(fmax(H * H - K, 0.0));
+      tmp[n++] = wg_relation_distance(&d->rel, H + r, H - r);
+    }
+  }
+  dm = wg__quantile_sort(tmp, n, 0.5);
+  return km > 0.0 ? dm / km : dm;
+}
+
+/* The one place the design options are decided. */
+WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
+                                              wg_design_options *o,
+                                              wg_allocator *a,
+                                              wg_error *err) {
+  wg_design_options z;
+  memset(&z, 0, sizeof z);
+  *o = in ? *in : z;
+  if (!wg__resolve_allocator(&o->allocator, a))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: allocator must set all of alloc, realloc, free "
+                    "or none");
+  if (o->rings < 0 || o->rings > 3 || (o->degree != 0 && o->degree != 2 &&
+                                       o->degree != 3))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: rings %d (0..3) or degree %d (0, 2, 3) out of "
+                    "range", o->rings, o->degree);
+  if (!wg__isfinite(o->fairness) || o->fairness < 0 ||
+      !wg__isfinite(o->relation_weight) || o->relation_weight < 0 ||
+      !wg__isfinite(o->closeness) || !wg__isfinite(o->fairness_decay) ||
+      (o->fairness_decay != 0 && o->fairness_decay < 1) || o->rounds < 0 ||
+      o->rounds > 1000 || o->fixed_rings < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: fairness (>= 0), relation weight (>= 0), "
+                    "closeness, decay (>= 1), rounds (0..1000) or "
+                    "fixed_rings (>= 0) out of range");
+  if (!o->degree) o->degree = o->rings == 1 ? 2 : 3;
+  if (!o->rings) o->rings = o->degree == 2 ? 1 : 2;
+  if (!wg__isfinite(o->cross_weight))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: cross_weight is not finite");
+  if (o->cross_weight == 0) o->cross_weight = 0.75;
+  if (o->relation_weight == 0) o->relation_weight = 1.0;
+  if (o->fairness == 0) o->fairness = 0.1;
+  if (!o->rounds) o->rounds = 4;
+  if (o->fairness_decay == 0) o->fairness_decay = 4.0;
+  if (o->closeness == 0) o->closeness = 0.01;
+  if (!wg__isfinite(o->boundary_closeness))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: boundary_closeness is not finite");
+  if (o->boundary_closeness == 0) o->boundary_closeness = 1.0;
+  if (o->boundary_closeness < 0) o->boundary_closeness = o->closeness;
+  if (o->lm.max_iterations == 0) o->lm.max_iterations = 50;
+  o->lm.allocator = *a;
+  return WG_OK;
+}
+
+WGDEF void wg_design_free(wg_design *d) {
+  wg_allocator a;
+  if (!d) return;
+  a = d->a;
+  wg_lm_solver_free(d->solver);
+  wg__free(&a, d->face_offsets);
+  wg__free(&a, d->face_vertices);
+  wg__free(&a, d->x);
+  wg__free(&a, d->x0);
+  wg__free(&a, d->n0);
+  wg__free(&a, d->xin);
+  wg__free(&a, d->nin);
+  wg__free(&a, d->t);
+  wg__free(&a, d->fixed);
+  wg__free(&a, d->has_rel);
+  wg__free(&a, d->rel_v);
+  wg__free(&a, d->rel_p);
+  wg__free(&a, d->nb_off);
+  wg__free(&a, d->nb);
+  wg__free(&a, d->tri);
+  wg__free(&a, d->close_v);
+  wg__free(&a, d->soft_v);
+  wg__free(&a, d->soft_target);
+  wg__free(&a, d->soft_weight);
+  wg__free(&a, d->refs);
+  wg__free(&a, d->blocks);
+  wg__free(&a, d);
+}
+
+/* Is the jet of degree p well posed on these samples? The smallest pivot
+ * of the unit-diagonal normal matrix (wg__curv_ldlt) above the curvature
+ * section's threshold. */
+WG__PRIV int wg__wd_well_posed(const double *uvz, int k, int p) {
+  double A[WG__CURV_MAX_P + 1][WG__CURV_MAX_P + 1];
+  wg__wd_fit f;
+  int i, j;
+  if (k < p + 2 || !wg__wd_fit_jet(uvz, k, p, &f)) return 0;
+  for (i = 0; i < p; i++)
+    for (j = 0; j < p; j++) A[i][j] = f.G[i * p + j];
+  return wg__curv_ldlt(A, p, NULL) > WG__CURV_PIVOT;
+}
+
+/* Gather the rings of v and append a relation entry of degree p (9 or 5,
+ * dropping to 5 where the cubic is ill-posed); 0 when v cannot carry one,
+ * -1 out of memory. */
+WG__PRIV int wg__wd_entry(wg_design *d, wg__curv_ws *w, wg__buf *nb,
+                          wg__buf *rv, wg__buf *rp, int v, int rings, int p) {
+  double cn[3], uvz[3 * WG__WD_MAXS], fr[9], tb[WG__WD_MAXS + 1];
+  int j, k, off = (int)nb->len;
+  wg__curv_begin(w);
+  wg__curv_add(w, v);
+  wg__curv_grow_n(w, cn);
+  for (j = 1; j < rings; j++) wg__curv_grow(w);
+  k = w->count;
+  if (k - 1 > WG__WD_MAXS) return 0;
+  if (!wg__buf_reserve(nb, &d->a, (size_t)k)) return -1;
+  memcpy((int *)nb->data + off, w->list, sizeof(int) * (size_t)k);
+  d->nb = (int *)nb->data; /* wg__wd_samples reads it */
+  d->nb_off[d->nrel + 1] = off + k;
+  memset(tb, 0, sizeof(double) * (size_t)k);
+  wg__wd_samples(d, d->nrel, tb, uvz, fr);
+  if (p == 9 && !wg__wd_well_posed(uvz, k - 1, p)) p = 5;
+  if (!wg__wd_well_posed(uvz, k - 1, p)) return 0;
+  if (!wg__buf_push(rv, &d->a, &v) || !wg__buf_push(rp, &d->a, &p)) return -1;
+  nb->len += (size_t)k;
+  d->nrel++;
+  return 1;
+}
+
+/* The relation neighbourhoods: every vertex at least one ring inside
+ * (dist >= 1) and outside the held zone whose rings hold at most
+ * WG__WD_MAXS samples and carry a well-posed fit. The design estimator
+ * (entries 0..nprim) has the options' rings and degree (default the
+ * 2-ring cubic); with cross_weight > 0 every vertex also gets an entry of
+ * an estimator of other support (entries nprim..nrel: the 1-ring quadric,
+ * or the 2-ring cubic when the design estimator is the 1-ring quadric),
+ * so that the design cannot push the curvature into one estimator's
+ * blind spots (measured in docs/weingarten.md). Reads x0, n0 (the
+ * input). */
+WG__PRIV wg_status wg__wd_neighbourhoods(wg_design *d, const wg_mesh *m,
+                                         const int *dist, wg_error *err) {
+  wg__curv_ws w;
+  wg__curv_cfg cfg;
+  wg__buf nb, rv, rp;
+  int v, pass, got = 0;
+  wg_status st;
+  cfg.rings = 3;
+  cfg.degree = 3;
+  cfg.weighting = WG_CURVATURE_WEIGHT_UNIFORM;
+  cfg.general_fit = 0;
+  st = wg__curv_ws_init(&w, m, &cfg, &d->a, err);
+  if (st != WG_OK) return st;
+  wg__buf_init(&nb, sizeof(int));
+  wg__buf_init(&rv, sizeof(int));
+  wg__buf_init(&rp, sizeof(int));
+  d->nb_off = WG__ALLOC(&d->a, int, 2 * (size_t)d->nv + 1);
+  if (!d->nb_off) got = -1;
+  else d->nb_off[0] = 0;
+  for (pass = 0; pass < 2 && got >= 0; pass++) {
+    if (pass == 1) {
+      d->nprim = d->nrel;
+      if (!(d->o.cross_weight > 0)) break;
+    }
+    for (v = 0; v < d->nv && got >= 0; v++) {
+      int quad1, rings, p;
+      if (dist[v] < 1 || dist[v] < d->o.fixed_rings ||
+          m->vertex_halfedge[v] < 0)
+        continue; /* on the boundary, or in the held zone: the caller's */
+      /* pass 0: the design estimator; pass 1: the 2-ring cubic if that
+       * is the 1-ring quadric, else the 1-ring quadric */
+      quad1 = d->o.rings == 1 && d->o.degree == 2;
+      rings = pass == 0 ? d->o.rings : quad1 ? 2 : 1;
+      p = pass == 0 ? (d->o.degree == 3 ? 9 : 5) : quad1 ? 9 : 5;
+      got = wg__wd_entry(d, &w, &nb, &rv, &rp, v, rings, p);
+    }
+  }
+  wg__curv_ws_free(&w, &d->a);
+  d->nb = (int *)nb.data;
+  d->rel_v = (int *)rv.data;
+  d->rel_p = (int *)rp.data;
+  if (got < 0 || !d->nb || !d->rel_v || !d->nprim) {
+    wg__buf_free(&nb, &d->a);
+    wg__buf_free(&rv, &d->a);
+    wg__buf_free(&rp, &d->a);
+    d->nb = d->rel_v = d->rel_p = NULL;
+    if (got < 0)
+      return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                      "design: out of memory for the neighbourhoods");
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1,
+                    "design: no vertex can carry a relation residual (a "
+                    "mesh without interior vertices, or degenerate)");
+  }
+  return WG_OK;
+}
+
+/* Handles: fixed ones move their vertex and hold it; soft ones become
+ * blocks. */
+WG__PRIV wg_status wg__wd_handles(wg_design *d, const wg_handle *h, int nh,
+                                  wg_error *err) {
+  int k;
+  d->soft_v = WG__ALLOC(&d->a, int, (size_t)nh);
+  d->soft_target = WG__ALLOC(&d->a, double, 3 * (size_t)nh);
+  d->soft_weight = WG__ALLOC(&d->a, double, (size_t)nh);
+  if (!d->soft_v || !d->soft_target || !d->soft_weight)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "design: out of memory for the handles");
+  for (k = 0; k < nh; k++) {
+    int v = h[k].vertex;
+    if (v < 0 || v >= d->nv)
+      return wg__fail(err, WG_ERR_INDEX_RANGE, NULL, 0, k,
+                      "design: handle %d: vertex %d outside 0..%d", k, v,
+                      d->nv - 1);
+    if (!wg__isfinite(h[k].target[0]) || !wg__isfinite(h[k].target[1]) ||
+        !wg__isfinite(h[k].target[2]) || !wg__isfinite(h[k].weight) ||
+        h[k].weight < 0)
+      return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, k,
+                      "design: handle %d: target or weight not finite (or "
+                      "a negative weight)", k);
+    if (h[k].fixed) {
+      memcpy(d->x + 3 * v, h[k].target, 3 * sizeof(double));
+      d->fixed[v] = 1;
+      continue;
+    }
+    d->soft_v[d->nsoft] = v;
+    memcpy(d->soft_target + 3 * d->nsoft, h[k].target, 3 * sizeof(double));
+    d->soft_weight[d->nsoft++] = h[k].weight > 0 ? h[k].weight : 1.0;
+  }
+  return WG_OK;
+}
+
+/* Fairness triples and closeness vertices. */
+WG__PRIV wg_status wg__wd_terms(wg_design *d, const wg_mesh *m,
+                                wg_error *err) {
+  int v, tri[6];
+  d->tri = WG__ALLOC(&d->a, int, 6 * (size_t)d->nv);
+  d->close_v = WG__ALLOC(&d->a, int, (size_t)d->nv);
+  if (!d->tri || !d->close_v)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "design: out of memory for the fairness terms");
+  for (v = 0; v < d->nv; v++) {
+    int n = wg__bend_vertex_triples(m, v, tri);
+    memcpy(d->tri + 3 * d->ntri, tri, sizeof(int) * 3 * (size_t)n);
+    d->ntri += n;
+    if (d->o.closeness > 0 && !d->fixed[v]) d->close_v[d->nclose++] = v;
+  }
+  return WG_OK;
+}
+
+/* The LM blocks, in the order relation, fairness, closeness, handles. */
+WG__PRIV wg_status wg__wd_blocks(wg_design *d, wg_error *err) {
+  int i, b = 0, nref = d->nrel + d->ntri + d->nclose + d->nsoft;
+  d->refs = WG__ALLOC(&d->a, wg__wd_ref, (size_t)nref);
+  d->blocks = WG__CALLOC(&d->a, wg_lm_block, (size_t)nref);
+  if (!d->refs || !d->blocks)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "design: out of memory for the residual blocks");
+  for (i = 0; i < nref; i++) d->refs[i].d = d;
+  for (i = 0; i < d->nrel; i++, b++) {
+    d->refs[b].i = i;
+    d->blocks[b].num_residuals = 1;
+    d->blocks[b].num_vars = d->nb_off[i + 1] - d->nb_off[i];
+    d->blocks[b].vars = d->nb + d->nb_off[i];
+    d->blocks[b].eval = wg__wd_eval_rel;
+    d->blocks[b].has_jacobian = !d->o.finite_differences;
+  }
+  for (i = 0; i < d->ntri; i++, b++) {
+    d->refs[b].i = i;
+    d->blocks[b].num_residuals = 3;
+    d->blocks[b].num_vars = 3;
+    d->blocks[b].vars = d->tri + 3 * i;
+    d->blocks[b].eval = wg__wd_eval_fair;
+    d->blocks[b].has_jacobian = 1;
+  }
+  for (i = 0; i < d->nclose; i++, b++) {
+    d->refs[b].i = i;
+    d->blocks[b].num_residuals = d->o.project ? 3 : 1;
+    d->blocks[b].num_vars = 1;
+    d->blocks[b].vars = d->close_v + i;
+    d->blocks[b].eval = d->o.project ? wg__wd_eval_project : wg__wd_eval_plane;
+    d->blocks[b].has_jacobian = !d->o.project;
+  }
+  for (i = 0; i < d->nsoft; i++, b++) {
+    d->refs[b].i = i;
+    d->blocks[b].num_residuals = 3;
+    d->blocks[b].num_vars = 1;
+    d->blocks[b].vars = d->soft_v + i;
+    d->blocks[b].eval = wg__wd_eval_soft;
+    d->blocks[b].has_jacobian = 1;
+  }
+  for (i = 0; i < b; i++) d->blocks[i].user = d->refs + i;
+  d->nblocks = b;
+  d->prob.num_vars = d->nv;
+  d->prob.num_blocks = b;
+  d->prob.blocks = d->blocks;
+  d->prob.fixed = d->fixed;
+  d->prob.var_block_size = 1;
+  return WG_OK;
+}
+
+/* Scales: l the mean edge length, kappa the median |k| of the input by
+ * the design estimator, F_scale = kappa times the median |grad F| there
+ * (so the relation residual is about the distance in the curvature plane
+ * over kappa), kappa^degree where that is 0. */
+WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
+                                 wg_error *err) {
+  wg_mesh_stats s;
+  double *tmp, g, kap;
+  int i, n = 0;
+  wg_mesh_get_stats(m, &s);
+  d->ell = s.edge_mean;
+  d->diag = sqrt((s.bbox_max[0] - s.bbox_min[0]) * (s.bbox_max[0] - s.bbox_min[0]) +
+                 (s.bbox_max[1] - s.bbox_min[1]) * (s.bbox_max[1] - s.bbox_min[1]) +
+                 (s.bbox_max[2] - s.bbox_min[2]) * (s.bbox_max[2] - s.bbox_min[2]));
+  if (!(d->ell > 0.0) || !(d->diag > 0.0))
+    return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
+                    "design: the mesh has no extent (edge lengths 0)");
+  tmp = WG__ALLOC(&d->a, double, (size_t)d->nrel);
+  if (!tmp)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
+  wg__wd_residual(d, d->t, tmp, &kap);
+  if (!(kap > 0.0)) kap = 1.0 / d->diag;
+  for (i = 0; i < d->nprim; i++) {
+    double H, K, FH, FK, r;
+    if (!wg_design_vertex_curvature(d, d->t, d->rel_v[i], &H, &K)) continue;
+    r = sqrt(fmax(H * H - K, 0.0));
+    wg_relation_eval(&d->rel, H, K, &FH, &FK);
+    tmp[n++] = wg__rel_grad_k(FH, FK, H + r, H - r);
+  }
+  g = wg__quantile_sort(tmp, n, 0.5);
+  wg__free(&d->a, tmp);
+  d->kappa = kap;
+  d->fscale = kap * g;
+  if (!(d->fscale > 0.0) || !wg__isfinite(d->fscale))
+    d->fscale = wg__rel_degree(&d->rel) == 2 ? kap * kap : kap;
+  d->rel_scale = d->o.relation_weight / d->fscale;
+  d->close_scale = d->o.closeness / d->ell;
+  d->bclose_scale = d->o.boundary_closeness / d->ell;
+  d->soft_scale = 1.0 / d->ell;
+  d->fair_scale = d->o.fairness / d->ell;
+  d->proj.fn = d->o.project;
+  d->proj.user = d->o.project_user;
+  d->proj.scale = d->close_scale;
+  return WG_OK;
+}
+
+/* Copies of the mesh's arrays and the state arrays. */
+WG__PRIV wg_status wg__wd_alloc(wg_design *d, const wg_mesh *m,
+                                wg_error *err) {
+  size_t n3 = 3 * (size_t)d->nv, nc = (size_t)m->face_offsets[m->num_faces];
+  d->face_offsets = WG__ALLOC(&d->a, int, (size_t)d->nf + 1);
+  d->face_vertices = WG__ALLOC(&d->a, int, nc);
+  d->x = WG__ALLOC(&d->a, double, n3);
+  d->x0 = WG__ALLOC(&d->a, double, n3);
+  d->n0 = WG__ALLOC(&d->a, double, n3);
+  d->xin = WG__ALLOC(&d->a, double, n3);
+  d->nin = WG__ALLOC(&d->a, double, n3);
+  d->t = WG__CALLOC(&d->a, double, (size_t)d->nv);
+  d->fixed = WG__CALLOC(&d->a, unsigned char, (size_t)d->nv);
+  d->has_rel = WG__CALLOC(&d->a, unsigned char, (size_t)d->nv);
+  if (!d->has_rel || !d->face_offsets || !d->face_vertices || !d->x || !d->x0 || !d->n0 ||
+      !d->xin || !d->nin || !d->t || !d->fixed)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "design: out of memory for %d vertices", d->nv);
+  memcpy(d->face_offsets, m->face_offsets, sizeof(int) * ((size_t)d->nf + 1));
+  memcpy(d->face_vertices, m->face_vertices, sizeof(int) * nc);
+  memcpy(d->x, m->positions, sizeof(double) * n3);
+  memcpy(d->xin, m->positions, sizeof(double) * n3);
+  return WG_OK;
+}
+
+/* Held vertices: isolated, degenerate normal, within fixed_rings of the
+ * boundary. */
+WG__PRIV void wg__wd_fix(wg_design *d, const wg_mesh *m, const int *dist) {
+  int v;
+  for (v = 0; v < d->nv; v++)
+    if (m->vertex_halfedge[v] < 0 || dist[v] < d->o.fixed_rings ||
+        wg__dot3(d->nin + 3 * v, d->nin + 3 * v) == 0.0)
+      d->fixed[v] = 1;
+}
+
+WG__PRIV wg_status wg__wd_build(wg_design *d, const wg_mesh *m,
+                                const wg_handle *h, int nh, wg_error *err) {
+  int *dist = WG__ALLOC(&d->a, int, (size_t)d->nv);
+  wg_status st;
+  if (!dist)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
+  st = wg__boundary_distance(m, dist, d->a, err);
+  if (st == WG_OK) {
+    wg__wd_normals(d, d->xin, d->nin);
+    memcpy(d->x0, d->xin, sizeof(double) * 3 * (size_t)d->nv);
+    memcpy(d->n0, d->nin, sizeof(double) * 3 * (size_t)d->nv);
+    wg__wd_fix(d, m, dist);
+    st = wg__wd_neighbourhoods(d, m, dist, err);
+  }
+  if (st == WG_OK) {
+    int i;
+    for (i = 0; i < d->nrel; i++) d->has_rel[d->rel_v[i]] = 1;
+  }
+  wg__free(&d->a, dist);
+  if (st == WG_OK) st = wg__wd_scales(d, m, err);
+  if (st == WG_OK) st = wg__wd_handles(d, h, nh, err);
+  if (st == WG_OK) st = wg__wd_terms(d, m, err);
+  if (st == WG_OK) st = wg__wd_blocks(d, err);
+  if (st == WG_OK) {
+    if (d->o.lm.fd_typical == 0) d->o.lm.fd_typical = d->ell;
+    st = wg_lm_solver_create(&d->prob, &d->o.lm, &d->solver, err);
+  }
+  if (st == WG_OK) wg__wd_rebase(d); /* fixed handles moved */
+  return st;
+}
+
+WGDEF wg_status wg_design_create(const wg_mesh *m, const wg_relation *rel,
+                                 const wg_handle *handles, int num_handles,
+                                 const wg_design_options *o, wg_design **out,
+                                 wg_error *err) {
+  wg_design_options ro;
+  wg_allocator a;
+  wg_design *d;
+  wg_status st;
+  wg__clear_error(err);
+  if (!m || !out || num_handles < 0 || (num_handles > 0 && !handles))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: NULL mesh or output, or bad handle count");
+  *out = NULL;
+  st = wg__design_resolve_options(o, &ro, &a, err);
+  if (st == WG_OK) st = wg_relation_check(rel, err);
+  if (st != WG_OK) return st;
+  d = WG__CALLOC(&a, wg_design, 1);
+  if (!d) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
+  d->a = a;
+  d->o = ro;
+  d->rel = *rel;
+  d->nv = m->num_vertices;
+  d->nf = m->num_faces;
+  st = wg__wd_alloc(d, m, err);
+  if (st == WG_OK) st = wg__wd_build(d, m, handles, num_handles, err);
+  if (st != WG_OK) {
+    wg_design_free(d);
+    return st;
+  }
+  *out = d;
+  return WG_OK;
+}
+
+/* Largest and rms distance from the input, over the diagonal. */
+WG__PRIV void wg__wd_deviation(const wg_design *d, wg_design_report *r) {
+  double mx = 0, s = 0;
+  int v;
+  for (v = 0; v < d->nv; v++) {
+    double e[3], l;
+    wg__sub3(e, d->x + 3 * v, d->xin + 3 * v);
+    l = wg__dot3(e, e);
+    s += l;
+    if (l > mx) mx = l;
+  }
+  r->deviation_max = sqrt(mx) / d->diag;
+  r->deviation_rms = d->nv ? sqrt(s / d->nv) / d->diag : 0.0;
+}
+
+WGDEF wg_status wg_design_solve(wg_design *d, wg_design_report *report,
+                                wg_error *err) {
+  wg_design_report r;
+  wg_lm_report lr;
+  double t0 = wg__seconds(), *tmp;
+  int k;
+  wg_status st = WG_OK;
+  wg__clear_error(err);
+  if (!d)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "design: NULL design");
+  tmp = WG__ALLOC(&d->a, double, (size_t)d->nrel);
+  if (!tmp) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
+  memset(&r, 0, sizeof r);
+  memset(&lr, 0, sizeof lr);
+  r.residual_before = wg__wd_residual(d, d->t, tmp, NULL);
+  for (k = 0; k < d->o.rounds; k++) {
+    d->fair_scale = d->o.fairness * pow(d->o.fairness_decay, -k) / d->ell;
+    wg__wd_rebase(d);
+    st = wg_lm_solver_run(d->solver, d->t, &lr, err);
+    if (st != WG_OK) break;
+    wg__wd_apply(d);
+    if (k == 0) r.initial_cost = lr.initial_cost;
+    r.iterations += lr.iterations;
+    r.rounds++;
+  }
+  wg__wd_rebase(d);
+  if (st == WG_OK) {
+    r.cost = lr.final_cost;
+    r.stop = lr.stop;
+    r.converged = wg_lm_stop_converged(lr.stop);
+    r.lm = lr;
+    r.relation_vertices = d->nprim;
+    for (k = 0; k < d->nv; k++) r.free_vertices += !d->fixed[k];
+    r.kappa = d->kappa;
+    r.length_scale = d->ell;
+    r.residual_after = wg__wd_residual(d, d->t, tmp, NULL);
+    wg__wd_deviation(d, &r);
+    r.seconds = wg__seconds() - t0;
+    if (report) *report = r;
+  }
+  wg__free(&d->a, tmp);
+  return st;
+}
+
+WGDEF const double *wg_design_positions(const wg_design *d) {
+  return d ? d->x : NULL;
+}
+
+WGDEF const wg_lm_problem *wg_design_problem(const wg_design *d) {
+  return d ? &d->prob : NULL;
+}
+
+WGDEF wg_status wg_weingarten_design(const wg_mesh *m, const wg_relation *rel,
+                                     const wg_handle *handles,
+                                     int num_handles,
+                                     const wg_design_options *o, double *out,
+                                     wg_design_report *report, wg_error *err) {
+  wg_design *d = NULL;
+  wg_status st;
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: NULL output positions");
+  st = wg_design_create(m, rel, handles, num_handles, o, &d, err);
+  if (st == WG_OK) st = wg_design_solve(d, report, err);
+  if (st == WG_OK)
+    memcpy(out, d->x, sizeof(double) * 3 * (size_t)d->nv);
+  wg_design_free(d);
+  return st;
+}
 /* WG-SECTION weingarten implementation END */
 
 #ifdef __cplusplus

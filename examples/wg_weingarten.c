@@ -1,0 +1,338 @@
+/* wg weingarten MESH --relation SPEC [--closeness W] [--fairness W]
+ *               [--handles FILE] [--fixed-boundary] [--max-deviation F]
+ *               -o OUT.obj [--json]
+ * wg weingarten MESH --measure [--relation SPEC] [--json]
+ * Weingarten design and measurement (section weingarten,
+ * docs/weingarten.md). Every figure is given by two estimators of
+ * different support: the 2-ring cubic (the library's default) and the
+ * 1-ring quadric, so that a result that only fools one of them shows. */
+
+static void wgc_weingarten_help(FILE *f) {
+  fprintf(f,
+          "usage: wg weingarten MESH --relation SPEC [--closeness W] "
+          "[--fairness W]\n"
+          "                     [--handles FILE] [--fixed-boundary] "
+          "[--max-deviation F] -o OUT.obj [--json]\n"
+          "       wg weingarten MESH --measure [--relation SPEC] [--json]\n"
+          "  MESH              OBJ or OFF mesh (quads or any polygons)\n"
+          "  --relation SPEC   minimal | cmc[:H] | gauss[:K] | hk:a,b,c (a H + "
+          "b K = c) |\n"
+          "                    linear[:a,b,c] (a k1 + b k2 = c) | ratio[:c] "
+          "(k1 = c k2) |\n"
+          "                    tube[:c] (one principal curvature c); a value "
+          "left out is the\n"
+          "                    input's best fit (snet and emergent are not in "
+          "this version)\n"
+          "  --closeness W     weight of the closeness to the input's tangent "
+          "planes (default 0.01;\n"
+          "                    0 turns it off)\n"
+          "  --fairness W      weight of the fairness terms, divided by 4 "
+          "after each of 4 rounds\n"
+          "                    (default 0.1; > 0, never off)\n"
+          "  --handles FILE    soft handles, one 'i x y z' per line\n"
+          "  --fixed-boundary  hold the boundary vertices\n"
+          "  --max-deviation F exit 1 with a warning when a vertex moved more "
+          "than F times the\n"
+          "                    bounding-box diagonal (default: no limit)\n"
+          "  --measure         only measure: the best-fitting curve of the "
+          "curvature pairs, its\n"
+          "                    width W (rms, 90th percentile), spread S, rho "
+          "= W / S, the best line\n"
+          "  -o OUT.obj        the designed mesh\n"
+          "  --json            one JSON object on stdout\n"
+          "Figures over the vertices two rings or more inside. Exit status 1 "
+          "with a warning when\n"
+          "the solve did not converge or --max-deviation was exceeded (the "
+          "mesh is still\n"
+          "written); 2 with one line on stderr for a bad argument or file.\n");
+}
+
+typedef struct wgc_wg_args {
+  const char *mesh, *relation, *handles, *out;
+  double closeness, fairness, max_dev;
+  int fixed_boundary, measure, json, have_closeness;
+} wgc_wg_args;
+
+static int wgc_wg_parse(int argc, char **argv, wgc_wg_args *a) {
+  int i;
+  memset(a, 0, sizeof *a);
+  a->fairness = 0.1;
+  a->max_dev = -1;
+  for (i = 1; i < argc; i++) {
+    const char *s = argv[i];
+    if (wgc_is_help(s)) {
+      wgc_weingarten_help(stdout);
+      return 0;
+    } else if (!strcmp(s, "--json")) {
+      a->json = 1;
+    } else if (!strcmp(s, "--measure")) {
+      a->measure = 1;
+    } else if (!strcmp(s, "--fixed-boundary")) {
+      a->fixed_boundary = 1;
+    } else if (!strcmp(s, "--relation") || !strcmp(s, "--handles") ||
+               !strcmp(s, "-o")) {
+      if (i + 1 >= argc) return wgc_usage("weingarten", "%s needs a value", s);
+      if (!strcmp(s, "--relation")) a->relation = argv[++i];
+      else if (!strcmp(s, "--handles")) a->handles = argv[++i];
+      else a->out = argv[++i];
+    } else if (!strcmp(s, "--closeness") || !strcmp(s, "--fairness") ||
+               !strcmp(s, "--max-deviation")) {
+      double v;
+      if (i + 1 >= argc) return wgc_usage("weingarten", "%s needs a value", s);
+      if (!wgc_parse_double(argv[++i], &v) || v < 0 ||
+          (strcmp(s, "--closeness") && !(v > 0)))
+        return wgc_usage("weingarten", "%s needs a number %s 0, not '%s'", s,
+                         strcmp(s, "--closeness") ? ">" : ">=", argv[i]);
+      if (!strcmp(s, "--closeness")) {
+        a->closeness = v;
+        a->have_closeness = 1;
+      } else if (!strcmp(s, "--fairness")) a->fairness = v;
+      else a->max_dev = v;
+    } else if (s[0] == '-' && s[1] != '\0') {
+      return wgc_usage("weingarten", "unknown option '%s'", s);
+    } else if (a->mesh) {
+      return wgc_usage("weingarten", "one MESH only ('%s' and '%s' given)",
+                       a->mesh, s);
+    } else {
+      a->mesh = s;
+    }
+  }
+  if (!a->mesh) return wgc_usage("weingarten", "no MESH given");
+  if (!a->measure && !a->relation)
+    return wgc_usage("weingarten", "no --relation SPEC given (or --measure)");
+  if (!a->measure && !a->out)
+    return wgc_usage("weingarten", "no -o OUT.obj given");
+  return -1; /* go on */
+}
+
+/* The two estimators: [0] the 2-ring cubic, [1] the 1-ring quadric. */
+static wg_status wgc_wg_measure2(const wg_mesh *m, const wg_relation *rel,
+                                 wg_weingarten_measure *me, wg_error *e) {
+  wg_curvature_options co;
+  wg_status st;
+  memset(&co, 0, sizeof co);
+  st = wg_weingarten_measure_mesh(m, &co, 2, rel, &me[0], e);
+  if (st != WG_OK) return st;
+  co.rings = 1;
+  co.degree = 2;
+  return wg_weingarten_measure_mesh(m, &co, 2, rel, &me[1], e);
+}
+
+/* The relation from the spec, missing values filled from the mesh. */
+static wg_status wgc_wg_relation(const wg_mesh *m, const char *spec,
+                                 wg_relation *rel, wg_error *e) {
+  wg_curvature *c = NULL;
+  int missing = 0, *dist = NULL, v, n = 0;
+  double *k1 = NULL, *k2 = NULL;
+  wg_status st = wg_relation_parse(spec, rel, &missing, e);
+  if (st != WG_OK || !missing) return st;
+  st = wg_curvature_vertices(m, NULL, &c, e);
+  dist = (int *)malloc(sizeof(int) * (size_t)m->num_vertices);
+  k1 = (double *)malloc(sizeof(double) * (size_t)m->num_vertices);
+  k2 = (double *)malloc(sizeof(double) * (size_t)m->num_vertices);
+  if (st == WG_OK && (!dist || !k1 || !k2)) st = WG_ERR_NOMEM;
+  if (st == WG_OK) st = wg_mesh_boundary_distance(m, dist, e);
+  if (st == WG_OK) {
+    for (v = 0; v < m->num_vertices; v++)
+      if (dist[v] >= 2) {
+        k1[n] = c->k1[v];
+        k2[n++] = c->k2[v];
+      }
+    st = wg_relation_fill(rel, missing, k1, k2, n, e);
+  }
+  free(dist);
+  free(k1);
+  free(k2);
+  wg_curvature_free(c);
+  return st;
+}
+
+static void wgc_wg_json_measure(const wg_weingarten_measure *me) {
+  int i;
+  printf("\"rho\": ");
+  wgc_json_num(stdout, me->rho);
+  printf(", \"width\": ");
+  wgc_json_num(stdout, me->width);
+  printf(", \"width_p90\": ");
+  wgc_json_num(stdout, me->width_p90);
+  printf(", \"spread\": ");
+  wgc_json_num(stdout, me->spread);
+  printf(", \"linear\": [");
+  for (i = 0; i < 3; i++) {
+    if (i) printf(", ");
+    wgc_json_num(stdout, me->linear[i]);
+  }
+  printf("], \"curve\": [");
+  for (i = 0; i < WG_MEASURE_CURVE_POINTS; i++) {
+    printf(i ? ", [" : "[");
+    wgc_json_num(stdout, me->curve[2 * i]);
+    printf(", ");
+    wgc_json_num(stdout, me->curve[2 * i + 1]);
+    printf("]");
+  }
+  printf("], \"vertices_used\": %d, \"residual\": ", me->vertices_used);
+  wgc_json_num(stdout, me->residual);
+}
+
+static void wgc_wg_print_measure(const char *label,
+                                 const wg_weingarten_measure *me, int rel) {
+  printf("%-22s rho %.4g  width %.4g (p90 %.4g)  spread %.4g  line "
+         "%.4g k1 + %.4g k2 = %.4g", label, me->rho, me->width,
+         me->width_p90, me->spread, me->linear[0], me->linear[1],
+         me->linear[2]);
+  if (rel) printf("  |F| %.4g", me->residual);
+  printf("\n");
+}
+
+static int wgc_wg_measure_only(const wg_mesh *m, const wgc_wg_args *a) {
+  wg_relation rel;
+  wg_weingarten_measure me[2];
+  wg_error e;
+  wg_status st = WG_OK;
+  if (a->relation) st = wgc_wg_relation(m, a->relation, &rel, &e);
+  if (st == WG_OK) st = wgc_wg_measure2(m, a->relation ? &rel : NULL, me, &e);
+  if (st != WG_OK) return wgc_fail("weingarten", st, &e);
+  if (a->json) {
+    printf("{");
+    wgc_wg_json_measure(&me[0]);
+    printf(", \"check\": {");
+    wgc_wg_json_measure(&me[1]);
+    printf("}}\n");
+    return 0;
+  }
+  printf("vertices used          %d (two rings or more inside)\n",
+         me[0].vertices_used);
+  wgc_wg_print_measure("2-ring cubic", &me[0], a->relation != NULL);
+  wgc_wg_print_measure("1-ring quadric (check)", &me[1], a->relation != NULL);
+  return 0;
+}
+
+static void wgc_wg_print_design(const wgc_wg_args *a, const wg_relation *rel,
+                                const wg_design_report *r,
+                                const wg_weingarten_measure *b,
+                                const wg_weingarten_measure *f) {
+  char spec[200];
+  wg_relation_format(rel, spec, sizeof spec);
+  if (a->json) {
+    printf("{\"iterations\": %d, \"seconds\": ", r->iterations);
+    wgc_json_num(stdout, r->seconds);
+    printf(", \"converged\": %s, \"stop_reason\": \"%s\", \"relation\": "
+           "\"%s\", \"coefficients\": [",
+           r->converged ? "true" : "false", wg_lm_stop_string(r->stop), spec);
+    wgc_json_num(stdout, rel->a);
+    printf(", ");
+    wgc_json_num(stdout, rel->b);
+    printf(", ");
+    wgc_json_num(stdout, rel->c);
+    printf("], \"residual_before\": ");
+    wgc_json_num(stdout, b[0].residual);
+    printf(", \"residual_after\": ");
+    wgc_json_num(stdout, f[0].residual);
+    printf(", \"rho_before\": ");
+    wgc_json_num(stdout, b[0].rho);
+    printf(", \"rho_after\": ");
+    wgc_json_num(stdout, f[0].rho);
+    printf(", \"spread_before\": ");
+    wgc_json_num(stdout, b[0].spread);
+    printf(", \"spread_after\": ");
+    wgc_json_num(stdout, f[0].spread);
+    printf(", \"deviation_max\": ");
+    wgc_json_num(stdout, r->deviation_max);
+    printf(", \"deviation_rms\": ");
+    wgc_json_num(stdout, r->deviation_rms);
+    printf(", \"curve\": null, \"check\": {\"residual_before\": ");
+    wgc_json_num(stdout, b[1].residual);
+    printf(", \"residual_after\": ");
+    wgc_json_num(stdout, f[1].residual);
+    printf(", \"rho_before\": ");
+    wgc_json_num(stdout, b[1].rho);
+    printf(", \"rho_after\": ");
+    wgc_json_num(stdout, f[1].rho);
+    printf("}, \"relation_vertices\": %d, \"rounds\": %d}\n",
+           r->relation_vertices, r->rounds);
+    return;
+  }
+  printf("relation        %s\n", spec);
+  printf("|F| before      %.4g (1-ring quadric %.4g)   median distance "
+         "over median |k|\n", b[0].residual, b[1].residual);
+  printf("|F| after       %.4g (1-ring quadric %.4g)\n", f[0].residual,
+         f[1].residual);
+  printf("rho             %.4g -> %.4g\n", b[0].rho, f[0].rho);
+  printf("deviation       max %.4g, rms %.4g of the diagonal\n",
+         r->deviation_max, r->deviation_rms);
+  printf("iterations      %d (%d rounds), %.2f s\n", r->iterations, r->rounds,
+         r->seconds);
+  printf("converged       %s (%s)\n", r->converged ? "yes" : "NO",
+         wg_lm_stop_string(r->stop));
+  printf("wrote %s\n", a->out);
+}
+
+static wg_status wgc_wg_design(wg_mesh *m, const wgc_wg_args *a,
+                               wg_relation *rel, wg_design_report *r,
+                               wg_weingarten_measure *b,
+                               wg_weingarten_measure *f, wg_error *e) {
+  wg_handle_set *hs = NULL;
+  wg_design_options o;
+  wg_design *d = NULL;
+  wg_status st = wgc_wg_relation(m, a->relation, rel, e);
+  if (st == WG_OK) st = wgc_wg_measure2(m, rel, b, e);
+  if (st == WG_OK && a->handles)
+    st = wg_handles_read_file(a->handles, m->num_vertices, NULL, &hs, e);
+  memset(&o, 0, sizeof o);
+  o.fairness = a->fairness;
+  o.closeness = a->have_closeness ? (a->closeness > 0 ? a->closeness : -1) : 0;
+  o.fixed_rings = a->fixed_boundary ? 1 : 0;
+  if (st == WG_OK)
+    st = wg_design_create(m, rel, hs ? hs->handles : NULL, hs ? hs->count : 0,
+                          &o, &d, e);
+  if (st == WG_OK) st = wg_design_solve(d, r, e);
+  if (st == WG_OK) {
+    memcpy(m->positions, wg_design_positions(d),
+           sizeof(double) * 3 * (size_t)m->num_vertices);
+    st = wg_mesh_write_obj_file(m, a->out, e);
+  }
+  if (st == WG_OK) st = wgc_wg_measure2(m, rel, f, e);
+  wg_design_free(d);
+  wg_handle_set_free(hs);
+  return st;
+}
+
+static int wg_cmd_weingarten(int argc, char **argv) {
+  wgc_wg_args a;
+  wg_mesh *m = NULL;
+  wg_relation rel;
+  wg_design_report r;
+  wg_weingarten_measure b[2], f[2];
+  wg_error e;
+  wg_status st;
+  int rc = wgc_wg_parse(argc, argv, &a);
+  if (rc >= 0) return rc;
+  st = wg_mesh_read_file(a.mesh, NULL, &m, &e);
+  if (st != WG_OK) return wgc_fail("weingarten", st, &e);
+  if (a.measure) {
+    rc = wgc_wg_measure_only(m, &a);
+    wg_mesh_free(m);
+    return rc;
+  }
+  st = wgc_wg_design(m, &a, &rel, &r, b, f, &e);
+  rc = 0;
+  if (st != WG_OK) {
+    rc = wgc_fail("weingarten", st, &e);
+  } else {
+    wgc_wg_print_design(&a, &rel, &r, b, f);
+    if (!r.converged) {
+      fprintf(stderr, "wg weingarten: warning: the solve did not converge "
+              "(stopped on %s after %d iterations); %s written anyway\n",
+              wg_lm_stop_string(r.stop), r.iterations, a.out);
+      rc = 1;
+    }
+    if (a.max_dev >= 0 && r.deviation_max > a.max_dev) {
+      fprintf(stderr, "wg weingarten: warning: a vertex moved %.4g of the "
+              "diagonal, more than --max-deviation %g; %s written anyway\n",
+              r.deviation_max, a.max_dev, a.out);
+      rc = 1;
+    }
+  }
+  wg_mesh_free(m);
+  return rc;
+}

@@ -1,0 +1,110 @@
+/* bench_weingarten: layout-free Weingarten design (issue "Weingarten
+ * surface design", targets).
+ *
+ * Recovery: a patch of an exact Weingarten surface of revolution (profile
+ * ODE, tests/wgt_revolution.h; s in [-0.6, 0.6], angle [0, 1.2], r0 = 1,
+ * vertical tangent at s = 0), perturbed along the normal by a bump of
+ * 0.5 % of the bounding-box diagonal and 0.2 % of an edge of noise, two
+ * boundary rings held; the default design options. Printed per relation
+ * and n: |F| (median distance over median |k|) of the exact sampling,
+ * the perturbed and the designed mesh by both estimators (2-ring cubic /
+ * 1-ring quadric), the distance to the exact surface over the diagonal,
+ * iterations and seconds. Bars: |F| falls >= 10x and ends <= 1.5x the
+ * exact sampling's by both, distance <= 1e-3 (K = -1: falls >= 10x
+ * within 1e-2).
+ *
+ * Speed: the CMC case at 65 x 65 and 129 x 129 (bars < 5 s and < 60 s).
+ *
+ * usage: bench_weingarten [N ...]   (default 41 65 129) */
+#define WEINGARTEN_IMPLEMENTATION
+#include "../../weingarten.h"
+#include "../wgt_revolution.h"
+
+#include <stdio.h>
+
+static double resid(const wg_mesh *m, const wg_relation *rel, int rings,
+                    int degree) {
+  wg_curvature_options co;
+  wg_weingarten_measure me;
+  memset(&co, 0, sizeof co);
+  co.rings = rings;
+  co.degree = degree;
+  if (wg_weingarten_measure_mesh(m, &co, 2, rel, &me, NULL) != WG_OK) return -1;
+  return me.residual;
+}
+
+static void run(const char *name, wg_relation rel, int n) {
+  wgt_rev g;
+  wg_mesh *m;
+  wg_design_options o;
+  wg_design_report r;
+  double e3, e2, p3, p2, a3, a2, dist, *out;
+  memset(&g, 0, sizeof g);
+  g.rel = rel;
+  g.r0 = 1;
+  g.psi0 = 1.5707963267948966;
+  g.s0 = -0.6;
+  g.s1 = 0.6;
+  g.u1 = 1.2;
+  g.nu = g.ns = n;
+  if (!wgt_rev_profile(&g)) {
+    printf("%-10s %4d  profile failed\n", name, n);
+    return;
+  }
+  m = wgt_rev_mesh(&g);
+  e3 = resid(m, &rel, 2, 3);
+  e2 = resid(m, &rel, 1, 2);
+  wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 7);
+  p3 = resid(m, &rel, 2, 3);
+  p2 = resid(m, &rel, 1, 2);
+  memset(&o, 0, sizeof o);
+  o.fixed_rings = 2;
+  out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  if (wg_weingarten_design(m, &rel, NULL, 0, &o, out, &r, NULL) != WG_OK) {
+    printf("%-10s %4d  design failed\n", name, n);
+  } else {
+    memcpy(m->positions, out, sizeof(double) * 3 * (size_t)m->num_vertices);
+    a3 = resid(m, &rel, 2, 3);
+    a2 = resid(m, &rel, 1, 2);
+    dist = wgt_rev_deviation(&g, m);
+    printf("%-10s %4d  exact %.2e / %.2e  perturbed %.2e / %.2e  designed "
+           "%.2e / %.2e  fell %6.1fx / %6.1fx  vs exact %.2f / %.2f  dist "
+           "%.2e  %3d it %6.2f s %s\n",
+           name, n, e3, e2, p3, p2, a3, a2, p3 / a3, p2 / a2, a3 / e3, a2 / e2,
+           dist, r.iterations, r.seconds, wg_lm_stop_string(r.stop));
+  }
+  fflush(stdout);
+  free(out);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+static wg_relation rel_of(wg_relation_kind k, double a, double b, double c) {
+  wg_relation r;
+  memset(&r, 0, sizeof r);
+  r.kind = k;
+  r.a = a;
+  r.b = b;
+  r.c = c;
+  return r;
+}
+
+int main(int argc, char **argv) {
+  int ns[8] = {41, 65, 129}, nn = 3, i;
+  if (argc > 1) {
+    nn = 0;
+    for (i = 1; i < argc && nn < 8; i++) ns[nn++] = atoi(argv[i]);
+  }
+  printf("columns: relation, n, |F| 2-ring cubic / 1-ring quadric\n");
+  for (i = 0; i < nn; i++) {
+    run("cmc:0.3", rel_of(WG_RELATION_CMC, 0, 0, 0.3), ns[i]);
+    if (ns[i] > 65) continue; /* the speed row only */
+    run("minimal", rel_of(WG_RELATION_MINIMAL, 0, 0, 0), ns[i]);
+    run("ratio:2", rel_of(WG_RELATION_RATIO, 0, 0, 2), ns[i]);
+    run("ratio:-0.5", rel_of(WG_RELATION_RATIO, 0, 0, -0.5), ns[i]);
+    run("lin:2,1,1", rel_of(WG_RELATION_LINEAR, 2, 1, 1), ns[i]);
+    run("lin:1,.5,1", rel_of(WG_RELATION_LINEAR, 1, 0.5, 1), ns[i]);
+    run("gauss:-1", rel_of(WG_RELATION_GAUSS, 0, 0, -1), ns[i]);
+  }
+  return 0;
+}

@@ -1,0 +1,810 @@
+/* The weingarten section: relations (values, gradients, parsing, filling),
+ * the measurement, and layout-free design, tested against exact
+ * Weingarten surfaces of revolution integrated from their profile ODE
+ * (tests/wgt_revolution.h), the library's two curvature estimators
+ * (1-ring quadric and 2-ring cubic) both reporting every figure. */
+#include "wgtest.h"
+#include "wgt_revolution.h"
+#include <limits.h>
+
+#define PI 3.14159265358979323846
+
+static wg_relation rel_make(wg_relation_kind k, double a, double b, double c) {
+  wg_relation r;
+  memset(&r, 0, sizeof r);
+  r.kind = k;
+  r.a = a;
+  r.b = b;
+  r.c = c;
+  return r;
+}
+
+/* F written directly in labelled curvatures, independently of the
+ * library's H, K forms. */
+static double rel_direct(const wg_relation *r, double k1, double k2) {
+  double H = 0.5 * (k1 + k2), K = k1 * k2;
+  switch (r->kind) {
+  case WG_RELATION_MINIMAL: return H;
+  case WG_RELATION_CMC: return H - r->c;
+  case WG_RELATION_GAUSS: return K - r->c;
+  case WG_RELATION_HK: return r->a * H + r->b * K - r->c;
+  case WG_RELATION_LINEAR:
+    return (r->a * k1 + r->b * k2 - r->c) * (r->b * k1 + r->a * k2 - r->c);
+  case WG_RELATION_RATIO: return (k1 - r->c * k2) * (k2 - r->c * k1);
+  case WG_RELATION_TUBE: return (k1 - r->c) * (k2 - r->c);
+  default: return 0;
+  }
+}
+
+static double cb_F(double H, double K, double *dH, double *dK, void *u) {
+  double s = *(double *)u; /* F = H^3 - s K (a made-up relation) */
+  if (dH) *dH = 3 * H * H;
+  if (dK) *dK = -s;
+  return H * H * H - s * K;
+}
+
+static void test_relation_values(void) {
+  wg_relation rs[8];
+  double s = 0.7, worst = 0, worstg = 0;
+  int i, k;
+  wg_rng r;
+  rs[0] = rel_make(WG_RELATION_MINIMAL, 0, 0, 0);
+  rs[1] = rel_make(WG_RELATION_CMC, 0, 0, 0.4);
+  rs[2] = rel_make(WG_RELATION_GAUSS, 0, 0, -1.5);
+  rs[3] = rel_make(WG_RELATION_HK, 0.3, -2, 0.1);
+  rs[4] = rel_make(WG_RELATION_LINEAR, 1, 2.5, -0.3);
+  rs[5] = rel_make(WG_RELATION_RATIO, 0, 0, -0.6);
+  rs[6] = rel_make(WG_RELATION_TUBE, 0, 0, 0.8);
+  rs[7] = rel_make(WG_RELATION_CALLBACK, 0, 0, 0);
+  rs[7].fn = cb_F;
+  rs[7].user = &s;
+  rs[7].has_gradient = 1;
+  wg_rng_seed(&r, 11);
+  for (k = 0; k < 8; k++) {
+    CHECK_STATUS(wg_relation_check(&rs[k], NULL), WG_OK);
+    for (i = 0; i < 50; i++) {
+      double k1 = 3 * wg_rng_normal(&r), k2 = 3 * wg_rng_normal(&r), t;
+      double H = 0.5 * (k1 + k2), K = k1 * k2, dH, dK, f, h = 1e-6, fd;
+      if (k1 < k2) { t = k1; k1 = k2; k2 = t; }
+      H = 0.5 * (k1 + k2);
+      K = k1 * k2;
+      f = wg_relation_eval(&rs[k], H, K, &dH, &dK);
+      if (k < 7) {
+        double e = fabs(f - rel_direct(&rs[k], k1, k2)) / (1 + fabs(f));
+        if (e > worst) worst = e;
+      }
+      fd = (wg_relation_eval(&rs[k], H + h, K, NULL, NULL) -
+            wg_relation_eval(&rs[k], H - h, K, NULL, NULL)) / (2 * h);
+      if (fabs(fd - dH) / (1 + fabs(dH)) > worstg) worstg = fabs(fd - dH) / (1 + fabs(dH));
+      fd = (wg_relation_eval(&rs[k], H, K + h, NULL, NULL) -
+            wg_relation_eval(&rs[k], H, K - h, NULL, NULL)) / (2 * h);
+      if (fabs(fd - dK) / (1 + fabs(dK)) > worstg) worstg = fabs(fd - dK) / (1 + fabs(dK));
+    }
+  }
+  CHECKF(worst < 1e-12, "F(H, K) against F(k1, k2): %.3g", worst);
+  CHECKF(worstg < 1e-7, "gradients against differences: %.3g", worstg);
+  /* a callback without gradient is differenced by the library */
+  rs[7].has_gradient = 0;
+  {
+    double dH, dK;
+    wg_relation_eval(&rs[7], 0.8, -0.3, &dH, &dK);
+    CHECK_NEAR(dH, 3 * 0.64, 1e-7);
+    CHECK_NEAR(dK, -0.7, 1e-7);
+  }
+  /* the linear form with a = b is (a + b) H = c, a simple root */
+  {
+    wg_relation l = rel_make(WG_RELATION_LINEAR, 1, 1, 1), c = rel_make(WG_RELATION_CMC, 0, 0, 0.5);
+    double dH, dK;
+    CHECK_NEAR(wg_relation_eval(&l, 0.7, 0.2, &dH, &dK), 2 * (0.7 - 0.5), 1e-15);
+    CHECK_NEAR(dH, 2, 0);
+    CHECK_NEAR(wg_relation_distance(&l, 1.0, 0.6), wg_relation_distance(&c, 1.0, 0.6), 1e-15);
+  }
+}
+
+static void test_relation_distance(void) {
+  /* cmc: the zero set k1 + k2 = 2c is a line; its distance exactly */
+  wg_relation c = rel_make(WG_RELATION_CMC, 0, 0, 0.5);
+  wg_relation l = rel_make(WG_RELATION_LINEAR, 1, 3, 2);
+  double t;
+  CHECK_NEAR(wg_relation_distance(&c, 1.2, 0.3), fabs(1.5 - 1.0) / sqrt(2.0), 1e-15);
+  /* linear: near the line 1 k1 + 3 k2 = 2 (away from its mirror image),
+   * the distance to first order */
+  for (t = -0.5; t <= 2.5; t += 0.5) {
+    double k1 = t, k2 = (2 - t) / 3, e = 1e-4, n = sqrt(10.0);
+    double d = wg_relation_distance(&l, k1 + e / n, k2 + 3 * e / n);
+    CHECKF(fabs(d - e) < 2e-3 * e || fabs(k1 - k2) < 0.2,
+           "distance %.9g from the line at t = %g, expected %g", d, t, e);
+    CHECK(wg_relation_distance(&l, k1, k2) < 1e-14);
+    /* and the mirror branch 3 k1 + k2 = 2 is a zero too */
+    CHECK(wg_relation_distance(&l, k2, k1) < 1e-14);
+  }
+}
+
+static void test_relation_parse(void) {
+  struct { const char *spec; wg_relation_kind kind; double a, b, c; int missing; } ok[] = {
+      {"minimal", WG_RELATION_MINIMAL, 0, 0, 0, 0},
+      {"cmc:0.5", WG_RELATION_CMC, 0, 0, 0.5, 0},
+      {"cmc", WG_RELATION_CMC, 0, 0, 0, WG_RELATION_MISSING_C},
+      {"gauss:-1", WG_RELATION_GAUSS, 0, 0, -1, 0},
+      {"hk:1,2,3", WG_RELATION_HK, 1, 2, 3, 0},
+      {"linear:1,-0.5,2e-1", WG_RELATION_LINEAR, 1, -0.5, 0.2, 0},
+      {"linear", WG_RELATION_LINEAR, 0, 0, 0, 7},
+      {"ratio:-2", WG_RELATION_RATIO, 0, 0, -2, 0},
+      {"ratio", WG_RELATION_RATIO, 0, 0, 0, WG_RELATION_MISSING_C},
+      {"tube:0.25", WG_RELATION_TUBE, 0, 0, 0.25, 0}};
+  struct { const char *spec; wg_status st; } bad[] = {
+      {"cmc:abc", WG_ERR_PARSE}, {"cmc:1,2", WG_ERR_PARSE},
+      {"hk", WG_ERR_PARSE},      {"hk:1,2", WG_ERR_PARSE},
+      {"linear:1,2,", WG_ERR_PARSE}, {"sphere", WG_ERR_PARSE},
+      {"", WG_ERR_PARSE},        {"ratio:1", WG_ERR_INVALID_ARG},
+      {"linear:0,0,1", WG_ERR_INVALID_ARG}, {"cmc:1e999", WG_ERR_NONFINITE},
+      {"snet", WG_ERR_UNSUPPORTED}, {"emergent", WG_ERR_UNSUPPORTED},
+      {"gauss:nan", WG_ERR_PARSE}, {"linear:1,2,3,4", WG_ERR_PARSE}};
+  int i;
+  for (i = 0; i < (int)(sizeof ok / sizeof ok[0]); i++) {
+    wg_relation r, r2;
+    int miss = -1;
+    char buf[200];
+    wg_status st = wg_relation_parse(ok[i].spec, &r, &miss, NULL);
+    CHECKF(st == WG_OK && r.kind == ok[i].kind && r.a == ok[i].a &&
+               r.b == ok[i].b && r.c == ok[i].c && miss == ok[i].missing,
+           "parse '%s': status %d kind %d (%g %g %g) missing %d", ok[i].spec,
+           (int)st, (int)r.kind, r.a, r.b, r.c, miss);
+    if (miss) continue;
+    wg_relation_format(&r, buf, sizeof buf);
+    CHECKF(wg_relation_parse(buf, &r2, NULL, NULL) == WG_OK && r2.kind == r.kind &&
+               r2.a == r.a && r2.b == r.b && r2.c == r.c,
+           "format '%s' does not parse back", buf);
+  }
+  for (i = 0; i < (int)(sizeof bad / sizeof bad[0]); i++) {
+    wg_relation r;
+    int miss;
+    wg_error e;
+    wg_status st = wg_relation_parse(bad[i].spec, &r, &miss, &e);
+    CHECKF(st == bad[i].st && e.what[0], "parse '%s': status %d (%s), expected %d",
+           bad[i].spec, (int)st, e.what, (int)bad[i].st);
+  }
+  {
+    wg_relation r;
+    CHECK_STATUS(wg_relation_parse("cmc", &r, NULL, NULL), WG_ERR_PARSE);
+    CHECK_STATUS(wg_relation_parse(NULL, &r, NULL, NULL), WG_ERR_INVALID_ARG);
+    r = rel_make((wg_relation_kind)99, 0, 0, 0);
+    CHECK_STATUS(wg_relation_check(&r, NULL), WG_ERR_INVALID_ARG);
+    r = rel_make(WG_RELATION_CALLBACK, 0, 0, 0);
+    CHECK_STATUS(wg_relation_check(&r, NULL), WG_ERR_INVALID_ARG);
+    r = rel_make(WG_RELATION_CMC, 0, 0, strtod("nan", NULL));
+    CHECK_STATUS(wg_relation_check(&r, NULL), WG_ERR_NONFINITE);
+    CHECK(wg_relation_format(&r, NULL, 0) > 0);
+  }
+}
+
+static void test_relation_fill(void) {
+  double k1[40], k2[40];
+  wg_relation r;
+  int i, miss;
+  wg_rng g;
+  wg_rng_seed(&g, 5);
+  /* on the line 2 k1 - k2 = 1 */
+  for (i = 0; i < 40; i++) {
+    k2[i] = -1 + 0.1 * i;
+    k1[i] = (1 + k2[i]) / 2;
+  }
+  CHECK_STATUS(wg_relation_parse("linear", &r, &miss, NULL), WG_OK);
+  CHECK_STATUS(wg_relation_fill(&r, miss, k1, k2, 40, NULL), WG_OK);
+  CHECK_NEAR(r.a, 2 / sqrt(5.0), 1e-12);
+  CHECK_NEAR(r.b, -1 / sqrt(5.0), 1e-12);
+  CHECK_NEAR(r.c, 1 / sqrt(5.0), 1e-12);
+  /* cmc: the mean H; gauss: the mean K */
+  for (i = 0; i < 40; i++) {
+    k1[i] = 1 + wg_rng_normal(&g);
+    k2[i] = 0.3 * wg_rng_normal(&g);
+  }
+  {
+    double sH = 0, sK = 0, s1 = 0, s2 = 0, v1 = 0, v2 = 0;
+    for (i = 0; i < 40; i++) {
+      sH += 0.5 * (k1[i] + k2[i]);
+      sK += k1[i] * k2[i];
+      s1 += k1[i];
+      s2 += k2[i];
+    }
+    for (i = 0; i < 40; i++) {
+      v1 += (k1[i] - s1 / 40) * (k1[i] - s1 / 40);
+      v2 += (k2[i] - s2 / 40) * (k2[i] - s2 / 40);
+    }
+    r = rel_make(WG_RELATION_CMC, 0, 0, 0);
+    CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
+    CHECK_NEAR(r.c, sH / 40, 1e-14);
+    r = rel_make(WG_RELATION_GAUSS, 0, 0, 0);
+    CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
+    CHECK_NEAR(r.c, sK / 40, 1e-14);
+    r = rel_make(WG_RELATION_TUBE, 0, 0, 0);
+    CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
+    CHECK_NEAR(r.c, v2 < v1 ? s2 / 40 : s1 / 40, 1e-14);
+  }
+  /* ratio: pairs on k1 = -3 k2 */
+  for (i = 0; i < 40; i++) {
+    k2[i] = -0.05 * (i + 1);
+    k1[i] = -3 * k2[i];
+  }
+  r = rel_make(WG_RELATION_RATIO, 0, 0, 0);
+  CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
+  CHECK_NEAR(r.c, -3, 1e-12);
+  r = rel_make(WG_RELATION_HK, 0, 0, 0);
+  CHECK_STATUS(wg_relation_fill(&r, 7, k1, k2, 40, NULL), WG_ERR_INVALID_ARG);
+  r = rel_make(WG_RELATION_CMC, 0, 0, 0);
+  CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 1, NULL), WG_ERR_INVALID_ARG);
+}
+
+static void test_measure_pairs(void) {
+  double k1[200], k2[200], s = 0, s2 = 0;
+  wg_weingarten_measure m;
+  wg_relation c = rel_make(WG_RELATION_CMC, 0, 0, 0.5);
+  int i, n = 200;
+  wg_rng g;
+  /* evenly spaced on the line k1 + k2 = 1 (H = 0.5): width 0, spread the
+   * standard deviation of the positions along it */
+  for (i = 0; i < n; i++) {
+    double t = 0.01 * i;
+    k1[i] = 0.5 + t;
+    k2[i] = 0.5 - t;
+    s += t * sqrt(2.0);
+    s2 += 2 * t * t;
+  }
+  CHECK_STATUS(wg_weingarten_measure_pairs(k1, k2, n, &c, &m, NULL), WG_OK);
+  CHECK(m.width < 1e-12 && m.width_p90 < 1e-12 && m.rho < 1e-12);
+  CHECK_NEAR(m.spread, sqrt(s2 / n - (s / n) * (s / n)), 1e-12);
+  CHECK_NEAR(m.linear[0], sqrt(0.5), 1e-12);
+  CHECK_NEAR(m.linear[1], sqrt(0.5), 1e-12);
+  CHECK_NEAR(m.linear[2], sqrt(0.5), 1e-12);
+  CHECK(m.residual < 1e-14 && m.vertices_used == n);
+  /* a parabola k2 = 0.3 k1^2 - 1 is a curve: width ~ 0; its spread is the
+   * standard deviation of its arc length (computed here by fine sums) */
+  {
+    double arc[200], a = 0, ma = 0, va = 0;
+    for (i = 0; i < n; i++) {
+      k1[i] = 1 + 0.01 * i;
+      k2[i] = 0.3 * k1[i] * k1[i] - 1;
+    }
+    for (i = 0; i < n; i++) {
+      if (i > 0) {
+        int j;
+        for (j = 0; j < 100; j++) {
+          double x = k1[i - 1] + 0.01 * (j + 0.5) / 100;
+          a += 0.01 / 100 * sqrt(1 + 0.36 * x * x);
+        }
+      }
+      arc[i] = a;
+      ma += a / n;
+    }
+    for (i = 0; i < n; i++) va += (arc[i] - ma) * (arc[i] - ma) / n;
+    CHECK_STATUS(wg_weingarten_measure_pairs(k1, k2, n, NULL, &m, NULL), WG_OK);
+    /* a parabola is not a cubic in the pairs' principal axes: the
+     * fitted curve misses it by ~1.6e-3 (0.2 % of the spread) */
+    CHECKF(m.width < 2e-3 && m.rho < 2.5e-3, "parabola width %.3g rho %.3g", m.width, m.rho);
+    CHECKF(fabs(m.spread - sqrt(va)) < 2e-5 * sqrt(va), "parabola spread %.12g, expected %.12g", m.spread, sqrt(va));
+    CHECK(m.residual == 0);
+  }
+  /* an isotropic blob: rho about 1 */
+  wg_rng_seed(&g, 3);
+  for (i = 0; i < n; i++) {
+    k1[i] = wg_rng_normal(&g);
+    k2[i] = wg_rng_normal(&g);
+  }
+  CHECK_STATUS(wg_weingarten_measure_pairs(k1, k2, n, NULL, &m, NULL), WG_OK);
+  CHECKF(m.rho > 0.6 && m.rho < 1.4, "blob rho %.3g", m.rho);
+  /* a thin band: rho is its width over its spread (uniform along 0..L,
+   * Gaussian across with sd w: rho ~ w / (L / sqrt(12))) */
+  for (i = 0; i < n; i++) {
+    k1[i] = 2.0 * i / (n - 1);
+    k2[i] = 0.01 * wg_rng_normal(&g);
+  }
+  CHECK_STATUS(wg_weingarten_measure_pairs(k1, k2, n, NULL, &m, NULL), WG_OK);
+  CHECKF(fabs(m.rho - 0.01 / (2 / sqrt(12.0))) < 0.003, "band rho %.4g, expected %.4g", m.rho, 0.01 / (2 / sqrt(12.0)));
+  k1[7] = strtod("nan", NULL);
+  CHECK_STATUS(wg_weingarten_measure_pairs(k1, k2, n, NULL, &m, NULL), WG_ERR_NONFINITE);
+  CHECK_STATUS(wg_weingarten_measure_pairs(k1, k2, 2, NULL, &m, NULL), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_weingarten_measure_pairs(NULL, k2, n, NULL, &m, NULL), WG_ERR_INVALID_ARG);
+}
+
+static void test_boundary_distance(void) {
+  wg_mesh *m = NULL;
+  int *d, i, j, ok = 1, nu = 9, nv = 6;
+  m = wgt_grid(wg_surface_helicoid, NULL, nu, nv, -1, 1, 0.2, 1, 0, 0);
+  CHECK(m != NULL);
+  if (!m) return;
+  d = (int *)malloc(sizeof(int) * (size_t)m->num_vertices);
+  CHECK_STATUS(wg_mesh_boundary_distance(m, d, NULL), WG_OK);
+  for (j = 0; j < nv; j++)
+    for (i = 0; i < nu; i++) {
+      int e = i, f = nu - 1 - i;
+      if (j < e) e = j;
+      if (nv - 1 - j < e) e = nv - 1 - j;
+      if (f < e) e = f;
+      if (d[j * nu + i] != e) ok = 0;
+    }
+  CHECK(ok);
+  free(d);
+  wg_mesh_free(m);
+  CHECK_STATUS(wg_mesh_cube_sphere(3, 1, NULL, &m, NULL), WG_OK);
+  d = (int *)malloc(sizeof(int) * (size_t)m->num_vertices);
+  CHECK_STATUS(wg_mesh_boundary_distance(m, d, NULL), WG_OK);
+  for (ok = 1, i = 0; i < m->num_vertices; i++)
+    if (d[i] != INT_MAX) ok = 0;
+  CHECK(ok);
+  CHECK_STATUS(wg_mesh_boundary_distance(NULL, d, NULL), WG_ERR_INVALID_ARG);
+  free(d);
+  wg_mesh_free(m);
+}
+
+/* ---- design ---------------------------------------------------------------- */
+
+static int rev_setup(wgt_rev *g, wg_relation rel, double r0, double psi0,
+                     double L, int n) {
+  memset(g, 0, sizeof *g);
+  g->rel = rel;
+  g->r0 = r0;
+  g->psi0 = psi0;
+  g->s0 = -L / 2;
+  g->s1 = L / 2;
+  g->u1 = L / r0;
+  g->nu = g->ns = n;
+  return wgt_rev_profile(g);
+}
+
+/* Residual (median distance over median |k|) of a relation on m by the
+ * library's estimator (rings, degree), two rings inside. */
+static double residual_of(const wg_mesh *m, const wg_relation *rel, int rings,
+                          int degree) {
+  wg_curvature_options co;
+  wg_weingarten_measure me;
+  memset(&co, 0, sizeof co);
+  co.rings = rings;
+  co.degree = degree;
+  if (wg_weingarten_measure_mesh(m, &co, 2, rel, &me, NULL) != WG_OK) return -1;
+  return me.residual;
+}
+
+/* Every relation block's closed-form Jacobian against central differences
+ * of its own residual (step 1e-6 of the edge, offsets of 1 % of an edge). */
+static double design_jacobian_error(wg_design *d, double ell, int *blocks) {
+  const wg_lm_problem *p = wg_design_problem(d);
+  double worst = 0;
+  int b;
+  wg_rng r;
+  wg_rng_seed(&r, 9);
+  *blocks = 0;
+  for (b = 0; b < p->num_blocks; b++) {
+    const wg_lm_block *B = p->blocks + b;
+    double xb[128], J[128], r0, rp, rm, jmax = 0;
+    int j;
+    if (B->num_residuals != 1 || B->num_vars < 6 || B->num_vars > 128) continue;
+    for (j = 0; j < B->num_vars; j++) xb[j] = 0.01 * ell * wg_rng_normal(&r);
+    if (B->eval(xb, &r0, J, B->user)) return 1e300;
+    for (j = 0; j < B->num_vars; j++) if (fabs(J[j]) > jmax) jmax = fabs(J[j]);
+    for (j = 0; j < B->num_vars; j++) {
+      double h = 1e-6 * ell, s0 = xb[j], fd;
+      xb[j] = s0 + h;
+      B->eval(xb, &rp, NULL, B->user);
+      xb[j] = s0 - h;
+      B->eval(xb, &rm, NULL, B->user);
+      xb[j] = s0;
+      fd = (rp - rm) / (2 * h);
+      if (fabs(fd - J[j]) / jmax > worst) worst = fabs(fd - J[j]) / jmax;
+    }
+    (*blocks)++;
+  }
+  return worst;
+}
+
+static void test_design_jacobians(void) {
+  wg_relation rels[7];
+  double s = 0.4;
+  int k;
+  rels[0] = rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+  rels[1] = rel_make(WG_RELATION_GAUSS, 0, 0, -0.5);
+  rels[2] = rel_make(WG_RELATION_LINEAR, 2, 1, 1);
+  rels[3] = rel_make(WG_RELATION_RATIO, 0, 0, 2);
+  rels[4] = rel_make(WG_RELATION_TUBE, 0, 0, 1);
+  rels[5] = rel_make(WG_RELATION_HK, 1, 0.5, 0.2);
+  rels[6] = rel_make(WG_RELATION_CALLBACK, 0, 0, 0);
+  rels[6].fn = cb_F;
+  rels[6].user = &s;
+  rels[6].has_gradient = 1;
+  for (k = 0; k < 7; k++) {
+    wgt_rev g;
+    wg_mesh *m;
+    wg_design *d = NULL;
+    int nb = 0;
+    double err;
+    if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 13)) {
+      CHECK(0);
+      return;
+    }
+    m = wgt_rev_mesh(&g);
+    wgt_rev_perturb(&g, m, 0.003, 0.05, 0, 4);
+    CHECK_STATUS(wg_design_create(m, &rels[k], NULL, 0, NULL, &d, NULL), WG_OK);
+    if (d) {
+      err = design_jacobian_error(d, 1.2 / 12, &nb);
+      CHECKF(err < 1e-6 && nb > 200, "relation %d: Jacobian error %.3g over %d blocks", k, err, nb);
+    }
+    wg_design_free(d);
+    wg_mesh_free(m);
+    wgt_rev_free(&g);
+  }
+  /* an irregular closed mesh (valence-3 corners: the 2-ring cubic there) */
+  {
+    wg_mesh *m = NULL;
+    wg_design *d = NULL;
+    wg_relation c = rel_make(WG_RELATION_CMC, 0, 0, 1.1);
+    wg_rng r;
+    int v, nb;
+    double err;
+    CHECK_STATUS(wg_mesh_cube_sphere(4, 1, NULL, &m, NULL), WG_OK);
+    wg_rng_seed(&r, 2);
+    for (v = 0; v < 3 * m->num_vertices; v++) m->positions[v] += 0.01 * wg_rng_normal(&r);
+    CHECK_STATUS(wg_design_create(m, &c, NULL, 0, NULL, &d, NULL), WG_OK);
+    if (d) {
+      err = design_jacobian_error(d, 0.4, &nb);
+      CHECKF(err < 1e-6, "cube sphere: Jacobian error %.3g over %d blocks", err, nb);
+    }
+    wg_design_free(d);
+    wg_mesh_free(m);
+  }
+}
+
+typedef struct rec_case {
+  const char *name;
+  wg_relation rel;
+  double r0, psi0;
+  double fall, ratio, dist; /* bars: fall >= , ratio <= , dist <= */
+} rec_case;
+
+/* Layout-free recovery (issue targets): a Weingarten patch of revolution
+ * perturbed by a bump of 0.5 % of the diagonal and noise of 0.2 % of an
+ * edge, two boundary rings held. Both estimators must see |F| fall by
+ * `fall` and end within `ratio` of the exact sampling's, and the mesh
+ * come back within `dist` of the diagonal of the exact surface. */
+static void test_design_recovery(void) {
+  rec_case cs[6];
+  int n = 41, k, quick = wgt_quick();
+  memset(cs, 0, sizeof cs);
+  cs[0].name = "design_cmc";
+  cs[0].rel = rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+  cs[1].name = "design_catenoid";
+  cs[1].rel = rel_make(WG_RELATION_MINIMAL, 0, 0, 0);
+  cs[2].name = "design_ratio";
+  cs[2].rel = rel_make(WG_RELATION_RATIO, 0, 0, 2);
+  cs[3].name = "design_linear";
+  cs[3].rel = rel_make(WG_RELATION_LINEAR, 2, 1, 1);
+  cs[4].name = "design_gauss_hyperbolic";
+  cs[4].rel = rel_make(WG_RELATION_GAUSS, 0, 0, -1);
+  cs[5].name = "design_ratio_saddle";
+  cs[5].rel = rel_make(WG_RELATION_RATIO, 0, 0, -0.5);
+  for (k = 0; k < 6; k++) {
+    cs[k].r0 = 1;
+    cs[k].psi0 = PI / 2;
+    cs[k].fall = 10;
+    cs[k].ratio = 1.5;
+    cs[k].dist = 1e-3;
+  }
+  cs[4].ratio = 1e300; /* hyperbolic: fall 10x within 1 % */
+  cs[4].dist = 1e-2;
+  if (quick) wgt_quick_note("design recovery: cmc and linear only (of 6 cases)");
+  for (k = 0; k < 6; k++) {
+    if (quick && k != 0 && k != 3) continue;
+    wgt_rev g;
+    wg_mesh *m;
+    wg_design_options o;
+    wg_design_report rep;
+    double e2, e3, p2, p3, a2, a3, dist, *out;
+    wg_status st;
+    if (!rev_setup(&g, cs[k].rel, cs[k].r0, cs[k].psi0, 1.2, n)) {
+      CHECKF(0, "%s: profile", cs[k].name);
+      continue;
+    }
+    m = wgt_rev_mesh(&g);
+    e2 = residual_of(m, &g.rel, 1, 2);
+    e3 = residual_of(m, &g.rel, 2, 3);
+    wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 7);
+    p2 = residual_of(m, &g.rel, 1, 2);
+    p3 = residual_of(m, &g.rel, 2, 3);
+    memset(&o, 0, sizeof o);
+    o.fixed_rings = 2;
+    out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+    st = wg_weingarten_design(m, &g.rel, NULL, 0, &o, out, &rep, NULL);
+    CHECK_STATUS(st, WG_OK);
+    memcpy(m->positions, out, sizeof(double) * 3 * (size_t)m->num_vertices);
+    a2 = residual_of(m, &g.rel, 1, 2);
+    a3 = residual_of(m, &g.rel, 2, 3);
+    dist = wgt_rev_deviation(&g, m);
+    CHECK_NAMED(st == WG_OK && p2 / a2 >= cs[k].fall && p3 / a3 >= cs[k].fall &&
+                    a2 / e2 <= cs[k].ratio && a3 / e3 <= cs[k].ratio &&
+                    dist <= cs[k].dist,
+                cs[k].name,
+                "|F| fell %.1fx / %.1fx (1-ring quadric / 2-ring cubic), "
+                "ends %.2fx / %.2fx the exact sampling's (%.2e / %.2e), "
+                "%.2e of the diagonal from the exact surface, %d iterations",
+                p2 / a2, p3 / a3, a2 / e2, a3 / e3, e2, e3, dist, rep.iterations);
+    free(out);
+    wg_mesh_free(m);
+    wgt_rev_free(&g);
+  }
+}
+
+/* A mesh that already is Weingarten does not move (<= 0.05 % of the
+ * diagonal): exact samplings of revolution (principal and sheared nets)
+ * and the helicoid. */
+static void test_design_still(void) {
+  int k, n = wgt_quick() ? 21 : 33;
+  for (k = 0; k < 4; k++) {
+    wgt_rev g;
+    wg_mesh *m = NULL;
+    wg_relation rel;
+    wg_design_report rep;
+    double *out;
+    if (k < 3) {
+      rel = k == 1 ? rel_make(WG_RELATION_MINIMAL, 0, 0, 0)
+                   : rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+      if (!rev_setup(&g, rel, 1, PI / 2, 1.2, n)) { CHECK(0); continue; }
+      if (k == 2) g.shear = 0.6;
+      m = wgt_rev_mesh(&g);
+    } else {
+      rel = rel_make(WG_RELATION_MINIMAL, 0, 0, 0);
+      m = wgt_grid(wg_surface_helicoid, NULL, n, n, -1.5, 1.5, 0.2, 1.2, 0, 0);
+    }
+    out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+    CHECK_STATUS(wg_weingarten_design(m, &rel, NULL, 0, NULL, out, &rep, NULL), WG_OK);
+    CHECKF(rep.deviation_max <= 5e-4, "case %d (%s) moved %.3g of the diagonal",
+           k, k == 3 ? "helicoid" : k == 2 ? "sheared net" : "revolution", rep.deviation_max);
+    free(out);
+    wg_mesh_free(m);
+    if (k < 3) wgt_rev_free(&g);
+  }
+}
+
+/* The same design in another unit: the positions scale (to rounding).
+ * The iteration counts are printed, not compared: the last steps of a
+ * round act on rounding-level differences, and whether the cost test
+ * fires there differs between units (24 / 18 against 28 at 1e-3 / 1e3)
+ * while the positions agree to 5e-12 of the patch. */
+static void test_design_units(void) {
+  static const double sc[] = {1e-3, 1e3};
+  wgt_rev g;
+  wg_mesh *m;
+  double *ref, *out;
+  wg_design_report r0, r1;
+  int k, v, n = 17;
+  if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, n)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 3);
+  ref = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  {
+    wg_design_options o;
+    memset(&o, 0, sizeof o);
+    o.fixed_rings = 2;
+    CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &o, ref, &r0, NULL), WG_OK);
+    for (k = 0; k < 2; k++) {
+      wg_relation rel = g.rel;
+      double worst = 0;
+      rel.c /= sc[k];
+      for (v = 0; v < 3 * m->num_vertices; v++) m->positions[v] *= sc[k];
+      CHECK_STATUS(wg_weingarten_design(m, &rel, NULL, 0, &o, out, &r1, NULL), WG_OK);
+      for (v = 0; v < 3 * m->num_vertices; v++)
+        if (fabs(out[v] / sc[k] - ref[v]) > worst) worst = fabs(out[v] / sc[k] - ref[v]);
+      for (v = 0; v < 3 * m->num_vertices; v++) m->positions[v] /= sc[k];
+      CHECKF(worst < 1e-9, "scale %g: positions differ by %.3g", sc[k], worst);
+      printf("note: design at scale %g: %d iterations (unit scale %d)\n", sc[k],
+             r1.iterations, r0.iterations);
+    }
+  }
+  free(ref);
+  free(out);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+/* Closed form and finite differences reach the same design. */
+static void test_design_fd(void) {
+  wgt_rev g;
+  wg_mesh *m;
+  double *a, *b, worst = 0;
+  wg_design_options o;
+  wg_design_report ra, rb;
+  int v;
+  if (!rev_setup(&g, rel_make(WG_RELATION_LINEAR, 2, 1, 1), 1, PI / 2, 1.2, 13)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 5);
+  a = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  b = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  memset(&o, 0, sizeof o);
+  o.fixed_rings = 2;
+  CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &o, a, &ra, NULL), WG_OK);
+  o.finite_differences = 1;
+  CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &o, b, &rb, NULL), WG_OK);
+  for (v = 0; v < 3 * m->num_vertices; v++)
+    if (fabs(a[v] - b[v]) > worst) worst = fabs(a[v] - b[v]);
+  CHECKF(worst < 1e-6 * 1.2, "closed form vs differences: %.3g apart", worst);
+  CHECK(ra.residual_after < 0.2 * ra.residual_before);
+  free(a);
+  free(b);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+/* Handles: a fixed one is exact; a soft one pulls its vertex towards the
+ * target against the relation, the more the heavier it is. */
+static double handle_pull(const wg_mesh *m, const wgt_rev *g, double w,
+                          int nh, int *exact) {
+  wg_handle h[2];
+  wg_design *d = NULL;
+  wg_design_report rep;
+  int n = g->nu, c = (n / 2) * n + n / 2, c2 = n + n / 2; /* row 1 */
+  double moved = -1;
+  const double *x;
+  memset(h, 0, sizeof h);
+  h[0].vertex = c;
+  memcpy(h[0].target, m->positions + 3 * c, 3 * sizeof(double));
+  h[0].target[0] += 0.02; /* outward, about along the normal there */
+  h[0].weight = w;
+  h[1].vertex = c2;
+  h[1].fixed = 1;
+  memcpy(h[1].target, m->positions + 3 * c2, 3 * sizeof(double));
+  h[1].target[0] -= 0.01;
+  if (wg_design_create(m, &g->rel, h, nh, NULL, &d, NULL) == WG_OK &&
+      wg_design_solve(d, &rep, NULL) == WG_OK) {
+    x = wg_design_positions(d);
+    *exact = nh > 1 && x[3 * c2] == h[1].target[0] && x[3 * c2 + 1] == h[1].target[1] &&
+             x[3 * c2 + 2] == h[1].target[2];
+    moved = x[3 * c] - m->positions[3 * c];
+  }
+  wg_design_free(d);
+  return moved;
+}
+
+static void test_design_handles(void) {
+  wgt_rev g;
+  wg_mesh *m;
+  int e1 = 0, e2 = 0;
+  double a, b;
+  if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 17)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  a = handle_pull(m, &g, 1, 1, &e1);
+  b = handle_pull(m, &g, 100, 1, &e1);
+  handle_pull(m, &g, 100, 2, &e2);
+  CHECK(e2);
+  CHECKF(a > 0 && b > a && b > 0.01, "soft handle moved %.4g (weight 1), %.4g (100) of 0.02", a, b);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+static void test_design_errors(void) {
+  wgt_rev g;
+  wg_mesh *m, *flat = NULL;
+  wg_design *d = NULL;
+  wg_design_options o;
+  wg_relation rel = rel_make(WG_RELATION_CMC, 0, 0, 0.3), bad;
+  wg_handle h;
+  wg_error e;
+  double out[3 * 16];
+  if (!rev_setup(&g, rel, 1, PI / 2, 1.2, 9)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  memset(&o, 0, sizeof o);
+  CHECK_STATUS(wg_design_create(NULL, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_design_create(m, NULL, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_design_create(m, &rel, NULL, 1, &o, &d, &e), WG_ERR_INVALID_ARG);
+  bad = rel_make(WG_RELATION_RATIO, 0, 0, 1);
+  CHECK_STATUS(wg_design_create(m, &bad, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  o.fairness = -1;
+  CHECK_STATUS(wg_design_create(m, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  o.fairness = strtod("nan", NULL);
+  CHECK_STATUS(wg_design_create(m, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  o.fairness = 0;
+  o.degree = 4;
+  CHECK_STATUS(wg_design_create(m, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  o.degree = 0;
+  o.fairness_decay = 0.5;
+  CHECK_STATUS(wg_design_create(m, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  o.fairness_decay = 0;
+  o.lm.max_iterations = -3;
+  CHECK_STATUS(wg_design_create(m, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
+  o.lm.max_iterations = 0;
+  memset(&h, 0, sizeof h);
+  h.vertex = 81;
+  CHECK_STATUS(wg_design_create(m, &rel, &h, 1, &o, &d, &e), WG_ERR_INDEX_RANGE);
+  CHECK(e.index == 0 && d == NULL);
+  h.vertex = 3;
+  h.target[1] = strtod("inf", NULL);
+  CHECK_STATUS(wg_design_create(m, &rel, &h, 1, &o, &d, &e), WG_ERR_NONFINITE);
+  CHECK_STATUS(wg_design_solve(NULL, NULL, &e), WG_ERR_INVALID_ARG);
+  CHECK(wg_design_positions(NULL) == NULL && wg_design_problem(NULL) == NULL);
+  CHECK_STATUS(wg_weingarten_design(m, &rel, NULL, 0, &o, NULL, NULL, &e), WG_ERR_INVALID_ARG);
+  wg_design_free(NULL);
+  /* one quad: no interior vertex */
+  {
+    double P[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    int q[4] = {0, 1, 2, 3};
+    CHECK_STATUS(wg_mesh_create_quads(P, 4, q, 1, NULL, &flat, NULL), WG_OK);
+    CHECK_STATUS(wg_weingarten_design(flat, &rel, NULL, 0, NULL, out, NULL, &e), WG_ERR_EMPTY);
+    wg_mesh_free(flat);
+  }
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+static void test_alloc_failure(void) {
+  wgt_rev g;
+  wg_mesh *m;
+  wg_relation rel = rel_make(WG_RELATION_LINEAR, 2, 1, 1);
+  wg_handle h[2];
+  long k;
+  int done = 0, ok = 1;
+  if (!rev_setup(&g, rel, 1, PI / 2, 1.2, 9)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  wgt_rev_perturb(&g, m, 0.005, 0.01, 1, 2);
+  memset(h, 0, sizeof h);
+  h[0].vertex = 40;
+  memcpy(h[0].target, m->positions + 120, 3 * sizeof(double));
+  h[1].vertex = 30;
+  h[1].fixed = 1;
+  memcpy(h[1].target, m->positions + 90, 3 * sizeof(double));
+  for (k = 1; k < 10000 && !done; k++) {
+    wgt_counting c;
+    wg_design_options o;
+    wg_design *d = NULL;
+    wg_design_report rep;
+    wg_status st;
+    memset(&o, 0, sizeof o);
+    o.rounds = 2;
+    o.allocator = wgt_counting_allocator(&c, k);
+    st = wg_design_create(m, &rel, h, 2, &o, &d, NULL);
+    if (st == WG_OK) st = wg_design_solve(d, &rep, NULL);
+    wg_design_free(d);
+    if (st == WG_OK) done = 1;
+    else if (st != WG_ERR_NOMEM) ok = 0;
+    if (c.live != 0) ok = 0;
+  }
+  CHECKF(done && ok, "allocation failure: done %d ok %d after %ld calls", done, ok, k);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+static void test_measure_mesh(void) {
+  wgt_rev g;
+  wg_mesh *m;
+  wg_weingarten_measure me;
+  wg_relation rel = rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+  if (!rev_setup(&g, rel, 1, PI / 2, 1.2, 25)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  CHECK_STATUS(wg_weingarten_measure_mesh(m, NULL, 0, &rel, &me, NULL), WG_OK);
+  /* the pairs of a CMC surface lie on k1 + k2 = 0.6, to the estimator's
+   * error (the line's normal tilts by 1.5e-3 at 25 x 25) */
+  CHECK(me.vertices_used == 21 * 21);
+  CHECK_NEAR(me.linear[0], sqrt(0.5), 3e-3);
+  CHECK_NEAR(me.linear[1], sqrt(0.5), 3e-3);
+  CHECK_NEAR(me.linear[2], 0.6 * sqrt(0.5), 5e-3);
+  CHECKF(me.residual < 5e-3 && me.rho < 2e-2, "residual %.3g rho %.3g", me.residual, me.rho);
+  CHECK_STATUS(wg_weingarten_measure_mesh(m, NULL, 20, &rel, &me, NULL), WG_ERR_EMPTY);
+  CHECK_STATUS(wg_weingarten_measure_mesh(NULL, NULL, 0, &rel, &me, NULL), WG_ERR_INVALID_ARG);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
+int main(void) {
+  test_relation_values();
+  test_relation_distance();
+  test_relation_parse();
+  test_relation_fill();
+  test_measure_pairs();
+  test_boundary_distance();
+  test_measure_mesh();
+  test_design_jacobians();
+  test_design_fd();
+  test_design_handles();
+  test_design_errors();
+  test_design_units();
+  test_design_still();
+  test_design_recovery();
+  test_alloc_failure();
+  return wgt_summary();
+}
