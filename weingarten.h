@@ -13,6 +13,8 @@
  *     quad/polygon mesh -> principal curvatures -> ~sqrt(N) mold clusters
  *       -> shared mold shapes fitted (gaps and kinks minimised) -> seam report
  *     quad mesh -> isometric bending (handles) -> same panels, same molds
+ *     freeform mesh -> nearest mesh obeying F(k1, k2) = 0 (layout-free
+ *       design) -> paneling as above; how Weingarten a mesh is (rho)
  *
  * CONFIGURATION (define before including the implementation)
  *   WEINGARTEN_STATIC      all functions static (private to one file)
@@ -1630,9 +1632,11 @@ WGDEF wg_status wg_mesh_boundary_distance(const wg_mesh *m, int *dist,
  *   fairness, compulsory, for each polyline a-v-b of the mesh (as the
  *     isometry section): w * (x_a - 2 x_v + x_b) / l, the weight divided
  *     by fairness_decay after each round;
- *   closeness: w_c * n_in . (x_v - q_v) / l to the input's tangent plane
- *     at q_v (the input point), or w_c * (x_v - P(x_v)) / l to a caller's
- *     projection P (finite differences);
+ *   closeness: w_c * n_in . (x_v - q_v) / (D / 50) to the input's
+ *     tangent plane at q_v (the input point), or w_c * (x_v - P(x_v)) /
+ *     (D / 50) to a caller's projection P (finite differences); D the
+ *     bounding-box diagonal, so that the weight means the same at every
+ *     resolution (it equals w_c / l at 50 edges across);
  *   soft handles: w_h * (x_v - target) / l; fixed handles are moved to
  *     their targets first and held. */
 
@@ -14852,6 +14856,7 @@ WGDEF wg_status wg_weingarten_measure_mesh(const wg_mesh *m,
 /* ---- layout-free design: the jet of a neighbourhood ----------------------- */
 
 #define WG__WD_MAXS 96 /* samples of one relation neighbourhood */
+#define WG__WD_CLOSE_PER_DIAG 50.0 /* closeness length = diagonal / 50 */
 
 /* The least-squares jet z ~ sum_j c_j phi_j(X, Y) through the centre
  * (Cazals & Pouget 2005; the basis without a constant, X = s u, Y = s v
@@ -15560,8 +15565,12 @@ WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
   if (!(d->fscale > 0.0) || !wg__isfinite(d->fscale))
     d->fscale = wg__rel_degree(&d->rel) == 2 ? kap * kap : kap;
   d->rel_scale = d->o.relation_weight / d->fscale;
-  d->close_scale = d->o.closeness / d->ell;
-  d->bclose_scale = d->o.boundary_closeness / d->ell;
+  /* closeness over a fixed fraction of the diagonal, not the edge: a
+   * smooth displacement changes the relation residual independently of
+   * the resolution, so a closeness over l would grow with it (at 129 x 129
+   * 0.01 / l held a 0.5 % bump to 4.7x the exact sampling's |F|) */
+  d->close_scale = d->o.closeness * WG__WD_CLOSE_PER_DIAG / d->diag;
+  d->bclose_scale = d->o.boundary_closeness * WG__WD_CLOSE_PER_DIAG / d->diag;
   d->soft_scale = 1.0 / d->ell;
   d->fair_scale = d->o.fairness / d->ell;
   d->proj.fn = d->o.project;

@@ -147,16 +147,18 @@ static wg_status wgc_wg_relation(const wg_mesh *m, const char *spec,
   return st;
 }
 
+/* ", \"key\": value" (prefix as given: the first field has none). */
+static void wgc_wg_kv(const char *prefix_key, double v) {
+  printf("%s", prefix_key);
+  wgc_json_num(stdout, v);
+}
+
 static void wgc_wg_json_measure(const wg_weingarten_measure *me) {
   int i;
-  printf("\"rho\": ");
-  wgc_json_num(stdout, me->rho);
-  printf(", \"width\": ");
-  wgc_json_num(stdout, me->width);
-  printf(", \"width_p90\": ");
-  wgc_json_num(stdout, me->width_p90);
-  printf(", \"spread\": ");
-  wgc_json_num(stdout, me->spread);
+  wgc_wg_kv("\"rho\": ", me->rho);
+  wgc_wg_kv(", \"width\": ", me->width);
+  wgc_wg_kv(", \"width_p90\": ", me->width_p90);
+  wgc_wg_kv(", \"spread\": ", me->spread);
   printf(", \"linear\": [");
   for (i = 0; i < 3; i++) {
     if (i) printf(", ");
@@ -226,28 +228,18 @@ static void wgc_wg_print_design(const wgc_wg_args *a, const wg_relation *rel,
     wgc_json_num(stdout, rel->c);
     printf("], \"residual_before\": ");
     wgc_json_num(stdout, b[0].residual);
-    printf(", \"residual_after\": ");
-    wgc_json_num(stdout, f[0].residual);
-    printf(", \"rho_before\": ");
-    wgc_json_num(stdout, b[0].rho);
-    printf(", \"rho_after\": ");
-    wgc_json_num(stdout, f[0].rho);
-    printf(", \"spread_before\": ");
-    wgc_json_num(stdout, b[0].spread);
-    printf(", \"spread_after\": ");
-    wgc_json_num(stdout, f[0].spread);
-    printf(", \"deviation_max\": ");
-    wgc_json_num(stdout, r->deviation_max);
-    printf(", \"deviation_rms\": ");
-    wgc_json_num(stdout, r->deviation_rms);
+    wgc_wg_kv(", \"residual_after\": ", f[0].residual);
+    wgc_wg_kv(", \"rho_before\": ", b[0].rho);
+    wgc_wg_kv(", \"rho_after\": ", f[0].rho);
+    wgc_wg_kv(", \"spread_before\": ", b[0].spread);
+    wgc_wg_kv(", \"spread_after\": ", f[0].spread);
+    wgc_wg_kv(", \"deviation_max\": ", r->deviation_max);
+    wgc_wg_kv(", \"deviation_rms\": ", r->deviation_rms);
     printf(", \"curve\": null, \"check\": {\"residual_before\": ");
     wgc_json_num(stdout, b[1].residual);
-    printf(", \"residual_after\": ");
-    wgc_json_num(stdout, f[1].residual);
-    printf(", \"rho_before\": ");
-    wgc_json_num(stdout, b[1].rho);
-    printf(", \"rho_after\": ");
-    wgc_json_num(stdout, f[1].rho);
+    wgc_wg_kv(", \"residual_after\": ", f[1].residual);
+    wgc_wg_kv(", \"rho_before\": ", b[1].rho);
+    wgc_wg_kv(", \"rho_after\": ", f[1].rho);
     printf("}, \"relation_vertices\": %d, \"rounds\": %d}\n",
            r->relation_vertices, r->rounds);
     return;

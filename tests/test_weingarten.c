@@ -351,19 +351,6 @@ static int rev_setup(wgt_rev *g, wg_relation rel, double r0, double psi0,
   return wgt_rev_profile(g);
 }
 
-/* Residual (median distance over median |k|) of a relation on m by the
- * library's estimator (rings, degree), two rings inside. */
-static double residual_of(const wg_mesh *m, const wg_relation *rel, int rings,
-                          int degree) {
-  wg_curvature_options co;
-  wg_weingarten_measure me;
-  memset(&co, 0, sizeof co);
-  co.rings = rings;
-  co.degree = degree;
-  if (wg_weingarten_measure_mesh(m, &co, 2, rel, &me, NULL) != WG_OK) return -1;
-  return me.residual;
-}
-
 /* Every relation block's closed-form Jacobian against central differences
  * of its own residual (step 1e-6 of the edge, offsets of 1 % of an edge). */
 static double design_jacobian_error(wg_design *d, double ell, int *blocks) {
@@ -503,19 +490,19 @@ static void test_design_recovery(void) {
       continue;
     }
     m = wgt_rev_mesh(&g);
-    e2 = residual_of(m, &g.rel, 1, 2);
-    e3 = residual_of(m, &g.rel, 2, 3);
+    e2 = wgt_rev_residual(m, &g.rel, 1, 2);
+    e3 = wgt_rev_residual(m, &g.rel, 2, 3);
     wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 7);
-    p2 = residual_of(m, &g.rel, 1, 2);
-    p3 = residual_of(m, &g.rel, 2, 3);
+    p2 = wgt_rev_residual(m, &g.rel, 1, 2);
+    p3 = wgt_rev_residual(m, &g.rel, 2, 3);
     memset(&o, 0, sizeof o);
     o.fixed_rings = 2;
     out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
     st = wg_weingarten_design(m, &g.rel, NULL, 0, &o, out, &rep, NULL);
     CHECK_STATUS(st, WG_OK);
     memcpy(m->positions, out, sizeof(double) * 3 * (size_t)m->num_vertices);
-    a2 = residual_of(m, &g.rel, 1, 2);
-    a3 = residual_of(m, &g.rel, 2, 3);
+    a2 = wgt_rev_residual(m, &g.rel, 1, 2);
+    a3 = wgt_rev_residual(m, &g.rel, 2, 3);
     dist = wgt_rev_deviation(&g, m);
     CHECK_NAMED(st == WG_OK && p2 / a2 >= cs[k].fall && p3 / a3 >= cs[k].fall &&
                     a2 / e2 <= cs[k].ratio && a3 / e3 <= cs[k].ratio &&

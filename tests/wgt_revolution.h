@@ -217,6 +217,19 @@ WGT_REV_FN double wgt_rev_deviation(const wgt_rev *g, const wg_mesh *m) {
   return mx / diag;
 }
 
+/* Residual (median relation distance over median |k|) of rel on m by the
+ * library's estimator (rings, degree), two rings inside; -1 on failure. */
+WGT_REV_FN double wgt_rev_residual(const wg_mesh *m, const wg_relation *rel,
+                                   int rings, int degree) {
+  wg_curvature_options co;
+  wg_weingarten_measure me;
+  memset(&co, 0, sizeof co);
+  co.rings = rings;
+  co.degree = degree;
+  if (wg_weingarten_measure_mesh(m, &co, 2, rel, &me, NULL) != WG_OK) return -1;
+  return me.residual;
+}
+
 WGT_REV_FN void wgt_rev_free(wgt_rev *g) {
   free(g->prof);
   g->prof = NULL;

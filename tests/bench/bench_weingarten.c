@@ -22,17 +22,6 @@
 
 #include <stdio.h>
 
-static double resid(const wg_mesh *m, const wg_relation *rel, int rings,
-                    int degree) {
-  wg_curvature_options co;
-  wg_weingarten_measure me;
-  memset(&co, 0, sizeof co);
-  co.rings = rings;
-  co.degree = degree;
-  if (wg_weingarten_measure_mesh(m, &co, 2, rel, &me, NULL) != WG_OK) return -1;
-  return me.residual;
-}
-
 static void run(const char *name, wg_relation rel, int n) {
   wgt_rev g;
   wg_mesh *m;
@@ -52,11 +41,11 @@ static void run(const char *name, wg_relation rel, int n) {
     return;
   }
   m = wgt_rev_mesh(&g);
-  e3 = resid(m, &rel, 2, 3);
-  e2 = resid(m, &rel, 1, 2);
+  e3 = wgt_rev_residual(m, &rel, 2, 3);
+  e2 = wgt_rev_residual(m, &rel, 1, 2);
   wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 7);
-  p3 = resid(m, &rel, 2, 3);
-  p2 = resid(m, &rel, 1, 2);
+  p3 = wgt_rev_residual(m, &rel, 2, 3);
+  p2 = wgt_rev_residual(m, &rel, 1, 2);
   memset(&o, 0, sizeof o);
   o.fixed_rings = 2;
   out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
@@ -64,8 +53,8 @@ static void run(const char *name, wg_relation rel, int n) {
     printf("%-10s %4d  design failed\n", name, n);
   } else {
     memcpy(m->positions, out, sizeof(double) * 3 * (size_t)m->num_vertices);
-    a3 = resid(m, &rel, 2, 3);
-    a2 = resid(m, &rel, 1, 2);
+    a3 = wgt_rev_residual(m, &rel, 2, 3);
+    a2 = wgt_rev_residual(m, &rel, 1, 2);
     dist = wgt_rev_deviation(&g, m);
     printf("%-10s %4d  exact %.2e / %.2e  perturbed %.2e / %.2e  designed "
            "%.2e / %.2e  fell %6.1fx / %6.1fx  vs exact %.2f / %.2f  dist "
