@@ -178,6 +178,34 @@ static void test_relation_parse(void) {
   }
 }
 
+/* Random specs (seeded bytes from a small alphabet): every call returns
+ * a status with a message, and an accepted relation passes its check. */
+static void test_relation_parse_random(void) {
+  static const char alpha[] = "cmgaushklinertobp:,.-+e0123456789 x";
+  wg_rng r;
+  int i, ok = 1, accepted = 0;
+  wg_rng_seed(&r, 21);
+  for (i = 0; i < 20000; i++) {
+    char spec[24];
+    int n = (int)wg_rng_below(&r, 20), k, miss;
+    wg_relation rel;
+    wg_error e;
+    wg_status st;
+    for (k = 0; k < n; k++) spec[k] = alpha[wg_rng_below(&r, sizeof alpha - 1)];
+    if (i % 3 == 0 && n > 4) memcpy(spec, i % 2 ? "cmc:" : "hk:1", 4);
+    spec[n] = '\0';
+    e.what[0] = '\0';
+    st = wg_relation_parse(spec, &rel, &miss, &e);
+    if (st == WG_OK) {
+      accepted++;
+      if (!miss && wg_relation_check(&rel, NULL) != WG_OK) ok = 0;
+    } else if (!e.what[0] || (int)st <= 0 || (int)st >= (int)WG_STATUS_COUNT) {
+      ok = 0;
+    }
+  }
+  CHECKF(ok && accepted > 0, "random specs: ok %d, %d accepted", ok, accepted);
+}
+
 static void test_relation_fill(void) {
   double k1[40], k2[40];
   wg_relation r;
@@ -719,6 +747,60 @@ static void test_design_errors(void) {
   wgt_rev_free(&g);
 }
 
+/* Any polygon mesh: the same patch split into triangles is designed too
+ * (the 2-ring cubic and 1-ring quadric of a triangle mesh), and a mesh
+ * with no extent is rejected (WG_ERR_EMPTY: no vertex has a fit). */
+static void test_design_triangles(void) {
+  wgt_rev g;
+  wg_mesh *m, *t = NULL;
+  int *tri, f, n = 21;
+  double *out, before, after;
+  wg_design_report rep;
+  wg_design_options o;
+  if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, n)) { CHECK(0); return; }
+  m = wgt_rev_mesh(&g);
+  wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 7);
+  tri = (int *)malloc(sizeof(int) * 6 * (size_t)m->num_faces);
+  for (f = 0; f < m->num_faces; f++) {
+    const int *q = m->face_vertices + 4 * f;
+    int a = f % 2 ? 0 : 1; /* alternate the diagonals */
+    tri[6 * f] = q[a];
+    tri[6 * f + 1] = q[a + 1];
+    tri[6 * f + 2] = q[(a + 2) % 4];
+    tri[6 * f + 3] = q[(a + 2) % 4];
+    tri[6 * f + 4] = q[(a + 3) % 4];
+    tri[6 * f + 5] = q[a];
+  }
+  {
+    int *off = (int *)malloc(sizeof(int) * (2 * (size_t)m->num_faces + 1));
+    for (f = 0; f <= 2 * m->num_faces; f++) off[f] = 3 * f;
+    CHECK_STATUS(wg_mesh_create(m->positions, m->num_vertices, off, tri,
+                                2 * m->num_faces, NULL, &t, NULL), WG_OK);
+    free(off);
+  }
+  free(tri);
+  if (t) {
+    memset(&o, 0, sizeof o);
+    o.fixed_rings = 2;
+    out = (double *)malloc(sizeof(double) * 3 * (size_t)t->num_vertices);
+    before = wgt_rev_residual(t, &g.rel, 2, 3);
+    CHECK_STATUS(wg_weingarten_design(t, &g.rel, NULL, 0, &o, out, &rep, NULL), WG_OK);
+    memcpy(t->positions, out, sizeof(double) * 3 * (size_t)t->num_vertices);
+    after = wgt_rev_residual(t, &g.rel, 2, 3);
+    CHECKF(after < 0.1 * before && wgt_rev_deviation(&g, t) < 1e-3,
+           "triangles: |F| %.3g -> %.3g, %.3g of the diagonal from the surface",
+           before, after, wgt_rev_deviation(&g, t));
+    /* every point in one place: no vertex carries a well-posed fit */
+    for (f = 0; f < 3 * t->num_vertices; f++) t->positions[f] = 1.0;
+    CHECK_STATUS(wg_weingarten_design(t, &g.rel, NULL, 0, NULL, out, &rep, NULL),
+                 WG_ERR_EMPTY);
+    free(out);
+  }
+  wg_mesh_free(t);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
 static void test_alloc_failure(void) {
   wgt_rev g;
   wg_mesh *m;
@@ -781,6 +863,7 @@ int main(void) {
   test_relation_values();
   test_relation_distance();
   test_relation_parse();
+  test_relation_parse_random();
   test_relation_fill();
   test_measure_pairs();
   test_boundary_distance();
@@ -791,6 +874,7 @@ int main(void) {
   test_design_errors();
   test_design_units();
   test_design_still();
+  test_design_triangles();
   test_design_recovery();
   test_alloc_failure();
   return wgt_summary();
