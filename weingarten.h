@@ -1543,7 +1543,8 @@ WGDEF double wg_relation_distance(const wg_relation *r, double k1,
  * gauss[:K] | hk:a,b,c | linear[:a,b,c] | ratio[:c] | tube[:c]. Values
  * left out are flagged in *missing (may be NULL; then all are required).
  * snet and emergent are recognised and rejected with WG_ERR_UNSUPPORTED
- * (not in this version). Errors: WG_ERR_PARSE (unknown name, bad number,
+ * (an S-net is not an F(H, K): wg_snet_design; emergent is not in this
+ * version). Errors: WG_ERR_PARSE (unknown name, bad number,
  * wrong count; err->what says which), the errors of wg_relation_check. */
 WGDEF wg_status wg_relation_parse(const char *spec, wg_relation *out,
                                   int *missing, wg_error *err);
@@ -1726,6 +1727,74 @@ WGDEF wg_status wg_weingarten_design(const wg_mesh *m, const wg_relation *rel,
                                      int num_handles,
                                      const wg_design_options *o, double *out,
                                      wg_design_report *report, wg_error *err);
+/* ---- S-nets (Pellis, Kilian, Wang, Jiang, Müller, Pottmann 2020,
+ * "Principal symmetric meshes", ACM TOG 39(4) 127) -------------------------
+ * On a quad mesh whose net runs symmetric to the principal directions,
+ * every interior valence-4 vertex and its four neighbours lie on a sphere
+ * S_v: a |x|^2 + b . x + e = 0 with |b|^2 - 4 a e = 1 (so a plane is the
+ * regular case a = 0, and the left side is the signed distance to first
+ * order). The sphere touches the surface with curvature 2a = the normal
+ * curvature along both net directions, k1 cos^2 phi + k2 sin^2 phi (2 phi
+ * the angle between the net curves), so holding 2a and the angle constant
+ * over the mesh gives the linear Weingarten relation a k1 + b k2 = c with
+ * a, b >= 0: CMC (phi = 45 deg), minimal (2a = 0, planes) and the
+ * constant-angle A-nets are special cases.
+ * Unknowns: the points, per sphere vertex (b, e), the common curvature 2a
+ * and the common cos(angle) (each fixed when prescribed). Residuals per
+ * sphere vertex (points scaled to the mean edge about their centroid,
+ * so all are unit-free): the five incidences, the normalisation, and
+ * cos(angle between x_n2 - x_n0 and x_n3 - x_n1) - cos(common angle).
+ * The spheres start as the tangent spheres of the common curvature at
+ * each vertex (normal from the mesh), not as fits to the noisy points. */
+typedef struct wg_snet_options {
+  int fix_curvature;  /* 1: the spheres' curvature 1/r is `curvature`
+                         (signed: positive where the centres lie behind
+                         the surface, against its normal; 0 = planes) */
+  double curvature;
+  int fix_angle;      /* 1: the net angle is angle_deg (0 < angle < 180) */
+  double angle_deg;
+  int free_boundary;  /* 0 (default): the boundary vertices are held */
+  double closeness;   /* weight of w (x - x_in) / l on every free point;
+                         0 -> 1e-6 (a tie-break only), negative -> none */
+  wg_lm_options lm;   /* zero: the LM's defaults but max_iterations 0 ->
+                         100, initial_lambda 0 -> 1e-8 and cost_tol 0 ->
+                         1e-3 (docs/weingarten.md); lm.allocator unused */
+  wg_allocator allocator;
+} wg_snet_options;
+
+typedef struct wg_snet_report {
+  int spheres;             /* vertices carrying a sphere */
+  int iterations;
+  int converged;
+  wg_lm_stop stop;
+  double seconds;
+  double curvature;        /* the common 1/r (signed; 0: planes) */
+  double angle_deg;        /* the common net angle */
+  double incidence_max;    /* max |a |x|^2 + b.x + e| over the stars'
+                              points, over the mean edge (the distance to
+                              first order) */
+  double radius_variation; /* max relative spread of the spheres' radii
+                              sqrt(|b|^2 - 4ae) / (2|a|) (0 for planes) */
+  double angle_spread_deg; /* max - min of the net angle over the spheres */
+  double deviation_max;    /* distance moved over the mean edge */
+} wg_snet_report;
+
+/* Design an S-net of constant sphere radius and net angle from m (a quad
+ * mesh whose net is about symmetric to the principal directions); out: 3
+ * per vertex. Errors: WG_ERR_INVALID_ARG (NULL, bad options), WG_ERR_EMPTY
+ * (no interior valence-4 vertex), WG_ERR_SINGULAR (zero edges),
+ * WG_ERR_NONFINITE, WG_ERR_NOMEM, the lm section's. */
+WGDEF wg_status wg_snet_design(const wg_mesh *m, const wg_snet_options *o,
+                               double *out, wg_snet_report *report,
+                               wg_error *err);
+/* One star's residuals, as the solver evaluates them: x21 = the star's
+ * five points (v, then its ordered ring n0..n3; scaled, 3 each), its
+ * sphere's b (3) and e, the common curvature 2a and cos(angle); r7 = the
+ * five incidences, |b|^2 - 4ae - 1, cos(angle(x_n2 - x_n0, x_n3 - x_n1))
+ * - cos(angle); jac (NULL or 7 x 21 row-major) the closed-form Jacobian.
+ * For checks and hosts that build their own problem. Returns 0, or 1
+ * where the net's diagonals have length 0. */
+WGDEF int wg_snet_star_residuals(const double *x21, double *r7, double *jac);
 /* WG-SECTION weingarten declarations END */
 
 #ifdef __cplusplus
@@ -14413,8 +14482,11 @@ WGDEF wg_status wg_relation_parse(const char *spec, wg_relation *out,
   if ((len == 4 && !strncmp(spec, "snet", 4)) ||
       (len == 8 && !strncmp(spec, "emergent", 8)))
     return wg__fail(err, WG_ERR_UNSUPPORTED, NULL, 0, -1,
-                    "relation: '%.*s' is not implemented in this version",
-                    (int)len, spec);
+                    len == 4 ? "relation: 'snet' is not an F(H, K): S-nets "
+                               "are wg_snet_design's (wg weingarten "
+                               "--relation snet)"
+                             : "relation: 'emergent' is not implemented in "
+                               "this version");
   for (k = 0; k < (int)(sizeof names / sizeof names[0]); k++)
     if (strlen(names[k].name) == len && !strncmp(spec, names[k].name, len))
       break;
@@ -15760,6 +15832,350 @@ WGDEF wg_status wg_weingarten_design(const wg_mesh *m, const wg_relation *rel,
   if (st == WG_OK)
     memcpy(out, d->x, sizeof(double) * 3 * (size_t)d->nv);
   wg_design_free(d);
+  return st;
+}
+/* ---- S-nets -------------------------------------------------------------- */
+
+typedef struct wg__sn {
+  const wg_snet_options *o;
+  int nv, ns;            /* vertices, sphere vertices */
+  int *star;             /* 5 per sphere: v, ring n0..n3 */
+  int *vars;             /* 21 per sphere: 15 point vars, b(3), e, a, g */
+  double *xin;           /* scaled input points */
+  double close_w;
+  wg_allocator a;
+} wg__sn;
+
+/* Variables: 3 nv scaled points, 4 per sphere (b, e), 2a, cos(angle). */
+#define WG__SN_A(s) (3 * (s)->nv + 4 * (s)->ns)
+#define WG__SN_G(s) (3 * (s)->nv + 4 * (s)->ns + 1)
+
+/* One star: r[0..5) incidences a|x|^2 + b.x + e (a = K/2, K the common
+ * curvature), r[5] |b|^2 - 4ae - 1, r[6] cos(angle) - g; the Jacobian in
+ * closed form (d/dx of the incidence 2a x + b; of the cosine of t1 =
+ * x2 - x0, t2 = x3 - x1: t2/(|t1||t2|) - cos t1/|t1|^2, and the same
+ * with t1, t2 exchanged). xb: the 21 variables of wg__sn.vars. */
+WG__PRIV int wg__sn_eval(const double *xb, double *r, double *jac,
+                         void *user) {
+  const double *b = xb + 15, e = xb[18], a = 0.5 * xb[19], g = xb[20];
+  double t1[3], t2[3], l1, l2, c;
+  int k, j;
+  (void)user;
+  if (jac) memset(jac, 0, 7 * 21 * sizeof(double));
+  for (k = 0; k < 5; k++) {
+    const double *x = xb + 3 * k;
+    double xx = wg__dot3(x, x);
+    r[k] = a * xx + wg__dot3(b, x) + e;
+    if (!jac) continue;
+    for (j = 0; j < 3; j++) {
+      jac[k * 21 + 3 * k + j] = 2.0 * a * x[j] + b[j];
+      jac[k * 21 + 15 + j] = x[j];
+    }
+    jac[k * 21 + 18] = 1.0;
+    jac[k * 21 + 19] = 0.5 * xx;
+  }
+  r[5] = wg__dot3(b, b) - 4.0 * a * e - 1.0;
+  wg__sub3(t1, xb + 9, xb + 3);   /* n2 - n0 */
+  wg__sub3(t2, xb + 12, xb + 6);  /* n3 - n1 */
+  l1 = wg__norm3(t1);
+  l2 = wg__norm3(t2);
+  if (!(l1 > 0.0) || !(l2 > 0.0)) return 1;
+  c = wg__dot3(t1, t2) / (l1 * l2);
+  r[6] = c - g;
+  if (!jac) return 0;
+  for (j = 0; j < 3; j++) {
+    double d1 = t2[j] / (l1 * l2) - c * t1[j] / (l1 * l1);
+    double d2 = t1[j] / (l1 * l2) - c * t2[j] / (l2 * l2);
+    jac[5 * 21 + 15 + j] = 2.0 * b[j];
+    jac[6 * 21 + 3 + j] = -d1;
+    jac[6 * 21 + 9 + j] = d1;
+    jac[6 * 21 + 6 + j] = -d2;
+    jac[6 * 21 + 12 + j] = d2;
+  }
+  jac[5 * 21 + 18] = -4.0 * a;
+  jac[5 * 21 + 19] = -2.0 * e;
+  jac[6 * 21 + 20] = -1.0;
+  return 0;
+}
+
+WGDEF int wg_snet_star_residuals(const double *x21, double *r7, double *jac) {
+  return wg__sn_eval(x21, r7, jac, NULL);
+}
+
+/* Closeness w (x - x_in) of one point (tie-break of the tangential
+ * freedom). user: the wg__sn; the point's index in its vars. */
+typedef struct wg__sn_pt {
+  const wg__sn *s;
+  int v;
+} wg__sn_pt;
+
+WG__PRIV int wg__sn_eval_close(const double *xb, double *r, double *jac,
+                               void *user) {
+  const wg__sn_pt *p = (const wg__sn_pt *)user;
+  int k;
+  for (k = 0; k < 3; k++) r[k] = p->s->close_w * (xb[k] - p->s->xin[3 * p->v + k]);
+  if (jac) {
+    memset(jac, 0, 9 * sizeof(double));
+    for (k = 0; k < 3; k++) jac[4 * k] = p->s->close_w;
+  }
+  return 0;
+}
+
+/* The stars: interior vertices of valence 4 with their ordered rings. */
+WG__PRIV int wg__sn_stars(const wg_mesh *m, int *star) {
+  int v, ns = 0;
+  for (v = 0; v < m->num_vertices; v++) {
+    int nb[5];
+    if (wg_mesh_vertex_is_boundary(m, v) ||
+        wg_mesh_vertex_ring(m, v, nb, 5) != 4)
+      continue;
+    if (star) {
+      star[5 * ns] = v;
+      memcpy(star + 5 * ns + 1, nb, 4 * sizeof(int));
+    }
+    ns++;
+  }
+  return ns;
+}
+
+/* Start: scaled points; the common curvature K (given, or the median over
+ * the stars of the normal curvature along the net, from the curvature
+ * section) and the common cosine; each sphere the tangent sphere of K at
+ * its vertex: a = K/2, b = n - K x, e = (K/2)|x|^2 - x.n (smooth through
+ * K = 0, the tangent plane; |b|^2 - 4ae = 1). */
+WG__PRIV wg_status wg__sn_start(wg__sn *s, const wg_mesh *m, double *x,
+                                double ell, wg_error *err) {
+  wg_curvature *c = NULL;
+  wg_curvature_options co;
+  double *tmp, K, g;
+  int i, k, v;
+  wg_status st;
+  memset(&co, 0, sizeof co);
+  co.allocator = s->a;
+  st = wg_curvature_vertices(m, &co, &c, err);
+  if (st != WG_OK) return st;
+  tmp = WG__ALLOC(&s->a, double, 2 * (size_t)s->ns);
+  if (!tmp) {
+    wg_curvature_free(c);
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "snet: out of memory");
+  }
+  for (i = 0; i < s->ns; i++) {
+    const int *st5 = s->star + 5 * i;
+    double t1[3], t2[3], kn = 0;
+    v = st5[0];
+    wg__sub3(t1, x + 3 * st5[3], x + 3 * st5[1]);
+    wg__sub3(t2, x + 3 * st5[4], x + 3 * st5[2]);
+    for (k = 0; k < 2; k++) {
+      double *t = k ? t2 : t1, l = wg__norm3(t), c1, c2;
+      c1 = wg__dot3(t, c->d1 + 3 * v) / l;
+      c2 = wg__dot3(t, c->d2 + 3 * v) / l;
+      kn += 0.5 * (c->k1[v] * c1 * c1 + c->k2[v] * c2 * c2);
+    }
+    tmp[i] = kn * ell; /* scaled curvature */
+    tmp[s->ns + i] = wg__dot3(t1, t2) / (wg__norm3(t1) * wg__norm3(t2));
+  }
+  K = s->o->fix_curvature ? s->o->curvature * ell
+                          : wg__quantile_sort(tmp, s->ns, 0.5);
+  g = s->o->fix_angle ? cos(s->o->angle_deg * 3.14159265358979323846 / 180.0)
+                      : wg__quantile_sort(tmp + s->ns, s->ns, 0.5);
+  x[WG__SN_A(s)] = K;
+  x[WG__SN_G(s)] = g;
+  for (i = 0; i < s->ns; i++) {
+    const double *p = x + 3 * s->star[5 * i], *n = c->normal + 3 * s->star[5 * i];
+    double *sp = x + 3 * s->nv + 4 * i;
+    for (k = 0; k < 3; k++) sp[k] = n[k] - K * p[k];
+    sp[3] = 0.5 * K * wg__dot3(p, p) - wg__dot3(p, n);
+  }
+  wg__free(&s->a, tmp);
+  wg_curvature_free(c);
+  return WG_OK;
+}
+
+/* Figures of the solved net into rep (scaled variables x). */
+WG__PRIV void wg__sn_report(const wg__sn *s, const double *x, double ell,
+                            wg_snet_report *rep) {
+  double K = x[WG__SN_A(s)], a = 0.5 * K, rmin = HUGE_VAL, rmax = 0,
+         amin = HUGE_VAL, amax = -HUGE_VAL, dev = 0;
+  int i, k;
+  rep->incidence_max = 0;
+  for (i = 0; i < s->ns; i++) {
+    const int *st5 = s->star + 5 * i;
+    const double *sp = x + 3 * s->nv + 4 * i;
+    double t1[3], t2[3], ang, rr;
+    for (k = 0; k < 5; k++) {
+      const double *p = x + 3 * st5[k];
+      double d = fabs(a * wg__dot3(p, p) + wg__dot3(sp, p) + sp[3]);
+      if (d > rep->incidence_max) rep->incidence_max = d;
+    }
+    rr = a != 0 ? sqrt(fmax(wg__dot3(sp, sp) - 4 * a * sp[3], 0)) / (2 * fabs(a)) : 0;
+    if (rr < rmin) rmin = rr;
+    if (rr > rmax) rmax = rr;
+    wg__sub3(t1, x + 3 * st5[3], x + 3 * st5[1]);
+    wg__sub3(t2, x + 3 * st5[4], x + 3 * st5[2]);
+    ang = acos(fmax(-1.0, fmin(1.0, wg__dot3(t1, t2) / (wg__norm3(t1) * wg__norm3(t2))))) *
+          180.0 / 3.14159265358979323846;
+    if (ang < amin) amin = ang;
+    if (ang > amax) amax = ang;
+  }
+  for (i = 0; i < s->nv; i++) {
+    double e[3];
+    wg__sub3(e, x + 3 * i, s->xin + 3 * i);
+    if (wg__norm3(e) > dev) dev = wg__norm3(e);
+  }
+  rep->spheres = s->ns;
+  rep->curvature = K / ell;
+  rep->angle_deg = acos(fmax(-1.0, fmin(1.0, x[WG__SN_G(s)]))) * 180.0 /
+                   3.14159265358979323846;
+  rep->radius_variation = a != 0 && rmax > 0 ? (rmax - rmin) / (0.5 * (rmax + rmin)) : 0;
+  rep->angle_spread_deg = s->ns ? amax - amin : 0;
+  rep->deviation_max = dev;
+}
+
+/* Problem blocks and fixed flags: one star block per sphere, one
+ * closeness block per free point. */
+WG__PRIV wg_status wg__sn_problem(wg__sn *s, const wg_mesh *m, int nx,
+                                  wg_lm_block *blk, wg__sn_pt *pts,
+                                  unsigned char *fixed, int *nblk) {
+  int i, k, b = 0;
+  unsigned char *used = fixed + nx; /* scratch after the flags: nv bytes */
+  memset(fixed, 0, (size_t)nx + (size_t)s->nv);
+  for (i = 0; i < s->ns; i++) {
+    int *vv = s->vars + 21 * i;
+    for (k = 0; k < 5; k++) {
+      int v = s->star[5 * i + k];
+      used[v] = 1;
+      vv[3 * k] = 3 * v;
+      vv[3 * k + 1] = 3 * v + 1;
+      vv[3 * k + 2] = 3 * v + 2;
+    }
+    for (k = 0; k < 4; k++) vv[15 + k] = 3 * s->nv + 4 * i + k;
+    vv[19] = WG__SN_A(s);
+    vv[20] = WG__SN_G(s);
+    blk[b].num_residuals = 7;
+    blk[b].num_vars = 21;
+    blk[b].vars = vv;
+    blk[b].eval = wg__sn_eval;
+    blk[b].user = s;
+    blk[b].has_jacobian = 1;
+    b++;
+  }
+  for (i = 0; i < s->nv; i++) {
+    int held = !used[i] || (!s->o->free_boundary && wg_mesh_vertex_is_boundary(m, i));
+    fixed[3 * i] = fixed[3 * i + 1] = fixed[3 * i + 2] = (unsigned char)held;
+    if (held || !(s->close_w > 0)) continue;
+    pts[b - s->ns].s = s;
+    pts[b - s->ns].v = i;
+    s->vars[21 * s->ns + 3 * (b - s->ns)] = 3 * i;
+    s->vars[21 * s->ns + 3 * (b - s->ns) + 1] = 3 * i + 1;
+    s->vars[21 * s->ns + 3 * (b - s->ns) + 2] = 3 * i + 2;
+    blk[b].num_residuals = 3;
+    blk[b].num_vars = 3;
+    blk[b].vars = s->vars + 21 * s->ns + 3 * (b - s->ns);
+    blk[b].eval = wg__sn_eval_close;
+    blk[b].user = pts + (b - s->ns);
+    blk[b].has_jacobian = 1;
+    b++;
+  }
+  fixed[WG__SN_A(s)] = (unsigned char)(s->o->fix_curvature != 0);
+  fixed[WG__SN_G(s)] = (unsigned char)(s->o->fix_angle != 0);
+  *nblk = b;
+  return WG_OK;
+}
+
+WGDEF wg_status wg_snet_design(const wg_mesh *m, const wg_snet_options *o,
+                               double *out, wg_snet_report *report,
+                               wg_error *err) {
+  wg_snet_options z;
+  wg__sn s;
+  wg_mesh_stats ms;
+  wg_lm_problem p;
+  wg_lm_options lo;
+  wg_lm_report lr;
+  wg_lm_block *blk = NULL;
+  wg__sn_pt *pts = NULL;
+  unsigned char *fixed = NULL;
+  double *x = NULL, cen[3] = {0, 0, 0}, ell, t0 = wg__seconds();
+  int nx, nblk = 0, i, k;
+  wg_status st;
+  wg__clear_error(err);
+  memset(&z, 0, sizeof z);
+  if (!m || !out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "snet: NULL mesh or output");
+  if (!o) o = &z;
+  memset(&s, 0, sizeof s);
+  s.o = o;
+  if (!wg__resolve_allocator(&o->allocator, &s.a) ||
+      !wg__isfinite(o->curvature) || !wg__isfinite(o->closeness) ||
+      (o->fix_angle && !(o->angle_deg > 0 && o->angle_deg < 180)))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "snet: bad options (allocator, curvature, closeness, or "
+                    "angle %g outside (0, 180))", o->angle_deg);
+  wg_mesh_get_stats(m, &ms);
+  ell = ms.edge_mean;
+  if (!(ell > 0))
+    return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1, "snet: edges of length 0");
+  s.nv = m->num_vertices;
+  s.ns = wg__sn_stars(m, NULL);
+  if (!s.ns)
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1,
+                    "snet: no interior vertex of valence 4");
+  s.close_w = o->closeness == 0 ? 1e-6 : o->closeness > 0 ? o->closeness : 0;
+  nx = 3 * s.nv + 4 * s.ns + 2;
+  s.star = WG__ALLOC(&s.a, int, 5 * (size_t)s.ns);
+  s.vars = WG__ALLOC(&s.a, int, 21 * (size_t)s.ns + 3 * (size_t)s.nv);
+  s.xin = WG__ALLOC(&s.a, double, 3 * (size_t)s.nv);
+  x = WG__ALLOC(&s.a, double, (size_t)nx);
+  fixed = WG__ALLOC(&s.a, unsigned char, (size_t)nx + (size_t)s.nv);
+  blk = WG__CALLOC(&s.a, wg_lm_block, (size_t)s.ns + (size_t)s.nv);
+  pts = WG__ALLOC(&s.a, wg__sn_pt, (size_t)s.nv);
+  if (!s.star || !s.vars || !s.xin || !x || !fixed || !blk || !pts) {
+    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "snet: out of memory");
+    goto done;
+  }
+  wg__sn_stars(m, s.star);
+  for (i = 0; i < s.nv; i++)
+    for (k = 0; k < 3; k++) cen[k] += m->positions[3 * i + k] / s.nv;
+  for (i = 0; i < s.nv; i++)
+    for (k = 0; k < 3; k++)
+      x[3 * i + k] = s.xin[3 * i + k] = (m->positions[3 * i + k] - cen[k]) / ell;
+  st = wg__sn_start(&s, m, x, ell, err);
+  if (st != WG_OK) goto done;
+  wg__sn_problem(&s, m, nx, blk, pts, fixed, &nblk);
+  memset(&p, 0, sizeof p);
+  p.num_vars = nx;
+  p.num_blocks = nblk;
+  p.blocks = blk;
+  p.fixed = fixed;
+  lo = o->lm;
+  lo.allocator = s.a;
+  /* the constraints are about square (7 per star against 7 unknowns), so
+   * Gauss-Newton converges fast from the tangent spheres: a small initial
+   * damping; once they hold, only the closeness tie-break is left to
+   * minimise along the net's tangential freedom, a plateau the cost test
+   * ends (measured: docs/weingarten.md) */
+  if (lo.max_iterations == 0) lo.max_iterations = 100;
+  if (lo.initial_lambda == 0) lo.initial_lambda = 1e-8;
+  if (lo.cost_tol == 0) lo.cost_tol = 1e-3;
+  st = wg_lm_solve(&p, x, &lo, &lr, err);
+  if (st != WG_OK) goto done;
+  for (i = 0; i < s.nv; i++)
+    for (k = 0; k < 3; k++) out[3 * i + k] = x[3 * i + k] * ell + cen[k];
+  if (report) {
+    memset(report, 0, sizeof *report);
+    wg__sn_report(&s, x, ell, report);
+    report->iterations = lr.iterations;
+    report->stop = lr.stop;
+    report->converged = wg_lm_stop_converged(lr.stop);
+    report->seconds = wg__seconds() - t0;
+  }
+done:
+  wg__free(&s.a, s.star);
+  wg__free(&s.a, s.vars);
+  wg__free(&s.a, s.xin);
+  wg__free(&s.a, x);
+  wg__free(&s.a, fixed);
+  wg__free(&s.a, blk);
+  wg__free(&s.a, pts);
   return st;
 }
 /* WG-SECTION weingarten implementation END */

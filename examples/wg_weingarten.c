@@ -19,10 +19,13 @@ static void wgc_weingarten_help(FILE *f) {
           "b K = c) |\n"
           "                    linear[:a,b,c] (a k1 + b k2 = c) | ratio[:c] "
           "(k1 = c k2) |\n"
-          "                    tube[:c] (one principal curvature c); a value "
-          "left out is the\n"
-          "                    input's best fit (snet and emergent are not in "
-          "this version)\n"
+          "                    tube[:c] (one principal curvature c) | "
+          "snet[:r,angle] (an S-net:\n"
+          "                    every star on a sphere of signed radius r, 0 for "
+          "planes, net angle in\n"
+          "                    degrees; boundary held); a value left out is the "
+          "input's best fit\n"
+          "                    (emergent is not in this version)\n"
           "  --closeness W     weight of the closeness to the input's tangent "
           "planes (default 0.01;\n"
           "                    0 turns it off)\n"
@@ -289,6 +292,134 @@ static wg_status wgc_wg_design(wg_mesh *m, const wgc_wg_args *a,
   return st;
 }
 
+/* --relation snet[:r,angle]: an S-net of constant sphere radius r (signed,
+ * 0 for planes) and net angle (degrees), both found when left out; the
+ * implied linear relation cos^2(phi) k1 + sin^2(phi) k2 = 1/r (phi half
+ * the angle) is measured before and after. */
+static int wgc_wg_snet(wg_mesh *m, const wgc_wg_args *a) {
+  wg_snet_options o;
+  wg_snet_report r;
+  wg_relation rel;
+  wg_weingarten_measure b[2], f[2];
+  wg_error e;
+  wg_status st = WG_OK;
+  double *x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  double v[2] = {0, 0}, dmax = 0, drms = 0, diag, phi;
+  const char *spec = a->relation + 4;
+  int n = 0, i, rc = 0;
+  wg_mesh_stats ms;
+  memset(&o, 0, sizeof o);
+  if (*spec == ':') {
+    const char *p = spec + 1, *c = strchr(p, ',');
+    char buf[64];
+    if (!c || (size_t)(c - p) >= sizeof buf) n = -1;
+    else {
+      memcpy(buf, p, (size_t)(c - p));
+      buf[c - p] = '\0';
+      n = wgc_parse_double(buf, &v[0]) && wgc_parse_double(c + 1, &v[1]) ? 2 : -1;
+    }
+  } else if (*spec) {
+    n = -1;
+  }
+  if (n < 0 || (n == 2 && !(v[1] > 0 && v[1] < 180))) {
+    free(x);
+    return wgc_usage("weingarten", "snet takes 'snet' or 'snet:r,angle' (r "
+                     "the signed sphere radius, 0 for planes; 0 < angle < "
+                     "180 degrees), not '%s'", a->relation);
+  }
+  if (n == 2) {
+    o.fix_curvature = o.fix_angle = 1;
+    o.curvature = v[0] != 0 ? 1.0 / v[0] : 0.0;
+    o.angle_deg = v[1];
+  }
+  o.free_boundary = 0;
+  if (!x) st = WG_ERR_NOMEM;
+  if (st == WG_OK) st = wg_snet_design(m, &o, x, &r, &e);
+  memset(&rel, 0, sizeof rel);
+  rel.kind = WG_RELATION_LINEAR;
+  phi = 0.5 * r.angle_deg * 3.14159265358979323846 / 180.0;
+  rel.a = cos(phi) * cos(phi);
+  rel.b = sin(phi) * sin(phi);
+  rel.c = r.curvature;
+  if (st == WG_OK) st = wgc_wg_measure2(m, &rel, b, &e);
+  if (st == WG_OK) {
+    wg_mesh_get_stats(m, &ms);
+    diag = 0;
+    for (i = 0; i < 3; i++)
+      diag += (ms.bbox_max[i] - ms.bbox_min[i]) * (ms.bbox_max[i] - ms.bbox_min[i]);
+    diag = sqrt(diag);
+    for (i = 0; i < m->num_vertices; i++) {
+      double d2 = 0;
+      int k;
+      for (k = 0; k < 3; k++)
+        d2 += (x[3 * i + k] - m->positions[3 * i + k]) * (x[3 * i + k] - m->positions[3 * i + k]);
+      drms += d2;
+      if (sqrt(d2) > dmax) dmax = sqrt(d2);
+    }
+    dmax /= diag;
+    drms = sqrt(drms / m->num_vertices) / diag;
+    memcpy(m->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
+    st = wg_mesh_write_obj_file(m, a->out, &e);
+  }
+  if (st == WG_OK) st = wgc_wg_measure2(m, &rel, f, &e);
+  free(x);
+  if (st != WG_OK) return wgc_fail("weingarten", st, &e);
+  if (a->json) {
+    printf("{\"iterations\": %d, \"seconds\": ", r.iterations);
+    wgc_json_num(stdout, r.seconds);
+    printf(", \"converged\": %s, \"stop_reason\": \"%s\", \"relation\": "
+           "\"snet:%.17g,%.17g\", \"coefficients\": [",
+           r.converged ? "true" : "false", wg_lm_stop_string(r.stop),
+           r.curvature != 0 ? 1.0 / r.curvature : 0.0, r.angle_deg);
+    wgc_json_num(stdout, rel.a);
+    printf(", ");
+    wgc_json_num(stdout, rel.b);
+    printf(", ");
+    wgc_json_num(stdout, rel.c);
+    printf("]");
+    wgc_wg_kv(", \"residual_before\": ", b[0].residual);
+    wgc_wg_kv(", \"residual_after\": ", f[0].residual);
+    wgc_wg_kv(", \"rho_before\": ", b[0].rho);
+    wgc_wg_kv(", \"rho_after\": ", f[0].rho);
+    wgc_wg_kv(", \"spread_before\": ", b[0].spread);
+    wgc_wg_kv(", \"spread_after\": ", f[0].spread);
+    wgc_wg_kv(", \"deviation_max\": ", dmax);
+    wgc_wg_kv(", \"deviation_rms\": ", drms);
+    wgc_wg_kv(", \"curve\": null, \"incidence_max\": ", r.incidence_max);
+    wgc_wg_kv(", \"radius_variation\": ", r.radius_variation);
+    wgc_wg_kv(", \"angle_spread_deg\": ", r.angle_spread_deg);
+    printf(", \"spheres\": %d}\n", r.spheres);
+  } else {
+    printf("relation        snet:%.10g,%.10g (radius, angle in degrees: "
+           "%.6g k1 + %.6g k2 = %.6g)\n",
+           r.curvature != 0 ? 1.0 / r.curvature : 0.0, r.angle_deg, rel.a,
+           rel.b, rel.c);
+    printf("spheres         %d: incidence %.3g of an edge, radius variation "
+           "%.3g, angle spread %.3g deg\n", r.spheres, r.incidence_max,
+           r.radius_variation, r.angle_spread_deg);
+    printf("|F| before      %.4g, after %.4g (the implied relation)\n",
+           b[0].residual, f[0].residual);
+    printf("deviation       max %.4g, rms %.4g of the diagonal\n", dmax, drms);
+    printf("iterations      %d, %.2f s\n", r.iterations, r.seconds);
+    printf("converged       %s (%s)\n", r.converged ? "yes" : "NO",
+           wg_lm_stop_string(r.stop));
+    printf("wrote %s\n", a->out);
+  }
+  if (!r.converged) {
+    fprintf(stderr, "wg weingarten: warning: the S-net solve did not converge "
+            "(stopped on %s after %d iterations); %s written anyway\n",
+            wg_lm_stop_string(r.stop), r.iterations, a->out);
+    rc = 1;
+  }
+  if (a->max_dev >= 0 && dmax > a->max_dev) {
+    fprintf(stderr, "wg weingarten: warning: a vertex moved %.4g of the "
+            "diagonal, more than --max-deviation %g; %s written anyway\n",
+            dmax, a->max_dev, a->out);
+    rc = 1;
+  }
+  return rc;
+}
+
 static int wg_cmd_weingarten(int argc, char **argv) {
   wgc_wg_args a;
   wg_mesh *m = NULL;
@@ -303,6 +434,11 @@ static int wg_cmd_weingarten(int argc, char **argv) {
   if (st != WG_OK) return wgc_fail("weingarten", st, &e);
   if (a.measure) {
     rc = wgc_wg_measure_only(m, &a);
+    wg_mesh_free(m);
+    return rc;
+  }
+  if (!strncmp(a.relation, "snet", 4) && (!a.relation[4] || a.relation[4] == ':')) {
+    rc = wgc_wg_snet(m, &a);
     wg_mesh_free(m);
     return rc;
   }

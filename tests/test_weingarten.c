@@ -801,6 +801,174 @@ static void test_design_triangles(void) {
   wgt_rev_free(&g);
 }
 
+/* ---- S-nets ----------------------------------------------------------------- */
+
+/* The exact S-net of constant radius and angle: the diagonal net of a
+ * (angle, height) grid on a cylinder of radius 1, vertex (i, j) at angle
+ * (i + j) dt and height (i - j) dz. Every star is congruent (the
+ * cylinder's screw motions), so its five points lie on one sphere with
+ * centre on the normal line, at distance d = 1 + dz^2 / (2 (1 - cos dt))
+ * (|c - v| = |c - (v + w)| for the neighbour offset w). */
+static wg_mesh *cylinder_net(int n, double dt, double dz, double *P) {
+  int *q = (int *)malloc(sizeof(int) * 4 * (size_t)(n - 1) * (n - 1)), i, j, k = 0;
+  wg_mesh *m = NULL;
+  for (j = 0; j < n; j++)
+    for (i = 0; i < n; i++) {
+      double *p = P + 3 * (j * n + i);
+      p[0] = cos((i + j) * dt);
+      p[1] = sin((i + j) * dt);
+      p[2] = (i - j) * dz;
+    }
+  for (j = 0; j + 1 < n; j++)
+    for (i = 0; i + 1 < n; i++) {
+      q[k++] = j * n + i;
+      q[k++] = j * n + i + 1;
+      q[k++] = (j + 1) * n + i + 1;
+      q[k++] = (j + 1) * n + i;
+    }
+  if (wg_mesh_create_quads(P, n * n, q, k / 4, NULL, &m, NULL) != WG_OK) m = NULL;
+  free(q);
+  return m;
+}
+
+/* Issue target: an exact linear-Weingarten S-net (about 1600 quads) with
+ * 1 % of an edge of seeded noise inside, boundary held: sphere incidence
+ * <= 1e-8 of an edge, radius variation <= 1e-6, net angle spread <= 1e-5
+ * deg, back within 0.02 of an edge of the exact net, <= 50 iterations;
+ * with free values (the common curvature and angle found) and with the
+ * exact values prescribed. */
+/* The star residuals' closed-form Jacobian against central differences
+ * at random stars (points about a unit sphere, random sphere values). */
+static void test_snet_jacobian(void) {
+  wg_rng r;
+  double worst = 0;
+  int t, j, i;
+  wg_rng_seed(&r, 8);
+  for (t = 0; t < 50; t++) {
+    double x[21], J[147], rp[7], rm[7], r0[7], h = 1e-6, jmax = 0;
+    for (j = 0; j < 21; j++) x[j] = wg_rng_normal(&r);
+    CHECK(wg_snet_star_residuals(x, r0, J) == 0);
+    for (j = 0; j < 147; j++) if (fabs(J[j]) > jmax) jmax = fabs(J[j]);
+    for (j = 0; j < 21; j++) {
+      double s0 = x[j];
+      x[j] = s0 + h;
+      wg_snet_star_residuals(x, rp, NULL);
+      x[j] = s0 - h;
+      wg_snet_star_residuals(x, rm, NULL);
+      x[j] = s0;
+      for (i = 0; i < 7; i++) {
+        double e = fabs((rp[i] - rm[i]) / (2 * h) - J[21 * i + j]) / jmax;
+        if (e > worst) worst = e;
+      }
+    }
+  }
+  CHECKF(worst < 1e-8, "S-net star Jacobian error %.3g", worst);
+}
+
+static void test_snet(void) {
+  int n = 41, v, k, pass;
+  double dt = 0.03, dz = 0.018, edge = sqrt(dt * dt + dz * dz);
+  double d = 1 + dz * dz / (2 * (1 - cos(dt)));
+  double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double *X = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double *out = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double ang;
+  wg_mesh *m = cylinder_net(n, dt, dz, P);
+  wg_rng r;
+  CHECK(m != NULL);
+  if (!m) return;
+  memcpy(X, P, sizeof(double) * 3 * (size_t)n * n);
+  {
+    /* the exact net angle, between x(i+1,j) - x(i-1,j) and x(i,j+1) -
+     * x(i,j-1) at any interior vertex */
+    int c = (n / 2) * n + n / 2;
+    double t1[3], t2[3], l1 = 0, l2 = 0, dd = 0;
+    for (k = 0; k < 3; k++) {
+      t1[k] = X[3 * (c + 1) + k] - X[3 * (c - 1) + k];
+      t2[k] = X[3 * (c + n) + k] - X[3 * (c - n) + k];
+      l1 += t1[k] * t1[k];
+      l2 += t2[k] * t2[k];
+      dd += t1[k] * t2[k];
+    }
+    ang = acos(dd / sqrt(l1 * l2)) * 180 / PI;
+  }
+  wg_rng_seed(&r, 5);
+  for (v = 0; v < n * n; v++) {
+    int i = v % n, j = v / n;
+    if (i == 0 || j == 0 || i == n - 1 || j == n - 1) continue;
+    for (k = 0; k < 3; k++) m->positions[3 * v + k] += 0.01 * edge * wg_rng_normal(&r);
+  }
+  for (pass = 0; pass < 2; pass++) {
+    wg_snet_options o;
+    wg_snet_report rep;
+    double back = 0;
+    memset(&o, 0, sizeof o);
+    if (pass == 1) {
+      /* prescribed: the exact values, the sign of the mesh's normal (the
+       * winding here points into the cylinder: centres in front) */
+      o.fix_curvature = 1;
+      o.curvature = -1 / d;
+      o.fix_angle = 1;
+      o.angle_deg = ang;
+    }
+    CHECK_STATUS(wg_snet_design(m, &o, out, &rep, NULL), WG_OK);
+    for (v = 0; v < n * n; v++) {
+      double e = 0;
+      for (k = 0; k < 3; k++) e += (out[3 * v + k] - X[3 * v + k]) * (out[3 * v + k] - X[3 * v + k]);
+      if (sqrt(e) > back) back = sqrt(e);
+    }
+    back /= edge;
+    CHECK_NAMED(rep.incidence_max <= 1e-8 && rep.radius_variation <= 1e-6 &&
+                    rep.angle_spread_deg <= 1e-5 && back <= 0.02 &&
+                    rep.iterations <= 50 && rep.spheres == (n - 2) * (n - 2),
+                pass ? "snet_prescribed" : "snet_free",
+                "incidence %.2e, radius variation %.2e, angle spread %.2e deg, "
+                "%.4f of an edge from the exact net, %d iterations",
+                rep.incidence_max, rep.radius_variation, rep.angle_spread_deg,
+                back, rep.iterations);
+    CHECKF(fabs(fabs(rep.curvature) - 1 / d) < 1e-7 && fabs(rep.angle_deg - ang) < 1e-6,
+           "common curvature %.9g (exact %.9g), angle %.9g (exact %.9g)",
+           rep.curvature, 1 / d, rep.angle_deg, ang);
+  }
+  {
+    wg_snet_options o;
+    double P1[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    int q[4] = {0, 1, 2, 3};
+    wg_mesh *one = NULL;
+    memset(&o, 0, sizeof o);
+    o.fix_angle = 1;
+    o.angle_deg = 180;
+    CHECK_STATUS(wg_snet_design(m, &o, out, NULL, NULL), WG_ERR_INVALID_ARG);
+    CHECK_STATUS(wg_snet_design(NULL, NULL, out, NULL, NULL), WG_ERR_INVALID_ARG);
+    CHECK_STATUS(wg_mesh_create_quads(P1, 4, q, 1, NULL, &one, NULL), WG_OK);
+    CHECK_STATUS(wg_snet_design(one, NULL, out, NULL, NULL), WG_ERR_EMPTY);
+    wg_mesh_free(one);
+  }
+  /* allocation failure at every call */
+  {
+    long kk;
+    int done = 0, ok = 1;
+    wg_mesh *small = cylinder_net(9, dt, dz, P);
+    for (kk = 1; kk < 10000 && small && !done; kk++) {
+      wgt_counting c;
+      wg_snet_options o;
+      wg_status st;
+      memset(&o, 0, sizeof o);
+      o.allocator = wgt_counting_allocator(&c, kk);
+      st = wg_snet_design(small, &o, out, NULL, NULL);
+      if (st == WG_OK) done = 1;
+      else if (st != WG_ERR_NOMEM) ok = 0;
+      if (c.live != 0) ok = 0;
+    }
+    CHECK(done && ok);
+    wg_mesh_free(small);
+  }
+  free(P);
+  free(X);
+  free(out);
+  wg_mesh_free(m);
+}
+
 static void test_alloc_failure(void) {
   wgt_rev g;
   wg_mesh *m;
@@ -876,6 +1044,8 @@ int main(void) {
   test_design_still();
   test_design_triangles();
   test_design_recovery();
+  test_snet_jacobian();
+  test_snet();
   test_alloc_failure();
   return wgt_summary();
 }

@@ -119,7 +119,6 @@ int main(void) {
         "weingarten build/test_weingarten_wg.obj -o x.obj",
         "weingarten build/test_weingarten_wg.obj --relation cmc",
         "weingarten build/test_weingarten_wg.obj --relation sphere -o build/x.obj",
-        "weingarten build/test_weingarten_wg.obj --relation snet -o build/x.obj",
         "weingarten build/test_weingarten_wg.obj --relation hk -o build/x.obj",
         "weingarten build/test_weingarten_wg.obj --relation cmc --fairness 0 -o build/x.obj",
         "weingarten build/test_weingarten_wg.obj --relation cmc --closeness -1 -o build/x.obj",
@@ -132,6 +131,47 @@ int main(void) {
       for (s = err_buf; *s; s++) nl += *s == '\n';
       CHECKF(rc == 2 && nl == 1, "'%s': exit %d, stderr '%s'", bad[k], rc, err_buf);
     }
+  }
+  /* snet on the exact cylinder net (noise inside, boundary held) */
+  {
+    int n = 21, i, j, q4 = 0;
+    double dt = 0.03, dz = 0.018, ed = sqrt(dt * dt + dz * dz);
+    double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+    int *q = (int *)malloc(sizeof(int) * 4 * (size_t)(n - 1) * (n - 1));
+    wg_mesh *c = NULL;
+    wg_rng rr;
+    wg_rng_seed(&rr, 5);
+    for (j = 0; j < n; j++)
+      for (i = 0; i < n; i++) {
+        double *p = P + 3 * (j * n + i);
+        p[0] = cos((i + j) * dt);
+        p[1] = sin((i + j) * dt);
+        p[2] = (i - j) * dz;
+        if (i && j && i < n - 1 && j < n - 1)
+          for (k = 0; k < 3; k++) p[k] += 0.01 * ed * wg_rng_normal(&rr);
+      }
+    for (j = 0; j + 1 < n; j++)
+      for (i = 0; i + 1 < n; i++) {
+        q[q4++] = j * n + i;
+        q[q4++] = j * n + i + 1;
+        q[q4++] = (j + 1) * n + i + 1;
+        q[q4++] = (j + 1) * n + i;
+      }
+    CHECK_STATUS(wg_mesh_create_quads(P, n * n, q, q4 / 4, NULL, &c, NULL), WG_OK);
+    CHECK_STATUS(wg_mesh_write_obj_file(c, "build/test_weingarten_wg_cyl.obj", NULL), WG_OK);
+    rc = run_wg("weingarten build/test_weingarten_wg_cyl.obj --relation snet "
+                "-o build/test_weingarten_wg_cyl_out.obj --json");
+    CHECKF(rc == 0, "snet exit %d: %s", rc, err_buf);
+    for (k = 0; k < (int)(sizeof design_keys / sizeof design_keys[0]); k++)
+      CHECKF(has_key(out_buf, design_keys[k]), "snet: no key %s", design_keys[k]);
+    CHECK(json_num(out_buf, "incidence_max") >= 0 && json_num(out_buf, "incidence_max") < 1e-8);
+    CHECK(json_num(out_buf, "spheres") == (n - 2) * (n - 2));
+    CHECK(strstr(out_buf, "\"relation\": \"snet:-1.36") != NULL);
+    rc = run_wg("weingarten build/test_weingarten_wg_cyl.obj --relation snet:1 -o build/x.obj");
+    CHECK(rc == 2);
+    wg_mesh_free(c);
+    free(P);
+    free(q);
   }
   rc = run_wg("weingarten --help");
   CHECK(rc == 0 && strstr(out_buf, "--relation") != NULL);

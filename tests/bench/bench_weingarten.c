@@ -15,6 +15,12 @@
  *
  * Speed: the CMC case at 65 x 65 and 129 x 129 (bars < 5 s and < 60 s).
  *
+ * S-nets: the diagonal net of a cylinder (exact, constant radius and
+ * angle) with 1 % of an edge of noise inside, boundary held, free radius
+ * and angle, at 41 x 41 (about 1 600 quads; bars: incidence <= 1e-8 of an
+ * edge, radius variation <= 1e-6, angle spread <= 1e-5 deg, within 0.02
+ * of an edge of the exact net, <= 50 iterations, < 0.5 s) and 81 x 81.
+ *
  * usage: bench_weingarten [N ...]   (default 41 65 129) */
 #define WEINGARTEN_IMPLEMENTATION
 #include "../../weingarten.h"
@@ -78,6 +84,55 @@ static wg_relation rel_of(wg_relation_kind k, double a, double b, double c) {
   return r;
 }
 
+static void run_snet(int n) {
+  double dt = 0.03, dz = 0.018, edge = sqrt(dt * dt + dz * dz), back = 0;
+  double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double *X = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  int *q = (int *)malloc(sizeof(int) * 4 * (size_t)(n - 1) * (n - 1));
+  int i, j, k = 0, v;
+  wg_mesh *m = NULL;
+  wg_snet_report r;
+  wg_rng g;
+  wg_rng_seed(&g, 5);
+  for (j = 0; j < n; j++)
+    for (i = 0; i < n; i++) {
+      double *p = P + 3 * (j * n + i);
+      p[0] = cos((i + j) * dt);
+      p[1] = sin((i + j) * dt);
+      p[2] = (i - j) * dz;
+    }
+  memcpy(X, P, sizeof(double) * 3 * (size_t)n * n);
+  for (j = 1; j + 1 < n; j++)
+    for (i = 1; i + 1 < n; i++)
+      for (v = 0; v < 3; v++) P[3 * (j * n + i) + v] += 0.01 * edge * wg_rng_normal(&g);
+  for (j = 0; j + 1 < n; j++)
+    for (i = 0; i + 1 < n; i++) {
+      q[k++] = j * n + i;
+      q[k++] = j * n + i + 1;
+      q[k++] = (j + 1) * n + i + 1;
+      q[k++] = (j + 1) * n + i;
+    }
+  if (wg_mesh_create_quads(P, n * n, q, k / 4, NULL, &m, NULL) == WG_OK &&
+      wg_snet_design(m, NULL, P, &r, NULL) == WG_OK) {
+    for (v = 0; v < n * n; v++) {
+      double e = 0;
+      for (i = 0; i < 3; i++) e += (P[3 * v + i] - X[3 * v + i]) * (P[3 * v + i] - X[3 * v + i]);
+      if (sqrt(e) > back) back = sqrt(e);
+    }
+    printf("snet       %4d  %d quads: incidence %.2e, radius variation %.2e, "
+           "angle spread %.2e deg, %.4f edge from the exact net, %d it "
+           "%.3f s %s\n", n, m->num_faces, r.incidence_max, r.radius_variation,
+           r.angle_spread_deg, back / edge, r.iterations, r.seconds,
+           wg_lm_stop_string(r.stop));
+  } else {
+    printf("snet       %4d  failed\n", n);
+  }
+  wg_mesh_free(m);
+  free(P);
+  free(X);
+  free(q);
+}
+
 int main(int argc, char **argv) {
   int ns[8] = {41, 65, 129}, nn = 3, i;
   if (argc > 1) {
@@ -95,5 +150,7 @@ int main(int argc, char **argv) {
     run("lin:1,.5,1", rel_of(WG_RELATION_LINEAR, 1, 0.5, 1), ns[i]);
     run("gauss:-1", rel_of(WG_RELATION_GAUSS, 0, 0, -1), ns[i]);
   }
+  run_snet(41);
+  run_snet(81);
   return 0;
 }
