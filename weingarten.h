@@ -1543,8 +1543,8 @@ WGDEF double wg_relation_distance(const wg_relation *r, double k1,
  * gauss[:K] | hk:a,b,c | linear[:a,b,c] | ratio[:c] | tube[:c]. Values
  * left out are flagged in *missing (may be NULL; then all are required).
  * snet and emergent are recognised and rejected with WG_ERR_UNSUPPORTED
- * (an S-net is not an F(H, K): wg_snet_design; emergent is not in this
- * version). Errors: WG_ERR_PARSE (unknown name, bad number,
+ * (an S-net is not an F(H, K): wg_snet_design; the emergent relation is
+ * found by wg_emergent_design). Errors: WG_ERR_PARSE (unknown name, bad number,
  * wrong count; err->what says which), the errors of wg_relation_check. */
 WGDEF wg_status wg_relation_parse(const char *spec, wg_relation *out,
                                   int *missing, wg_error *err);
@@ -1671,6 +1671,9 @@ typedef struct wg_design_options {
                             cubic where the design estimator is the
                             1-ring quadric and vice versa), relative to
                             w_F; 0 -> 0.75, negative -> none */
+  double smoothness;     /* weight of the displacement's second
+                            differences along the polylines (from the
+                            input), never relaxed; 0 -> none */
   int finite_differences; /* 1: the relation blocks by finite differences
                             (the reference the closed form is tested
                             against); 0 -> closed form */
@@ -1795,6 +1798,56 @@ WGDEF wg_status wg_snet_design(const wg_mesh *m, const wg_snet_options *o,
  * For checks and hosts that build their own problem. Returns 0, or 1
  * where the net's diagonals have length 0. */
 WGDEF int wg_snet_star_residuals(const double *x21, double *r7, double *jac);
+/* ---- emergent relation -----------------------------------------------------
+ * Beyond a prescribed F: a freeform mesh in, a nearby mesh out whose
+ * curvature pairs lie close to one curve, and that curve. The curve is a
+ * uniform cubic B-spline w = B(s) over the principal axes (s, w) of the
+ * pairs (PCA, s along the largest spread), fitted by penalised least
+ * squares (second differences of the control values; Eilers & Marx 1996,
+ * P-splines); the relation is the symmetric product g(k1, k2) g(k2, k1),
+ * g = w - B(s), a smooth F(H, K) as the presets. The surface and the curve
+ * are fitted in alternation: the curve to the pairs, the mesh to the curve
+ * by the layout-free design (closeness to the input, fairness, and the
+ * displacement's smoothness against panel-scale roughness), the curve
+ * again. The closeness weight is searched (x4 / 4 steps) so that the
+ * largest move stays within max_deviation of the bounding-box diagonal;
+ * the spread along the curve is kept by construction (the residual is the
+ * distance across the curve, not along it). */
+#define WG_EMERGENT_MAX_CONTROL 16
+
+typedef struct wg_emergent_options {
+  double max_deviation;  /* fraction of the bounding-box diagonal; 0 -> 0.01 */
+  int control_points;    /* 4..16; 0 -> 10 */
+  int alternations;      /* curve-mesh alternations; 0 -> 3 */
+  wg_design_options design; /* the design's options (zero: its defaults,
+                            but smoothness 0 -> 10 and closeness 0 -> the
+                            search's start, 0.01) */
+} wg_emergent_options;
+
+typedef struct wg_emergent_report {
+  int designs, iterations;
+  double seconds;
+  double closeness;      /* the weight the search settled on */
+  double deviation_max, deviation_rms; /* over the diagonal */
+  double rho_before, rho_after;        /* by the 2-ring cubic */
+  double spread_before, spread_after;
+  int control_points;
+  double curve[2 * WG_EMERGENT_MAX_CONTROL]; /* the fitted curve sampled at
+                            its control points' abscissae, as (k1, k2) */
+  wg_relation relation;  /* the last curve as a callback relation; valid
+                            while the report lives (it points into it) */
+  double frame[6];       /* mean (2), e_s (2), e_w (2) of the curve */
+  double s0, s1;         /* the spline's range in s */
+  double control[WG_EMERGENT_MAX_CONTROL]; /* its control values */
+} wg_emergent_report;
+
+/* Emergent design of m into out (3 per vertex). The report's relation
+ * evaluates the found curve (wg_relation_eval / _distance) while the
+ * report exists. Errors: WG_ERR_INVALID_ARG (NULL, options out of range),
+ * the design's and the measurement's. */
+WGDEF wg_status wg_emergent_design(const wg_mesh *m,
+                                   const wg_emergent_options *o, double *out,
+                                   wg_emergent_report *report, wg_error *err);
 /* WG-SECTION weingarten declarations END */
 
 #ifdef __cplusplus
@@ -14485,8 +14538,9 @@ WGDEF wg_status wg_relation_parse(const char *spec, wg_relation *out,
                     len == 4 ? "relation: 'snet' is not an F(H, K): S-nets "
                                "are wg_snet_design's (wg weingarten "
                                "--relation snet)"
-                             : "relation: 'emergent' is not implemented in "
-                               "this version");
+                             : "relation: 'emergent' is found, not given: "
+                               "wg_emergent_design (wg weingarten "
+                               "--relation emergent)");
   for (k = 0; k < (int)(sizeof names / sizeof names[0]); k++)
     if (strlen(names[k].name) == len && !strncmp(spec, names[k].name, len))
       break;
@@ -15094,6 +15148,7 @@ struct wg_design {
   wg_lm_solver *solver;
   double ell, diag, kappa, fscale;     /* scales */
   double rel_scale, fair_scale, close_scale, bclose_scale, soft_scale;
+  double smooth_scale;
   wg__bend_project proj;
 };
 
@@ -15176,6 +15231,20 @@ WG__PRIV int wg__wd_eval_fair(const double *tb, double *r, double *jac,
       jac[3 * k + 1] = -2.0 * s * d->n0[3 * tri[1] + k];
       jac[3 * k + 2] = s * d->n0[3 * tri[2] + k];
     }
+  if (d->smooth_scale > 0) {
+    /* smoothness of the displacement from the input along the polyline */
+    double q = d->smooth_scale;
+    const double *pa = d->xin + 3 * tri[0], *pv = d->xin + 3 * tri[1],
+                 *pb = d->xin + 3 * tri[2];
+    for (k = 0; k < 3; k++)
+      r[3 + k] = q * ((xa[k] - pa[k]) - 2.0 * (xv[k] - pv[k]) + (xb[k] - pb[k]));
+    if (jac)
+      for (k = 0; k < 3; k++) {
+        jac[9 + 3 * k] = q * d->n0[3 * tri[0] + k];
+        jac[9 + 3 * k + 1] = -2.0 * q * d->n0[3 * tri[1] + k];
+        jac[9 + 3 * k + 2] = q * d->n0[3 * tri[2] + k];
+      }
+  }
   return 0;
 }
 
@@ -15569,7 +15638,7 @@ WG__PRIV wg_status wg__wd_blocks(wg_design *d, wg_error *err) {
   }
   for (i = 0; i < d->ntri; i++, b++) {
     d->refs[b].i = i;
-    d->blocks[b].num_residuals = 3;
+    d->blocks[b].num_residuals = d->o.smoothness > 0 ? 6 : 3;
     d->blocks[b].num_vars = 3;
     d->blocks[b].vars = d->tri + 3 * i;
     d->blocks[b].eval = wg__wd_eval_fair;
@@ -15645,6 +15714,7 @@ WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
   d->bclose_scale = d->o.boundary_closeness * WG__WD_CLOSE_PER_DIAG / d->diag;
   d->soft_scale = 1.0 / d->ell;
   d->fair_scale = d->o.fairness / d->ell;
+  d->smooth_scale = d->o.smoothness > 0 ? d->o.smoothness / d->ell : 0;
   d->proj.fn = d->o.project;
   d->proj.user = d->o.project_user;
   d->proj.scale = d->close_scale;
@@ -16176,6 +16246,277 @@ done:
   wg__free(&s.a, fixed);
   wg__free(&s.a, blk);
   wg__free(&s.a, pts);
+  return st;
+}
+/* ---- emergent relation ---------------------------------------------------- */
+
+/* Uniform cubic B-spline basis at t in [0, n-3] (n control values): the
+ * four weights and the first index (de Boor, "A Practical Guide to
+ * Splines", ch. IX; the uniform case in closed form). */
+WG__PRIV int wg__bs_basis(double t, int n, double *w, double *dw) {
+  int i = (int)floor(t);
+  double u, u2, u3;
+  if (i < 0) i = 0;
+  if (i > n - 4) i = n - 4;
+  u = t - i;
+  u2 = u * u;
+  u3 = u2 * u;
+  w[0] = (1 - 3 * u + 3 * u2 - u3) / 6;
+  w[1] = (4 - 6 * u2 + 3 * u3) / 6;
+  w[2] = (1 + 3 * u + 3 * u2 - 3 * u3) / 6;
+  w[3] = u3 / 6;
+  if (dw) {
+    dw[0] = (-3 + 6 * u - 3 * u2) / 6;
+    dw[1] = (-12 * u + 9 * u2) / 6;
+    dw[2] = (3 + 6 * u - 9 * u2) / 6;
+    dw[3] = 3 * u2 / 6;
+  }
+  return i;
+}
+
+/* The curve: frame, range and control values (in the report). g(k1, k2)
+ * = w - B(s), B extended linearly outside [s0, s1]. */
+WG__PRIV double wg__em_g(const wg_emergent_report *c, double k1, double k2) {
+  double x = k1 - c->frame[0], y = k2 - c->frame[1];
+  double s = x * c->frame[2] + y * c->frame[3], w = x * c->frame[4] + y * c->frame[5];
+  int n = c->control_points, i, j;
+  double h = (c->s1 - c->s0) / (n - 3), t = (s - c->s0) / h, b[4], db[4], B = 0,
+         dB = 0, tc = t < 0 ? 0 : t > n - 3 ? n - 3 : t;
+  i = wg__bs_basis(tc, n, b, db);
+  for (j = 0; j < 4; j++) {
+    B += b[j] * c->control[i + j];
+    dB += db[j] * c->control[i + j];
+  }
+  B += (t - tc) * dB; /* linear beyond the ends */
+  return w - B;
+}
+
+WG__PRIV double wg__em_relation(double H, double K, double *dH, double *dK,
+                                void *user) {
+  const wg_emergent_report *c = (const wg_emergent_report *)user;
+  double r = sqrt(fmax(H * H - K, 0.0));
+  (void)dH;
+  (void)dK;
+  return wg__em_g(c, H + r, H - r) * wg__em_g(c, H - r, H + r);
+}
+
+/* Fit the curve to n pairs: PCA frame, range [min s, max s], control
+ * values by least squares with a second-difference penalty lam (normal
+ * equations, n_c <= 16: dense Cholesky). tmp: 2n doubles. */
+WG__PRIV int wg__em_fit(wg_emergent_report *c, const double *k1,
+                        const double *k2, int n, double *tmp) {
+  double mean[2], ea[2], eb[2], lam[2], A[WG_EMERGENT_MAX_CONTROL * WG_EMERGENT_MAX_CONTROL],
+         rhs[WG_EMERGENT_MAX_CONTROL], h, pen;
+  int nc = c->control_points, i, j, l;
+  wg__pairs_axes(k1, k2, n, 0, mean, ea, eb, lam);
+  c->frame[0] = mean[0];
+  c->frame[1] = mean[1];
+  c->frame[2] = ea[0];
+  c->frame[3] = ea[1];
+  c->frame[4] = eb[0];
+  c->frame[5] = eb[1];
+  c->s0 = HUGE_VAL;
+  c->s1 = -HUGE_VAL;
+  for (i = 0; i < n; i++) {
+    double x = k1[i] - mean[0], y = k2[i] - mean[1];
+    tmp[i] = x * ea[0] + y * ea[1];
+    tmp[n + i] = x * eb[0] + y * eb[1];
+    if (tmp[i] < c->s0) c->s0 = tmp[i];
+    if (tmp[i] > c->s1) c->s1 = tmp[i];
+  }
+  if (!(c->s1 > c->s0)) return 0;
+  h = (c->s1 - c->s0) / (nc - 3);
+  memset(A, 0, sizeof A);
+  memset(rhs, 0, sizeof rhs);
+  for (i = 0; i < n; i++) {
+    double b[4];
+    int f = wg__bs_basis((tmp[i] - c->s0) / h, nc, b, NULL);
+    for (j = 0; j < 4; j++) {
+      rhs[f + j] += b[j] * tmp[n + i];
+      for (l = 0; l < 4; l++) A[(f + j) * nc + f + l] += b[j] * b[l];
+    }
+  }
+  pen = 1e-3 * n / nc; /* light: the data dominate, the penalty only fills gaps */
+  for (i = 0; i + 2 < nc; i++) {
+    static const double d2[3] = {1, -2, 1};
+    for (j = 0; j < 3; j++)
+      for (l = 0; l < 3; l++) A[(i + j) * nc + i + l] += pen * d2[j] * d2[l];
+  }
+  if (!wg__chol_solve(A, rhs, nc)) return 0;
+  memcpy(c->control, rhs, sizeof(double) * (size_t)nc);
+  for (i = 0; i < nc; i++) {
+    double s = c->s0 + (c->s1 - c->s0) * i / (nc - 1), w;
+    w = -wg__em_g(c, mean[0] + s * ea[0], mean[1] + s * ea[1]); /* w = B(s) */
+    c->curve[2 * i] = mean[0] + s * ea[0] + w * eb[0];
+    c->curve[2 * i + 1] = mean[1] + s * ea[1] + w * eb[1];
+  }
+  return 1;
+}
+
+/* Curvature pairs of the vertices two rings inside (2-ring cubic). */
+WG__PRIV wg_status wg__em_pairs(const wg_mesh *m, const int *dist,
+                                wg_allocator a, double *k1, double *k2,
+                                int *n, wg_error *err) {
+  wg_curvature_options co;
+  wg_curvature *c = NULL;
+  int v;
+  wg_status st;
+  memset(&co, 0, sizeof co);
+  co.allocator = a;
+  st = wg_curvature_vertices(m, &co, &c, err);
+  if (st != WG_OK) return st;
+  *n = 0;
+  for (v = 0; v < m->num_vertices; v++)
+    if (dist[v] >= 2) {
+      k1[*n] = c->k1[v];
+      k2[(*n)++] = c->k2[v];
+    }
+  wg_curvature_free(c);
+  return *n >= 3 ? WG_OK
+                 : wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1,
+                            "emergent: fewer than 3 vertices two rings inside");
+}
+
+/* One design of the input m to the report's curve with closeness c,
+ * into pos; its report into dr. */
+WG__PRIV wg_status wg__em_design(const wg_mesh *m, wg_emergent_report *rep,
+                                 const wg_design_options *base, double c,
+                                 double *pos, wg_design_report *dr,
+                                 wg_error *err) {
+  wg_design_options o = *base;
+  o.closeness = c;
+  return wg_weingarten_design(m, &rep->relation, NULL, 0, &o, pos, dr, err);
+}
+
+/* The closeness weight for the budget: designs from the input with c
+ * raised (x4) while the largest move exceeds the budget and lowered (/4)
+ * while it uses less than 85 % of it (until a lower weight moves the mesh
+ * less than 2 % further), then bisected (geometric mean) between the two,
+ * at most 6 designs; the lowest weight within the budget wins (into pos,
+ * its report dr, *c). work: 3 nv doubles. */
+WG__PRIV wg_status wg__em_search(const wg_mesh *m, wg_emergent_report *rep,
+                                 const wg_design_options *dopt, double budget,
+                                 double *c, double *pos, double *work,
+                                 wg_design_report *dr, wg_error *err) {
+  double lo = -1, hi = -1, w = *c, prev = -1;
+  wg_design_report r;
+  size_t n3 = 3 * (size_t)m->num_vertices;
+  int t;
+  for (t = 0; t < 6; t++) {
+    wg_status st = wg__em_design(m, rep, dopt, w, work, &r, err);
+    if (st != WG_OK) return st;
+    rep->designs++;
+    rep->iterations += r.iterations;
+    if (r.deviation_max <= budget) {
+      int saturated = prev > 0 && fabs(r.deviation_max - prev) < 0.02 * prev;
+      hi = w;
+      memcpy(pos, work, sizeof(double) * n3);
+      *dr = r;
+      /* enough of the budget used, or a lower weight no longer moves the
+       * mesh further (fairness and smoothness hold it) */
+      if (r.deviation_max >= 0.85 * budget || saturated) break;
+      prev = r.deviation_max;
+    } else {
+      lo = w;
+      if (hi < 0) { /* keep the latest as the fallback */
+        memcpy(pos, work, sizeof(double) * n3);
+        *dr = r;
+      }
+    }
+    if (lo > 0 && hi > 0 && hi / lo < 1.5) break;
+    w = lo > 0 && hi > 0 ? sqrt(lo * hi) : hi > 0 ? w / 4 : w * 4;
+  }
+  *c = hi > 0 ? hi : w;
+  return WG_OK;
+}
+
+WGDEF wg_status wg_emergent_design(const wg_mesh *m,
+                                   const wg_emergent_options *o, double *out,
+                                   wg_emergent_report *report,
+                                   wg_error *err) {
+  wg_emergent_options z;
+  wg_design_options dopt;
+  wg_design_report dr;
+  wg_weingarten_measure me;
+  wg_allocator a;
+  wg_mesh *cur = NULL;
+  double *k1 = NULL, *k2 = NULL, *tmp = NULL, *pos = NULL, budget, c, t0 = wg__seconds();
+  int *dist = NULL, n = 0, alt, nv;
+  wg_status st;
+  wg_emergent_report *rep = report;
+  wg__clear_error(err);
+  memset(&z, 0, sizeof z);
+  if (!o) o = &z;
+  if (!m || !out || !report || o->max_deviation < 0 || !wg__isfinite(o->max_deviation) ||
+      o->control_points < 0 || (o->control_points && o->control_points < 4) ||
+      o->control_points > WG_EMERGENT_MAX_CONTROL || o->alternations < 0 ||
+      o->alternations > 20)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "emergent: NULL argument, or max_deviation, control_points "
+                    "(4..%d) or alternations (0..20) out of range",
+                    WG_EMERGENT_MAX_CONTROL);
+  memset(rep, 0, sizeof *rep);
+  memset(&dr, 0, sizeof dr);
+  rep->control_points = o->control_points ? o->control_points : 10;
+  rep->relation.kind = WG_RELATION_CALLBACK;
+  rep->relation.fn = wg__em_relation;
+  rep->relation.user = rep;
+  budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
+  dopt = o->design;
+  if (dopt.smoothness == 0) dopt.smoothness = 10;
+  c = dopt.closeness > 0 ? dopt.closeness : 0.01;
+  if (!wg__resolve_allocator(&dopt.allocator, &a))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "emergent: allocator must set all of alloc, realloc, free or none");
+  nv = m->num_vertices;
+  k1 = WG__ALLOC(&a, double, (size_t)nv);
+  k2 = WG__ALLOC(&a, double, (size_t)nv);
+  tmp = WG__ALLOC(&a, double, 3 * (size_t)nv);
+  pos = WG__ALLOC(&a, double, 3 * (size_t)nv);
+  dist = WG__ALLOC(&a, int, (size_t)nv);
+  if (!k1 || !k2 || !tmp || !pos || !dist) {
+    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "emergent: out of memory");
+    goto done;
+  }
+  st = wg__boundary_distance(m, dist, a, err);
+  if (st == WG_OK) st = wg_mesh_copy(m, &cur, err);
+  if (st == WG_OK) st = wg__em_pairs(m, dist, a, k1, k2, &n, err);
+  if (st == WG_OK) st = wg_weingarten_measure_pairs(k1, k2, n, NULL, &me, err);
+  if (st != WG_OK) goto done;
+  rep->rho_before = me.rho;
+  rep->spread_before = me.spread;
+  for (alt = 0; alt < (o->alternations ? o->alternations : 3); alt++) {
+    if (!wg__em_fit(rep, k1, k2, n, tmp)) {
+      st = wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
+                    "emergent: the curvature pairs have no spread to fit a curve to");
+      goto done;
+    }
+    st = wg__em_search(m, rep, &dopt, budget, &c, pos, tmp, &dr, err);
+    if (st != WG_OK) goto done;
+    memcpy(cur->positions, pos, sizeof(double) * 3 * (size_t)nv);
+    st = wg__em_pairs(cur, dist, a, k1, k2, &n, err);
+    if (st != WG_OK) goto done;
+  }
+  memcpy(out, pos, sizeof(double) * 3 * (size_t)nv);
+  st = wg_weingarten_measure_pairs(k1, k2, n, NULL, &me, err);
+  if (st != WG_OK) goto done;
+  if (!wg__em_fit(rep, k1, k2, n, tmp)) {
+    st = wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1, "emergent: no spread left");
+    goto done;
+  }
+  rep->rho_after = me.rho;
+  rep->spread_after = me.spread;
+  rep->closeness = c;
+  rep->deviation_max = dr.deviation_max;
+  rep->deviation_rms = dr.deviation_rms;
+  rep->seconds = wg__seconds() - t0;
+done:
+  wg_mesh_free(cur);
+  wg__free(&a, k1);
+  wg__free(&a, k2);
+  wg__free(&a, tmp);
+  wg__free(&a, pos);
+  wg__free(&a, dist);
   return st;
 }
 /* WG-SECTION weingarten implementation END */

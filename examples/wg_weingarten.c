@@ -23,9 +23,11 @@ static void wgc_weingarten_help(FILE *f) {
           "snet[:r,angle] (an S-net:\n"
           "                    every star on a sphere of signed radius r, 0 for "
           "planes, net angle in\n"
-          "                    degrees; boundary held); a value left out is the "
-          "input's best fit\n"
-          "                    (emergent is not in this version)\n"
+          "                    degrees; boundary held) | emergent (the "
+          "relation found with the\n"
+          "                    surface, within --max-deviation, default "
+          "0.01); a value left out is\n"
+          "                    the input's best fit\n"
           "  --closeness W     weight of the closeness to the input's tangent "
           "planes (default 0.01;\n"
           "                    0 turns it off)\n"
@@ -36,7 +38,8 @@ static void wgc_weingarten_help(FILE *f) {
           "  --fixed-boundary  hold the boundary vertices\n"
           "  --max-deviation F exit 1 with a warning when a vertex moved more "
           "than F times the\n"
-          "                    bounding-box diagonal (default: no limit)\n"
+          "                    bounding-box diagonal (default: no limit; "
+          "emergent: the budget, 0.01)\n"
           "  --measure         only measure: the best-fitting curve of the "
           "curvature pairs, its\n"
           "                    width W (rms, 90th percentile), spread S, rho "
@@ -420,6 +423,84 @@ static int wgc_wg_snet(wg_mesh *m, const wgc_wg_args *a) {
   return rc;
 }
 
+/* --relation emergent: the relation found with the surface (a curve in
+ * the curvature plane), within --max-deviation (default 0.01). */
+static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
+  wg_emergent_options o;
+  wg_emergent_report r;
+  wg_weingarten_measure b[2], f[2];
+  wg_error e;
+  wg_status st = WG_OK;
+  double *x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  int rc = 0, i;
+  memset(&o, 0, sizeof o);
+  o.max_deviation = a->max_dev >= 0 ? a->max_dev : 0.01;
+  if (!(o.max_deviation > 0)) {
+    free(x);
+    return wgc_usage("weingarten", "emergent needs --max-deviation > 0");
+  }
+  o.design.fairness = a->fairness;
+  if (a->have_closeness) o.design.closeness = a->closeness > 0 ? a->closeness : -1;
+  o.design.fixed_rings = a->fixed_boundary ? 1 : 0;
+  if (!x) st = WG_ERR_NOMEM;
+  if (st == WG_OK) st = wg_emergent_design(m, &o, x, &r, &e);
+  if (st == WG_OK) st = wgc_wg_measure2(m, &r.relation, b, &e);
+  if (st == WG_OK) {
+    memcpy(m->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
+    st = wg_mesh_write_obj_file(m, a->out, &e);
+  }
+  if (st == WG_OK) st = wgc_wg_measure2(m, &r.relation, f, &e);
+  free(x);
+  if (st != WG_OK) return wgc_fail("weingarten", st, &e);
+  if (a->json) {
+    printf("{\"iterations\": %d, \"seconds\": ", r.iterations);
+    wgc_json_num(stdout, r.seconds);
+    printf(", \"converged\": true, \"relation\": \"emergent\", "
+           "\"coefficients\": null");
+    wgc_wg_kv(", \"residual_before\": ", b[0].residual);
+    wgc_wg_kv(", \"residual_after\": ", f[0].residual);
+    wgc_wg_kv(", \"rho_before\": ", b[0].rho);
+    wgc_wg_kv(", \"rho_after\": ", f[0].rho);
+    wgc_wg_kv(", \"spread_before\": ", b[0].spread);
+    wgc_wg_kv(", \"spread_after\": ", f[0].spread);
+    wgc_wg_kv(", \"deviation_max\": ", r.deviation_max);
+    wgc_wg_kv(", \"deviation_rms\": ", r.deviation_rms);
+    printf(", \"curve\": [");
+    for (i = 0; i < r.control_points; i++) {
+      printf(i ? ", [" : "[");
+      wgc_json_num(stdout, r.curve[2 * i]);
+      printf(", ");
+      wgc_json_num(stdout, r.curve[2 * i + 1]);
+      printf("]");
+    }
+    printf("]");
+    wgc_wg_kv(", \"closeness\": ", r.closeness);
+    printf(", \"designs\": %d, \"check\": {", r.designs);
+    wgc_wg_kv("\"rho_before\": ", b[1].rho);
+    wgc_wg_kv(", \"rho_after\": ", f[1].rho);
+    wgc_wg_kv(", \"residual_after\": ", f[1].residual);
+    printf("}}\n");
+  } else {
+    printf("relation        emergent: a curve of %d control points in the "
+           "curvature plane\n", r.control_points);
+    printf("rho             %.4g -> %.4g (1-ring quadric %.4g -> %.4g)\n",
+           b[0].rho, f[0].rho, b[1].rho, f[1].rho);
+    printf("spread          %.4g -> %.4g\n", b[0].spread, f[0].spread);
+    printf("deviation       max %.4g, rms %.4g of the diagonal (budget %g)\n",
+           r.deviation_max, r.deviation_rms, o.max_deviation);
+    printf("designs         %d (%d iterations), closeness %.3g, %.2f s\n",
+           r.designs, r.iterations, r.closeness, r.seconds);
+    printf("wrote %s\n", a->out);
+  }
+  if (r.deviation_max > o.max_deviation) {
+    fprintf(stderr, "wg weingarten: warning: a vertex moved %.4g of the "
+            "diagonal, more than --max-deviation %g; %s written anyway\n",
+            r.deviation_max, o.max_deviation, a->out);
+    rc = 1;
+  }
+  return rc;
+}
+
 static int wg_cmd_weingarten(int argc, char **argv) {
   wgc_wg_args a;
   wg_mesh *m = NULL;
@@ -434,6 +515,11 @@ static int wg_cmd_weingarten(int argc, char **argv) {
   if (st != WG_OK) return wgc_fail("weingarten", st, &e);
   if (a.measure) {
     rc = wgc_wg_measure_only(m, &a);
+    wg_mesh_free(m);
+    return rc;
+  }
+  if (!strcmp(a.relation, "emergent")) {
+    rc = wgc_wg_emergent(m, &a);
     wg_mesh_free(m);
     return rc;
   }

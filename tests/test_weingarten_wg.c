@@ -173,6 +173,19 @@ int main(void) {
     free(P);
     free(q);
   }
+  /* emergent on the perturbed patch: the budget holds, the curve comes back */
+  rc = run_wg("weingarten build/test_weingarten_wg.obj --relation emergent "
+              "--max-deviation 0.005 -o build/test_weingarten_wg_em.obj --json");
+  CHECKF(rc == 0 || rc == 1, "emergent exit %d: %s", rc, err_buf);
+  for (k = 0; k < (int)(sizeof design_keys / sizeof design_keys[0]); k++)
+    CHECKF(has_key(out_buf, design_keys[k]), "emergent: no key %s", design_keys[k]);
+  CHECK(strstr(out_buf, "\"relation\": \"emergent\"") != NULL);
+  CHECK(strstr(out_buf, "\"curve\": [[") != NULL);
+  CHECKF(rc == 0 && json_num(out_buf, "deviation_max") <= 0.005 &&
+             json_num(out_buf, "rho_after") < json_num(out_buf, "rho_before"),
+         "emergent: exit %d, moved %g, rho %g -> %g", rc,
+         json_num(out_buf, "deviation_max"), json_num(out_buf, "rho_before"),
+         json_num(out_buf, "rho_after"));
   rc = run_wg("weingarten --help");
   CHECK(rc == 0 && strstr(out_buf, "--relation") != NULL);
   wg_mesh_free(m);

@@ -21,6 +21,15 @@
  * edge, radius variation <= 1e-6, angle spread <= 1e-5 deg, within 0.02
  * of an edge of the exact net, <= 50 iterations, < 0.5 s) and 81 x 81.
  *
+ * Emergent relation: freeform roofs over 20 x 20 m (roof 0: wg demo's;
+ * roofs 1-3: four random Gaussian humps, one a dent, and a twist), at
+ * 33 x 33 and 65 x 65, budget 1 % and 2 % of the diagonal: rho before and
+ * after by both estimators, the spread kept, the deviation, seconds, and
+ * with ceil(sqrt(N)) molds the payoff ratios (after / before) of the
+ * cluster spread, median kink, largest kink, median gap and the
+ * one-mold-per-panel median kink (bars: rho <= 0.10 at 1 %, <= 0.05 at
+ * 2 %; spread >= 0.7x; 0.6, 0.8, 1.0, 1.0, 1.5; < 60 s at 65 x 65).
+ *
  * usage: bench_weingarten [N ...]   (default 41 65 129) */
 #define WEINGARTEN_IMPLEMENTATION
 #include "../../weingarten.h"
@@ -133,11 +142,106 @@ static void run_snet(int n) {
   free(q);
 }
 
+static int roof_id;
+static void roof(double u, double v, void *user, double out[3]) {
+  (void)user;
+  out[0] = u;
+  out[1] = v;
+  if (roof_id == 0) {
+    out[2] = 2.5 * exp(-((u - 3) * (u - 3) + (v + 2) * (v + 2)) / 40.0) +
+             1.2 * exp(-((u + 4) * (u + 4) + (v - 3) * (v - 3)) / 18.0) +
+             0.01 * u * v;
+  } else {
+    wg_rng r;
+    int k;
+    wg_rng_seed(&r, (uint64_t)roof_id);
+    out[2] = 0.01 * u * v;
+    for (k = 0; k < 4; k++) {
+      double a = 1 + 2 * wg_rng_uniform(&r), cx = -6 + 12 * wg_rng_uniform(&r),
+             cy = -6 + 12 * wg_rng_uniform(&r), s = 10 + 30 * wg_rng_uniform(&r);
+      if (k == 3) a = -0.5 * a;
+      out[2] += a * exp(-((u - cx) * (u - cx) + (v - cy) * (v - cy)) / s);
+    }
+  }
+}
+
+static double rho_of(const wg_mesh *m, int rings, int degree) {
+  wg_curvature_options co;
+  wg_weingarten_measure me;
+  memset(&co, 0, sizeof co);
+  co.rings = rings;
+  co.degree = degree;
+  if (wg_weingarten_measure_mesh(m, &co, 2, NULL, &me, NULL) != WG_OK) return -1;
+  return me.rho;
+}
+
+static int panel_of(const wg_mesh *m, double *f) {
+  wg_panel_options o;
+  wg_panel_result *r = NULL;
+  wg_curvature *cv = NULL;
+  int ok = 0;
+  memset(&o, 0, sizeof o);
+  if (wg_curvature_faces(m, NULL, &cv, NULL) == WG_OK) {
+    o.face_k1 = cv->mean_k1;
+    o.face_k2 = cv->mean_k2;
+    if (wg_panel_solve(m, &o, &r, NULL) == WG_OK) {
+      f[0] = r->cluster_spread_rms;
+      f[1] = r->report.kink_median_deg;
+      f[2] = r->report.kink_max_deg;
+      f[3] = r->report.gap_median;
+      f[4] = r->baseline.kink_median_deg;
+      ok = 1;
+    }
+  }
+  wg_panel_result_free(r);
+  wg_curvature_free(cv);
+  return ok;
+}
+
+static void run_emergent(int id, int n, double budget) {
+  wg_grid_desc g;
+  wg_mesh *m = NULL, *d = NULL;
+  wg_emergent_options o;
+  wg_emergent_report rep;
+  double *x, b3, b2, before[5], after[5];
+  memset(&g, 0, sizeof g);
+  g.nu = g.nv = n;
+  g.u0 = g.v0 = -10;
+  g.u1 = g.v1 = 10;
+  roof_id = id;
+  if (wg_mesh_grid(roof, NULL, &g, &m, NULL) != WG_OK) return;
+  x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  b3 = rho_of(m, 2, 3);
+  b2 = rho_of(m, 1, 2);
+  memset(&o, 0, sizeof o);
+  o.max_deviation = budget;
+  if (wg_emergent_design(m, &o, x, &rep, NULL) == WG_OK &&
+      wg_mesh_copy(m, &d, NULL) == WG_OK) {
+    memcpy(d->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
+    printf("emergent roof %d %3d x %-3d budget %.2f: rho %.3f -> %.3f (1-ring "
+           "%.3f -> %.3f), spread %.2fx, moved %.4f, %d designs, %.1f s",
+           id, n, n, budget, b3, rho_of(d, 2, 3), b2, rho_of(d, 1, 2),
+           rep.spread_after / rep.spread_before, rep.deviation_max, rep.designs,
+           rep.seconds);
+    if (budget < 0.015 && panel_of(m, before) && panel_of(d, after))
+      printf("; payoff: spread %.2fx, kink median %.2fx, max %.2fx, gap median "
+             "%.2fx, one-mold kink median %.2fx", after[0] / before[0],
+             after[1] / before[1], after[2] / before[2], after[3] / before[3],
+             after[4] / before[4]);
+    printf("\n");
+    fflush(stdout);
+  }
+  free(x);
+  wg_mesh_free(m);
+  wg_mesh_free(d);
+}
+
 int main(int argc, char **argv) {
   int ns[8] = {41, 65, 129}, nn = 3, i;
   if (argc > 1) {
     nn = 0;
     for (i = 1; i < argc && nn < 8; i++) ns[nn++] = atoi(argv[i]);
+    if (nn == 1 && ns[0] == 0) nn = 0; /* "0": only the S-net and emergent rows */
   }
   printf("columns: relation, n, |F| 2-ring cubic / 1-ring quadric\n");
   for (i = 0; i < nn; i++) {
@@ -152,5 +256,14 @@ int main(int argc, char **argv) {
   }
   run_snet(41);
   run_snet(81);
+  {
+    int id;
+    for (id = 0; id < 4; id++) {
+      run_emergent(id, 33, 0.01);
+      run_emergent(id, 33, 0.02);
+    }
+    run_emergent(0, 65, 0.01);
+    run_emergent(1, 65, 0.01);
+  }
   return 0;
 }
