@@ -6,19 +6,10 @@
 #define WGT_EXPECTED_FAILURES "emergent_rho_1pct", "emergent_rho_2pct", "emergent_payoff",
 #include "wgtest.h"
 #include "wgt_revolution.h"
+#include "wgt_weingarten.h"
 #include <limits.h>
 
 #define PI 3.14159265358979323846
-
-static wg_relation rel_make(wg_relation_kind k, double a, double b, double c) {
-  wg_relation r;
-  memset(&r, 0, sizeof r);
-  r.kind = k;
-  r.a = a;
-  r.b = b;
-  r.c = c;
-  return r;
-}
 
 /* F written directly in labelled curvatures, independently of the
  * library's H, K forms. */
@@ -49,14 +40,14 @@ static void test_relation_values(void) {
   double s = 0.7, worst = 0, worstg = 0;
   int i, k;
   wg_rng r;
-  rs[0] = rel_make(WG_RELATION_MINIMAL, 0, 0, 0);
-  rs[1] = rel_make(WG_RELATION_CMC, 0, 0, 0.4);
-  rs[2] = rel_make(WG_RELATION_GAUSS, 0, 0, -1.5);
-  rs[3] = rel_make(WG_RELATION_HK, 0.3, -2, 0.1);
-  rs[4] = rel_make(WG_RELATION_LINEAR, 1, 2.5, -0.3);
-  rs[5] = rel_make(WG_RELATION_RATIO, 0, 0, -0.6);
-  rs[6] = rel_make(WG_RELATION_TUBE, 0, 0, 0.8);
-  rs[7] = rel_make(WG_RELATION_CALLBACK, 0, 0, 0);
+  rs[0] = wgt_relation(WG_RELATION_MINIMAL, 0, 0, 0);
+  rs[1] = wgt_relation(WG_RELATION_CMC, 0, 0, 0.4);
+  rs[2] = wgt_relation(WG_RELATION_GAUSS, 0, 0, -1.5);
+  rs[3] = wgt_relation(WG_RELATION_HK, 0.3, -2, 0.1);
+  rs[4] = wgt_relation(WG_RELATION_LINEAR, 1, 2.5, -0.3);
+  rs[5] = wgt_relation(WG_RELATION_RATIO, 0, 0, -0.6);
+  rs[6] = wgt_relation(WG_RELATION_TUBE, 0, 0, 0.8);
+  rs[7] = wgt_relation(WG_RELATION_CALLBACK, 0, 0, 0);
   rs[7].fn = cb_F;
   rs[7].user = &s;
   rs[7].has_gradient = 1;
@@ -94,7 +85,7 @@ static void test_relation_values(void) {
   }
   /* the linear form with a = b is (a + b) H = c, a simple root */
   {
-    wg_relation l = rel_make(WG_RELATION_LINEAR, 1, 1, 1), c = rel_make(WG_RELATION_CMC, 0, 0, 0.5);
+    wg_relation l = wgt_relation(WG_RELATION_LINEAR, 1, 1, 1), c = wgt_relation(WG_RELATION_CMC, 0, 0, 0.5);
     double dH, dK;
     CHECK_NEAR(wg_relation_eval(&l, 0.7, 0.2, &dH, &dK), 2 * (0.7 - 0.5), 1e-15);
     CHECK_NEAR(dH, 2, 0);
@@ -104,8 +95,8 @@ static void test_relation_values(void) {
 
 static void test_relation_distance(void) {
   /* cmc: the zero set k1 + k2 = 2c is a line; its distance exactly */
-  wg_relation c = rel_make(WG_RELATION_CMC, 0, 0, 0.5);
-  wg_relation l = rel_make(WG_RELATION_LINEAR, 1, 3, 2);
+  wg_relation c = wgt_relation(WG_RELATION_CMC, 0, 0, 0.5);
+  wg_relation l = wgt_relation(WG_RELATION_LINEAR, 1, 3, 2);
   double t;
   CHECK_NEAR(wg_relation_distance(&c, 1.2, 0.3), fabs(1.5 - 1.0) / sqrt(2.0), 1e-15);
   /* linear: near the line 1 k1 + 3 k2 = 2 (away from its mirror image),
@@ -169,11 +160,11 @@ static void test_relation_parse(void) {
     wg_relation r;
     CHECK_STATUS(wg_relation_parse("cmc", &r, NULL, NULL), WG_ERR_PARSE);
     CHECK_STATUS(wg_relation_parse(NULL, &r, NULL, NULL), WG_ERR_INVALID_ARG);
-    r = rel_make((wg_relation_kind)99, 0, 0, 0);
+    r = wgt_relation((wg_relation_kind)99, 0, 0, 0);
     CHECK_STATUS(wg_relation_check(&r, NULL), WG_ERR_INVALID_ARG);
-    r = rel_make(WG_RELATION_CALLBACK, 0, 0, 0);
+    r = wgt_relation(WG_RELATION_CALLBACK, 0, 0, 0);
     CHECK_STATUS(wg_relation_check(&r, NULL), WG_ERR_INVALID_ARG);
-    r = rel_make(WG_RELATION_CMC, 0, 0, strtod("nan", NULL));
+    r = wgt_relation(WG_RELATION_CMC, 0, 0, strtod("nan", NULL));
     CHECK_STATUS(wg_relation_check(&r, NULL), WG_ERR_NONFINITE);
     CHECK(wg_relation_format(&r, NULL, 0) > 0);
   }
@@ -240,13 +231,13 @@ static void test_relation_fill(void) {
       v1 += (k1[i] - s1 / 40) * (k1[i] - s1 / 40);
       v2 += (k2[i] - s2 / 40) * (k2[i] - s2 / 40);
     }
-    r = rel_make(WG_RELATION_CMC, 0, 0, 0);
+    r = wgt_relation(WG_RELATION_CMC, 0, 0, 0);
     CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
     CHECK_NEAR(r.c, sH / 40, 1e-14);
-    r = rel_make(WG_RELATION_GAUSS, 0, 0, 0);
+    r = wgt_relation(WG_RELATION_GAUSS, 0, 0, 0);
     CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
     CHECK_NEAR(r.c, sK / 40, 1e-14);
-    r = rel_make(WG_RELATION_TUBE, 0, 0, 0);
+    r = wgt_relation(WG_RELATION_TUBE, 0, 0, 0);
     CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
     CHECK_NEAR(r.c, v2 < v1 ? s2 / 40 : s1 / 40, 1e-14);
   }
@@ -255,19 +246,19 @@ static void test_relation_fill(void) {
     k2[i] = -0.05 * (i + 1);
     k1[i] = -3 * k2[i];
   }
-  r = rel_make(WG_RELATION_RATIO, 0, 0, 0);
+  r = wgt_relation(WG_RELATION_RATIO, 0, 0, 0);
   CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 40, NULL), WG_OK);
   CHECK_NEAR(r.c, -3, 1e-12);
-  r = rel_make(WG_RELATION_HK, 0, 0, 0);
+  r = wgt_relation(WG_RELATION_HK, 0, 0, 0);
   CHECK_STATUS(wg_relation_fill(&r, 7, k1, k2, 40, NULL), WG_ERR_INVALID_ARG);
-  r = rel_make(WG_RELATION_CMC, 0, 0, 0);
+  r = wgt_relation(WG_RELATION_CMC, 0, 0, 0);
   CHECK_STATUS(wg_relation_fill(&r, WG_RELATION_MISSING_C, k1, k2, 1, NULL), WG_ERR_INVALID_ARG);
 }
 
 static void test_measure_pairs(void) {
   double k1[200], k2[200], s = 0, s2 = 0;
   wg_weingarten_measure m;
-  wg_relation c = rel_make(WG_RELATION_CMC, 0, 0, 0.5);
+  wg_relation c = wgt_relation(WG_RELATION_CMC, 0, 0, 0.5);
   int i, n = 200;
   wg_rng g;
   /* evenly spaced on the line k1 + k2 = 1 (H = 0.5): width 0, spread the
@@ -416,13 +407,13 @@ static void test_design_jacobians(void) {
   wg_relation rels[7];
   double s = 0.4;
   int k;
-  rels[0] = rel_make(WG_RELATION_CMC, 0, 0, 0.3);
-  rels[1] = rel_make(WG_RELATION_GAUSS, 0, 0, -0.5);
-  rels[2] = rel_make(WG_RELATION_LINEAR, 2, 1, 1);
-  rels[3] = rel_make(WG_RELATION_RATIO, 0, 0, 2);
-  rels[4] = rel_make(WG_RELATION_TUBE, 0, 0, 1);
-  rels[5] = rel_make(WG_RELATION_HK, 1, 0.5, 0.2);
-  rels[6] = rel_make(WG_RELATION_CALLBACK, 0, 0, 0);
+  rels[0] = wgt_relation(WG_RELATION_CMC, 0, 0, 0.3);
+  rels[1] = wgt_relation(WG_RELATION_GAUSS, 0, 0, -0.5);
+  rels[2] = wgt_relation(WG_RELATION_LINEAR, 2, 1, 1);
+  rels[3] = wgt_relation(WG_RELATION_RATIO, 0, 0, 2);
+  rels[4] = wgt_relation(WG_RELATION_TUBE, 0, 0, 1);
+  rels[5] = wgt_relation(WG_RELATION_HK, 1, 0.5, 0.2);
+  rels[6] = wgt_relation(WG_RELATION_CALLBACK, 0, 0, 0);
   rels[6].fn = cb_F;
   rels[6].user = &s;
   rels[6].has_gradient = 1;
@@ -432,7 +423,7 @@ static void test_design_jacobians(void) {
     wg_design *d = NULL;
     int nb = 0;
     double err;
-    if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 13)) {
+    if (!rev_setup(&g, wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 13)) {
       CHECK(0);
       return;
     }
@@ -451,7 +442,7 @@ static void test_design_jacobians(void) {
   {
     wg_mesh *m = NULL;
     wg_design *d = NULL;
-    wg_relation c = rel_make(WG_RELATION_CMC, 0, 0, 1.1);
+    wg_relation c = wgt_relation(WG_RELATION_CMC, 0, 0, 1.1);
     wg_rng r;
     int v, nb;
     double err;
@@ -485,17 +476,17 @@ static void test_design_recovery(void) {
   int n = 41, k, quick = wgt_quick();
   memset(cs, 0, sizeof cs);
   cs[0].name = "design_cmc";
-  cs[0].rel = rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+  cs[0].rel = wgt_relation(WG_RELATION_CMC, 0, 0, 0.3);
   cs[1].name = "design_catenoid";
-  cs[1].rel = rel_make(WG_RELATION_MINIMAL, 0, 0, 0);
+  cs[1].rel = wgt_relation(WG_RELATION_MINIMAL, 0, 0, 0);
   cs[2].name = "design_ratio";
-  cs[2].rel = rel_make(WG_RELATION_RATIO, 0, 0, 2);
+  cs[2].rel = wgt_relation(WG_RELATION_RATIO, 0, 0, 2);
   cs[3].name = "design_linear";
-  cs[3].rel = rel_make(WG_RELATION_LINEAR, 2, 1, 1);
+  cs[3].rel = wgt_relation(WG_RELATION_LINEAR, 2, 1, 1);
   cs[4].name = "design_gauss_hyperbolic";
-  cs[4].rel = rel_make(WG_RELATION_GAUSS, 0, 0, -1);
+  cs[4].rel = wgt_relation(WG_RELATION_GAUSS, 0, 0, -1);
   cs[5].name = "design_ratio_saddle";
-  cs[5].rel = rel_make(WG_RELATION_RATIO, 0, 0, -0.5);
+  cs[5].rel = wgt_relation(WG_RELATION_RATIO, 0, 0, -0.5);
   for (k = 0; k < 6; k++) {
     cs[k].r0 = 1;
     cs[k].psi0 = PI / 2;
@@ -559,13 +550,13 @@ static void test_design_still(void) {
     wg_design_report rep;
     double *out;
     if (k < 3) {
-      rel = k == 1 ? rel_make(WG_RELATION_MINIMAL, 0, 0, 0)
-                   : rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+      rel = k == 1 ? wgt_relation(WG_RELATION_MINIMAL, 0, 0, 0)
+                   : wgt_relation(WG_RELATION_CMC, 0, 0, 0.3);
       if (!rev_setup(&g, rel, 1, PI / 2, 1.2, n)) { CHECK(0); continue; }
       if (k == 2) g.shear = 0.6;
       m = wgt_rev_mesh(&g);
     } else {
-      rel = rel_make(WG_RELATION_MINIMAL, 0, 0, 0);
+      rel = wgt_relation(WG_RELATION_MINIMAL, 0, 0, 0);
       m = wgt_grid(wg_surface_helicoid, NULL, n, n, -1.5, 1.5, 0.2, 1.2, 0, 0);
     }
     out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
@@ -590,7 +581,7 @@ static void test_design_units(void) {
   double *ref, *out;
   wg_design_report r0, r1;
   int k, v, n = 17;
-  if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, n)) { CHECK(0); return; }
+  if (!rev_setup(&g, wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, n)) { CHECK(0); return; }
   m = wgt_rev_mesh(&g);
   wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 3);
   ref = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
@@ -628,7 +619,7 @@ static void test_design_fd(void) {
   wg_design_options o;
   wg_design_report ra, rb;
   int v;
-  if (!rev_setup(&g, rel_make(WG_RELATION_LINEAR, 2, 1, 1), 1, PI / 2, 1.2, 13)) { CHECK(0); return; }
+  if (!rev_setup(&g, wgt_relation(WG_RELATION_LINEAR, 2, 1, 1), 1, PI / 2, 1.2, 13)) { CHECK(0); return; }
   m = wgt_rev_mesh(&g);
   wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 5);
   a = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
@@ -683,7 +674,7 @@ static void test_design_handles(void) {
   wg_mesh *m;
   int e1 = 0, e2 = 0;
   double a, b;
-  if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 17)) { CHECK(0); return; }
+  if (!rev_setup(&g, wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 17)) { CHECK(0); return; }
   m = wgt_rev_mesh(&g);
   a = handle_pull(m, &g, 1, 1, &e1);
   b = handle_pull(m, &g, 100, 1, &e1);
@@ -699,7 +690,7 @@ static void test_design_errors(void) {
   wg_mesh *m, *flat = NULL;
   wg_design *d = NULL;
   wg_design_options o;
-  wg_relation rel = rel_make(WG_RELATION_CMC, 0, 0, 0.3), bad;
+  wg_relation rel = wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), bad;
   wg_handle h;
   wg_error e;
   double out[3 * 16];
@@ -709,7 +700,7 @@ static void test_design_errors(void) {
   CHECK_STATUS(wg_design_create(NULL, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
   CHECK_STATUS(wg_design_create(m, NULL, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
   CHECK_STATUS(wg_design_create(m, &rel, NULL, 1, &o, &d, &e), WG_ERR_INVALID_ARG);
-  bad = rel_make(WG_RELATION_RATIO, 0, 0, 1);
+  bad = wgt_relation(WG_RELATION_RATIO, 0, 0, 1);
   CHECK_STATUS(wg_design_create(m, &bad, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
   o.fairness = -1;
   CHECK_STATUS(wg_design_create(m, &rel, NULL, 0, &o, &d, &e), WG_ERR_INVALID_ARG);
@@ -758,7 +749,7 @@ static void test_design_triangles(void) {
   double *out, before, after;
   wg_design_report rep;
   wg_design_options o;
-  if (!rev_setup(&g, rel_make(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, n)) { CHECK(0); return; }
+  if (!rev_setup(&g, wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, n)) { CHECK(0); return; }
   m = wgt_rev_mesh(&g);
   wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 7);
   tri = (int *)malloc(sizeof(int) * 6 * (size_t)m->num_faces);
@@ -804,34 +795,6 @@ static void test_design_triangles(void) {
 
 /* ---- S-nets ----------------------------------------------------------------- */
 
-/* The exact S-net of constant radius and angle: the diagonal net of a
- * (angle, height) grid on a cylinder of radius 1, vertex (i, j) at angle
- * (i + j) dt and height (i - j) dz. Every star is congruent (the
- * cylinder's screw motions), so its five points lie on one sphere with
- * centre on the normal line, at distance d = 1 + dz^2 / (2 (1 - cos dt))
- * (|c - v| = |c - (v + w)| for the neighbour offset w). */
-static wg_mesh *cylinder_net(int n, double dt, double dz, double *P) {
-  int *q = (int *)malloc(sizeof(int) * 4 * (size_t)(n - 1) * (n - 1)), i, j, k = 0;
-  wg_mesh *m = NULL;
-  for (j = 0; j < n; j++)
-    for (i = 0; i < n; i++) {
-      double *p = P + 3 * (j * n + i);
-      p[0] = cos((i + j) * dt);
-      p[1] = sin((i + j) * dt);
-      p[2] = (i - j) * dz;
-    }
-  for (j = 0; j + 1 < n; j++)
-    for (i = 0; i + 1 < n; i++) {
-      q[k++] = j * n + i;
-      q[k++] = j * n + i + 1;
-      q[k++] = (j + 1) * n + i + 1;
-      q[k++] = (j + 1) * n + i;
-    }
-  if (wg_mesh_create_quads(P, n * n, q, k / 4, NULL, &m, NULL) != WG_OK) m = NULL;
-  free(q);
-  return m;
-}
-
 /* Issue target: an exact linear-Weingarten S-net (about 1600 quads) with
  * 1 % of an edge of seeded noise inside, boundary held: sphere incidence
  * <= 1e-8 of an edge, radius variation <= 1e-6, net angle spread <= 1e-5
@@ -870,15 +833,12 @@ static void test_snet(void) {
   int n = 41, v, k, pass;
   double dt = 0.03, dz = 0.018, edge = sqrt(dt * dt + dz * dz);
   double d = 1 + dz * dz / (2 * (1 - cos(dt)));
-  double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
   double *X = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
   double *out = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
   double ang;
-  wg_mesh *m = cylinder_net(n, dt, dz, P);
-  wg_rng r;
+  wg_mesh *m = wgt_cylinder_net(n, dt, dz, 0.01, 5, X);
   CHECK(m != NULL);
   if (!m) return;
-  memcpy(X, P, sizeof(double) * 3 * (size_t)n * n);
   {
     /* the exact net angle, between x(i+1,j) - x(i-1,j) and x(i,j+1) -
      * x(i,j-1) at any interior vertex */
@@ -892,12 +852,6 @@ static void test_snet(void) {
       dd += t1[k] * t2[k];
     }
     ang = acos(dd / sqrt(l1 * l2)) * 180 / PI;
-  }
-  wg_rng_seed(&r, 5);
-  for (v = 0; v < n * n; v++) {
-    int i = v % n, j = v / n;
-    if (i == 0 || j == 0 || i == n - 1 || j == n - 1) continue;
-    for (k = 0; k < 3; k++) m->positions[3 * v + k] += 0.01 * edge * wg_rng_normal(&r);
   }
   for (pass = 0; pass < 2; pass++) {
     wg_snet_options o;
@@ -949,7 +903,7 @@ static void test_snet(void) {
   {
     long kk;
     int done = 0, ok = 1;
-    wg_mesh *small = cylinder_net(9, dt, dz, P);
+    wg_mesh *small = wgt_cylinder_net(9, dt, dz, 0.01, 5, NULL);
     for (kk = 1; kk < 10000 && small && !done; kk++) {
       wgt_counting c;
       wg_snet_options o;
@@ -964,57 +918,12 @@ static void test_snet(void) {
     CHECK(done && ok);
     wg_mesh_free(small);
   }
-  free(P);
   free(X);
   free(out);
   wg_mesh_free(m);
 }
 
 /* ---- emergent relation --------------------------------------------------- */
-
-/* The freeform roof of wg demo (two humps and a twist, 20 x 20 m). */
-static void em_roof(double u, double v, void *user, double out[3]) {
-  (void)user;
-  out[0] = u;
-  out[1] = v;
-  out[2] = 2.5 * exp(-((u - 3) * (u - 3) + (v + 2) * (v + 2)) / 40.0) +
-           1.2 * exp(-((u + 4) * (u + 4) + (v - 3) * (v - 3)) / 18.0) +
-           0.01 * u * v;
-}
-
-static double em_rho(const wg_mesh *m, int rings, int degree) {
-  wg_curvature_options co;
-  wg_weingarten_measure me;
-  memset(&co, 0, sizeof co);
-  co.rings = rings;
-  co.degree = degree;
-  if (wg_weingarten_measure_mesh(m, &co, 2, NULL, &me, NULL) != WG_OK) return -1;
-  return me.rho;
-}
-
-/* Panel m with ceil(sqrt(N)) molds: the shared row, the cluster spread,
- * the one-mold-per-panel median kink. */
-static int em_panel(const wg_mesh *m, wg_seam_report *row, double *spread,
-                    double *base_kink) {
-  wg_panel_options o;
-  wg_panel_result *r = NULL;
-  wg_curvature *cv = NULL;
-  int ok = 0;
-  memset(&o, 0, sizeof o);
-  if (wg_curvature_faces(m, NULL, &cv, NULL) == WG_OK) {
-    o.face_k1 = cv->mean_k1;
-    o.face_k2 = cv->mean_k2;
-    if (wg_panel_solve(m, &o, &r, NULL) == WG_OK && r->have_baseline) {
-      *row = r->report;
-      *spread = r->cluster_spread_rms;
-      *base_kink = r->baseline.kink_median_deg;
-      ok = 1;
-    }
-  }
-  wg_panel_result_free(r);
-  wg_curvature_free(cv);
-  return ok;
-}
 
 /* Issue targets on a freeform roof (rho 0.30): rho <= 0.10 within 1 % of
  * the diagonal and <= 0.05 within 2 %, by both estimators (within 1.5x of
@@ -1025,14 +934,15 @@ static int em_panel(const wg_mesh *m, wg_seam_report *row, double *spread,
  * rho falls, the estimators agree, the curve passes through the pairs. */
 static void test_emergent(void) {
   int n = wgt_quick() ? 21 : 25, k, v;
-  wg_mesh *m = wgt_grid(em_roof, NULL, n, n, -10, 10, -10, 10, 0, 0);
+  int roof0 = 0;
+  wg_mesh *m = wgt_grid(wgt_roof, &roof0, n, n, -10, 10, -10, 10, 0, 0);
   double *x, rho3, rho2, budget[2] = {0.01, 0.02};
   CHECK(m != NULL);
   if (!m) return;
   if (wgt_quick()) wgt_quick_note("emergent on a %d x %d roof, no paneling (25 x 25)", n, n);
   x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
-  rho3 = em_rho(m, 2, 3);
-  rho2 = em_rho(m, 1, 2);
+  rho3 = wgt_rho(m, 2, 3);
+  rho2 = wgt_rho(m, 1, 2);
   for (k = 0; k < 2; k++) {
     wg_emergent_options o;
     wg_emergent_report rep;
@@ -1044,8 +954,8 @@ static void test_emergent(void) {
     CHECK_STATUS(wg_mesh_copy(m, &d, NULL), WG_OK);
     if (!d) break;
     memcpy(d->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
-    a3 = em_rho(d, 2, 3);
-    a2 = em_rho(d, 1, 2);
+    a3 = wgt_rho(d, 2, 3);
+    a2 = wgt_rho(d, 1, 2);
     dist = wg_relation_distance(&rep.relation, rep.curve[8], rep.curve[9]);
     CHECKF(rep.deviation_max <= budget[k] && rep.spread_after >= 0.7 * rep.spread_before &&
                a3 < 0.7 * rho3 && a2 < 0.7 * rho2 && a3 <= 1.5 * a2 && a2 <= 1.5 * a3 &&
@@ -1060,18 +970,16 @@ static void test_emergent(void) {
                 "diagonal (moved %.4g), bar %.2f", a3, a2, budget[k],
                 rep.deviation_max, k ? 0.05 : 0.10);
     if (k == 0 && !wgt_quick()) {
-      wg_seam_report r0, r1;
-      double s0, s1, b0, b1;
-      if (em_panel(m, &r0, &s0, &b0) && em_panel(d, &r1, &s1, &b1))
-        CHECK_NAMED(s1 <= 0.6 * s0 && r1.kink_median_deg <= 0.8 * r0.kink_median_deg &&
-                        r1.kink_max_deg <= r0.kink_max_deg &&
-                        r1.gap_median <= r0.gap_median && b1 <= 1.5 * b0,
+      double f0[5], f1[5];
+      int molds = 0;
+      if (wgt_panel_figures(m, f0, NULL) && wgt_panel_figures(d, f1, &molds))
+        CHECK_NAMED(f1[0] <= 0.6 * f0[0] && f1[1] <= 0.8 * f0[1] && f1[2] <= f0[2] &&
+                        f1[3] <= f0[3] && f1[4] <= 1.5 * f0[4],
                     "emergent_payoff",
                     "with %d molds: cluster spread %.2fx, median kink %.2fx, largest "
                     "kink %.2fx, median gap %.2fx, one-mold-per-panel median kink "
-                    "%.2fx", r1.molds, s1 / s0, r1.kink_median_deg / r0.kink_median_deg,
-                    r1.kink_max_deg / r0.kink_max_deg, r1.gap_median / r0.gap_median,
-                    b1 / b0);
+                    "%.2fx", molds, f1[0] / f0[0], f1[1] / f0[1], f1[2] / f0[2],
+                    f1[3] / f0[3], f1[4] / f0[4]);
       else
         CHECK(0);
     }
@@ -1098,7 +1006,7 @@ static void test_emergent(void) {
 static void test_alloc_failure(void) {
   wgt_rev g;
   wg_mesh *m;
-  wg_relation rel = rel_make(WG_RELATION_LINEAR, 2, 1, 1);
+  wg_relation rel = wgt_relation(WG_RELATION_LINEAR, 2, 1, 1);
   wg_handle h[2];
   long k;
   int done = 0, ok = 1;
@@ -1136,7 +1044,7 @@ static void test_measure_mesh(void) {
   wgt_rev g;
   wg_mesh *m;
   wg_weingarten_measure me;
-  wg_relation rel = rel_make(WG_RELATION_CMC, 0, 0, 0.3);
+  wg_relation rel = wgt_relation(WG_RELATION_CMC, 0, 0, 0.3);
   if (!rev_setup(&g, rel, 1, PI / 2, 1.2, 25)) { CHECK(0); return; }
   m = wgt_rev_mesh(&g);
   CHECK_STATUS(wg_weingarten_measure_mesh(m, NULL, 0, &rel, &me, NULL), WG_OK);

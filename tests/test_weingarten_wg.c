@@ -3,6 +3,7 @@
  * errors, and the written mesh against the library called directly. */
 #include "wgtest.h"
 #include "wgt_revolution.h"
+#include "wgt_weingarten.h"
 
 static char out_buf[16384], err_buf[2048];
 
@@ -134,30 +135,9 @@ int main(void) {
   }
   /* snet on the exact cylinder net (noise inside, boundary held) */
   {
-    int n = 21, i, j, q4 = 0;
-    double dt = 0.03, dz = 0.018, ed = sqrt(dt * dt + dz * dz);
-    double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
-    int *q = (int *)malloc(sizeof(int) * 4 * (size_t)(n - 1) * (n - 1));
-    wg_mesh *c = NULL;
-    wg_rng rr;
-    wg_rng_seed(&rr, 5);
-    for (j = 0; j < n; j++)
-      for (i = 0; i < n; i++) {
-        double *p = P + 3 * (j * n + i);
-        p[0] = cos((i + j) * dt);
-        p[1] = sin((i + j) * dt);
-        p[2] = (i - j) * dz;
-        if (i && j && i < n - 1 && j < n - 1)
-          for (k = 0; k < 3; k++) p[k] += 0.01 * ed * wg_rng_normal(&rr);
-      }
-    for (j = 0; j + 1 < n; j++)
-      for (i = 0; i + 1 < n; i++) {
-        q[q4++] = j * n + i;
-        q[q4++] = j * n + i + 1;
-        q[q4++] = (j + 1) * n + i + 1;
-        q[q4++] = (j + 1) * n + i;
-      }
-    CHECK_STATUS(wg_mesh_create_quads(P, n * n, q, q4 / 4, NULL, &c, NULL), WG_OK);
+    int n = 21;
+    wg_mesh *c = wgt_cylinder_net(n, 0.03, 0.018, 0.01, 5, NULL);
+    CHECK(c != NULL);
     CHECK_STATUS(wg_mesh_write_obj_file(c, "build/test_weingarten_wg_cyl.obj", NULL), WG_OK);
     rc = run_wg("weingarten build/test_weingarten_wg_cyl.obj --relation snet "
                 "-o build/test_weingarten_wg_cyl_out.obj --json");
@@ -170,8 +150,6 @@ int main(void) {
     rc = run_wg("weingarten build/test_weingarten_wg_cyl.obj --relation snet:1 -o build/x.obj");
     CHECK(rc == 2);
     wg_mesh_free(c);
-    free(P);
-    free(q);
   }
   /* emergent on the perturbed patch: the budget holds, the curve comes back */
   rc = run_wg("weingarten build/test_weingarten_wg.obj --relation emergent "

@@ -34,6 +34,7 @@
 #define WEINGARTEN_IMPLEMENTATION
 #include "../../weingarten.h"
 #include "../wgt_revolution.h"
+#include "../wgt_weingarten.h"
 
 #include <stdio.h>
 
@@ -83,46 +84,14 @@ static void run(const char *name, wg_relation rel, int n) {
   wgt_rev_free(&g);
 }
 
-static wg_relation rel_of(wg_relation_kind k, double a, double b, double c) {
-  wg_relation r;
-  memset(&r, 0, sizeof r);
-  r.kind = k;
-  r.a = a;
-  r.b = b;
-  r.c = c;
-  return r;
-}
-
 static void run_snet(int n) {
   double dt = 0.03, dz = 0.018, edge = sqrt(dt * dt + dz * dz), back = 0;
-  double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
   double *X = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
-  int *q = (int *)malloc(sizeof(int) * 4 * (size_t)(n - 1) * (n - 1));
-  int i, j, k = 0, v;
-  wg_mesh *m = NULL;
+  double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  int i, v;
+  wg_mesh *m = wgt_cylinder_net(n, dt, dz, 0.01, 5, X);
   wg_snet_report r;
-  wg_rng g;
-  wg_rng_seed(&g, 5);
-  for (j = 0; j < n; j++)
-    for (i = 0; i < n; i++) {
-      double *p = P + 3 * (j * n + i);
-      p[0] = cos((i + j) * dt);
-      p[1] = sin((i + j) * dt);
-      p[2] = (i - j) * dz;
-    }
-  memcpy(X, P, sizeof(double) * 3 * (size_t)n * n);
-  for (j = 1; j + 1 < n; j++)
-    for (i = 1; i + 1 < n; i++)
-      for (v = 0; v < 3; v++) P[3 * (j * n + i) + v] += 0.01 * edge * wg_rng_normal(&g);
-  for (j = 0; j + 1 < n; j++)
-    for (i = 0; i + 1 < n; i++) {
-      q[k++] = j * n + i;
-      q[k++] = j * n + i + 1;
-      q[k++] = (j + 1) * n + i + 1;
-      q[k++] = (j + 1) * n + i;
-    }
-  if (wg_mesh_create_quads(P, n * n, q, k / 4, NULL, &m, NULL) == WG_OK &&
-      wg_snet_design(m, NULL, P, &r, NULL) == WG_OK) {
+  if (m && wg_snet_design(m, NULL, P, &r, NULL) == WG_OK) {
     for (v = 0; v < n * n; v++) {
       double e = 0;
       for (i = 0; i < 3; i++) e += (P[3 * v + i] - X[3 * v + i]) * (P[3 * v + i] - X[3 * v + i]);
@@ -139,63 +108,6 @@ static void run_snet(int n) {
   wg_mesh_free(m);
   free(P);
   free(X);
-  free(q);
-}
-
-static int roof_id;
-static void roof(double u, double v, void *user, double out[3]) {
-  (void)user;
-  out[0] = u;
-  out[1] = v;
-  if (roof_id == 0) {
-    out[2] = 2.5 * exp(-((u - 3) * (u - 3) + (v + 2) * (v + 2)) / 40.0) +
-             1.2 * exp(-((u + 4) * (u + 4) + (v - 3) * (v - 3)) / 18.0) +
-             0.01 * u * v;
-  } else {
-    wg_rng r;
-    int k;
-    wg_rng_seed(&r, (uint64_t)roof_id);
-    out[2] = 0.01 * u * v;
-    for (k = 0; k < 4; k++) {
-      double a = 1 + 2 * wg_rng_uniform(&r), cx = -6 + 12 * wg_rng_uniform(&r),
-             cy = -6 + 12 * wg_rng_uniform(&r), s = 10 + 30 * wg_rng_uniform(&r);
-      if (k == 3) a = -0.5 * a;
-      out[2] += a * exp(-((u - cx) * (u - cx) + (v - cy) * (v - cy)) / s);
-    }
-  }
-}
-
-static double rho_of(const wg_mesh *m, int rings, int degree) {
-  wg_curvature_options co;
-  wg_weingarten_measure me;
-  memset(&co, 0, sizeof co);
-  co.rings = rings;
-  co.degree = degree;
-  if (wg_weingarten_measure_mesh(m, &co, 2, NULL, &me, NULL) != WG_OK) return -1;
-  return me.rho;
-}
-
-static int panel_of(const wg_mesh *m, double *f) {
-  wg_panel_options o;
-  wg_panel_result *r = NULL;
-  wg_curvature *cv = NULL;
-  int ok = 0;
-  memset(&o, 0, sizeof o);
-  if (wg_curvature_faces(m, NULL, &cv, NULL) == WG_OK) {
-    o.face_k1 = cv->mean_k1;
-    o.face_k2 = cv->mean_k2;
-    if (wg_panel_solve(m, &o, &r, NULL) == WG_OK) {
-      f[0] = r->cluster_spread_rms;
-      f[1] = r->report.kink_median_deg;
-      f[2] = r->report.kink_max_deg;
-      f[3] = r->report.gap_median;
-      f[4] = r->baseline.kink_median_deg;
-      ok = 1;
-    }
-  }
-  wg_panel_result_free(r);
-  wg_curvature_free(cv);
-  return ok;
 }
 
 static void run_emergent(int id, int n, double budget) {
@@ -208,11 +120,10 @@ static void run_emergent(int id, int n, double budget) {
   g.nu = g.nv = n;
   g.u0 = g.v0 = -10;
   g.u1 = g.v1 = 10;
-  roof_id = id;
-  if (wg_mesh_grid(roof, NULL, &g, &m, NULL) != WG_OK) return;
+  if (wg_mesh_grid(wgt_roof, &id, &g, &m, NULL) != WG_OK) return;
   x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
-  b3 = rho_of(m, 2, 3);
-  b2 = rho_of(m, 1, 2);
+  b3 = wgt_rho(m, 2, 3);
+  b2 = wgt_rho(m, 1, 2);
   memset(&o, 0, sizeof o);
   o.max_deviation = budget;
   if (wg_emergent_design(m, &o, x, &rep, NULL) == WG_OK &&
@@ -220,10 +131,10 @@ static void run_emergent(int id, int n, double budget) {
     memcpy(d->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
     printf("emergent roof %d %3d x %-3d budget %.2f: rho %.3f -> %.3f (1-ring "
            "%.3f -> %.3f), spread %.2fx, moved %.4f, %d designs, %.1f s",
-           id, n, n, budget, b3, rho_of(d, 2, 3), b2, rho_of(d, 1, 2),
+           id, n, n, budget, b3, wgt_rho(d, 2, 3), b2, wgt_rho(d, 1, 2),
            rep.spread_after / rep.spread_before, rep.deviation_max, rep.designs,
            rep.seconds);
-    if (budget < 0.015 && panel_of(m, before) && panel_of(d, after))
+    if (budget < 0.015 && wgt_panel_figures(m, before, NULL) && wgt_panel_figures(d, after, NULL))
       printf("; payoff: spread %.2fx, kink median %.2fx, max %.2fx, gap median "
              "%.2fx, one-mold kink median %.2fx", after[0] / before[0],
              after[1] / before[1], after[2] / before[2], after[3] / before[3],
@@ -245,14 +156,14 @@ int main(int argc, char **argv) {
   }
   printf("columns: relation, n, |F| 2-ring cubic / 1-ring quadric\n");
   for (i = 0; i < nn; i++) {
-    run("cmc:0.3", rel_of(WG_RELATION_CMC, 0, 0, 0.3), ns[i]);
+    run("cmc:0.3", wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), ns[i]);
     if (ns[i] > 65) continue; /* the speed row only */
-    run("minimal", rel_of(WG_RELATION_MINIMAL, 0, 0, 0), ns[i]);
-    run("ratio:2", rel_of(WG_RELATION_RATIO, 0, 0, 2), ns[i]);
-    run("ratio:-0.5", rel_of(WG_RELATION_RATIO, 0, 0, -0.5), ns[i]);
-    run("lin:2,1,1", rel_of(WG_RELATION_LINEAR, 2, 1, 1), ns[i]);
-    run("lin:1,.5,1", rel_of(WG_RELATION_LINEAR, 1, 0.5, 1), ns[i]);
-    run("gauss:-1", rel_of(WG_RELATION_GAUSS, 0, 0, -1), ns[i]);
+    run("minimal", wgt_relation(WG_RELATION_MINIMAL, 0, 0, 0), ns[i]);
+    run("ratio:2", wgt_relation(WG_RELATION_RATIO, 0, 0, 2), ns[i]);
+    run("ratio:-0.5", wgt_relation(WG_RELATION_RATIO, 0, 0, -0.5), ns[i]);
+    run("lin:2,1,1", wgt_relation(WG_RELATION_LINEAR, 2, 1, 1), ns[i]);
+    run("lin:1,.5,1", wgt_relation(WG_RELATION_LINEAR, 1, 0.5, 1), ns[i]);
+    run("gauss:-1", wgt_relation(WG_RELATION_GAUSS, 0, 0, -1), ns[i]);
   }
   run_snet(41);
   run_snet(81);
