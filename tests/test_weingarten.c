@@ -939,11 +939,13 @@ static void test_emergent(void) {
   double *x, rho3, rho2, budget[2] = {0.01, 0.02};
   CHECK(m != NULL);
   if (!m) return;
-  if (wgt_quick()) wgt_quick_note("emergent on a %d x %d roof, no paneling (25 x 25)", n, n);
+  if (wgt_quick())
+    wgt_quick_note("emergent on a %d x %d roof, 1 %% budget only, no paneling "
+                   "(25 x 25, 1 and 2 %%)", n, n);
   x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
   rho3 = wgt_rho(m, 2, 3);
   rho2 = wgt_rho(m, 1, 2);
-  for (k = 0; k < 2; k++) {
+  for (k = 0; k < (wgt_quick() ? 1 : 2); k++) {
     wg_emergent_options o;
     wg_emergent_report rep;
     wg_mesh *d = NULL;
