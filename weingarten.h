@@ -1800,12 +1800,15 @@ WGDEF wg_status wg_snet_design(const wg_mesh *m, const wg_snet_options *o,
 WGDEF int wg_snet_star_residuals(const double *x21, double *r7, double *jac);
 /* ---- emergent relation -----------------------------------------------------
  * Beyond a prescribed F: a freeform mesh in, a nearby mesh out whose
- * curvature pairs lie close to one curve, and that curve. The curve is a
- * uniform cubic B-spline w = B(s) over the principal axes (s, w) of the
- * pairs (PCA, s along the largest spread), fitted by penalised least
+ * curvature pairs lie close to one curve, and that curve. The curve lives
+ * in the plane (H, D^2 / q), D = (k1 - k2) / 2 and q the median |k|: one
+ * point per unordered pair, and D^2 = H^2 - K, so a curve there is a
+ * smooth F(H, K) with a single branch (a product of both labellings, as
+ * the linear preset, has a mirror branch that the optimiser used). It is
+ * a uniform cubic B-spline w = B(s) over the principal axes (s, w) of the
+ * points (PCA, s along the largest spread), fitted by penalised least
  * squares (second differences of the control values; Eilers & Marx 1996,
- * P-splines); the relation is the symmetric product g(k1, k2) g(k2, k1),
- * g = w - B(s), a smooth F(H, K) as the presets. The surface and the curve
+ * P-splines); the relation is g = w - B(s). The surface and the curve
  * are fitted in alternation: the curve to the pairs, the mesh to the curve
  * by the layout-free design (closeness to the input, fairness, and the
  * displacement's smoothness against panel-scale roughness), the curve
@@ -1833,11 +1836,16 @@ typedef struct wg_emergent_report {
   double spread_before, spread_after;
   int control_points;
   double curve[2 * WG_EMERGENT_MAX_CONTROL]; /* the fitted curve sampled at
-                            its control points' abscissae, as (k1, k2) */
+                            its control points' abscissae, as (k1, k2)
+                            (k1 >= k2) */
   wg_relation relation;  /* the last curve as a callback relation; valid
                             while the report lives (it points into it) */
-  double frame[6];       /* mean (2), e_s (2), e_w (2) of the curve */
+  double frame[6];       /* mean (2), e_s (2), e_w (2) of the curve, in
+                            the (H, D^2 / qscale) plane */
   double s0, s1;         /* the spline's range in s */
+  double qscale;         /* the curve lives in the plane (H, D^2 / qscale),
+                            D = (k1 - k2) / 2: one point per unordered
+                            pair, smooth in H and K (D^2 = H^2 - K) */
   double control[WG_EMERGENT_MAX_CONTROL]; /* its control values */
 } wg_emergent_report;
 
@@ -16294,15 +16302,30 @@ WG__PRIV double wg__em_g(const wg_emergent_report *c, double k1, double k2) {
 WG__PRIV double wg__em_relation(double H, double K, double *dH, double *dK,
                                 void *user) {
   const wg_emergent_report *c = (const wg_emergent_report *)user;
-  double r = sqrt(fmax(H * H - K, 0.0));
   (void)dH;
   (void)dK;
-  return wg__em_g(c, H + r, H - r) * wg__em_g(c, H - r, H + r);
+  return wg__em_g(c, H, (H * H - K) / c->qscale);
 }
 
 /* Fit the curve to n pairs: PCA frame, range [min s, max s], control
  * values by least squares with a second-difference penalty lam (normal
  * equations, n_c <= 16: dense Cholesky). tmp: 2n doubles. */
+/* The fit below in the plane (H, D^2 / qscale): the pairs converted in
+ * place into (x, y) = (H, ((k1 - k2) / 2)^2 / qscale), qscale the median
+ * sqrt((k1^2 + k2^2) / 2) so both coordinates are curvatures. */
+WG__PRIV void wg__em_to_plane(wg_emergent_report *c, double *k1, double *k2,
+                              int n, double *tmp) {
+  int i;
+  for (i = 0; i < n; i++) tmp[i] = sqrt(0.5 * (k1[i] * k1[i] + k2[i] * k2[i]));
+  c->qscale = wg__quantile_sort(tmp, n, 0.5);
+  if (!(c->qscale > 0)) c->qscale = 1;
+  for (i = 0; i < n; i++) {
+    double H = 0.5 * (k1[i] + k2[i]), D = 0.5 * (k1[i] - k2[i]);
+    k1[i] = H;
+    k2[i] = D * D / c->qscale;
+  }
+}
+
 WG__PRIV int wg__em_fit(wg_emergent_report *c, const double *k1,
                         const double *k2, int n, double *tmp) {
   double mean[2], ea[2], eb[2], lam[2], A[WG_EMERGENT_MAX_CONTROL * WG_EMERGENT_MAX_CONTROL],
@@ -16346,11 +16369,25 @@ WG__PRIV int wg__em_fit(wg_emergent_report *c, const double *k1,
   memcpy(c->control, rhs, sizeof(double) * (size_t)nc);
   for (i = 0; i < nc; i++) {
     double s = c->s0 + (c->s1 - c->s0) * i / (nc - 1), w;
+    double Hc, D;
     w = -wg__em_g(c, mean[0] + s * ea[0], mean[1] + s * ea[1]); /* w = B(s) */
-    c->curve[2 * i] = mean[0] + s * ea[0] + w * eb[0];
-    c->curve[2 * i + 1] = mean[1] + s * ea[1] + w * eb[1];
+    Hc = mean[0] + s * ea[0] + w * eb[0];
+    D = sqrt(fmax(mean[1] + s * ea[1] + w * eb[1], 0.0) * c->qscale);
+    c->curve[2 * i] = Hc + D; /* back to (k1, k2) */
+    c->curve[2 * i + 1] = Hc - D;
   }
   return 1;
+}
+
+/* The curve to n pairs (k1, k2): converted to the (H, D^2) plane in a
+ * copy (tmp: 5n doubles: the copy, then wg__em_fit's 2n). */
+WG__PRIV int wg__em_fit_pairs(wg_emergent_report *c, const double *k1,
+                              const double *k2, int n, double *tmp) {
+  double *x = tmp, *y = tmp + n;
+  memcpy(x, k1, sizeof(double) * (size_t)n);
+  memcpy(y, k2, sizeof(double) * (size_t)n);
+  wg__em_to_plane(c, x, y, n, tmp + 2 * n);
+  return wg__em_fit(c, x, y, n, tmp + 2 * n);
 }
 
 /* Curvature pairs of the vertices two rings inside (2-ring cubic). */
@@ -16471,7 +16508,7 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   nv = m->num_vertices;
   k1 = WG__ALLOC(&a, double, (size_t)nv);
   k2 = WG__ALLOC(&a, double, (size_t)nv);
-  tmp = WG__ALLOC(&a, double, 3 * (size_t)nv);
+  tmp = WG__ALLOC(&a, double, 5 * (size_t)nv);
   pos = WG__ALLOC(&a, double, 3 * (size_t)nv);
   dist = WG__ALLOC(&a, int, (size_t)nv);
   if (!k1 || !k2 || !tmp || !pos || !dist) {
@@ -16486,7 +16523,7 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   rep->rho_before = me.rho;
   rep->spread_before = me.spread;
   for (alt = 0; alt < (o->alternations ? o->alternations : 3); alt++) {
-    if (!wg__em_fit(rep, k1, k2, n, tmp)) {
+    if (!wg__em_fit_pairs(rep, k1, k2, n, tmp)) {
       st = wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
                     "emergent: the curvature pairs have no spread to fit a curve to");
       goto done;
@@ -16500,7 +16537,7 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   memcpy(out, pos, sizeof(double) * 3 * (size_t)nv);
   st = wg_weingarten_measure_pairs(k1, k2, n, NULL, &me, err);
   if (st != WG_OK) goto done;
-  if (!wg__em_fit(rep, k1, k2, n, tmp)) {
+  if (!wg__em_fit_pairs(rep, k1, k2, n, tmp)) {
     st = wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1, "emergent: no spread left");
     goto done;
   }
