@@ -215,6 +215,36 @@ static int wgc_wg_measure_only(const wg_mesh *m, const wgc_wg_args *a) {
   return 0;
 }
 
+/* The JSON keys every design result shares (DESIGN.md), from the opening
+ * brace to deviation_rms; coef NULL prints null, stop NULL leaves
+ * stop_reason out. The caller adds its own keys and the closing brace. */
+static void wgc_wg_json_head(int iterations, double seconds, int converged,
+                             const char *stop, const char *relation,
+                             const double *coef, const wg_weingarten_measure *b,
+                             const wg_weingarten_measure *f, double dmax,
+                             double drms) {
+  int i;
+  printf("{\"iterations\": %d", iterations);
+  wgc_wg_kv(", \"seconds\": ", seconds);
+  printf(", \"converged\": %s", converged ? "true" : "false");
+  if (stop) printf(", \"stop_reason\": \"%s\"", stop);
+  printf(", \"relation\": \"%s\", \"coefficients\": ", relation);
+  if (coef) {
+    for (i = 0; i < 3; i++) wgc_wg_kv(i ? ", " : "[", coef[i]);
+    printf("]");
+  } else {
+    printf("null");
+  }
+  wgc_wg_kv(", \"residual_before\": ", b[0].residual);
+  wgc_wg_kv(", \"residual_after\": ", f[0].residual);
+  wgc_wg_kv(", \"rho_before\": ", b[0].rho);
+  wgc_wg_kv(", \"rho_after\": ", f[0].rho);
+  wgc_wg_kv(", \"spread_before\": ", b[0].spread);
+  wgc_wg_kv(", \"spread_after\": ", f[0].spread);
+  wgc_wg_kv(", \"deviation_max\": ", dmax);
+  wgc_wg_kv(", \"deviation_rms\": ", drms);
+}
+
 static void wgc_wg_print_design(const wgc_wg_args *a, const wg_relation *rel,
                                 const wg_design_report *r,
                                 const wg_weingarten_measure *b,
@@ -222,25 +252,13 @@ static void wgc_wg_print_design(const wgc_wg_args *a, const wg_relation *rel,
   char spec[200];
   wg_relation_format(rel, spec, sizeof spec);
   if (a->json) {
-    printf("{\"iterations\": %d, \"seconds\": ", r->iterations);
-    wgc_json_num(stdout, r->seconds);
-    printf(", \"converged\": %s, \"stop_reason\": \"%s\", \"relation\": "
-           "\"%s\", \"coefficients\": [",
-           r->converged ? "true" : "false", wg_lm_stop_string(r->stop), spec);
-    wgc_json_num(stdout, rel->a);
-    printf(", ");
-    wgc_json_num(stdout, rel->b);
-    printf(", ");
-    wgc_json_num(stdout, rel->c);
-    printf("], \"residual_before\": ");
-    wgc_json_num(stdout, b[0].residual);
-    wgc_wg_kv(", \"residual_after\": ", f[0].residual);
-    wgc_wg_kv(", \"rho_before\": ", b[0].rho);
-    wgc_wg_kv(", \"rho_after\": ", f[0].rho);
-    wgc_wg_kv(", \"spread_before\": ", b[0].spread);
-    wgc_wg_kv(", \"spread_after\": ", f[0].spread);
-    wgc_wg_kv(", \"deviation_max\": ", r->deviation_max);
-    wgc_wg_kv(", \"deviation_rms\": ", r->deviation_rms);
+    double coef[3];
+    coef[0] = rel->a;
+    coef[1] = rel->b;
+    coef[2] = rel->c;
+    wgc_wg_json_head(r->iterations, r->seconds, r->converged,
+                     wg_lm_stop_string(r->stop), spec, coef, b, f,
+                     r->deviation_max, r->deviation_rms);
     printf(", \"curve\": null, \"check\": {\"residual_before\": ");
     wgc_json_num(stdout, b[1].residual);
     wgc_wg_kv(", \"residual_after\": ", f[1].residual);
@@ -368,26 +386,15 @@ static int wgc_wg_snet(wg_mesh *m, const wgc_wg_args *a) {
   free(x);
   if (st != WG_OK) return wgc_fail("weingarten", st, &e);
   if (a->json) {
-    printf("{\"iterations\": %d, \"seconds\": ", r.iterations);
-    wgc_json_num(stdout, r.seconds);
-    printf(", \"converged\": %s, \"stop_reason\": \"%s\", \"relation\": "
-           "\"snet:%.17g,%.17g\", \"coefficients\": [",
-           r.converged ? "true" : "false", wg_lm_stop_string(r.stop),
-           r.curvature != 0 ? 1.0 / r.curvature : 0.0, r.angle_deg);
-    wgc_json_num(stdout, rel.a);
-    printf(", ");
-    wgc_json_num(stdout, rel.b);
-    printf(", ");
-    wgc_json_num(stdout, rel.c);
-    printf("]");
-    wgc_wg_kv(", \"residual_before\": ", b[0].residual);
-    wgc_wg_kv(", \"residual_after\": ", f[0].residual);
-    wgc_wg_kv(", \"rho_before\": ", b[0].rho);
-    wgc_wg_kv(", \"rho_after\": ", f[0].rho);
-    wgc_wg_kv(", \"spread_before\": ", b[0].spread);
-    wgc_wg_kv(", \"spread_after\": ", f[0].spread);
-    wgc_wg_kv(", \"deviation_max\": ", dmax);
-    wgc_wg_kv(", \"deviation_rms\": ", drms);
+    char name[96];
+    double coef[3];
+    snprintf(name, sizeof name, "snet:%.17g,%.17g",
+             r.curvature != 0 ? 1.0 / r.curvature : 0.0, r.angle_deg);
+    coef[0] = rel.a;
+    coef[1] = rel.b;
+    coef[2] = rel.c;
+    wgc_wg_json_head(r.iterations, r.seconds, r.converged,
+                     wg_lm_stop_string(r.stop), name, coef, b, f, dmax, drms);
     wgc_wg_kv(", \"curve\": null, \"incidence_max\": ", r.incidence_max);
     wgc_wg_kv(", \"radius_variation\": ", r.radius_variation);
     wgc_wg_kv(", \"angle_spread_deg\": ", r.angle_spread_deg);
@@ -453,18 +460,8 @@ static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
   free(x);
   if (st != WG_OK) return wgc_fail("weingarten", st, &e);
   if (a->json) {
-    printf("{\"iterations\": %d, \"seconds\": ", r.iterations);
-    wgc_json_num(stdout, r.seconds);
-    printf(", \"converged\": true, \"relation\": \"emergent\", "
-           "\"coefficients\": null");
-    wgc_wg_kv(", \"residual_before\": ", b[0].residual);
-    wgc_wg_kv(", \"residual_after\": ", f[0].residual);
-    wgc_wg_kv(", \"rho_before\": ", b[0].rho);
-    wgc_wg_kv(", \"rho_after\": ", f[0].rho);
-    wgc_wg_kv(", \"spread_before\": ", b[0].spread);
-    wgc_wg_kv(", \"spread_after\": ", f[0].spread);
-    wgc_wg_kv(", \"deviation_max\": ", r.deviation_max);
-    wgc_wg_kv(", \"deviation_rms\": ", r.deviation_rms);
+    wgc_wg_json_head(r.iterations, r.seconds, 1, NULL, "emergent", NULL, b, f,
+                     r.deviation_max, r.deviation_rms);
     printf(", \"curve\": [");
     for (i = 0; i < r.control_points; i++) {
       printf(i ? ", [" : "[");
