@@ -830,7 +830,7 @@ static void test_snet_jacobian(void) {
 }
 
 static void test_snet(void) {
-  int n = 41, v, k, pass;
+  int n = wgt_quick() ? 21 : 41, v, k, pass;
   double dt = 0.03, dz = 0.018, edge = sqrt(dt * dt + dz * dz);
   double d = 1 + dz * dz / (2 * (1 - cos(dt)));
   double *X = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
@@ -839,6 +839,7 @@ static void test_snet(void) {
   wg_mesh *m = wgt_cylinder_net(n, dt, dz, 0.01, 5, X);
   CHECK(m != NULL);
   if (!m) return;
+  if (wgt_quick()) wgt_quick_note("S-net recovery at 21 x 21 (41 x 41)");
   {
     /* the exact net angle, between x(i+1,j) - x(i-1,j) and x(i,j+1) -
      * x(i,j-1) at any interior vertex */
