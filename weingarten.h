@@ -1495,7 +1495,7 @@ typedef enum wg_relation_kind {
   WG_RELATION_GAUSS,    /* K = c (constant Gaussian curvature) */
   WG_RELATION_HK,       /* a H + b K = c (Tellier's linear Weingarten) */
   WG_RELATION_LINEAR,   /* a k1 + b k2 = c (Pellis et al. 2020), as the
-                           product above; a = b is a H = c / 2 ... kept as
+                           product above; for a = b (a double root there)
                            (a + b) H = c */
   WG_RELATION_RATIO,    /* k1 = c k2: linear with a = 1, b = -c, c = 0
                            (c = -1 is minimal; c = 1, umbilic everywhere,
@@ -15346,20 +15346,13 @@ WG__PRIV void wg__wd_apply(wg_design *d) {
   for (v = 0; v < d->nv; v++) wg__wd_point(d, v, d->t[v], d->x + 3 * v);
 }
 
-WGDEF int wg_design_vertex_curvature(const wg_design *d, const double *t,
-                                     int v, double *H, double *K) {
+/* H and K of design-estimator entry i at offsets t; 0 when its fit is
+ * not well posed there. */
+WG__PRIV int wg__wd_entry_hk(const wg_design *d, const double *t, int i,
+                             double *H, double *K) {
   double tb[WG__WD_MAXS + 1], uvz[3 * WG__WD_MAXS], fr[9];
   wg__wd_fit fit;
-  int lo = 0, hi, i, j, k;
-  if (!d || !t || v < 0 || v >= d->nv) return 0;
-  hi = d->nprim - 1;
-  while (lo <= hi) { /* rel_v is increasing */
-    i = (lo + hi) / 2;
-    if (d->rel_v[i] == v) break;
-    if (d->rel_v[i] < v) lo = i + 1; else hi = i - 1;
-  }
-  if (lo > hi) return 0;
-  k = d->nb_off[i + 1] - d->nb_off[i];
+  int j, k = d->nb_off[i + 1] - d->nb_off[i];
   for (j = 0; j < k; j++) tb[j] = t[d->nb[d->nb_off[i] + j]];
   k = wg__wd_samples(d, i, tb, uvz, fr);
   if (!wg__wd_fit_jet(uvz, k, d->rel_p[i], &fit)) return 0;
@@ -15367,26 +15360,41 @@ WGDEF int wg_design_vertex_curvature(const wg_design *d, const double *t,
   return 1;
 }
 
-/* Median relation distance over median |k| at t (the design estimator);
- * kappa (may be NULL) gets the median |k| = sqrt(2H^2 - K). tmp: nrel. */
-WG__PRIV double wg__wd_residual(const wg_design *d, const double *t,
+WGDEF int wg_design_vertex_curvature(const wg_design *d, const double *t,
+                                     int v, double *H, double *K) {
+  int lo = 0, hi, i = 0;
+  if (!d || !t || v < 0 || v >= d->nv) return 0;
+  hi = d->nprim - 1;
+  while (lo <= hi) { /* rel_v is increasing */
+    i = (lo + hi) / 2;
+    if (d->rel_v[i] == v) break;
+    if (d->rel_v[i] < v) lo = i + 1; else hi = i - 1;
+  }
+  return lo <= hi && wg__wd_entry_hk(d, t, i, H, K);
+}
+
+/* (H, K) of every design-estimator entry whose fit is well posed at t,
+ * two per entry into hk; returns how many. */
+WG__PRIV int wg__wd_all_hk(const wg_design *d, const double *t, double *hk) {
+  int i, n = 0;
+  for (i = 0; i < d->nprim; i++)
+    n += wg__wd_entry_hk(d, t, i, hk + 2 * n, hk + 2 * n + 1);
+  return n;
+}
+
+/* Median relation distance over median |k| of n pairs hk (H, K); kappa
+ * (may be NULL) gets the median |k| = sqrt(2H^2 - K). tmp: n doubles. */
+WG__PRIV double wg__wd_residual(const wg_design *d, const double *hk, int n,
                                 double *tmp, double *kappa) {
   double km, dm;
-  int i, n = 0;
-  for (i = 0; i < d->nprim; i++) {
-    double H, K;
-    if (wg_design_vertex_curvature(d, t, d->rel_v[i], &H, &K))
-      tmp[n++] = sqrt(fmax(2.0 * H * H - K, 0.0));
-  }
+  int i;
+  for (i = 0; i < n; i++)
+    tmp[i] = sqrt(fmax(2.0 * hk[2 * i] * hk[2 * i] - hk[2 * i + 1], 0.0));
   km = wg__quantile_sort(tmp, n, 0.5);
   if (kappa) *kappa = km;
-  n = 0;
-  for (i = 0; i < d->nprim; i++) {
-    double H, K, r;
-    if (wg_design_vertex_curvature(d, t, d->rel_v[i], &H, &K)) {
-      r = sqrt(fmax(H * H - K, 0.0));
-      tmp[n++] = wg_relation_distance(&d->rel, H + r, H - r);
-    }
+  for (i = 0; i < n; i++) {
+    double H = hk[2 * i], r = sqrt(fmax(H * H - hk[2 * i + 1], 0.0));
+    tmp[i] = wg_relation_distance(&d->rel, H + r, H - r);
   }
   dm = wg__quantile_sort(tmp, n, 0.5);
   return km > 0.0 ? dm / km : dm;
@@ -15695,17 +15703,17 @@ WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
   if (!(d->ell > 0.0) || !(d->diag > 0.0))
     return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
                     "design: the mesh has no extent (edge lengths 0)");
-  tmp = WG__ALLOC(&d->a, double, (size_t)d->nrel);
+  tmp = WG__ALLOC(&d->a, double, 3 * (size_t)d->nprim);
   if (!tmp)
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
-  wg__wd_residual(d, d->t, tmp, &kap);
+  n = wg__wd_all_hk(d, d->t, tmp + d->nprim);
+  wg__wd_residual(d, tmp + d->nprim, n, tmp, &kap);
   if (!(kap > 0.0)) kap = 1.0 / d->diag;
-  for (i = 0; i < d->nprim; i++) {
-    double H, K, FH, FK, r;
-    if (!wg_design_vertex_curvature(d, d->t, d->rel_v[i], &H, &K)) continue;
-    r = sqrt(fmax(H * H - K, 0.0));
+  for (i = 0; i < n; i++) {
+    double H = tmp[d->nprim + 2 * i], K = tmp[d->nprim + 2 * i + 1], FH, FK;
+    double r = sqrt(fmax(H * H - K, 0.0));
     wg_relation_eval(&d->rel, H, K, &FH, &FK);
-    tmp[n++] = wg__rel_grad_k(FH, FK, H + r, H - r);
+    tmp[i] = wg__rel_grad_k(FH, FK, H + r, H - r);
   }
   g = wg__quantile_sort(tmp, n, 0.5);
   wg__free(&d->a, tmp);
@@ -15853,11 +15861,12 @@ WGDEF wg_status wg_design_solve(wg_design *d, wg_design_report *report,
   wg__clear_error(err);
   if (!d)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "design: NULL design");
-  tmp = WG__ALLOC(&d->a, double, (size_t)d->nrel);
+  tmp = WG__ALLOC(&d->a, double, 3 * (size_t)d->nprim);
   if (!tmp) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
   memset(&r, 0, sizeof r);
   memset(&lr, 0, sizeof lr);
-  r.residual_before = wg__wd_residual(d, d->t, tmp, NULL);
+  k = wg__wd_all_hk(d, d->t, tmp + d->nprim);
+  r.residual_before = wg__wd_residual(d, tmp + d->nprim, k, tmp, NULL);
   for (k = 0; k < d->o.rounds; k++) {
     d->fair_scale = d->o.fairness * pow(d->o.fairness_decay, -k) / d->ell;
     wg__wd_rebase(d);
@@ -15878,7 +15887,8 @@ WGDEF wg_status wg_design_solve(wg_design *d, wg_design_report *report,
     for (k = 0; k < d->nv; k++) r.free_vertices += !d->fixed[k];
     r.kappa = d->kappa;
     r.length_scale = d->ell;
-    r.residual_after = wg__wd_residual(d, d->t, tmp, NULL);
+    k = wg__wd_all_hk(d, d->t, tmp + d->nprim);
+    r.residual_after = wg__wd_residual(d, tmp + d->nprim, k, tmp, NULL);
     wg__wd_deviation(d, &r);
     r.seconds = wg__seconds() - t0;
     if (report) *report = r;

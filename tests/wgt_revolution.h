@@ -217,17 +217,23 @@ WGT_REV_FN double wgt_rev_deviation(const wgt_rev *g, const wg_mesh *m) {
   return mx / diag;
 }
 
-/* Residual (median relation distance over median |k|) of rel on m by the
- * library's estimator (rings, degree), two rings inside; -1 on failure. */
-WGT_REV_FN double wgt_rev_residual(const wg_mesh *m, const wg_relation *rel,
-                                   int rings, int degree) {
+/* The measurement of m by the library's estimator (rings, degree), two
+ * rings inside; rel may be NULL. 0 on failure. */
+WGT_REV_FN int wgt_measure(const wg_mesh *m, int rings, int degree,
+                           const wg_relation *rel, wg_weingarten_measure *me) {
   wg_curvature_options co;
-  wg_weingarten_measure me;
   memset(&co, 0, sizeof co);
   co.rings = rings;
   co.degree = degree;
-  if (wg_weingarten_measure_mesh(m, &co, 2, rel, &me, NULL) != WG_OK) return -1;
-  return me.residual;
+  return wg_weingarten_measure_mesh(m, &co, 2, rel, me, NULL) == WG_OK;
+}
+
+/* Residual (median relation distance over median |k|) of rel on m by the
+ * estimator (rings, degree); -1 on failure. */
+WGT_REV_FN double wgt_rev_residual(const wg_mesh *m, const wg_relation *rel,
+                                   int rings, int degree) {
+  wg_weingarten_measure me;
+  return wgt_measure(m, rings, degree, rel, &me) ? me.residual : -1;
 }
 
 WGT_REV_FN void wgt_rev_free(wgt_rev *g) {

@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "wgt_revolution.h" /* wgt_measure */
+
 #if defined(__GNUC__) || defined(__clang__)
 #define WGT_WG_FN static __attribute__((unused))
 #else
@@ -97,13 +99,8 @@ WGT_WG_FN void wgt_roof(double u, double v, void *user, double out[3]) {
 
 /* rho by the estimator (rings, degree), two rings inside; -1 on failure. */
 WGT_WG_FN double wgt_rho(const wg_mesh *m, int rings, int degree) {
-  wg_curvature_options co;
   wg_weingarten_measure me;
-  memset(&co, 0, sizeof co);
-  co.rings = rings;
-  co.degree = degree;
-  if (wg_weingarten_measure_mesh(m, &co, 2, NULL, &me, NULL) != WG_OK) return -1;
-  return me.rho;
+  return wgt_measure(m, rings, degree, NULL, &me) ? me.rho : -1;
 }
 
 /* Panel m with ceil(sqrt(N)) molds: f = cluster spread, median kink,
