@@ -55,7 +55,7 @@
  * SECTIONS (each: declarations in the top half, implementation in the
  * bottom half, same order)
  *   1 core  2 mesh  3 sparse  4 lm  5 curvature  6 isometry  7 panel
- *   8 weingarten
+ *   8 weingarten  9 picture
  *
  * LICENCE
  *   MIT No Attribution (MIT-0). Copyright (c) 2026 the weingarten.h authors.
@@ -1415,6 +1415,10 @@ typedef struct wg_panel_result {
   wg_seam_report initial;  /* after the per-cluster fit */
   wg_seam_report baseline; /* one mold per panel (if computed) */
   int have_baseline;
+  double *baseline_coeffs;      /* have_baseline: num_coeffs per panel, the
+                                   panel's own mold (else NULL) */
+  double *baseline_rotation;    /* have_baseline: 9 per panel, as rotation */
+  double *baseline_translation; /* have_baseline: 3 per panel */
   int lm_iterations;
   wg_lm_stop lm_stop;      /* why the joint solve stopped (WG_LM_STOP_NONE
                               when it did not run or failed) */
@@ -1448,6 +1452,10 @@ WGDEF void wg_panel_result_free(wg_panel_result *r);
  * boundary (1) and u once around it. */
 WGDEF void wg_panel_point(const wg_panel_result *r, int panel, double u,
                           double v, double out[3]);
+/* The same point of the baseline's panel (one mold per panel), when
+ * r->have_baseline; else (0, 0, 0). */
+WGDEF void wg_panel_point_baseline(const wg_panel_result *r, int panel,
+                                   double u, double v, double out[3]);
 
 /* Height of a mold and (grad may be NULL) its gradient. */
 WGDEF double wg_mold_eval(wg_mold_shape shape, const double *coeffs,
@@ -1858,6 +1866,316 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
                                    wg_emergent_report *report, wg_error *err);
 /* WG-SECTION weingarten declarations END */
 
+/* ==========================================================================
+ * 9. picture: RGBA images, a mesh rasteriser, plots, a PNG encoder
+ * ========================================================================== */
+
+/* WG-SECTION picture declarations BEGIN */
+
+/* An 8-bit RGBA image, row 0 at the top: pixel (x, y) is
+ * pixels[4 * ((size_t)y * width + x) + 0..3]. Remembers its allocator. */
+typedef struct wg_image {
+  int width, height;
+  unsigned char *pixels;
+  wg_allocator allocator;
+} wg_image;
+
+/* Largest width or height accepted (a 32768 x 32768 image is 4 GiB). */
+#define WG_IMAGE_MAX_SIDE 32768
+
+/* A width x height image filled with opaque white. Errors:
+ * WG_ERR_INVALID_ARG (out NULL, a side < 1 or > WG_IMAGE_MAX_SIDE, a partial
+ * allocator), WG_ERR_NOMEM. */
+WGDEF wg_status wg_image_create(int width, int height,
+                                const wg_allocator *allocator,
+                                wg_image **out, wg_error *err);
+WGDEF void wg_image_free(wg_image *img);
+/* Every pixel set to rgba. */
+WGDEF void wg_image_fill(wg_image *img, const unsigned char rgba[4]);
+
+/* ---- text and drawing ----------------------------------------------------
+ * Coordinates: pixel (x, y) covers the square [x, x + 1) x [y, y + 1), so its
+ * centre is (x + 0.5, y + 0.5); y grows downwards. Colours are RGBA; a
+ * colour is blended over the existing pixels by its alpha (255: replaced).
+ * Everything is clipped at the image edges; a NULL image, colour or text
+ * draws nothing. The pixels drawn are the same on every platform (integer
+ * blending, rounding by floor(x + 0.5)). */
+
+/* The built-in 5 x 7 pixel font in a 6 x 9 cell (WG_FONT_CELL_W x
+ * WG_FONT_CELL_H), printable ASCII 32..126; any other byte draws as '?'.
+ * A glyph's capitals fill rows 0..6 of its cell, lowercase letters rows
+ * 2..6, descenders (g j p q y , _) reach rows 7..8. */
+#define WG_FONT_CELL_W 6
+#define WG_FONT_CELL_H 9
+
+/* text drawn with its first cell's top-left corner at (x, y); every font
+ * pixel becomes a scale x scale square (scale < 1 counts as 1). '\n' starts
+ * a new line (9 * scale pixels lower, back at x). */
+WGDEF void wg_image_draw_text(wg_image *img, int x, int y, int scale,
+                              const unsigned char rgba[4], const char *text);
+/* Width in pixels of text's longest line at scale (6 * scale per byte);
+ * 0 for NULL or "". */
+WGDEF int wg_image_text_width(const char *text, int scale);
+
+/* An anti-aliased line from (x0, y0) to (x1, y1), width pixels wide with
+ * round caps: each pixel is blended by the share of it the line covers
+ * (distance of its centre to the segment, a one-pixel ramp). A zero-length
+ * line is a disc. Non-finite coordinates or width <= 0 draw nothing. */
+WGDEF void wg_image_draw_line(wg_image *img, double x0, double y0, double x1,
+                              double y1, double width,
+                              const unsigned char rgba[4]);
+/* The pixels x..x+w-1, y..y+h-1 blended with rgba (w or h <= 0: none). */
+WGDEF void wg_image_fill_rect(wg_image *img, int x, int y, int w, int h,
+                              const unsigned char rgba[4]);
+
+/* ---- plots -----------------------------------------------------------------
+ * A plot fills the whole image (white background first): a framed plot
+ * area with light grid lines, outward ticks at nice values (1, 2 or 5 times
+ * a power of ten, Heckbert's "Nice numbers for graph labels", Graphics Gems,
+ * 1990), tick labels printed compactly ("0.25", "1e-6"), the title above,
+ * the axis labels below and (turned a quarter) left of the plot area.
+ * An axis's ends lie on the centre lines of the frame: with the plot area
+ * [x0, x1) x [y0, y1) inside a frame lw = scale pixels wide, x = x_min is at
+ * pixel coordinate x0 - lw/2 and x_max at x1 + lw/2 (y likewise, y_min at
+ * the bottom); a histogram's bars sit on the bottom frame, the tallest
+ * reaching row y0.
+ * Colours: the bars and series from the Okabe-Ito palette; the marker line
+ * solid vermillion (213, 94, 0); the tolerance line dashed black. */
+
+/* Options of wg_plot_histogram and wg_plot_lines; all zero = the defaults. */
+typedef struct wg_plot_options {
+  const char *title, *x_label, *y_label; /* NULL: none */
+  /* Logarithmic axes (base 10); a value <= 0 on such an axis is an error.
+   * A logarithmic histogram x axis has logarithmic bins. */
+  int log_x, log_y;
+  /* An axis range; both ends 0 (the default): from the data, widened to nice
+   * ticks. Histograms: x from [min(0, smallest), largest value] (logarithmic:
+   * [smallest, largest]), y from 0 (logarithmic: 0.5) to the largest count
+   * exactly, so the tallest bar reaches the top. Values outside a given x
+   * range are not counted (their number is written in the plot's corner). */
+  double x_min, x_max, y_min, y_max;
+  int bins; /* histograms: number of bars; 0 = 20 (1..1000) */
+  /* Histograms: a solid vertical line at x = marker, labelled marker_label
+   * (NULL: "median"), when has_marker is set and the marker is finite and
+   * inside the x range. */
+  double marker;
+  int has_marker;
+  const char *marker_label;
+  /* A dashed line labelled "tol" at the tolerance, when has_tolerance is set
+   * and it is finite and inside the range: vertical (x = tolerance) in a
+   * histogram, horizontal (y = tolerance) in a line plot. */
+  double tolerance;
+  int has_tolerance;
+  int scale; /* text scale 1..16; 0: 1, or 2 for images wider than 1200 px */
+  unsigned char bar_rgba[4]; /* histograms: bar colour; all 0: blue */
+} wg_plot_options;
+
+/* Histogram of n values in the whole image img: bars of counts in equal
+ * bins of the x range (value == x_max in the last bin). Errors:
+ * WG_ERR_INVALID_ARG (img or values NULL, n < 0, image smaller than
+ * 120 x 80 or too small for the text scale, bins < 0 or > 1000, scale < 0
+ * or > 16, an x range with x_min >= x_max, a value <= 0 on a logarithmic
+ * axis: err->index = its index), WG_ERR_EMPTY (n == 0), WG_ERR_NONFINITE
+ * (a NaN or infinite value: err->index = its index, or a non-finite range).
+ * On an error the image is untouched. */
+WGDEF wg_status wg_plot_histogram(wg_image *img, const double *values, int n,
+                                  const wg_plot_options *o, wg_error *err);
+
+/* One polyline of a line plot: points (x[i], y[i]), i < n; x NULL: x[i] = i
+ * (iterations). label NULL or "": not in the legend. rgba all 0: the i-th
+ * palette colour (blue, vermillion, bluish green, reddish purple, orange,
+ * sky blue, black, then round again). */
+typedef struct wg_plot_series {
+  const double *x, *y;
+  int n;
+  const char *label;
+  unsigned char rgba[4];
+} wg_plot_series;
+
+/* Line plot of num_series series: each a polyline with a disc at every
+ * point, clipped to the plot area; a legend (in the corner of the plot area
+ * with the fewest points) of the labelled series. Errors as
+ * wg_plot_histogram's: WG_ERR_INVALID_ARG (img or series NULL, num_series <
+ * 0, a series with n < 0 or y NULL, a bad range, scale or bins, tiny image, a
+ * value <= 0 on a logarithmic axis), WG_ERR_EMPTY (no point in any series),
+ * WG_ERR_NONFINITE (a NaN or infinite coordinate); for a bad point
+ * err->index is its index in its series (err->what names the series). */
+WGDEF wg_status wg_plot_lines(wg_image *img, const wg_plot_series *series,
+                              int num_series, const wg_plot_options *o,
+                              wg_error *err);
+/* ---- palette and colour maps ---------------------------------------------- */
+
+/* Colour of label `index` (a mold, a cluster): the first 64 colours are a
+ * farthest-point sampling of CIELAB (lightness 38..88), any two of the first
+ * 60 at least 22 CIE76 units apart, so 60 molds stay distinguishable side by
+ * side; later indices repeat them. A negative index gives grey 200. */
+WGDEF void wg_palette_color(int index, unsigned char rgb[3]);
+
+typedef enum wg_colormap {
+  WG_COLORMAP_DEFAULT = 0, /* diverging when the range spans 0, else
+                              sequential */
+  WG_COLORMAP_SEQUENTIAL,  /* dark violet - blue - green - yellow (viridis-
+                              like, van der Walt and Smith 2015) */
+  WG_COLORMAP_DIVERGING,   /* blue - light grey - red (Moreland 2009),
+                              grey at the middle of the range */
+  WG_COLORMAP_COUNT
+} wg_colormap;
+
+/* Colour of t in [0, 1] (clamped; NaN gives black) on a map (DEFAULT:
+ * sequential). */
+WGDEF void wg_colormap_color(wg_colormap map, double t, unsigned char rgb[3]);
+
+/* ---- mesh rendering ------------------------------------------------------- */
+
+typedef enum wg_projection {
+  WG_PROJECTION_DEFAULT = 0, /* orthographic */
+  WG_PROJECTION_ORTHOGRAPHIC,
+  WG_PROJECTION_PERSPECTIVE,
+  WG_PROJECTION_COUNT
+} wg_projection;
+
+typedef enum wg_shading {
+  WG_SHADING_DEFAULT = 0, /* smooth */
+  WG_SHADING_SMOOTH,      /* Lambert with normals interpolated from the
+                             vertices' (area-weighted face normals), so
+                             creases show only where the mesh is unwelded */
+  WG_SHADING_FLAT,        /* Lambert with each face's own normal */
+  WG_SHADING_NONE,        /* the colours as given, unlit */
+  WG_SHADING_COUNT
+} wg_shading;
+
+typedef enum wg_outline {
+  WG_OUTLINE_DEFAULT = 0, /* none */
+  WG_OUTLINE_NONE,
+  WG_OUTLINE_FACES,       /* every face's boundary (panels: a face each) */
+  WG_OUTLINE_LABELS,      /* where face_labels change (needs face_labels) */
+  WG_OUTLINE_COUNT
+} wg_outline;
+
+/* The camera. z is up. The view direction comes from azimuth (degrees,
+ * counter-clockwise from +x, seen from above) and elevation (degrees above
+ * the xy plane, 90 = straight down); the camera looks at the centre of the
+ * mesh's bounding box from where its bounding sphere fills the field of
+ * view, and at zoom 1 the mesh's projected bounding box fills 90 % of the
+ * picture (less the legend) in its tighter direction, centred. */
+typedef struct wg_view {
+  int set;              /* 0: the default view (azimuth -60, elevation 35) */
+  double azimuth_deg, elevation_deg;
+  double zoom;          /* 0: 1; > 1 closer */
+  wg_projection projection;
+  double fov_deg;       /* perspective's vertical field of view: 0 = 30,
+                           else 1 to 120 */
+} wg_view;
+
+/* Options of wg_render_mesh; zero = defaults. The face colour comes from
+ * the first of face_rgb, face_labels, vertex_scalar, face_scalar given, else
+ * base_rgb. */
+typedef struct wg_render_options {
+  wg_view view;
+  wg_shading shading;
+  int supersample;                /* samples per pixel side (box filter):
+                                     0 = 2, else 1 to 4 */
+  unsigned char background[4];    /* all 0: opaque white */
+  unsigned char base_rgb[3];      /* all 0: grey 200 */
+  const unsigned char *face_rgb;  /* 3 per face */
+  const int *face_labels;         /* per face: wg_palette_color(label) */
+  const double *vertex_scalar;    /* per vertex, interpolated over faces */
+  const double *face_scalar;      /* per face */
+  double scalar_min, scalar_max;  /* both 0: the 1st and 99th percentiles
+                                     of the scalar (symmetric about 0 on a
+                                     diverging map) */
+  wg_colormap colormap;
+  const char *legend_label;       /* title of the legend (NULL: none) */
+  int no_legend;                  /* 1: no colour bar for a scalar */
+  /* Isolines of up to two per-vertex scalars (k1 and k2 together show
+   * whether a surface is Weingarten: PAPER.md Fig. 3 a): lines where
+   * floor(s / spacing) changes, dark red for [0], dark blue for [1]. */
+  const double *isoline_scalar[2];
+  double isoline_spacing[2];      /* 0: a twelfth of the scalar's 1-99 %
+                                     range */
+  int zebra;                      /* 1: zebra stripes replace the colours */
+  int zebra_stripes;              /* stripes per field of view of
+                                     reflected angle (the stripe cylinder's
+                                     period is fov / stripes): 0 = 10 */
+  wg_outline outline;
+} wg_render_options;
+
+/* Draw mesh m into img (its whole area; the background first), with a
+ * z-buffer, the faces fanned into triangles. Zebra stripes: the reflection
+ * of the view ray off the surface meets a light box of parallel stripes
+ * behind the camera (the studio set-up for car bodies), so stripes run
+ * straight and evenly spaced over a plane and break wherever the normal
+ * jumps (a kink between panels). Errors: WG_ERR_INVALID_ARG (NULL, options
+ * out of range, an enum out of range, OUTLINE_LABELS without labels),
+ * WG_ERR_EMPTY (no faces), WG_ERR_NONFINITE (a position or scalar: index =
+ * its vertex or face), WG_ERR_NOMEM. img keeps its pixels on error. */
+WGDEF wg_status wg_render_mesh(const wg_mesh *m, const wg_render_options *o,
+                               wg_image *img, wg_error *err);
+/* ---- checksums, zlib, PNG ------------------------------------------------
+ * A PNG encoder with its own deflate compressor (RFC 1950 zlib, RFC 1951
+ * deflate, PNG: W3C 2003 / ISO/IEC 15948). */
+
+/* CRC-32 of ISO 3309 / ITU-T V.42 (the one of PNG, zip and gzip:
+ * reflected polynomial 0xEDB88320). Start with crc = 0 and pass the
+ * previous result to continue: wg_crc32(wg_crc32(0, a, na), b, nb) is the
+ * CRC of a followed by b. data may be NULL when n is 0. */
+WGDEF uint32_t wg_crc32(uint32_t crc, const unsigned char *data, size_t n);
+/* Adler-32 (RFC 1950 section 8.2). Start with adler = 1; continues like
+ * wg_crc32. */
+WGDEF uint32_t wg_adler32(uint32_t adler, const unsigned char *data,
+                          size_t n);
+
+/* A zlib stream (RFC 1950: header, deflate data, Adler-32) of data[0..n)
+ * into *out (allocated with a; *out_size bytes), to be freed with a's free
+ * (a NULL or all-zero allocator: the default one, freed with WG_FREE).
+ * level as wg_png_options.level: 0 the default (6), 1..9, -1 stored
+ * blocks. data may be NULL when n is 0. Errors: WG_ERR_INVALID_ARG (NULL
+ * out/out_size, data NULL with n > 0, level outside -1..9, a partial
+ * allocator), WG_ERR_OVERFLOW, WG_ERR_NOMEM. */
+WGDEF wg_status wg_zlib_compress(const unsigned char *data, size_t n,
+                                 int level, const wg_allocator *a,
+                                 unsigned char **out, size_t *out_size,
+                                 wg_error *err);
+
+typedef struct wg_png_options {
+  int level;      /* 0: default (6); 1..9 effort as zlib's levels (longer
+                     hash chains, lazy matching from 4); -1: stored blocks
+                     (no compression) */
+  int keep_alpha; /* 0: no alpha channel when every alpha is 255 (colour
+                     type 2 RGB, or 0 grey), else RGBA (6, or 4 grey +
+                     alpha); 1: always RGBA (colour type 6) */
+  int keep_rgb;   /* 0: grey colour types (0, 4: a third of the bytes) when
+                     R = G = B in every pixel, as in an uncoloured render;
+                     1: always RGB or RGBA (2, 6) */
+} wg_png_options;
+
+/* PNG of img (8 bits per channel, colour type per wg_png_options: the
+ * pixels exactly in the fewest channels by default, no interlace, rows
+ * filtered adaptively,
+ * one IDAT chunk per MiB of compressed data) into a buffer allocated with
+ * img's allocator (*png, *size); free it with wg_png_free. o may be NULL
+ * (the defaults). Errors: WG_ERR_INVALID_ARG (NULL arguments, level
+ * outside -1..9, an image with a side < 1 or > WG_IMAGE_MAX_SIDE or NULL
+ * pixels), WG_ERR_OVERFLOW, WG_ERR_NOMEM. */
+WGDEF wg_status wg_image_encode_png(const wg_image *img,
+                                    const wg_png_options *o,
+                                    unsigned char **png, size_t *size,
+                                    wg_error *err);
+/* Free a buffer of wg_image_encode_png with the allocator of the image it
+ * was encoded from (img NULL: the default allocator). png may be NULL. */
+WGDEF void wg_png_free(const wg_image *img, unsigned char *png);
+
+#ifndef WG_NO_STDIO
+/* wg_image_encode_png into the file path. Errors as wg_image_encode_png,
+ * and WG_ERR_IO (path in err->file, strerror in the message) when the file
+ * cannot be opened or written. */
+WGDEF wg_status wg_image_write_png(const wg_image *img,
+                                   const wg_png_options *o, const char *path,
+                                   wg_error *err);
+#endif
+
+/* WG-SECTION picture declarations END */
+
 #ifdef __cplusplus
 }
 #endif
@@ -1871,6 +2189,7 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
 #ifndef WEINGARTEN_IMPLEMENTATION_DONE
 #define WEINGARTEN_IMPLEMENTATION_DONE
 
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -13932,28 +14251,51 @@ WGDEF void wg_panel_result_free(wg_panel_result *r) {
   wg__free(&a, r->seam_kink);
   wg__free(&a, r->face_offsets);
   wg__free(&a, r->corners);
+  wg__free(&a, r->baseline_coeffs);
+  wg__free(&a, r->baseline_rotation);
+  wg__free(&a, r->baseline_translation);
   wg__free(&a, r);
+}
+
+/* The point (u, v) of a panel's footprint lifted onto a placed mold:
+ * into the mold frame (R, t), the mold's height, back to the world. */
+WG__PRIV void wg__panel_point_on(const wg_panel_result *r, int panel,
+                                 const double *coeffs, const double *R,
+                                 const double *t, double u, double v,
+                                 double out[3]) {
+  wg_mesh fake;
+  double X[3], q[3];
+  memset(&fake, 0, sizeof fake);
+  fake.face_offsets = r->face_offsets;
+  wg__footprint_point(&fake, r->corners, panel, u, v, X);
+  wg__to_local(R, t, X, q);
+  q[2] = wg__mold_val(r->num_coeffs, coeffs, q[0], q[1], NULL, NULL);
+  wg__to_world(R, t, q, out);
 }
 
 WGDEF void wg_panel_point(const wg_panel_result *r, int panel, double u,
                           double v, double out[3]) {
-  wg_mesh fake;
-  double X[3], q[3];
-  const double *R, *t;
   if (!r || panel < 0 || panel >= r->num_panels) {
     out[0] = out[1] = out[2] = 0;
     return;
   }
-  memset(&fake, 0, sizeof fake);
-  fake.face_offsets = r->face_offsets;
-  R = r->rotation + 9 * (size_t)panel;
-  t = r->translation + 3 * (size_t)panel;
-  wg__footprint_point(&fake, r->corners, panel, u, v, X);
-  wg__to_local(R, t, X, q);
-  q[2] = wg__mold_val(r->num_coeffs,
-                      r->coeffs + (size_t)r->num_coeffs * r->labels[panel],
-                      q[0], q[1], NULL, NULL);
-  wg__to_world(R, t, q, out);
+  wg__panel_point_on(r, panel,
+                     r->coeffs + (size_t)r->num_coeffs * r->labels[panel],
+                     r->rotation + 9 * (size_t)panel,
+                     r->translation + 3 * (size_t)panel, u, v, out);
+}
+
+WGDEF void wg_panel_point_baseline(const wg_panel_result *r, int panel,
+                                   double u, double v, double out[3]) {
+  if (!r || !r->have_baseline || !r->baseline_coeffs || panel < 0 ||
+      panel >= r->num_panels) {
+    out[0] = out[1] = out[2] = 0;
+    return;
+  }
+  wg__panel_point_on(r, panel,
+                     r->baseline_coeffs + (size_t)r->num_coeffs * panel,
+                     r->baseline_rotation + 9 * (size_t)panel,
+                     r->baseline_translation + 3 * (size_t)panel, u, v, out);
 }
 
 WG__PRIV void wg__pctx_free(wg__pctx *c) {
@@ -14014,6 +14356,10 @@ WG__PRIV void wg__panel_result_scale(wg_panel_result *r, double s) {
   for (k = 0; k < (size_t)r->num_molds * nc; k++)
     r->coeffs[k] /= (k % nc) < 3 ? s : s * s;
   for (k = 0; k < 3 * n; k++) r->translation[k] *= s;
+  for (k = 0; r->baseline_coeffs && k < n * nc; k++)
+    r->baseline_coeffs[k] /= (k % nc) < 3 ? s : s * s;
+  for (k = 0; r->baseline_translation && k < 3 * n; k++)
+    r->baseline_translation[k] *= s;
   for (k = 0; k < n * (size_t)r->feature_dim; k++) r->features[k] *= fs;
   r->cluster_spread_rms *= fs;
   r->cluster_spread_max *= fs;
@@ -14337,6 +14683,15 @@ WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
       wg__clear_error(err);
     }
     wg__report(&c, &res->baseline, gtmp, ktmp, tmp);
+    res->baseline_coeffs = WG__ALLOC(&c.al, double, (size_t)n * c.nc);
+    res->baseline_rotation = WG__ALLOC(&c.al, double, 9 * (size_t)n);
+    res->baseline_translation = WG__ALLOC(&c.al, double, 3 * (size_t)n);
+    if (!res->baseline_coeffs || !res->baseline_rotation ||
+        !res->baseline_translation)
+      goto nomem;
+    memcpy(res->baseline_coeffs, c.coef, sizeof(double) * (size_t)n * c.nc);
+    memcpy(res->baseline_rotation, c.R0, sizeof(double) * 9 * (size_t)n);
+    memcpy(res->baseline_translation, c.t0, sizeof(double) * 3 * (size_t)n);
     res->have_baseline = 1;
     res->seconds_baseline = wg__seconds() - t_mark;
   }
@@ -16567,6 +16922,3194 @@ done:
   return st;
 }
 /* WG-SECTION weingarten implementation END */
+
+/* ==========================================================================
+ * 9. picture (implementation)
+ * ========================================================================== */
+
+/* WG-SECTION picture implementation BEGIN */
+
+WGDEF wg_status wg_image_create(int width, int height,
+                                const wg_allocator *allocator,
+                                wg_image **out, wg_error *err) {
+  wg_allocator a;
+  wg_image *img;
+  size_t n;
+  wg__clear_error(err);
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "image: out is NULL");
+  *out = NULL;
+  if (width < 1 || height < 1 || width > WG_IMAGE_MAX_SIDE ||
+      height > WG_IMAGE_MAX_SIDE)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "image: size %d x %d (each side 1 to %d)", width, height,
+                    WG_IMAGE_MAX_SIDE);
+  if (!wg__resolve_allocator(allocator, &a))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "image: allocator needs all three functions or none");
+  n = (size_t)width * (size_t)height * 4u;
+  img = WG__ALLOC(&a, wg_image, 1);
+  if (!img) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "image: out of memory");
+  img->pixels = WG__ALLOC(&a, unsigned char, n);
+  if (!img->pixels) {
+    wg__free(&a, img);
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "image: out of memory for %d x %d pixels", width, height);
+  }
+  img->width = width;
+  img->height = height;
+  img->allocator = a;
+  memset(img->pixels, 255, n);
+  *out = img;
+  return WG_OK;
+}
+
+WGDEF void wg_image_free(wg_image *img) {
+  wg_allocator a;
+  if (!img) return;
+  a = img->allocator;
+  wg__free(&a, img->pixels);
+  wg__free(&a, img);
+}
+
+WGDEF void wg_image_fill(wg_image *img, const unsigned char rgba[4]) {
+  size_t i, n;
+  if (!img || !rgba) return;
+  n = (size_t)img->width * (size_t)img->height;
+  for (i = 0; i < n; i++) memcpy(img->pixels + 4 * i, rgba, 4);
+}
+
+/* ---- font ------------------------------------------------------------------
+ * The glyphs of printable ASCII 32..126, drawn for this library: 7 rows of 5
+ * columns each, bit 4 the leftmost column. Bits 5..6 of row 0 hold how many
+ * rows lower the glyph sits in its cell (2 for g p q y and the comma, 1 for
+ * j, whose dot must stay high, and _), so that 7 rows hold every glyph,
+ * descenders included. */
+/* clang-format off */
+static const unsigned char wg__font_glyphs[95][7] = {
+    {0x00,0x00,0x00,0x00,0x00,0x00,0x00}, /*   */
+    {0x04,0x04,0x04,0x04,0x04,0x00,0x04}, /* ! */
+    {0x0a,0x0a,0x0a,0x00,0x00,0x00,0x00}, /* " */
+    {0x0a,0x0a,0x1f,0x0a,0x1f,0x0a,0x0a}, /* # */
+    {0x04,0x0f,0x14,0x0e,0x05,0x1e,0x04}, /* $ */
+    {0x18,0x19,0x02,0x04,0x08,0x13,0x03}, /* % */
+    {0x0c,0x12,0x14,0x08,0x15,0x12,0x0d}, /* & */
+    {0x04,0x04,0x08,0x00,0x00,0x00,0x00}, /* quote */
+    {0x02,0x04,0x08,0x08,0x08,0x04,0x02}, /* ( */
+    {0x08,0x04,0x02,0x02,0x02,0x04,0x08}, /* ) */
+    {0x00,0x04,0x15,0x0e,0x15,0x04,0x00}, /* * */
+    {0x00,0x04,0x04,0x1f,0x04,0x04,0x00}, /* + */
+    {0x40,0x00,0x00,0x00,0x0c,0x04,0x08}, /* , */
+    {0x00,0x00,0x00,0x1f,0x00,0x00,0x00}, /* - */
+    {0x00,0x00,0x00,0x00,0x00,0x0c,0x0c}, /* . */
+    {0x00,0x01,0x02,0x04,0x08,0x10,0x00}, /* / */
+    {0x0e,0x11,0x13,0x15,0x19,0x11,0x0e}, /* 0 */
+    {0x04,0x0c,0x04,0x04,0x04,0x04,0x0e}, /* 1 */
+    {0x0e,0x11,0x01,0x02,0x04,0x08,0x1f}, /* 2 */
+    {0x1f,0x02,0x04,0x02,0x01,0x11,0x0e}, /* 3 */
+    {0x02,0x06,0x0a,0x12,0x1f,0x02,0x02}, /* 4 */
+    {0x1f,0x10,0x1e,0x01,0x01,0x11,0x0e}, /* 5 */
+    {0x06,0x08,0x10,0x1e,0x11,0x11,0x0e}, /* 6 */
+    {0x1f,0x01,0x02,0x04,0x08,0x08,0x08}, /* 7 */
+    {0x0e,0x11,0x11,0x0e,0x11,0x11,0x0e}, /* 8 */
+    {0x0e,0x11,0x11,0x0f,0x01,0x02,0x0c}, /* 9 */
+    {0x00,0x0c,0x0c,0x00,0x0c,0x0c,0x00}, /* : */
+    {0x00,0x0c,0x0c,0x00,0x0c,0x04,0x08}, /* ; */
+    {0x02,0x04,0x08,0x10,0x08,0x04,0x02}, /* < */
+    {0x00,0x00,0x1f,0x00,0x1f,0x00,0x00}, /* = */
+    {0x08,0x04,0x02,0x01,0x02,0x04,0x08}, /* > */
+    {0x0e,0x11,0x01,0x02,0x04,0x00,0x04}, /* ? */
+    {0x0e,0x11,0x17,0x15,0x17,0x10,0x0f}, /* @ */
+    {0x0e,0x11,0x11,0x1f,0x11,0x11,0x11}, /* A */
+    {0x1e,0x11,0x11,0x1e,0x11,0x11,0x1e}, /* B */
+    {0x0e,0x11,0x10,0x10,0x10,0x11,0x0e}, /* C */
+    {0x1c,0x12,0x11,0x11,0x11,0x12,0x1c}, /* D */
+    {0x1f,0x10,0x10,0x1e,0x10,0x10,0x1f}, /* E */
+    {0x1f,0x10,0x10,0x1e,0x10,0x10,0x10}, /* F */
+    {0x0e,0x11,0x10,0x17,0x11,0x11,0x0f}, /* G */
+    {0x11,0x11,0x11,0x1f,0x11,0x11,0x11}, /* H */
+    {0x0e,0x04,0x04,0x04,0x04,0x04,0x0e}, /* I */
+    {0x07,0x02,0x02,0x02,0x02,0x12,0x0c}, /* J */
+    {0x11,0x12,0x14,0x18,0x14,0x12,0x11}, /* K */
+    {0x10,0x10,0x10,0x10,0x10,0x10,0x1f}, /* L */
+    {0x11,0x1b,0x15,0x15,0x11,0x11,0x11}, /* M */
+    {0x11,0x11,0x19,0x15,0x13,0x11,0x11}, /* N */
+    {0x0e,0x11,0x11,0x11,0x11,0x11,0x0e}, /* O */
+    {0x1e,0x11,0x11,0x1e,0x10,0x10,0x10}, /* P */
+    {0x0e,0x11,0x11,0x11,0x15,0x12,0x0d}, /* Q */
+    {0x1e,0x11,0x11,0x1e,0x14,0x12,0x11}, /* R */
+    {0x0f,0x10,0x10,0x0e,0x01,0x01,0x1e}, /* S */
+    {0x1f,0x04,0x04,0x04,0x04,0x04,0x04}, /* T */
+    {0x11,0x11,0x11,0x11,0x11,0x11,0x0e}, /* U */
+    {0x11,0x11,0x11,0x11,0x11,0x0a,0x04}, /* V */
+    {0x11,0x11,0x11,0x15,0x15,0x15,0x0a}, /* W */
+    {0x11,0x11,0x0a,0x04,0x0a,0x11,0x11}, /* X */
+    {0x11,0x11,0x0a,0x04,0x04,0x04,0x04}, /* Y */
+    {0x1f,0x01,0x02,0x04,0x08,0x10,0x1f}, /* Z */
+    {0x0e,0x08,0x08,0x08,0x08,0x08,0x0e}, /* [ */
+    {0x00,0x10,0x08,0x04,0x02,0x01,0x00}, /* backslash */
+    {0x0e,0x02,0x02,0x02,0x02,0x02,0x0e}, /* ] */
+    {0x04,0x0a,0x11,0x00,0x00,0x00,0x00}, /* ^ */
+    {0x20,0x00,0x00,0x00,0x00,0x00,0x1f}, /* _ */
+    {0x08,0x04,0x00,0x00,0x00,0x00,0x00}, /* ` */
+    {0x00,0x00,0x0e,0x01,0x0f,0x11,0x0f}, /* a */
+    {0x10,0x10,0x16,0x19,0x11,0x11,0x1e}, /* b */
+    {0x00,0x00,0x0e,0x10,0x10,0x11,0x0e}, /* c */
+    {0x01,0x01,0x0d,0x13,0x11,0x11,0x0f}, /* d */
+    {0x00,0x00,0x0e,0x11,0x1f,0x10,0x0e}, /* e */
+    {0x06,0x09,0x08,0x1c,0x08,0x08,0x08}, /* f */
+    {0x4f,0x11,0x11,0x11,0x0f,0x01,0x0e}, /* g */
+    {0x10,0x10,0x16,0x19,0x11,0x11,0x11}, /* h */
+    {0x04,0x00,0x0c,0x04,0x04,0x04,0x0e}, /* i */
+    {0x22,0x00,0x06,0x02,0x02,0x12,0x0c}, /* j */
+    {0x10,0x10,0x12,0x14,0x18,0x14,0x12}, /* k */
+    {0x0c,0x04,0x04,0x04,0x04,0x04,0x0e}, /* l */
+    {0x00,0x00,0x1a,0x15,0x15,0x15,0x15}, /* m */
+    {0x00,0x00,0x16,0x19,0x11,0x11,0x11}, /* n */
+    {0x00,0x00,0x0e,0x11,0x11,0x11,0x0e}, /* o */
+    {0x5e,0x11,0x11,0x11,0x1e,0x10,0x10}, /* p */
+    {0x4f,0x11,0x11,0x11,0x0f,0x01,0x01}, /* q */
+    {0x00,0x00,0x16,0x19,0x10,0x10,0x10}, /* r */
+    {0x00,0x00,0x0e,0x10,0x0e,0x01,0x1e}, /* s */
+    {0x08,0x08,0x1c,0x08,0x08,0x09,0x06}, /* t */
+    {0x00,0x00,0x11,0x11,0x11,0x13,0x0d}, /* u */
+    {0x00,0x00,0x11,0x11,0x11,0x0a,0x04}, /* v */
+    {0x00,0x00,0x11,0x11,0x15,0x15,0x0a}, /* w */
+    {0x00,0x00,0x11,0x0a,0x04,0x0a,0x11}, /* x */
+    {0x51,0x11,0x11,0x13,0x0d,0x01,0x0e}, /* y */
+    {0x00,0x00,0x1f,0x02,0x04,0x08,0x1f}, /* z */
+    {0x02,0x04,0x04,0x08,0x04,0x04,0x02}, /* { */
+    {0x04,0x04,0x04,0x04,0x04,0x04,0x04}, /* | */
+    {0x08,0x04,0x04,0x02,0x04,0x04,0x08}, /* } */
+    {0x00,0x00,0x08,0x15,0x02,0x00,0x00}, /* ~ */
+};
+/* clang-format on */
+
+/* ---- raster primitives -----------------------------------------------------
+ * A clip rectangle [x0, x1) x [y0, y1) inside the image; every primitive
+ * takes one, so the plots can keep data inside their frame. */
+typedef struct wg__draw_clip {
+  int x0, y0, x1, y1;
+} wg__draw_clip;
+
+WG__PRIV wg__draw_clip wg__draw_clip_of(const wg_image *img) {
+  wg__draw_clip c;
+  c.x0 = 0;
+  c.y0 = 0;
+  c.x1 = img->width;
+  c.y1 = img->height;
+  return c;
+}
+
+/* The clip rectangle narrowed to [x0, x1) x [y0, y1). */
+WG__PRIV wg__draw_clip wg__draw_clip_to(wg__draw_clip c, int x0, int y0, int x1,
+                                        int y1) {
+  if (x0 > c.x0) c.x0 = x0;
+  if (y0 > c.y0) c.y0 = y0;
+  if (x1 < c.x1) c.x1 = x1;
+  if (y1 < c.y1) c.y1 = y1;
+  return c;
+}
+
+/* Blend rgba over pixel p with coverage cover in 0..255 (source-over).
+ * Integer arithmetic, so the result is the same everywhere. */
+WG__PRIV void wg__draw_blend(unsigned char *p, const unsigned char rgba[4],
+                             int cover) {
+  int a = (rgba[3] * cover + 127) / 255, k;
+  if (a <= 0) return;
+  if (a >= 255) {
+    memcpy(p, rgba, 4);
+    return;
+  }
+  for (k = 0; k < 3; k++)
+    p[k] = (unsigned char)((rgba[k] * a + p[k] * (255 - a) + 127) / 255);
+  p[3] = (unsigned char)(a + (p[3] * (255 - a) + 127) / 255);
+}
+
+/* The pixels [x, x + w) x [y, y + h) blended with rgba, inside the clip.
+ * long long: a text cell far off the image must not overflow an int. */
+WG__PRIV void wg__draw_rect(wg_image *img, wg__draw_clip c, long long x,
+                            long long y, long long w, long long h,
+                            const unsigned char rgba[4]) {
+  long long xa = x < c.x0 ? c.x0 : x, xb = x + w > c.x1 ? c.x1 : x + w;
+  long long ya = y < c.y0 ? c.y0 : y, yb = y + h > c.y1 ? c.y1 : y + h;
+  long long i, j;
+  if (w <= 0 || h <= 0 || xa >= xb || ya >= yb) return;
+  for (j = ya; j < yb; j++) {
+    unsigned char *row = img->pixels + 4 * ((size_t)j * (size_t)img->width);
+    for (i = xa; i < xb; i++) wg__draw_blend(row + 4 * (size_t)i, rgba, 255);
+  }
+}
+
+/* Coverage 0..1 of the pixel centred at (px, py) by the segment (x0, y0) to
+ * (x1, y1) of half-width r: one pixel of ramp around the exact edge at
+ * distance r (a box filter's linear approximation); capped by the width
+ * for lines thinner than a pixel. */
+WG__PRIV double wg__draw_cover(double px, double py, double x0, double y0,
+                               double dx, double dy, double len2, double r) {
+  double t = 0.0, ex, ey, c;
+  if (len2 > 0.0) {
+    t = ((px - x0) * dx + (py - y0) * dy) / len2;
+    if (t < 0.0) t = 0.0;
+    if (t > 1.0) t = 1.0;
+  }
+  ex = x0 + t * dx - px;
+  ey = y0 + t * dy - py;
+  c = r + 0.5 - sqrt(ex * ex + ey * ey);
+  if (c > 2.0 * r) c = 2.0 * r;
+  return c < 0.0 ? 0.0 : (c > 1.0 ? 1.0 : c);
+}
+
+/* A clipped double interval [lo, hi] of pixel indices as ints, 0 if empty. */
+WG__PRIV int wg__draw_span(double lo, double hi, int c0, int c1, int *a,
+                           int *b) {
+  if (lo < (double)c0) lo = (double)c0;
+  if (hi > (double)(c1 - 1)) hi = (double)(c1 - 1);
+  if (!(lo <= hi)) return 0;
+  *a = (int)ceil(lo);
+  *b = (int)floor(hi);
+  return *a <= *b;
+}
+
+/* One end of a segment being clipped: its parameter t along p + t d and
+ * its point, kept exact on the boundary that cut it. */
+typedef struct wg__draw_end {
+  double t, x, y;
+} wg__draw_end;
+
+/* Clip the ends e0 (start) and e1 (end) of the segment (x, y) + t (dx, dy)
+ * to the slab lo <= coordinate <= hi of x (axis 0) or y (axis 1), after
+ * Liang and Barsky; the cut end's point lies on the boundary itself, the
+ * other coordinate interpolated from there, so that huge coordinates lose
+ * no precision. 0 when nothing is left. */
+WG__PRIV int wg__draw_clip_slab(double x, double y, double dx, double dy,
+                                int axis, double lo, double hi,
+                                wg__draw_end *e0, wg__draw_end *e1) {
+  double p = axis ? y : x, d = axis ? dy : dx, ta, tb, ba, bb;
+  if (d == 0.0) return p >= lo && p <= hi;
+  ba = d > 0.0 ? lo : hi; /* the boundary entered through */
+  bb = d > 0.0 ? hi : lo;
+  ta = (ba - p) / d;
+  tb = (bb - p) / d;
+  if (ta > e0->t) {
+    e0->t = ta;
+    e0->x = axis ? x + ta * dx : ba;
+    e0->y = axis ? ba : y + ta * dy;
+  }
+  if (tb < e1->t) {
+    e1->t = tb;
+    e1->x = axis ? x + tb * dx : bb;
+    e1->y = axis ? bb : y + tb * dy;
+  }
+  return e0->t <= e1->t + 1e-9; /* a hair of slack for rounding */
+}
+
+/* The segment cut to the clip rectangle grown by reach, so that far-off
+ * or huge coordinates cost nothing; 0: invisible. */
+WG__PRIV int wg__draw_clip_segment(wg__draw_clip c, double reach, double *x0,
+                                   double *y0, double *x1, double *y1) {
+  double dx = *x1 - *x0, dy = *y1 - *y0;
+  wg__draw_end e0, e1;
+  if (!(dx - dx == 0.0) || !(dy - dy == 0.0)) return 0; /* NaN, inf */
+  e0.t = 0.0;
+  e0.x = *x0;
+  e0.y = *y0;
+  e1.t = 1.0;
+  e1.x = *x1;
+  e1.y = *y1;
+  if (!wg__draw_clip_slab(*x0, *y0, dx, dy, 0, c.x0 - reach, c.x1 + reach, &e0,
+                          &e1) ||
+      !wg__draw_clip_slab(*x0, *y0, dx, dy, 1, c.y0 - reach, c.y1 + reach, &e0,
+                          &e1))
+    return 0;
+  *x0 = e0.x;
+  *y0 = e0.y;
+  *x1 = e1.x;
+  *y1 = e1.y;
+  return 1;
+}
+
+/* An anti-aliased segment with round caps. Row by row, only the pixels of
+ * the band within reach of the infinite line are visited, so a long
+ * diagonal costs its length times its width, not its bounding box. */
+WG__PRIV void wg__draw_segment(wg_image *img, wg__draw_clip c, double x0,
+                               double y0, double x1, double y1, double width,
+                               const unsigned char rgba[4]) {
+  double r = 0.5 * width, reach = r + 0.5, dx, dy, len2, len;
+  double bx0, bx1, by0, by1;
+  int ja, jb, j;
+  if (!(width > 0.0 && width < 1e6) ||
+      !wg__draw_clip_segment(c, reach, &x0, &y0, &x1, &y1))
+    return;
+  dx = x1 - x0;
+  dy = y1 - y0;
+  len2 = dx * dx + dy * dy;
+  len = sqrt(len2);
+  bx0 = (x0 < x1 ? x0 : x1) - reach;
+  bx1 = (x0 < x1 ? x1 : x0) + reach;
+  by0 = (y0 < y1 ? y0 : y1) - reach;
+  by1 = (y0 < y1 ? y1 : y0) + reach;
+  if (!wg__draw_span(by0 - 0.5, by1 - 0.5, c.y0, c.y1, &ja, &jb)) return;
+  for (j = ja; j <= jb; j++) {
+    double py = j + 0.5, lo = bx0 - 0.5, hi = bx1 - 0.5;
+    int ia, ib, i;
+    unsigned char *row;
+    if (fabs(dy) * 1e6 > len) { /* not horizontal: the band's row span */
+      double xs = x0 + (py - y0) * dx / dy, half = reach * len / fabs(dy);
+      if (xs - half - 0.5 > lo) lo = xs - half - 0.5;
+      if (xs + half - 0.5 < hi) hi = xs + half - 0.5;
+    }
+    if (!wg__draw_span(lo, hi, c.x0, c.x1, &ia, &ib)) continue;
+    row = img->pixels + 4 * ((size_t)j * (size_t)img->width);
+    for (i = ia; i <= ib; i++) {
+      double cov = wg__draw_cover(i + 0.5, py, x0, y0, dx, dy, len2, r);
+      if (cov > 0.0)
+        wg__draw_blend(row + 4 * (size_t)i, rgba,
+                       (int)floor(cov * 255.0 + 0.5));
+    }
+  }
+}
+
+/* ---- text ------------------------------------------------------------------
+ */
+
+/* The 7 rows of byte ch's glyph ('?' for bytes outside 32..126). */
+WG__PRIV const unsigned char *wg__font_glyph(unsigned char ch) {
+  if (ch < 32 || ch > 126) ch = '?';
+  return wg__font_glyphs[ch - 32];
+}
+
+/* One glyph at upright position (u, v) of a text block whose origin is
+ * (x, y). Upright: u to the right, v down. vertical: the block turned a
+ * quarter counter-clockwise (reads bottom to top, letter tops to the left),
+ * (x, y) then its bottom-left corner. */
+WG__PRIV void wg__font_draw_glyph(wg_image *img, wg__draw_clip c, long long x,
+                                  long long y, long long u, long long v, int s,
+                                  int vertical, const unsigned char rgba[4],
+                                  unsigned char ch) {
+  const unsigned char *g = wg__font_glyph(ch);
+  int shift = (g[0] >> 5) & 3, row, col;
+  for (row = 0; row < 7; row++) {
+    for (col = 0; col < 5; col++) {
+      long long gu, gv;
+      if (!((g[row] >> (4 - col)) & 1)) continue;
+      gu = u + (long long)col * s;
+      gv = v + (long long)(row + shift) * s;
+      if (vertical)
+        wg__draw_rect(img, c, x + gv, y - gu - s, s, s, rgba);
+      else
+        wg__draw_rect(img, c, x + gu, y + gv, s, s, rgba);
+    }
+  }
+}
+
+/* The text block, upright or turned (see wg__font_draw_glyph). Glyphs past
+ * the clip's far edge are skipped to the next line. */
+WG__PRIV void wg__font_draw(wg_image *img, wg__draw_clip c, long long x,
+                            long long y, int s, int vertical,
+                            const unsigned char rgba[4], const char *text) {
+  long long u = 0, v = 0;
+  const unsigned char *p = (const unsigned char *)text;
+  for (; *p; p++) {
+    if (*p == '\n') {
+      u = 0;
+      v += (long long)WG_FONT_CELL_H * s;
+      continue;
+    }
+    if (vertical ? y - u > c.y0 : x + u < c.x1)
+      wg__font_draw_glyph(img, c, x, y, u, v, s, vertical, rgba, *p);
+    u += (long long)WG_FONT_CELL_W * s;
+  }
+}
+
+/* Text scale as drawn: below 1 counts as 1; capped so that cells fit an
+ * int even for absurd requests (a 4096-scale cell is already 24576 px). */
+WG__PRIV int wg__font_scale(int scale) {
+  return scale < 1 ? 1 : (scale > 4096 ? 4096 : scale);
+}
+
+WGDEF void wg_image_draw_text(wg_image *img, int x, int y, int scale,
+                              const unsigned char rgba[4], const char *text) {
+  if (!img || !rgba || !text) return;
+  wg__font_draw(img, wg__draw_clip_of(img), x, y, wg__font_scale(scale), 0,
+                rgba, text);
+}
+
+WGDEF int wg_image_text_width(const char *text, int scale) {
+  long long longest = 0, cur = 0, w;
+  if (!text) return 0;
+  for (; *text; text++) {
+    cur = *text == '\n' ? 0 : cur + 1;
+    if (cur > longest) longest = cur;
+  }
+  w = longest * WG_FONT_CELL_W * wg__font_scale(scale);
+  return w > 2147483647LL ? 2147483647 : (int)w;
+}
+
+WGDEF void wg_image_draw_line(wg_image *img, double x0, double y0, double x1,
+                              double y1, double width,
+                              const unsigned char rgba[4]) {
+  if (!img || !rgba) return;
+  wg__draw_segment(img, wg__draw_clip_of(img), x0, y0, x1, y1, width, rgba);
+}
+
+WGDEF void wg_image_fill_rect(wg_image *img, int x, int y, int w, int h,
+                              const unsigned char rgba[4]) {
+  if (!img || !rgba) return;
+  wg__draw_rect(img, wg__draw_clip_of(img), x, y, w, h, rgba);
+}
+
+/* ---- plots: nice numbers ---------------------------------------------------
+ * Tick steps of 1, 2 or 5 times a power of ten, after Paul S. Heckbert,
+ * "Nice numbers for graph labels", Graphics Gems (1990) 61-63. Powers of
+ * ten come from products and one division instead of pow/log10, so the
+ * ticks (and the pixels) do not depend on the platform's libm. */
+
+#define WG__PLOT_MAX_TICKS 64
+
+/* 10^k (k clamped to -330..330): exact up to 10^22, one rounding for
+ * 10^-1..10^-300, then on into the subnormals. */
+WG__PRIV double wg__plot_pow10(int k) {
+  double p = 1.0;
+  int i, m = k < 0 ? -k : k;
+  if (m > 330) m = 330;
+  for (i = 0; i < m && i < 300; i++) p *= 10.0;
+  if (k >= 0) {
+    for (; i < m; i++) p *= 10.0;
+    return p;
+  }
+  p = 1.0 / p;
+  for (; i < m; i++) p /= 10.0;
+  return p;
+}
+
+/* The decade of x > 0: the largest k with 10^k <= x. */
+WG__PRIV int wg__plot_decade(double x) {
+  int k = 0;
+  if (!(x > 0.0)) return 0;
+  while (k < 308 && wg__plot_pow10(k + 1) <= x) k++;
+  while (k > -330 && wg__plot_pow10(k) > x) k--;
+  return k;
+}
+
+/* Heckbert's nicenum: a 1, 2, 5 or 10 times 10^e near x > 0, rounded to the
+ * nearest (round) or the next above (not round); *k the decade of the
+ * result. */
+WG__PRIV double wg__plot_nice(double x, int round, int *k) {
+  int e = wg__plot_decade(x);
+  double f = x / wg__plot_pow10(e), nf;
+  if (round)
+    nf = f < 1.5 ? 1.0 : (f < 3.0 ? 2.0 : (f < 7.0 ? 5.0 : 10.0));
+  else
+    nf = f <= 1.0 ? 1.0 : (f <= 2.0 ? 2.0 : (f <= 5.0 ? 5.0 : 10.0));
+  if (nf == 10.0) {
+    nf = 1.0;
+    e++;
+  }
+  *k = e;
+  return nf * wg__plot_pow10(e);
+}
+
+/* The next smaller step of the 1-2-5 ladder (10 -> 5 -> 2 -> 1). */
+WG__PRIV void wg__plot_step_down(double *d, int *k) {
+  double f = *d / wg__plot_pow10(*k);
+  if (f > 4.0)
+    *d = 2.0 * wg__plot_pow10(*k);
+  else if (f > 1.5)
+    *d = wg__plot_pow10(*k);
+  else
+    *d = 5.0 * wg__plot_pow10(--*k);
+}
+
+/* An axis: its range, how values map to pixels, its ticks and labels. */
+typedef struct wg__plot_axis {
+  double lo, hi;     /* the range in data units */
+  int log;           /* base-10 logarithmic */
+  double p_lo, p_hi; /* pixel coordinates (continuous) of lo and hi */
+  int num_ticks, num_minor;
+  double ticks[WG__PLOT_MAX_TICKS], minor[WG__PLOT_MAX_TICKS];
+  int tick_k[WG__PLOT_MAX_TICKS]; /* decade a label is printed to */
+  int sci;                        /* labels in exponent form ("2e-6") */
+} wg__plot_axis;
+
+/* A value's place along the axis, 0 at lo and 1 at hi. */
+WG__PRIV double wg__plot_frac(const wg__plot_axis *a, double v) {
+  if (a->log) return (log10(v) - log10(a->lo)) / (log10(a->hi) - log10(a->lo));
+  return (v - a->lo) / (a->hi - a->lo);
+}
+WG__PRIV double wg__plot_map(const wg__plot_axis *a, double v) {
+  return a->p_lo + wg__plot_frac(a, v) * (a->p_hi - a->p_lo);
+}
+
+/* Linear ticks: multiples of a nice step for about `target` ticks over
+ * [lo, hi]; loosen widens the range to the ticks around it (Heckbert's
+ * loose labelling), integer keeps the step at 1 or more (counts). */
+WG__PRIV void wg__plot_ticks_linear(wg__plot_axis *a, int target, int loosen,
+                                    int integer) {
+  int k, i, first, last;
+  double range = wg__plot_nice(a->hi - a->lo, 0, &k);
+  double d = wg__plot_nice(range / (target > 1 ? target - 1 : 1), 1, &k);
+  if (integer && d < 1.0) {
+    d = 1.0;
+    k = 0;
+  }
+  if (loosen) {
+    a->lo = floor(a->lo / d) * d;
+    a->hi = ceil(a->hi / d) * d;
+  }
+  a->num_ticks = 0;
+  for (;;) {
+    if (!(fabs(a->lo / d) <= 1e9 && fabs(a->hi / d) <= 1e9)) { /* far out */
+      a->tick_k[0] = a->tick_k[1] = k;
+      a->ticks[0] = a->lo;
+      a->ticks[1] = a->hi;
+      a->num_ticks = 2;
+      return;
+    }
+    first = (int)ceil(a->lo / d - 1e-9);
+    last = (int)floor(a->hi / d + 1e-9);
+    /* a fixed range may hold a single tick: the next smaller step */
+    if (last > first || loosen || (integer && d <= 1.0)) break;
+    wg__plot_step_down(&d, &k);
+  }
+  for (i = first; i <= last && a->num_ticks < WG__PLOT_MAX_TICKS; i++) {
+    a->tick_k[a->num_ticks] = k;
+    a->ticks[a->num_ticks++] = i * d;
+  }
+}
+
+/* Decades 10^k inside [lo, hi], every stride-th; 1-2-5 ticks when fewer
+ * than two decades fall inside, linear ones when even those are too few.
+ * Minor ticks at the decades left out, or at 2..9 x 10^k when every decade
+ * is labelled. */
+WG__PRIV void wg__plot_ticks_log(wg__plot_axis *a, int target) {
+  int k0 = wg__plot_decade(a->lo), k1 = wg__plot_decade(a->hi * (1.0 + 1e-12));
+  int k, j, stride;
+  if (wg__plot_pow10(k0) < a->lo * (1.0 - 1e-12)) k0++;
+  a->num_ticks = a->num_minor = 0;
+  if (k1 - k0 + 1 >= 2) {
+    stride = (k1 - k0 + target) / (target > 1 ? target : 1);
+    if (stride < 1) stride = 1;
+    for (k = k0; k <= k1 && a->num_ticks < WG__PLOT_MAX_TICKS; k++) {
+      if (((k % stride) + stride) % stride != 0) {
+        if (a->num_minor < WG__PLOT_MAX_TICKS) /* an unlabelled decade */
+          a->minor[a->num_minor++] = wg__plot_pow10(k);
+        continue;
+      }
+      a->tick_k[a->num_ticks] = k;
+      a->ticks[a->num_ticks++] = wg__plot_pow10(k);
+    }
+    for (k = k0 - 1; stride == 1 && k <= k1; k++)
+      for (j = 2; j <= 9 && a->num_minor < WG__PLOT_MAX_TICKS; j++) {
+        double v = j * wg__plot_pow10(k);
+        if (v >= a->lo && v <= a->hi) a->minor[a->num_minor++] = v;
+      }
+    return;
+  }
+  for (k = k0 - 1; k <= k1; k++)
+    for (j = 1; j <= 5; j += (j == 1 ? 1 : 3)) { /* 1, 2, 5 */
+      double v = j * wg__plot_pow10(k);
+      if (v < a->lo * (1.0 - 1e-12) || v > a->hi * (1.0 + 1e-12)) continue;
+      if (a->num_ticks >= WG__PLOT_MAX_TICKS) break;
+      a->tick_k[a->num_ticks] = k;
+      a->ticks[a->num_ticks++] = v;
+    }
+  if (a->num_ticks < 2) wg__plot_ticks_linear(a, target, 0, 0);
+}
+
+/* Whether the labels are printed in exponent form: values of a million and
+ * more, or below 1e-4 (linear: steps below 1e-4), would be long otherwise. */
+WG__PRIV void wg__plot_choose_sci(wg__plot_axis *a) {
+  int i;
+  a->sci = 0;
+  for (i = 0; i < a->num_ticks; i++) {
+    double v = fabs(a->ticks[i]);
+    if (v != 0.0 &&
+        (wg__plot_decade(v) >= 6 || (a->log && wg__plot_decade(v) <= -4)))
+      a->sci = 1;
+    if (!a->log && a->tick_k[i] <= -5) a->sci = 1;
+  }
+}
+
+/* A tick label: v to the decade k ("0.25", "40", "1.5e-6", "1e6"). */
+WG__PRIV void wg__plot_format(char *buf, size_t size, double v, int k,
+                              int sci) {
+  char tmp[64], *e, *m;
+  if (v == 0.0) {
+    snprintf(buf, size, "0");
+    return;
+  }
+  if (!sci) {
+    snprintf(buf, size, "%.*f", k < 0 ? (-k > 20 ? 20 : -k) : 0, v);
+    return;
+  }
+  k = wg__plot_decade(fabs(v)) - k;
+  snprintf(tmp, sizeof tmp, "%.*e", k < 0 ? 0 : (k > 15 ? 15 : k), v);
+  e = strchr(tmp, 'e');
+  if (!e) {
+    snprintf(buf, size, "%s", tmp);
+    return;
+  }
+  *e++ = '\0';
+  if (strchr(tmp, '.')) { /* trailing zeros of the mantissa */
+    for (m = tmp + strlen(tmp) - 1; *m == '0'; m--) *m = '\0';
+    if (*m == '.') *m = '\0';
+  }
+  m = e + (*e == '+' || *e == '-');
+  while (*m == '0' && m[1]) m++;
+  if (strcmp(m, "0") == 0) /* 10^0: the mantissa alone */
+    snprintf(buf, size, "%s", tmp);
+  else
+    snprintf(buf, size, "%se%s%s", tmp, *e == '-' ? "-" : "", m);
+}
+
+/* The widest label of an axis in pixels at text scale s. */
+WG__PRIV int wg__plot_label_width(const wg__plot_axis *a, int s) {
+  char buf[64];
+  int i, w, widest = 0;
+  for (i = 0; i < a->num_ticks; i++) {
+    wg__plot_format(buf, sizeof buf, a->ticks[i], a->tick_k[i], a->sci);
+    w = wg_image_text_width(buf, s);
+    if (w > widest) widest = w;
+  }
+  return widest;
+}
+
+/* Ticks for an axis of `pixels` length: as many as fit with `room` pixels
+ * per label (room < 0: the label widths plus two cells, for the x axis). */
+WG__PRIV void wg__plot_axis_ticks(wg__plot_axis *a, int pixels, int room, int s,
+                                  int loosen, int integer) {
+  double lo = a->lo, hi = a->hi;
+  int target = pixels / (room > 0 ? room : 14 * WG_FONT_CELL_W * s) + 1;
+  if (target > 10) target = 10;
+  if (target < 2) target = 2;
+  for (; target >= 2; target--) {
+    int need;
+    a->lo = lo;
+    a->hi = hi;
+    if (a->log)
+      wg__plot_ticks_log(a, target);
+    else
+      wg__plot_ticks_linear(a, target, loosen, integer);
+    wg__plot_choose_sci(a);
+    need =
+        room > 0 ? room : wg__plot_label_width(a, s) + 2 * WG_FONT_CELL_W * s;
+    if (a->num_ticks <= 1 || (double)need * (a->num_ticks - 1) <= pixels) break;
+  }
+}
+
+/* ---- plots: options, ranges, layout ----------------------------------------
+ */
+
+static const unsigned char wg__plot_black[4] = {0, 0, 0, 255};
+static const unsigned char wg__plot_white[4] = {255, 255, 255, 255};
+static const unsigned char wg__plot_grid[4] = {228, 228, 228, 255};
+static const unsigned char wg__plot_marker_rgba[4] = {213, 94, 0, 255};
+/* Okabe and Ito's colour-blind-safe palette ("Color universal design"). */
+static const unsigned char wg__plot_palette[7][4] = {
+    {0, 114, 178, 255},   {213, 94, 0, 255},  {0, 158, 115, 255},
+    {204, 121, 167, 255}, {230, 159, 0, 255}, {86, 180, 233, 255},
+    {0, 0, 0, 255}};
+
+/* The options with every default filled in, or an error for a bad one. */
+WG__PRIV wg_status wg__plot_resolve_options(const wg_plot_options *in,
+                                            const wg_image *img,
+                                            wg_plot_options *o, wg_error *err) {
+  static const unsigned char zero[4] = {0, 0, 0, 0};
+  if (in)
+    *o = *in;
+  else
+    memset(o, 0, sizeof *o);
+  if (o->bins < 0 || o->bins > 1000)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: bins %d (0 for 20, or 1 to 1000)", o->bins);
+  if (o->scale < 0 || o->scale > 16)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: text scale %d (0 for automatic, or 1 to 16)",
+                    o->scale);
+  if (o->bins == 0) o->bins = 20;
+  if (o->scale == 0) o->scale = img->width > 1200 ? 2 : 1;
+  if (!o->marker_label) o->marker_label = "median";
+  if (memcmp(o->bar_rgba, zero, 4) == 0)
+    memcpy(o->bar_rgba, wg__plot_palette[0], 4);
+  if (!(o->marker - o->marker == 0.0)) o->has_marker = 0;
+  if (!(o->tolerance - o->tolerance == 0.0)) o->has_tolerance = 0;
+  return WG_OK;
+}
+
+/* The common first checks: an image big enough for a plot. */
+WG__PRIV wg_status wg__plot_check_image(const wg_image *img, wg_error *err) {
+  if (!img)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: image is NULL");
+  if (img->width < 120 || img->height < 80)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: image %d x %d (at least 120 x 80)", img->width,
+                    img->height);
+  return WG_OK;
+}
+
+/* A range given in the options (both ends 0: none, *given = 0). */
+WG__PRIV wg_status wg__plot_given_range(double lo, double hi, int log,
+                                        const char *name, int *given,
+                                        wg_error *err) {
+  *given = !(lo == 0.0 && hi == 0.0);
+  if (!*given) return WG_OK;
+  if (!(lo - lo == 0.0) || !(hi - hi == 0.0))
+    return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, -1,
+                    "plot: %s range is not finite", name);
+  if (!(lo < hi))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: %s range [%g, %g] is empty", name, lo, hi);
+  if (log && lo <= 0.0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: logarithmic %s range starts at %g <= 0", name, lo);
+  return WG_OK;
+}
+
+/* A data range [lo, hi] widened when (nearly) empty, so it has ticks:
+ * logarithmic axes to whole decades, linear ones by a tenth of the value
+ * (or to [0, 1] around zero). */
+WG__PRIV void wg__plot_widen(double *lo, double *hi, int log) {
+  if (log) {
+    int k0 = wg__plot_decade(*lo), k1 = wg__plot_decade(*hi);
+    if (wg__plot_pow10(k1) < *hi) k1++;
+    if (k1 <= k0) k1 = k0 + 1;
+    *lo = wg__plot_pow10(k0);
+    if (k1 <= 308) *hi = wg__plot_pow10(k1); /* else keep the largest value */
+    return;
+  }
+  if (*hi - *lo <= 1e-9 * (fabs(*lo) > fabs(*hi) ? fabs(*lo) : fabs(*hi))) {
+    double d = fabs(*hi) * 0.1;
+    if (d == 0.0) {
+      *lo = 0.0;
+      *hi = 1.0;
+      return;
+    }
+    *lo -= d;
+    *hi += d;
+  }
+}
+
+/* A range the arithmetic can take: its width and ends finite, positive
+ * on a logarithmic axis. */
+WG__PRIV wg_status wg__plot_check_span(const wg__plot_axis *a, const char *name,
+                                       wg_error *err) {
+  double w = a->hi - a->lo;
+  if (w - w == 0.0 && w > 0.0 && (!a->log || a->lo > 0.0)) return WG_OK;
+  return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                  "plot: %s range [%g, %g] cannot be plotted", name, a->lo,
+                  a->hi);
+}
+
+/* A plot in progress: the image, the text scale, the plot area (interior
+ * [x0, x1) x [y0, y1), the frame lw pixels around it) and the axes. */
+typedef struct wg__plot {
+  wg_image *img;
+  const wg_plot_options *o;
+  int s, lw, cell_w, cell_h, tick, gap, pad;
+  int x0, y0, x1, y1;
+  wg__plot_axis ax, ay;
+} wg__plot;
+
+/* The vertical layout: rows for the title, the x tick labels and the x
+ * label; then the y ticks for that height. */
+WG__PRIV void wg__plot_layout_rows(wg__plot *p) {
+  p->y0 = p->pad + (p->o->title ? p->cell_h + 2 * p->gap : p->cell_h / 2);
+  p->y1 = p->img->height - p->pad - p->cell_h - p->gap - p->tick - p->lw -
+          (p->o->x_label ? p->cell_h + p->gap : 0);
+}
+
+/* The whole layout from the axes' ranges (ticks may widen loose ranges).
+ * Returns 0 when the image is too small for the text scale. */
+WG__PRIV int wg__plot_layout(wg__plot *p, int loose_x, int loose_y,
+                             int integer_y) {
+  int left;
+  wg__plot_layout_rows(p);
+  if (p->y1 - p->y0 < 3 * p->cell_h) return 0;
+  wg__plot_axis_ticks(&p->ay, p->y1 - p->y0, 3 * p->cell_h, p->s, loose_y,
+                      integer_y);
+  left = p->pad + (p->o->y_label ? p->cell_h + p->gap : 0) +
+         wg__plot_label_width(&p->ay, p->s) + p->gap + p->tick + p->lw;
+  p->x0 = left;
+  p->x1 =
+      p->img->width - p->lw - (p->pad > 3 * p->cell_w ? p->pad : 3 * p->cell_w);
+  if (p->x1 - p->x0 < 6 * p->cell_w) return 0;
+  wg__plot_axis_ticks(&p->ax, p->x1 - p->x0, -1, p->s, loose_x, 0);
+  /* lo and hi sit on the centres of the frame lines */
+  p->ax.p_lo = p->x0 - 0.5 * p->lw;
+  p->ax.p_hi = p->x1 + 0.5 * p->lw;
+  p->ay.p_lo = p->y1 + 0.5 * p->lw;
+  p->ay.p_hi = p->y0 - 0.5 * p->lw;
+  return 1;
+}
+
+/* Start a plot: sizes from the text scale. */
+WG__PRIV void wg__plot_init(wg__plot *p, wg_image *img,
+                            const wg_plot_options *o) {
+  memset(p, 0, sizeof *p);
+  p->img = img;
+  p->o = o;
+  p->s = o->scale;
+  p->lw = o->scale;
+  p->cell_w = WG_FONT_CELL_W * o->scale;
+  p->cell_h = WG_FONT_CELL_H * o->scale;
+  p->tick = 4 * o->scale;
+  p->gap = 3 * o->scale;
+  p->pad = 6 * o->scale;
+  p->ax.log = o->log_x;
+  p->ay.log = o->log_y;
+}
+
+/* The first pixel of a crisp line `width` pixels wide centred at p (far
+ * off the image, or NaN: a pixel far to the left or top). */
+WG__PRIV int wg__plot_snap(double p, int width) {
+  p = floor(p - 0.5 * width + 0.5);
+  return p >= -1e9 && p <= 1e9 ? (int)p : -1000000000;
+}
+
+/* Whether v lies on the axis (within its range, a hair of slack). */
+WG__PRIV int wg__plot_on_axis(const wg__plot_axis *a, double v) {
+  double slack = 1e-9 * (a->hi - a->lo);
+  if (a->log && v <= 0.0) return 0;
+  return v >= a->lo - slack && v <= a->hi + slack;
+}
+
+/* ---- plots: axes and labels ------------------------------------------------
+ */
+
+/* Grid lines at the major ticks, inside the plot area. */
+WG__PRIV void wg__plot_draw_grid(wg__plot *p) {
+  wg__draw_clip in =
+      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  int i;
+  for (i = 0; i < p->ax.num_ticks; i++)
+    wg__draw_rect(p->img, in,
+                  wg__plot_snap(wg__plot_map(&p->ax, p->ax.ticks[i]), 1), p->y0,
+                  1, p->y1 - p->y0, wg__plot_grid);
+  for (i = 0; i < p->ay.num_ticks; i++)
+    wg__draw_rect(p->img, in, p->x0,
+                  wg__plot_snap(wg__plot_map(&p->ay, p->ay.ticks[i]), 1),
+                  p->x1 - p->x0, 1, wg__plot_grid);
+}
+
+/* The frame and the outward ticks (minor ones half as long). */
+WG__PRIV void wg__plot_draw_frame(wg__plot *p) {
+  wg__draw_clip c = wg__draw_clip_of(p->img);
+  int lw = p->lw, i, t;
+  wg__draw_rect(p->img, c, p->x0 - lw, p->y0 - lw, p->x1 - p->x0 + 2 * lw, lw,
+                wg__plot_black);
+  wg__draw_rect(p->img, c, p->x0 - lw, p->y1, p->x1 - p->x0 + 2 * lw, lw,
+                wg__plot_black);
+  wg__draw_rect(p->img, c, p->x0 - lw, p->y0, lw, p->y1 - p->y0,
+                wg__plot_black);
+  wg__draw_rect(p->img, c, p->x1, p->y0, lw, p->y1 - p->y0, wg__plot_black);
+  for (i = 0; i < p->ax.num_ticks + p->ax.num_minor; i++) {
+    int major = i < p->ax.num_ticks;
+    double v = major ? p->ax.ticks[i] : p->ax.minor[i - p->ax.num_ticks];
+    t = major ? p->tick : p->tick / 2;
+    wg__draw_rect(p->img, c, wg__plot_snap(wg__plot_map(&p->ax, v), lw),
+                  p->y1 + lw, lw, t, wg__plot_black);
+  }
+  for (i = 0; i < p->ay.num_ticks + p->ay.num_minor; i++) {
+    int major = i < p->ay.num_ticks;
+    double v = major ? p->ay.ticks[i] : p->ay.minor[i - p->ay.num_ticks];
+    t = major ? p->tick : p->tick / 2;
+    wg__draw_rect(p->img, c, p->x0 - lw - t,
+                  wg__plot_snap(wg__plot_map(&p->ay, v), lw), t, lw,
+                  wg__plot_black);
+  }
+}
+
+/* Tick labels: centred under the x ticks, right-aligned left of the y
+ * ticks and centred on them (on the capitals' height, 7 of the 9 rows). */
+WG__PRIV void wg__plot_draw_tick_labels(wg__plot *p) {
+  wg__draw_clip c = wg__draw_clip_of(p->img);
+  char buf[64];
+  int i, w;
+  for (i = 0; i < p->ax.num_ticks; i++) {
+    double x = wg__plot_map(&p->ax, p->ax.ticks[i]);
+    wg__plot_format(buf, sizeof buf, p->ax.ticks[i], p->ax.tick_k[i],
+                    p->ax.sci);
+    w = wg_image_text_width(buf, p->s);
+    wg__font_draw(p->img, c, (long long)floor(x - 0.5 * w + 0.5),
+                  p->y1 + p->lw + p->tick + p->gap, p->s, 0, wg__plot_black,
+                  buf);
+  }
+  for (i = 0; i < p->ay.num_ticks; i++) {
+    double y = wg__plot_map(&p->ay, p->ay.ticks[i]);
+    wg__plot_format(buf, sizeof buf, p->ay.ticks[i], p->ay.tick_k[i],
+                    p->ay.sci);
+    w = wg_image_text_width(buf, p->s);
+    wg__font_draw(p->img, c, p->x0 - p->lw - p->tick - p->gap - w,
+                  (long long)floor(y - 3.5 * p->s + 0.5), p->s, 0,
+                  wg__plot_black, buf);
+  }
+}
+
+/* Title centred above the plot area, the x label under the tick labels,
+ * the y label turned a quarter at the left edge; each centred on the plot
+ * area, or moved in to stay inside the image. */
+WG__PRIV void wg__plot_draw_titles(wg__plot *p) {
+  wg__draw_clip c = wg__draw_clip_of(p->img);
+  const wg_plot_options *o = p->o;
+  int w, x, y;
+  if (o->title) {
+    w = wg_image_text_width(o->title, p->s);
+    x = (p->x0 + p->x1 - w) / 2;
+    if (x + w > p->img->width - p->pad) x = p->img->width - p->pad - w;
+    if (x < p->pad) x = p->pad;
+    wg__font_draw(p->img, c, x, p->pad, p->s, 0, wg__plot_black, o->title);
+  }
+  if (o->x_label) {
+    w = wg_image_text_width(o->x_label, p->s);
+    x = (p->x0 + p->x1 - w) / 2;
+    if (x < p->pad) x = p->pad;
+    wg__font_draw(p->img, c, x,
+                  p->y1 + p->lw + p->tick + p->gap + p->cell_h + p->gap, p->s,
+                  0, wg__plot_black, o->x_label);
+  }
+  if (o->y_label) {
+    w = wg_image_text_width(o->y_label, p->s);
+    y = (p->y0 + p->y1 + w) / 2;
+    if (y > p->img->height - p->pad) y = p->img->height - p->pad;
+    wg__font_draw(p->img, c, p->pad, y, p->s, 1, wg__plot_black, o->y_label);
+  }
+}
+
+/* Text on an opaque white box (a label over bars or lines), kept inside
+ * the plot area where it can be. */
+WG__PRIV void wg__plot_draw_boxed_text(wg__plot *p, int x, int y,
+                                       const char *text) {
+  int w = wg_image_text_width(text, p->s), h = 7 * p->s, m = p->s;
+  if (x + w + m > p->x1) x = p->x1 - w - m;
+  if (x - m < p->x0) x = p->x0 + m;
+  wg__draw_rect(p->img, wg__draw_clip_of(p->img), x - m, y - m, w + 2 * m,
+                h + 2 * m, wg__plot_white);
+  wg__font_draw(p->img, wg__draw_clip_of(p->img), x, y, p->s, 0, wg__plot_black,
+                text);
+}
+
+/* Width of the marker and tolerance lines: two text pixels. */
+#define WG__PLOT_MARK_W(p) (2 * (p)->s)
+
+/* A crisp dashed line, vertical at x (vertical) or horizontal at y, across
+ * the plot area: dashes 5 and gaps 3 text pixels long, from the x axis
+ * (vertical) or the y axis. */
+WG__PRIV void wg__plot_draw_dashed(wg__plot *p, double at, int vertical) {
+  wg__draw_clip in =
+      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  int dash = 5 * p->s, period = 8 * p->s, w = WG__PLOT_MARK_W(p);
+  int q = wg__plot_snap(at, w), t;
+  if (vertical)
+    for (t = p->y1 - dash; t + dash > p->y0; t -= period)
+      wg__draw_rect(p->img, in, q, t, w, dash, wg__plot_black);
+  else
+    for (t = p->x0; t < p->x1; t += period)
+      wg__draw_rect(p->img, in, t, q, dash, w, wg__plot_black);
+}
+
+/* Everything around the data: grid, frame, ticks, labels, titles. */
+WG__PRIV void wg__plot_draw_axes(wg__plot *p) {
+  wg_image_fill(p->img, wg__plot_white);
+  wg__plot_draw_grid(p);
+  wg__plot_draw_frame(p);
+  wg__plot_draw_tick_labels(p);
+  wg__plot_draw_titles(p);
+}
+
+/* ---- plots: histogram ------------------------------------------------------
+ */
+
+/* The values' checks: finite, positive on a logarithmic axis. */
+WG__PRIV wg_status wg__plot_check_values(const double *v, int n, int log,
+                                         const char *what, int series,
+                                         wg_error *err) {
+  int i;
+  for (i = 0; i < n; i++) {
+    if (!(v[i] - v[i] == 0.0))
+      return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, i,
+                      "plot: %s %d of series %d is not finite", what, i,
+                      series);
+    if (log && v[i] <= 0.0)
+      return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, i,
+                      "plot: %s %d of series %d is %g, not > 0 on a "
+                      "logarithmic axis",
+                      what, i, series, v[i]);
+  }
+  return WG_OK;
+}
+
+/* The bin of v among `bins` equal ones of the x axis (equal in log10 on a
+ * logarithmic one), v == hi in the last; -1 outside. */
+WG__PRIV int wg__plot_bin(const wg__plot_axis *a, double v, int bins) {
+  double t;
+  int b;
+  if (a->log && v <= 0.0) return -1;
+  t = wg__plot_frac(a, v);
+  if (!(t >= 0.0 && t <= 1.0)) return -1;
+  b = (int)floor(t * bins);
+  return b >= bins ? bins - 1 : b;
+}
+
+/* Count the values per bin; returns the largest count, *outside those
+ * not in the range. */
+WG__PRIV int wg__plot_count(const wg__plot_axis *a, const double *v, int n,
+                            int bins, int *counts, int *outside) {
+  int i, b, most = 0;
+  memset(counts, 0, sizeof(int) * (size_t)bins);
+  *outside = 0;
+  for (i = 0; i < n; i++) {
+    b = wg__plot_bin(a, v[i], bins);
+    if (b < 0) {
+      (*outside)++;
+      continue;
+    }
+    if (++counts[b] > most) most = counts[b];
+  }
+  return most;
+}
+
+/* The histogram's x range from the data: [min(0, smallest), max(0,
+ * largest)], or [smallest, largest] on a logarithmic axis, widened. */
+WG__PRIV void wg__plot_histogram_range(const double *v, int n, int log,
+                                       double *lo, double *hi) {
+  int i;
+  *lo = log ? v[0] : 0.0;
+  *hi = log ? v[0] : 0.0;
+  for (i = 0; i < n; i++) {
+    if (v[i] < *lo) *lo = v[i];
+    if (v[i] > *hi) *hi = v[i];
+  }
+  wg__plot_widen(lo, hi, log);
+}
+
+/* The bars: bin b spans the b-th bins-th of the axis; a one-pixel gap
+ * between bars when they are 4 pixels wide or more. */
+WG__PRIV void wg__plot_draw_bars(wg__plot *p, const int *counts, int bins) {
+  wg__draw_clip in =
+      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  double span = p->ax.p_hi - p->ax.p_lo;
+  int b;
+  for (b = 0; b < bins; b++) {
+    int c0 = (int)floor(p->ax.p_lo + span * b / bins + 0.5);
+    int c1 = (int)floor(p->ax.p_lo + span * (b + 1) / bins + 0.5), top;
+    if (counts[b] == 0 || counts[b] < p->ay.lo) continue;
+    top = counts[b] > p->ay.hi
+              ? p->y0 /* above a given range: cut */
+              : (int)floor(wg__plot_map(&p->ay, counts[b]) + 0.5);
+    if (c1 - c0 >= 4) c1--;
+    wg__draw_rect(p->img, in, c0, top, c1 - c0, p->y1 - top, p->o->bar_rgba);
+  }
+}
+
+/* The marker and tolerance lines with their labels, and the number of
+ * values outside the range. */
+WG__PRIV void wg__plot_draw_histogram_marks(wg__plot *p, int outside) {
+  const wg_plot_options *o = p->o;
+  wg__draw_clip in =
+      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  int row = p->y0 + 2 * p->s, step = 7 * p->s + 4 * p->s, col;
+  int w = WG__PLOT_MARK_W(p);
+  char buf[48];
+  if (outside > 0) {
+    snprintf(buf, sizeof buf, "%d outside", outside);
+    wg__plot_draw_boxed_text(p, p->x1, row, buf);
+    row += step;
+  }
+  if (o->has_marker && wg__plot_on_axis(&p->ax, o->marker)) {
+    col = wg__plot_snap(wg__plot_map(&p->ax, o->marker), w);
+    wg__draw_rect(p->img, in, col, p->y0, w, p->y1 - p->y0,
+                  wg__plot_marker_rgba);
+    wg__plot_draw_boxed_text(p, col + w + 2 * p->s, row, o->marker_label);
+    row += step;
+  }
+  if (o->has_tolerance && wg__plot_on_axis(&p->ax, o->tolerance)) {
+    double x = wg__plot_map(&p->ax, o->tolerance);
+    wg__plot_draw_dashed(p, x, 1);
+    wg__plot_draw_boxed_text(p, wg__plot_snap(x, w) + w + 2 * p->s, row, "tol");
+  }
+}
+
+WGDEF wg_status wg_plot_histogram(wg_image *img, const double *values, int n,
+                                  const wg_plot_options *opt, wg_error *err) {
+  wg_plot_options o;
+  wg__plot p;
+  int counts[1000], given, given_y, most, outside = 0, ok;
+  wg_status st;
+  wg__clear_error(err);
+  if ((st = wg__plot_check_image(img, err)) != WG_OK) return st;
+  if (n < 0 || (n > 0 && !values))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: histogram of %d values at %p", n,
+                    (const void *)values);
+  if (n == 0)
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "plot: no values");
+  if ((st = wg__plot_resolve_options(opt, img, &o, err)) != WG_OK) return st;
+  if ((st = wg__plot_check_values(values, n, o.log_x, "value", 0, err)) !=
+      WG_OK)
+    return st;
+  if ((st = wg__plot_given_range(o.x_min, o.x_max, o.log_x, "x", &given,
+                                 err)) != WG_OK ||
+      (st = wg__plot_given_range(o.y_min, o.y_max, o.log_y, "y", &given_y,
+                                 err)) != WG_OK)
+    return st;
+  wg__plot_init(&p, img, &o);
+  if (given) {
+    p.ax.lo = o.x_min;
+    p.ax.hi = o.x_max;
+  } else {
+    wg__plot_histogram_range(values, n, o.log_x, &p.ax.lo, &p.ax.hi);
+  }
+  if ((st = wg__plot_check_span(&p.ax, "x", err)) != WG_OK) return st;
+  /* first pass: the x range (its ticks) with room for counts up to n;
+   * second: the counts' axis, the x range kept */
+  p.ay.lo = o.log_y ? 0.5 : 0.0;
+  p.ay.hi = n > 1 ? n : 1.0;
+  ok = wg__plot_layout(&p, !given && !o.log_x, 0, 1);
+  if (ok) {
+    most = wg__plot_count(&p.ax, values, n, o.bins, counts, &outside);
+    p.ay.lo = given_y ? o.y_min : (o.log_y ? 0.5 : 0.0);
+    p.ay.hi = given_y ? o.y_max : (most > p.ay.lo ? most : 1.0);
+    ok = wg__plot_layout(&p, 0, 0, !given_y);
+  }
+  if (!ok)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: image %d x %d too small for text scale %d",
+                    img->width, img->height, o.scale);
+  wg__plot_draw_axes(&p);
+  wg__plot_draw_bars(&p, counts, o.bins);
+  wg__plot_draw_histogram_marks(&p, outside);
+  return WG_OK;
+}
+
+/* ---- plots: lines ----------------------------------------------------------
+ */
+
+/* Point i of a series (x NULL: x = i). */
+WG__PRIV double wg__plot_px(const wg_plot_series *s, int i) {
+  return s->x ? s->x[i] : (double)i;
+}
+
+/* The series' checks: sizes, finite and (log axes) positive coordinates;
+ * *points their total. */
+WG__PRIV wg_status wg__plot_check_series(const wg_plot_series *series, int num,
+                                         const wg_plot_options *o, long *points,
+                                         wg_error *err) {
+  wg_status st;
+  int i;
+  *points = 0;
+  for (i = 0; i < num; i++) {
+    const wg_plot_series *s = &series[i];
+    if (s->n < 0 || (s->n > 0 && !s->y))
+      return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                      "plot: series %d has %d points at y = %p", i, s->n,
+                      (const void *)s->y);
+    if (s->x && (st = wg__plot_check_values(s->x, s->n, o->log_x, "x", i,
+                                            err)) != WG_OK)
+      return st;
+    if (!s->x && o->log_x && s->n > 0) /* x = 0, 1, ...: 0 comes first */
+      return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, 0,
+                      "plot: x 0 of series %d is 0, not > 0 on a "
+                      "logarithmic axis",
+                      i);
+    if ((st = wg__plot_check_values(s->y, s->n, o->log_y, "y", i, err)) !=
+        WG_OK)
+      return st;
+    *points += s->n;
+  }
+  return WG_OK;
+}
+
+/* The data's bounding box over all series. */
+WG__PRIV void wg__plot_series_bounds(const wg_plot_series *series, int num,
+                                     double *x0, double *x1, double *y0,
+                                     double *y1) {
+  int i, j, first = 1;
+  for (i = 0; i < num; i++)
+    for (j = 0; j < series[i].n; j++) {
+      double x = wg__plot_px(&series[i], j), y = series[i].y[j];
+      if (first || x < *x0) *x0 = x;
+      if (first || x > *x1) *x1 = x;
+      if (first || y < *y0) *y0 = y;
+      if (first || y > *y1) *y1 = y;
+      first = 0;
+    }
+}
+
+/* Series i's colour: its own, or the palette's. */
+WG__PRIV const unsigned char *wg__plot_series_rgba(const wg_plot_series *s,
+                                                   int i) {
+  if (s->rgba[0] || s->rgba[1] || s->rgba[2] || s->rgba[3]) return s->rgba;
+  return wg__plot_palette[i % 7];
+}
+
+/* One series: its polyline (clipped to the plot area and its frame), then
+ * a disc at every point inside the ranges (whole, also on the frame). */
+WG__PRIV void wg__plot_draw_series(wg__plot *p, const wg_plot_series *s,
+                                   const unsigned char *rgba) {
+  wg__draw_clip all = wg__draw_clip_of(p->img);
+  wg__draw_clip line = wg__draw_clip_to(all, p->x0 - p->lw, p->y0 - p->lw,
+                                        p->x1 + p->lw, p->y1 + p->lw);
+  int j, r = 3 * p->s + 1;
+  wg__draw_clip dot =
+      wg__draw_clip_to(all, p->x0 - r, p->y0 - r, p->x1 + r, p->y1 + r);
+  for (j = 0; j + 1 < s->n; j++)
+    wg__draw_segment(p->img, line, wg__plot_map(&p->ax, wg__plot_px(s, j)),
+                     wg__plot_map(&p->ay, s->y[j]),
+                     wg__plot_map(&p->ax, wg__plot_px(s, j + 1)),
+                     wg__plot_map(&p->ay, s->y[j + 1]), 1.5 * p->s, rgba);
+  for (j = 0; j < s->n; j++) {
+    double x = wg__plot_px(s, j), y = s->y[j];
+    if (!wg__plot_on_axis(&p->ax, x) || !wg__plot_on_axis(&p->ay, y)) continue;
+    x = wg__plot_map(&p->ax, x);
+    y = wg__plot_map(&p->ay, y);
+    wg__draw_segment(p->img, dot, x, y, x, y, 5.0 * p->s, rgba);
+  }
+}
+
+/* How many points of the series fall in the box [x, x + w) x [y, y + h). */
+WG__PRIV long wg__plot_points_in(const wg__plot *p,
+                                 const wg_plot_series *series, int num, int x,
+                                 int y, int w, int h) {
+  long count = 0;
+  int i, j;
+  for (i = 0; i < num; i++)
+    for (j = 0; j < series[i].n; j++) {
+      double px = wg__plot_map(&p->ax, wg__plot_px(&series[i], j));
+      double py = wg__plot_map(&p->ay, series[i].y[j]);
+      if (px >= x && px < x + w && py >= y && py < y + h) count++;
+    }
+  return count;
+}
+
+/* The legend of the labelled series, in the corner of the plot area that
+ * covers the fewest points (top right first on a tie); none when it would
+ * not fit. */
+WG__PRIV void wg__plot_draw_legend(wg__plot *p, const wg_plot_series *series,
+                                   int num) {
+  static const unsigned char border[4] = {150, 150, 150, 255};
+  wg__draw_clip c = wg__draw_clip_of(p->img);
+  int i, k, rows = 0, widest = 0, m = 4 * p->s, sample = 3 * p->cell_w;
+  int w, h, inset = 3 * p->s, bx = 0, by = 0, y;
+  long best = -1;
+  for (i = 0; i < num; i++) {
+    if (!series[i].label || !series[i].label[0]) continue;
+    rows++;
+    w = wg_image_text_width(series[i].label, p->s);
+    if (w > widest) widest = w;
+  }
+  w = m + sample + p->gap + widest + m;
+  h = m + rows * (7 * p->s) + (rows - 1) * 4 * p->s + m;
+  if (rows == 0 || w + 2 * inset > p->x1 - p->x0 ||
+      h + 2 * inset > p->y1 - p->y0)
+    return;
+  for (k = 0; k < 4; k++) {
+    int x = k % 2 == 0 ? p->x1 - inset - w : p->x0 + inset;
+    int yy = k < 2 ? p->y0 + inset : p->y1 - inset - h;
+    long n = wg__plot_points_in(p, series, num, x, yy, w, h);
+    if (best < 0 || n < best) {
+      best = n;
+      bx = x;
+      by = yy;
+    }
+  }
+  wg__draw_rect(p->img, c, bx, by, w, h, border);
+  wg__draw_rect(p->img, c, bx + 1, by + 1, w - 2, h - 2, wg__plot_white);
+  for (i = 0, y = by + m; i < num; i++) {
+    const unsigned char *rgba = wg__plot_series_rgba(&series[i], i);
+    double mid = y + 3.5 * p->s;
+    if (!series[i].label || !series[i].label[0]) continue;
+    wg__draw_segment(p->img, c, bx + m, mid, bx + m + sample, mid, 1.5 * p->s,
+                     rgba);
+    wg__draw_segment(p->img, c, bx + m + 0.5 * sample, mid,
+                     bx + m + 0.5 * sample, mid, 5.0 * p->s, rgba);
+    wg__font_draw(p->img, c, bx + m + sample + p->gap, y, p->s, 0,
+                  wg__plot_black, series[i].label);
+    y += 11 * p->s;
+  }
+}
+
+/* The horizontal tolerance line and its label at the right end, above the
+ * line (below it when there is no room above). */
+WG__PRIV void wg__plot_draw_lines_tolerance(wg__plot *p) {
+  double yy;
+  int row, ty;
+  if (!p->o->has_tolerance || !wg__plot_on_axis(&p->ay, p->o->tolerance))
+    return;
+  yy = wg__plot_map(&p->ay, p->o->tolerance);
+  wg__plot_draw_dashed(p, yy, 0);
+  row = wg__plot_snap(yy, WG__PLOT_MARK_W(p));
+  ty = row - 3 * p->s - 7 * p->s;
+  if (ty < p->y0 + 2 * p->s) ty = row + WG__PLOT_MARK_W(p) + 3 * p->s;
+  wg__plot_draw_boxed_text(p, p->x1, ty, "tol");
+}
+
+WGDEF wg_status wg_plot_lines(wg_image *img, const wg_plot_series *series,
+                              int num_series, const wg_plot_options *opt,
+                              wg_error *err) {
+  wg_plot_options o;
+  wg__plot p;
+  int given_x, given_y, i;
+  long points;
+  wg_status st;
+  wg__clear_error(err);
+  if ((st = wg__plot_check_image(img, err)) != WG_OK) return st;
+  if (num_series < 0 || (num_series > 0 && !series))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: %d series at %p", num_series, (const void *)series);
+  if ((st = wg__plot_resolve_options(opt, img, &o, err)) != WG_OK ||
+      (st = wg__plot_check_series(series, num_series, &o, &points, err)) !=
+          WG_OK ||
+      (st = wg__plot_given_range(o.x_min, o.x_max, o.log_x, "x", &given_x,
+                                 err)) != WG_OK ||
+      (st = wg__plot_given_range(o.y_min, o.y_max, o.log_y, "y", &given_y,
+                                 err)) != WG_OK)
+    return st;
+  if (points == 0)
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "plot: no points");
+  wg__plot_init(&p, img, &o);
+  wg__plot_series_bounds(series, num_series, &p.ax.lo, &p.ax.hi, &p.ay.lo,
+                         &p.ay.hi);
+  if (given_x) {
+    p.ax.lo = o.x_min;
+    p.ax.hi = o.x_max;
+  } else {
+    wg__plot_widen(&p.ax.lo, &p.ax.hi, o.log_x);
+  }
+  if (given_y) {
+    p.ay.lo = o.y_min;
+    p.ay.hi = o.y_max;
+  } else {
+    wg__plot_widen(&p.ay.lo, &p.ay.hi, o.log_y);
+  }
+  if ((st = wg__plot_check_span(&p.ax, "x", err)) != WG_OK ||
+      (st = wg__plot_check_span(&p.ay, "y", err)) != WG_OK)
+    return st;
+  if (!wg__plot_layout(&p, !given_x, !given_y, 0))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: image %d x %d too small for text scale %d",
+                    img->width, img->height, o.scale);
+  wg__plot_draw_axes(&p);
+  wg__plot_draw_lines_tolerance(&p);
+  for (i = 0; i < num_series; i++)
+    wg__plot_draw_series(&p, &series[i], wg__plot_series_rgba(&series[i], i));
+  wg__plot_draw_legend(&p, series, num_series);
+  return WG_OK;
+}
+/* ---- palette and colour maps ---------------------------------------------- */
+
+/* 64 colours, greedy farthest-point sampling of the sRGB grid (step 15) in
+ * CIELAB under D65, lightness 38..88, from (31, 119, 180): each colour is
+ * the one farthest (CIE76) from those before it. */
+static const unsigned char wg__palette64[64 * 3] = {
+    31, 119, 180, 0, 255, 0, 255, 0, 0, 255, 0, 255, 120, 120, 15,
+    0, 240, 210, 255, 120, 165, 0, 90, 255, 225, 210, 195, 255, 150, 0,
+    195, 225, 0, 0, 105, 90, 0, 165, 45, 165, 60, 30, 150, 60, 165,
+    225, 180, 255, 135, 90, 105, 105, 0, 255, 180, 225, 135, 120, 225, 255,
+    255, 30, 180, 255, 0, 90, 255, 165, 120, 45, 135, 255, 240, 210, 90,
+    30, 105, 30, 255, 135, 255, 150, 30, 210, 0, 240, 150, 180, 0, 105,
+    135, 135, 105, 135, 240, 75, 165, 105, 0, 150, 165, 195, 120, 165, 0,
+    255, 105, 60, 165, 120, 255, 105, 180, 135, 105, 90, 165, 255, 180, 195,
+    180, 75, 90, 165, 105, 75, 180, 105, 165, 75, 105, 120, 0, 180, 180,
+    210, 180, 120, 135, 180, 255, 195, 0, 15, 165, 225, 210, 255, 195, 0,
+    195, 0, 180, 255, 120, 120, 255, 30, 135, 75, 75, 195, 225, 90, 180,
+    105, 165, 75, 0, 165, 210, 15, 180, 105, 195, 30, 60, 225, 90, 255,
+    0, 225, 90, 180, 150, 0, 180, 150, 150, 195, 225, 90,
+};
+
+WGDEF void wg_palette_color(int index, unsigned char rgb[3]) {
+  if (!rgb) return;
+  if (index < 0) {
+    rgb[0] = rgb[1] = rgb[2] = 200;
+    return;
+  }
+  memcpy(rgb, wg__palette64 + 3 * (index % 64), 3);
+}
+
+/* Control points at t = 0, 1/4, 1/2, 3/4, 1, interpolated linearly in
+ * sRGB: approximations of viridis (van der Walt and Smith 2015) and of
+ * Moreland's cool-warm map ("Diverging color maps for scientific
+ * visualization", 2009). */
+static const unsigned char wg__cmap_seq[15] = {68,  1,   84,  59,  82,
+                                               139, 33,  145, 140, 94,
+                                               201, 98,  253, 231, 37};
+static const unsigned char wg__cmap_div[15] = {59,  76,  192, 144, 178,
+                                               254, 221, 221, 221, 245,
+                                               156, 125, 180, 4,   38};
+
+WGDEF void wg_colormap_color(wg_colormap map, double t, unsigned char rgb[3]) {
+  const unsigned char *c =
+      map == WG_COLORMAP_DIVERGING ? wg__cmap_div : wg__cmap_seq;
+  double x;
+  int i, k;
+  if (!rgb) return;
+  if (t != t) {
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    return;
+  }
+  t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+  x = 4.0 * t;
+  i = x >= 4.0 ? 3 : (int)x;
+  x -= i;
+  for (k = 0; k < 3; k++)
+    rgb[k] = (unsigned char)floor(c[3 * i + k] +
+                                  x * (c[3 * i + 3 + k] - c[3 * i + k]) + 0.5);
+}
+
+/* ---- mesh rendering: state ------------------------------------------------ */
+
+/* The resolved options, the camera and the workspace of one render. The
+ * sample grid is the image's pixels times ss in each direction; the mesh
+ * is framed in the viewport (the image minus the legend strip). */
+typedef struct wg__rd {
+  const wg_mesh *m;
+  const wg_render_options *o;
+  wg_shading shading;
+  wg_colormap cmap;
+  int W, H, ss, sw, sh, view_w; /* pixels; samples; viewport width (px) */
+  int legend, nlines, ntri, scalar; /* scalar: a colour map is shown */
+  double c[3], right[3], up[3], back[3], eye[3];
+  double radius, near_z, zebra_period;
+  double smin, smax, iso_sp[2];
+  unsigned char bg[4], base[3];
+  int *tri;      /* 4 per triangle: three vertices, the face */
+  double *fn;    /* 3 per face: unit normal */
+  double *vn;    /* 3 per vertex: unit area-weighted normal */
+  double *proj;  /* 4 per vertex: sample x, y, depth key (larger is
+                    nearer), perspective weight 1/z (1 orthographic) */
+  float *depth;  /* per sample: the depth key shifted to be >= 1 (0: none) */
+  int *tid;      /* per sample: triangle, -1 background */
+  float *bary;   /* 2 per sample: barycentrics of the triangle's 2nd and
+                    3rd vertex, perspective-correct */
+  int *level;    /* 2 per sample: isoline levels (nlines > 0) */
+  unsigned char *mark; /* per sample: 0, or 1 outline, 2 / 3 isoline 0 / 1 */
+  double *tmp;   /* scalar copies for the percentiles */
+  void *block;
+  wg_allocator a;
+} wg__rd;
+
+/* Resolve the option enums and numbers (zero = default) and check them. */
+WG__PRIV wg_status wg__rd_resolve(wg__rd *r, wg_error *err) {
+  const wg_render_options *o = r->o;
+  const wg_view *v = &o->view;
+  if ((int)o->shading < 0 || o->shading >= WG_SHADING_COUNT ||
+      (int)o->colormap < 0 || o->colormap >= WG_COLORMAP_COUNT ||
+      (int)o->outline < 0 || o->outline >= WG_OUTLINE_COUNT ||
+      (int)v->projection < 0 || v->projection >= WG_PROJECTION_COUNT)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "render: shading, colormap, outline or projection out "
+                    "of range");
+  if (o->supersample < 0 || o->supersample > 4 || o->zebra_stripes < 0 ||
+      o->zebra_stripes > 1000)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "render: supersample %d (0 to 4) or zebra_stripes %d "
+                    "(0 to 1000)", o->supersample, o->zebra_stripes);
+  if (!(v->zoom >= 0.0 && v->zoom <= 1e6) ||
+      !(v->fov_deg == 0.0 || (v->fov_deg >= 1.0 && v->fov_deg <= 120.0)) ||
+      (v->set && !(fabs(v->azimuth_deg) <= 1e6 &&
+                   fabs(v->elevation_deg) <= 90.0)))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "render: view zoom %g (0 to 1e6), fov %g (1 to 120), "
+                    "elevation %g (-90 to 90) or azimuth %g", v->zoom,
+                    v->fov_deg, v->elevation_deg, v->azimuth_deg);
+  if (o->outline == WG_OUTLINE_LABELS && !o->face_labels)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "render: label outlines need face_labels");
+  if (!(o->isoline_spacing[0] >= 0.0) || !(o->isoline_spacing[1] >= 0.0) ||
+      !(fabs(o->scalar_min) < HUGE_VAL) || !(fabs(o->scalar_max) < HUGE_VAL) ||
+      ((o->scalar_min != 0.0 || o->scalar_max != 0.0) &&
+       !(o->scalar_min < o->scalar_max)))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "render: isoline spacing must be >= 0 and the scalar "
+                    "range finite with min < max");
+  r->shading = o->shading == WG_SHADING_DEFAULT ? WG_SHADING_SMOOTH : o->shading;
+  r->ss = o->supersample ? o->supersample : 2;
+  if (o->background[0] | o->background[1] | o->background[2] |
+      o->background[3])
+    memcpy(r->bg, o->background, 4);
+  else
+    memset(r->bg, 255, 4);
+  if (o->base_rgb[0] | o->base_rgb[1] | o->base_rgb[2])
+    memcpy(r->base, o->base_rgb, 3);
+  else
+    memset(r->base, 200, 3);
+  return WG_OK;
+}
+
+/* Every position finite, and the scalars given: the first bad one named. */
+WG__PRIV wg_status wg__rd_check_data(const wg__rd *r, wg_error *err) {
+  const wg_mesh *m = r->m;
+  const wg_render_options *o = r->o;
+  int i, k;
+  for (i = 0; i < 3 * m->num_vertices; i++)
+    if (!(fabs(m->positions[i]) < HUGE_VAL))
+      return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, i / 3,
+                      "render: vertex %d has a non-finite coordinate", i / 3);
+  for (i = 0; i < m->num_vertices; i++) {
+    if (o->vertex_scalar && !(fabs(o->vertex_scalar[i]) < HUGE_VAL))
+      return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, i,
+                      "render: vertex_scalar of vertex %d is not finite", i);
+    for (k = 0; k < 2; k++)
+      if (o->isoline_scalar[k] && !(fabs(o->isoline_scalar[k][i]) < HUGE_VAL))
+        return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, i,
+                        "render: isoline_scalar[%d] of vertex %d is not "
+                        "finite", k, i);
+  }
+  if (o->face_scalar && !o->face_rgb && !o->face_labels && !o->vertex_scalar)
+    for (i = 0; i < m->num_faces; i++)
+      if (!(fabs(o->face_scalar[i]) < HUGE_VAL))
+        return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, i,
+                        "render: face_scalar of face %d is not finite", i);
+  return WG_OK;
+}
+
+/* One allocation for the workspace: the arrays' sizes in bytes, each
+ * rounded up to 16, overflow-checked. */
+WG__PRIV wg_status wg__rd_alloc(wg__rd *r, wg_error *err) {
+  size_t ns = (size_t)r->sw * (size_t)r->sh, nv = (size_t)r->m->num_vertices;
+  size_t nf = (size_t)r->m->num_faces, sz[9], off[9], total = 0;
+  size_t nl = r->nlines ? 2 : 0;
+  int i, ok = 1;
+  char *b;
+  ok &= wg__mul_size((size_t)r->ntri, 4 * sizeof(int), &sz[0]);
+  ok &= wg__mul_size(nf, 3 * sizeof(double), &sz[1]);
+  ok &= wg__mul_size(nv, 3 * sizeof(double), &sz[2]);
+  ok &= wg__mul_size(nv, 4 * sizeof(double), &sz[3]);
+  ok &= wg__mul_size(ns, sizeof(float), &sz[4]);
+  ok &= wg__mul_size(ns, sizeof(int), &sz[5]);
+  ok &= wg__mul_size(ns, 2 * sizeof(float), &sz[6]);
+  ok &= wg__mul_size(ns, nl * sizeof(int) + 1, &sz[7]);
+  ok &= wg__mul_size(nv > nf ? nv : nf, sizeof(double), &sz[8]);
+  for (i = 0; i < 9 && ok; i++) {
+    off[i] = total;
+    ok &= wg__add_size(total, (sz[i] + 15) & ~(size_t)15, &total);
+  }
+  if (!ok)
+    return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1,
+                    "render: workspace size overflows");
+  r->block = wg__alloc_array(&r->a, total, 1);
+  if (!r->block)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "render: out of memory for the %d x %d samples", r->sw,
+                    r->sh);
+  b = (char *)r->block;
+  r->tri = (int *)(void *)(b + off[0]);
+  r->fn = (double *)(void *)(b + off[1]);
+  r->vn = (double *)(void *)(b + off[2]);
+  r->proj = (double *)(void *)(b + off[3]);
+  r->depth = (float *)(void *)(b + off[4]);
+  r->tid = (int *)(void *)(b + off[5]);
+  r->bary = (float *)(void *)(b + off[6]);
+  r->level = (int *)(void *)(b + off[7]);
+  r->mark = (unsigned char *)(b + off[7] + ns * nl * sizeof(int));
+  r->tmp = (double *)(void *)(b + off[8]);
+  return WG_OK;
+}
+
+/* ---- mesh rendering: geometry --------------------------------------------- */
+
+/* Faces fanned from their first corner; face normals by Newell's method,
+ * vertex normals as the area-weighted sum of their faces' normals
+ * (Max 1999 compares the weightings; area weighting is the usual). */
+WG__PRIV void wg__rd_triangles_normals(wg__rd *r) {
+  const wg_mesh *m = r->m;
+  int f, k, t = 0;
+  memset(r->vn, 0, sizeof(double) * 3 * (size_t)m->num_vertices);
+  for (f = 0; f < m->num_faces; f++) {
+    int b = m->face_offsets[f], e = m->face_offsets[f + 1];
+    double area = wg_mesh_face_normal(m, f, r->fn + 3 * f);
+    for (k = b; k < e; k++) {
+      double *n = r->vn + 3 * m->face_vertices[k];
+      n[0] += area * r->fn[3 * f];
+      n[1] += area * r->fn[3 * f + 1];
+      n[2] += area * r->fn[3 * f + 2];
+    }
+    for (k = b + 1; k + 1 < e; k++, t++) {
+      r->tri[4 * t] = m->face_vertices[b];
+      r->tri[4 * t + 1] = m->face_vertices[k];
+      r->tri[4 * t + 2] = m->face_vertices[k + 1];
+      r->tri[4 * t + 3] = f;
+    }
+  }
+  for (k = 0; k < m->num_vertices; k++) wg__normalize3(r->vn + 3 * k);
+}
+
+/* The camera from the view: centre and radius of the bounding box, the
+ * orthonormal frame (right, up, back = towards the eye), the eye at the
+ * distance where the bounding sphere fills the field of view. The zebra's eye is the perspective eye even for orthographic
+ * pictures, so that reflections vary over a plane. */
+WG__PRIV void wg__rd_camera(wg__rd *r) {
+  const wg_mesh *m = r->m;
+  const wg_view *v = &r->o->view;
+  double lo[3], hi[3], az, el, half;
+  double fov = v->fov_deg > 0.0 ? v->fov_deg : 30.0, dist;
+  int i, k;
+  const double deg = 3.14159265358979323846 / 180.0;
+  for (k = 0; k < 3; k++) lo[k] = hi[k] = m->num_vertices ? m->positions[k] : 0;
+  for (i = 0; i < m->num_vertices; i++)
+    for (k = 0; k < 3; k++) {
+      double x = m->positions[3 * i + k];
+      lo[k] = x < lo[k] ? x : lo[k];
+      hi[k] = x > hi[k] ? x : hi[k];
+    }
+  for (k = 0; k < 3; k++) r->c[k] = 0.5 * (lo[k] + hi[k]);
+  r->radius = 0.5 * sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
+                         (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                         (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  if (!(r->radius > 0.0)) r->radius = 1.0;
+  az = (v->set ? v->azimuth_deg : -60.0) * deg;
+  el = (v->set ? v->elevation_deg : 35.0) * deg;
+  r->back[0] = cos(el) * cos(az);
+  r->back[1] = cos(el) * sin(az);
+  r->back[2] = sin(el);
+  r->right[0] = -sin(az);
+  r->right[1] = cos(az);
+  r->right[2] = 0.0;
+  wg__cross3(r->up, r->back, r->right);
+  half = 0.5 * fov * deg;
+  dist = r->radius / sin(half);
+  for (k = 0; k < 3; k++) r->eye[k] = r->c[k] + dist * r->back[k];
+  r->near_z = 1e-6 * r->radius;
+  r->zebra_period = 2.0 * half /
+                    (r->o->zebra_stripes ? r->o->zebra_stripes : 10);
+}
+
+/* Vertex v in camera units: x right, y up (orthographic: lengths on the
+ * image plane; perspective: the slopes x/z, y/z), a depth key that is
+ * linear in screen space (orthographic: the height towards the eye;
+ * perspective: 1/z, Foley et al. sec. 15.4) and larger when nearer, and
+ * the perspective weight 1/z (1 orthographic; 0 behind the eye). */
+WG__PRIV void wg__rd_camera_coords(const wg__rd *r, int v, double *out) {
+  double q[3], x, y, z;
+  int persp = r->o->view.projection == WG_PROJECTION_PERSPECTIVE;
+  wg__sub3(q, r->m->positions + 3 * v, persp ? r->eye : r->c);
+  x = wg__dot3(q, r->right);
+  y = wg__dot3(q, r->up);
+  z = wg__dot3(q, r->back);
+  if (persp) {
+    double w = -z > r->near_z ? 1.0 / -z : 0.0;
+    out[0] = x * w;
+    out[1] = y * w;
+    out[2] = out[3] = w;
+  } else {
+    out[0] = x;
+    out[1] = y;
+    out[2] = z;
+    out[3] = 1.0;
+  }
+}
+
+/* Frame the mesh: at zoom 1 its projected bounding box fills 90 % of the
+ * viewport in its tighter direction, centred; then every vertex goes to
+ * the sample grid (x right, y down), its depth key to [1, 2]. */
+WG__PRIV void wg__rd_project_all(wg__rd *r) {
+  double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+  double zoom = r->o->view.zoom > 0.0 ? r->o->view.zoom : 1.0, sx, sy, sc;
+  double kmin = HUGE_VAL, kmax = -HUGE_VAL;
+  int v, k;
+  for (v = 0; v < r->m->num_vertices; v++) {
+    double *p = r->proj + 4 * v;
+    wg__rd_camera_coords(r, v, p);
+    if (p[3] == 0.0) continue;
+    for (k = 0; k < 2; k++) {
+      lo[k] = p[k] < lo[k] ? p[k] : lo[k];
+      hi[k] = p[k] > hi[k] ? p[k] : hi[k];
+    }
+    kmin = p[2] < kmin ? p[2] : kmin;
+    kmax = p[2] > kmax ? p[2] : kmax;
+  }
+  if (!(hi[0] >= lo[0])) lo[0] = lo[1] = hi[0] = hi[1] = 0.0;
+  sx = hi[0] - lo[0] > 0.0 ? (double)r->view_w * r->ss / (hi[0] - lo[0])
+                          : HUGE_VAL;
+  sy = hi[1] - lo[1] > 0.0 ? (double)r->sh / (hi[1] - lo[1]) : HUGE_VAL;
+  sc = sx < sy ? sx : sy;
+  if (!(sc < HUGE_VAL)) sc = 1.0;
+  sc *= 0.9 * zoom;
+  for (v = 0; v < r->m->num_vertices; v++) {
+    double *p = r->proj + 4 * v;
+    p[0] = 0.5 * r->view_w * r->ss + sc * (p[0] - 0.5 * (lo[0] + hi[0]));
+    p[1] = 0.5 * r->sh - sc * (p[1] - 0.5 * (lo[1] + hi[1]));
+    /* depth keys to [1, 2], so that a zeroed buffer means "nothing" and
+     * floats keep 2^-23 of the depth range */
+    p[2] = 1.0 + (kmax > kmin ? (p[2] - kmin) / (kmax - kmin) : 0.0);
+  }
+}
+
+/* ---- mesh rendering: rasterisation ---------------------------------------- */
+
+/* Twice the signed area of (a, b, p): the edge function of Pineda (1988),
+ * proportional to the barycentric coordinate of the third vertex. It is
+ * evaluated from the endpoint of the lower index so that two triangles
+ * sharing an edge get exactly opposite values: a sample centre on the edge
+ * belongs to both (no cracks; the z-test decides). */
+WG__PRIV double wg__rd_edge(const wg__rd *r, int ia, int ib, double px,
+                            double py) {
+  const double *a = r->proj + 4 * (ia < ib ? ia : ib);
+  const double *b = r->proj + 4 * (ia < ib ? ib : ia);
+  double e = (b[0] - a[0]) * (py - a[1]) - (b[1] - a[1]) * (px - a[0]);
+  return ia < ib ? e : -e;
+}
+
+/* The bounding box of the triangle's sample centres, clipped to the grid;
+ * 0 when empty. */
+WG__PRIV int wg__rd_tri_box(const wg__rd *r, const double *p0,
+                            const double *p1, const double *p2, int *box) {
+  double x0 = p0[0], x1 = p0[0], y0 = p0[1], y1 = p0[1];
+  x0 = p1[0] < x0 ? p1[0] : x0; x0 = p2[0] < x0 ? p2[0] : x0;
+  x1 = p1[0] > x1 ? p1[0] : x1; x1 = p2[0] > x1 ? p2[0] : x1;
+  y0 = p1[1] < y0 ? p1[1] : y0; y0 = p2[1] < y0 ? p2[1] : y0;
+  y1 = p1[1] > y1 ? p1[1] : y1; y1 = p2[1] > y1 ? p2[1] : y1;
+  if (!(x1 >= 0.0 && y1 >= 0.0 && x0 < r->sw && y0 < r->sh)) return 0;
+  box[0] = (int)ceil((x0 > 0.0 ? x0 : 0.0) - 0.5);
+  box[1] = (int)floor((x1 < r->sw ? x1 : r->sw) - 0.5);
+  box[2] = (int)ceil((y0 > 0.0 ? y0 : 0.0) - 0.5);
+  box[3] = (int)floor((y1 < r->sh ? y1 : r->sh) - 0.5);
+  box[0] = box[0] < 0 ? 0 : box[0];
+  box[2] = box[2] < 0 ? 0 : box[2];
+  box[1] = box[1] >= r->sw ? r->sw - 1 : box[1];
+  box[3] = box[3] >= r->sh ? r->sh - 1 : box[3];
+  return box[0] <= box[1] && box[2] <= box[3];
+}
+
+/* Triangle t into the z-buffer: every sample centre inside it (both
+ * windings: surfaces are seen from either side) whose depth key beats the
+ * stored one takes the triangle and its perspective-correct barycentrics
+ * (b_i w_i / sum_j b_j w_j, w = 1/z). */
+WG__PRIV void wg__rd_raster_triangle(wg__rd *r, int t) {
+  const int *tv = r->tri + 4 * t;
+  const double *p0 = r->proj + 4 * tv[0], *p1 = r->proj + 4 * tv[1];
+  const double *p2 = r->proj + 4 * tv[2];
+  int i, j, box[4];
+  if (p0[3] == 0.0 || p1[3] == 0.0 || p2[3] == 0.0 ||
+      !wg__rd_tri_box(r, p0, p1, p2, box))
+    return;
+  for (j = box[2]; j <= box[3]; j++)
+    for (i = box[0]; i <= box[1]; i++) {
+      double px = i + 0.5, py = j + 0.5, e0, e1, e2, area, key, q;
+      size_t s = (size_t)j * (size_t)r->sw + (size_t)i;
+      e0 = wg__rd_edge(r, tv[1], tv[2], px, py);
+      e1 = wg__rd_edge(r, tv[2], tv[0], px, py);
+      e2 = wg__rd_edge(r, tv[0], tv[1], px, py);
+      area = e0 + e1 + e2;
+      if (area < 0.0) e0 = -e0, e1 = -e1, e2 = -e2, area = -area;
+      if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0 || !(area > 0.0)) continue;
+      e0 /= area;
+      e1 /= area;
+      e2 /= area;
+      key = e0 * p0[2] + e1 * p1[2] + e2 * p2[2];
+      if (!((float)key > r->depth[s])) continue;
+      r->depth[s] = (float)key;
+      r->tid[s] = t;
+      q = e0 * p0[3] + e1 * p1[3] + e2 * p2[3];
+      r->bary[2 * s] = (float)(e1 * p1[3] / q);
+      r->bary[2 * s + 1] = (float)(e2 * p2[3] / q);
+    }
+}
+
+/* ---- mesh rendering: shading ---------------------------------------------- */
+
+/* A value of sample s interpolated from per-vertex data. */
+WG__PRIV double wg__rd_interp(const wg__rd *r, size_t s, const double *vals) {
+  const int *tv = r->tri + 4 * r->tid[s];
+  double b1 = r->bary[2 * s], b2 = r->bary[2 * s + 1];
+  return (1.0 - b1 - b2) * vals[tv[0]] + b1 * vals[tv[1]] + b2 * vals[tv[2]];
+}
+
+/* Position and unit normal of sample s (flat or interpolated normal,
+ * turned towards the viewer). */
+WG__PRIV void wg__rd_surface(const wg__rd *r, size_t s, double *p, double *n) {
+  const int *tv = r->tri + 4 * r->tid[s];
+  double b[3], e[3];
+  int k, c;
+  b[1] = r->bary[2 * s];
+  b[2] = r->bary[2 * s + 1];
+  b[0] = 1.0 - b[1] - b[2];
+  for (k = 0; k < 3; k++) {
+    p[k] = 0.0;
+    n[k] = r->shading == WG_SHADING_SMOOTH ? 0.0 : r->fn[3 * tv[3] + k];
+    for (c = 0; c < 3; c++) {
+      p[k] += b[c] * r->m->positions[3 * tv[c] + k];
+      if (r->shading == WG_SHADING_SMOOTH) n[k] += b[c] * r->vn[3 * tv[c] + k];
+    }
+  }
+  if (wg__normalize3(n) == 0.0) memcpy(n, r->fn + 3 * tv[3], sizeof(double) * 3);
+  if (r->o->view.projection == WG_PROJECTION_PERSPECTIVE)
+    wg__sub3(e, r->eye, p);
+  else
+    memcpy(e, r->back, sizeof e);
+  if (wg__dot3(n, e) < 0.0)
+    for (k = 0; k < 3; k++) n[k] = -n[k];
+}
+
+/* Zebra stripes: the view ray d from the (perspective) eye reflects to
+ * r = d - 2 (d.n) n, which looks up a cylinder of stripes whose axis lies
+ * in the image plane at 45 degrees (a = (right + up) / sqrt 2, b = (up -
+ * right) / sqrt 2): the stripe coordinate is the angle atan2(r.b, r.back).
+ * Over a plane the stripes are straight lines (the angle depends on one
+ * combination of the image coordinates); wherever the normal jumps (a
+ * kink between panels) they break, whichever way the seam runs, because
+ * the jump always has a component across the diagonal stripes. */
+WG__PRIV double wg__rd_zebra(const wg__rd *r, const double *p, const double *n) {
+  double d[3], rr[3], t, dn, rb;
+  int k;
+  wg__sub3(d, p, r->eye);
+  wg__normalize3(d);
+  dn = wg__dot3(d, n);
+  for (k = 0; k < 3; k++) rr[k] = d[k] - 2.0 * dn * n[k];
+  rb = (wg__dot3(rr, r->up) - wg__dot3(rr, r->right)) * 0.70710678118654752;
+  t = atan2(rb, wg__dot3(rr, r->back)) / r->zebra_period;
+  return ((long)floor(t) & 1) ? 0.08 : 0.96;
+}
+
+/* Base colour of sample s, in 0..1. */
+WG__PRIV void wg__rd_base_color(const wg__rd *r, size_t s, double *rgb) {
+  const wg_render_options *o = r->o;
+  int f = r->tri[4 * r->tid[s] + 3], k;
+  unsigned char c[3];
+  double v;
+  if (o->face_rgb) {
+    memcpy(c, o->face_rgb + 3 * f, 3);
+  } else if (o->face_labels) {
+    wg_palette_color(o->face_labels[f], c);
+  } else if (o->vertex_scalar || o->face_scalar) {
+    v = o->vertex_scalar ? wg__rd_interp(r, s, o->vertex_scalar)
+                         : o->face_scalar[f];
+    wg_colormap_color(r->cmap, (v - r->smin) / (r->smax - r->smin), c);
+  } else {
+    memcpy(c, r->base, 3);
+  }
+  for (k = 0; k < 3; k++) rgb[k] = c[k] / 255.0;
+}
+
+/* Colour of sample s in 0..1: background, a line, the zebra, or the base
+ * colour under a Lambert key light from slightly above and left of the
+ * camera plus ambient: 0.3 + 0.7 max(0, n.l), for a colour map 0.55 +
+ * 0.45 max(0, n.l). */
+WG__PRIV void wg__rd_sample_color(const wg__rd *r, size_t s, double *rgb) {
+  static const double line_rgb[4][3] = {{0, 0, 0},
+                                        {0.16, 0.16, 0.16},
+                                        {0.70, 0.08, 0.08},
+                                        {0.08, 0.20, 0.70}};
+  double p[3], n[3], l[3], shade;
+  int k;
+  if (r->mark[s]) {
+    memcpy(rgb, line_rgb[r->mark[s]], sizeof(double) * 3);
+    return;
+  }
+  if (r->tid[s] < 0) {
+    for (k = 0; k < 3; k++) rgb[k] = r->bg[k] / 255.0;
+    return;
+  }
+  if (r->o->zebra || r->shading != WG_SHADING_NONE) wg__rd_surface(r, s, p, n);
+  if (r->o->zebra) {
+    rgb[0] = rgb[1] = rgb[2] = wg__rd_zebra(r, p, n);
+    return;
+  }
+  wg__rd_base_color(r, s, rgb);
+  if (r->shading == WG_SHADING_NONE) return;
+  for (k = 0; k < 3; k++)
+    l[k] = -0.25 * r->right[k] + 0.35 * r->up[k] + 0.9 * r->back[k];
+  wg__normalize3(l);
+  shade = wg__dot3(n, l);
+  shade = shade > 0.0 ? shade : 0.0;
+  /* a colour map keeps most of its colour (the legend must still read) */
+  shade = r->scalar ? 0.55 + 0.45 * shade : 0.3 + 0.7 * shade;
+  for (k = 0; k < 3; k++) rgb[k] *= shade;
+}
+
+/* ---- mesh rendering: lines ------------------------------------------------ */
+
+/* The id a sample shows for outlines: its face, or its face's label. */
+WG__PRIV long wg__rd_outline_id(const wg__rd *r, size_t s) {
+  int f;
+  if (r->tid[s] < 0) return -1;
+  f = r->tri[4 * r->tid[s] + 3];
+  return r->o->outline == WG_OUTLINE_LABELS ? (long)r->o->face_labels[f] + 1
+                                            : (long)f + 1;
+}
+
+/* Mark samples where the outline id or an isoline level differs from the
+ * sample one pixel (ss samples) to the right or below: lines about a pixel
+ * wide, anti-aliased by the box filter. Isoline levels are floor(s /
+ * spacing) of the interpolated scalar. */
+WG__PRIV void wg__rd_mark_lines(wg__rd *r) {
+  size_t ns = (size_t)r->sw * (size_t)r->sh, s;
+  int outline = r->o->outline == WG_OUTLINE_FACES ||
+                r->o->outline == WG_OUTLINE_LABELS;
+  int d = r->ss, i, j, k;
+  memset(r->mark, 0, ns);
+  for (s = 0; s < ns && r->nlines; s++)
+    for (k = 0; k < 2; k++)
+      r->level[2 * s + k] =
+          r->tid[s] >= 0 && r->o->isoline_scalar[k]
+              ? (int)floor(wg__rd_interp(r, s, r->o->isoline_scalar[k]) /
+                           r->iso_sp[k])
+              : INT_MIN;
+  for (j = 0; j < r->sh; j++)
+    for (i = 0; i < r->sw; i++) {
+      size_t s0 = (size_t)j * (size_t)r->sw + (size_t)i, nb[2];
+      int n, has[2];
+      has[0] = i + d < r->sw;
+      has[1] = j + d < r->sh;
+      nb[0] = s0 + (size_t)d;
+      nb[1] = s0 + (size_t)d * (size_t)r->sw;
+      for (n = 0; n < 2; n++) {
+        if (!has[n]) continue;
+        for (k = 1; k >= 0 && r->nlines; k--)
+          if (r->level[2 * s0 + k] != INT_MIN &&
+              r->level[2 * nb[n] + k] != INT_MIN &&
+              r->level[2 * s0 + k] != r->level[2 * nb[n] + k] && !r->mark[s0])
+            r->mark[s0] = (unsigned char)(2 + k);
+        if (outline && (r->tid[s0] >= 0 || r->tid[nb[n]] >= 0) &&
+            wg__rd_outline_id(r, s0) != wg__rd_outline_id(r, nb[n]))
+          r->mark[s0] = 1;
+      }
+    }
+}
+
+/* ---- mesh rendering: scalar ranges and legend ----------------------------- */
+
+/* The 1st and 99th percentiles of n values (a copy in r->tmp), so that a
+ * few outliers (boundary curvature) do not wash the map out. */
+WG__PRIV void wg__rd_percentiles(wg__rd *r, const double *v, int n, double *lo,
+                                 double *hi) {
+  memcpy(r->tmp, v, sizeof(double) * (size_t)n);
+  *lo = wg__quantile_sort(r->tmp, n, 0.01);
+  *hi = wg__quantile_sort(r->tmp, n, 0.99);
+}
+
+/* The colour map's range and kind, and the isoline spacings. */
+WG__PRIV void wg__rd_ranges(wg__rd *r) {
+  const wg_render_options *o = r->o;
+  const wg_mesh *m = r->m;
+  int k, scalar = !o->face_rgb && !o->face_labels &&
+                  (o->vertex_scalar || o->face_scalar);
+  double lo, hi;
+  r->smin = 0.0;
+  r->smax = 1.0;
+  r->cmap = o->colormap;
+  r->scalar = scalar;
+  if (scalar) {
+    if (o->scalar_min != 0.0 || o->scalar_max != 0.0) {
+      lo = o->scalar_min;
+      hi = o->scalar_max;
+    } else if (o->vertex_scalar) {
+      wg__rd_percentiles(r, o->vertex_scalar, m->num_vertices, &lo, &hi);
+    } else {
+      wg__rd_percentiles(r, o->face_scalar, m->num_faces, &lo, &hi);
+    }
+    if (r->cmap == WG_COLORMAP_DEFAULT)
+      r->cmap = lo < 0.0 && hi > 0.0 ? WG_COLORMAP_DIVERGING
+                                     : WG_COLORMAP_SEQUENTIAL;
+    if (r->cmap == WG_COLORMAP_DIVERGING && o->scalar_min == 0.0 &&
+        o->scalar_max == 0.0) {
+      hi = fabs(hi) > fabs(lo) ? fabs(hi) : fabs(lo);
+      lo = -hi;
+    }
+    if (!(hi > lo)) {
+      double w = fabs(lo) > 0.0 ? 0.5 * fabs(lo) : 1.0;
+      lo -= w;
+      hi += w;
+    }
+    r->smin = lo;
+    r->smax = hi;
+  }
+  for (k = 0; k < 2; k++) {
+    r->iso_sp[k] = o->isoline_spacing[k];
+    if (!o->isoline_scalar[k] || r->iso_sp[k] > 0.0) continue;
+    wg__rd_percentiles(r, o->isoline_scalar[k], m->num_vertices, &lo, &hi);
+    r->iso_sp[k] = hi > lo ? (hi - lo) / 12.0 : 1.0;
+  }
+}
+
+/* Width in pixels of the legend strip at the right (0: no legend). */
+WG__PRIV int wg__rd_legend_width(const wg__rd *r) {
+  const wg_render_options *o = r->o;
+  int w;
+  if (o->no_legend || o->face_rgb || o->face_labels ||
+      !(o->vertex_scalar || o->face_scalar))
+    return 0;
+  w = r->W / 6 > 70 ? r->W / 6 : 70;
+  return w < r->W / 2 ? w : 0;
+}
+
+/* The colour bar: rows from the maximum (top) to the minimum (bottom) of
+ * the range, each row the map's colour at its centre, with the range's
+ * ends and middle printed beside it. */
+WG__PRIV void wg__rd_draw_legend(wg__rd *r, wg_image *img) {
+  static const unsigned char ink[4] = {40, 40, 40, 255};
+  int x0 = r->view_w + 8, bw = 16, y0 = r->H / 8, y1 = r->H - r->H / 8;
+  int x, y, k, sc = r->H >= 900 ? 2 : 1;
+  char buf[32];
+  for (y = y0; y < y1; y++) {
+    unsigned char c[3];
+    double t = 1.0 - (y - y0 + 0.5) / (double)(y1 - y0);
+    wg_colormap_color(r->cmap, t, c);
+    for (x = x0; x < x0 + bw && x < r->W; x++) {
+      unsigned char *px = img->pixels + 4 * ((size_t)y * (size_t)r->W + x);
+      memcpy(px, c, 3);
+      px[3] = 255;
+    }
+  }
+  for (k = 0; k < 3; k++) {
+    double v = r->smax - 0.5 * k * (r->smax - r->smin);
+    int yy = y0 + k * (y1 - y0) / 2 - 4 * sc;
+    snprintf(buf, sizeof buf, "%.3g", v);
+    wg_image_draw_text(img, x0 + bw + 4, yy, sc, ink, buf);
+  }
+  if (r->o->legend_label)
+    wg_image_draw_text(img, x0, y0 - 14 * sc, sc, ink, r->o->legend_label);
+}
+
+/* ---- mesh rendering: the whole picture ------------------------------------ */
+
+/* Each pixel the mean of its ss x ss samples (a box filter), alpha from
+ * the background's where no sample hit the mesh. */
+WG__PRIV void wg__rd_resolve_pixels(const wg__rd *r, wg_image *img) {
+  int x, y, i, j, k, n = r->ss * r->ss;
+  for (y = 0; y < r->H; y++)
+    for (x = 0; x < r->W; x++) {
+      unsigned char *px = img->pixels + 4 * ((size_t)y * (size_t)r->W + x);
+      double acc[3] = {0, 0, 0}, c[3];
+      int hit = 0;
+      if (x >= r->view_w) continue;
+      for (j = 0; j < r->ss; j++)
+        for (i = 0; i < r->ss; i++) {
+          size_t s = (size_t)(y * r->ss + j) * (size_t)r->sw +
+                     (size_t)(x * r->ss + i);
+          wg__rd_sample_color(r, s, c);
+          hit += r->tid[s] >= 0 || r->mark[s];
+          for (k = 0; k < 3; k++) acc[k] += c[k];
+        }
+      for (k = 0; k < 3; k++)
+        px[k] = (unsigned char)floor(255.0 * acc[k] / n + 0.5);
+      px[3] = (unsigned char)(hit ? 255
+                                  : r->bg[3]);
+    }
+}
+
+/* Count the triangles of the fans (sum of face sizes - 2). */
+WG__PRIV int wg__rd_count_triangles(const wg_mesh *m, int *ntri) {
+  long t = (long)m->face_offsets[m->num_faces] - 2L * m->num_faces;
+  if (t > INT_MAX / 4) return 0;
+  *ntri = (int)t;
+  return 1;
+}
+
+WGDEF wg_status wg_render_mesh(const wg_mesh *m, const wg_render_options *o,
+                               wg_image *img, wg_error *err) {
+  wg_render_options defaults;
+  wg__rd r;
+  wg_status st;
+  size_t ns;
+  int t;
+  wg__clear_error(err);
+  if (!m || !img || !img->pixels)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "render: mesh or image is NULL");
+  if (m->num_faces <= 0)
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "render: mesh has no faces");
+  memset(&r, 0, sizeof r);
+  memset(&defaults, 0, sizeof defaults);
+  r.m = m;
+  r.o = o ? o : &defaults;
+  r.a = img->allocator;
+  r.W = img->width;
+  r.H = img->height;
+  if ((st = wg__rd_resolve(&r, err)) != WG_OK) return st;
+  if ((st = wg__rd_check_data(&r, err)) != WG_OK) return st;
+  if (!wg__rd_count_triangles(m, &r.ntri))
+    return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1, "render: too many faces");
+  r.nlines = (r.o->isoline_scalar[0] != NULL) + (r.o->isoline_scalar[1] != NULL);
+  r.legend = wg__rd_legend_width(&r);
+  r.view_w = r.W - r.legend;
+  r.sw = r.W * r.ss;
+  r.sh = r.H * r.ss;
+  if ((st = wg__rd_alloc(&r, err)) != WG_OK) return st;
+  wg__rd_triangles_normals(&r);
+  wg__rd_camera(&r);
+  wg__rd_ranges(&r);
+  wg__rd_project_all(&r);
+  ns = (size_t)r.sw * (size_t)r.sh;
+  memset(r.depth, 0, sizeof(float) * ns);
+  memset(r.tid, 0xff, sizeof(int) * ns); /* -1: background */
+  for (t = 0; t < r.ntri; t++) wg__rd_raster_triangle(&r, t);
+  wg__rd_mark_lines(&r);
+  wg_image_fill(img, r.bg);
+  wg__rd_resolve_pixels(&r, img);
+  if (r.legend) wg__rd_draw_legend(&r, img);
+  wg__free(&r.a, r.block);
+  return WG_OK;
+}
+
+/* ---- checksums, zlib, PNG ------------------------------------------------
+ * CRC-32 (PNG spec annex D), Adler-32 (RFC 1950 8.2), a deflate compressor
+ * (RFC 1951: LZ77 over hash chains, per block the cheapest of stored, fixed
+ * and dynamic Huffman codes, the latter length-limited by package-merge),
+ * its zlib wrapper (RFC 1950) and the PNG writer (W3C PNG 2nd edition). */
+
+/* CRC of each byte value, reflected polynomial 0xEDB88320 (table generated
+ * with the bitwise loop of PNG annex D). */
+static const uint32_t wg__png_crc_table[256] = {
+    0x00000000u, 0x77073096u, 0xee0e612cu, 0x990951bau, 0x076dc419u, 0x706af48fu,
+    0xe963a535u, 0x9e6495a3u, 0x0edb8832u, 0x79dcb8a4u, 0xe0d5e91eu, 0x97d2d988u,
+    0x09b64c2bu, 0x7eb17cbdu, 0xe7b82d07u, 0x90bf1d91u, 0x1db71064u, 0x6ab020f2u,
+    0xf3b97148u, 0x84be41deu, 0x1adad47du, 0x6ddde4ebu, 0xf4d4b551u, 0x83d385c7u,
+    0x136c9856u, 0x646ba8c0u, 0xfd62f97au, 0x8a65c9ecu, 0x14015c4fu, 0x63066cd9u,
+    0xfa0f3d63u, 0x8d080df5u, 0x3b6e20c8u, 0x4c69105eu, 0xd56041e4u, 0xa2677172u,
+    0x3c03e4d1u, 0x4b04d447u, 0xd20d85fdu, 0xa50ab56bu, 0x35b5a8fau, 0x42b2986cu,
+    0xdbbbc9d6u, 0xacbcf940u, 0x32d86ce3u, 0x45df5c75u, 0xdcd60dcfu, 0xabd13d59u,
+    0x26d930acu, 0x51de003au, 0xc8d75180u, 0xbfd06116u, 0x21b4f4b5u, 0x56b3c423u,
+    0xcfba9599u, 0xb8bda50fu, 0x2802b89eu, 0x5f058808u, 0xc60cd9b2u, 0xb10be924u,
+    0x2f6f7c87u, 0x58684c11u, 0xc1611dabu, 0xb6662d3du, 0x76dc4190u, 0x01db7106u,
+    0x98d220bcu, 0xefd5102au, 0x71b18589u, 0x06b6b51fu, 0x9fbfe4a5u, 0xe8b8d433u,
+    0x7807c9a2u, 0x0f00f934u, 0x9609a88eu, 0xe10e9818u, 0x7f6a0dbbu, 0x086d3d2du,
+    0x91646c97u, 0xe6635c01u, 0x6b6b51f4u, 0x1c6c6162u, 0x856530d8u, 0xf262004eu,
+    0x6c0695edu, 0x1b01a57bu, 0x8208f4c1u, 0xf50fc457u, 0x65b0d9c6u, 0x12b7e950u,
+    0x8bbeb8eau, 0xfcb9887cu, 0x62dd1ddfu, 0x15da2d49u, 0x8cd37cf3u, 0xfbd44c65u,
+    0x4db26158u, 0x3ab551ceu, 0xa3bc0074u, 0xd4bb30e2u, 0x4adfa541u, 0x3dd895d7u,
+    0xa4d1c46du, 0xd3d6f4fbu, 0x4369e96au, 0x346ed9fcu, 0xad678846u, 0xda60b8d0u,
+    0x44042d73u, 0x33031de5u, 0xaa0a4c5fu, 0xdd0d7cc9u, 0x5005713cu, 0x270241aau,
+    0xbe0b1010u, 0xc90c2086u, 0x5768b525u, 0x206f85b3u, 0xb966d409u, 0xce61e49fu,
+    0x5edef90eu, 0x29d9c998u, 0xb0d09822u, 0xc7d7a8b4u, 0x59b33d17u, 0x2eb40d81u,
+    0xb7bd5c3bu, 0xc0ba6cadu, 0xedb88320u, 0x9abfb3b6u, 0x03b6e20cu, 0x74b1d29au,
+    0xead54739u, 0x9dd277afu, 0x04db2615u, 0x73dc1683u, 0xe3630b12u, 0x94643b84u,
+    0x0d6d6a3eu, 0x7a6a5aa8u, 0xe40ecf0bu, 0x9309ff9du, 0x0a00ae27u, 0x7d079eb1u,
+    0xf00f9344u, 0x8708a3d2u, 0x1e01f268u, 0x6906c2feu, 0xf762575du, 0x806567cbu,
+    0x196c3671u, 0x6e6b06e7u, 0xfed41b76u, 0x89d32be0u, 0x10da7a5au, 0x67dd4accu,
+    0xf9b9df6fu, 0x8ebeeff9u, 0x17b7be43u, 0x60b08ed5u, 0xd6d6a3e8u, 0xa1d1937eu,
+    0x38d8c2c4u, 0x4fdff252u, 0xd1bb67f1u, 0xa6bc5767u, 0x3fb506ddu, 0x48b2364bu,
+    0xd80d2bdau, 0xaf0a1b4cu, 0x36034af6u, 0x41047a60u, 0xdf60efc3u, 0xa867df55u,
+    0x316e8eefu, 0x4669be79u, 0xcb61b38cu, 0xbc66831au, 0x256fd2a0u, 0x5268e236u,
+    0xcc0c7795u, 0xbb0b4703u, 0x220216b9u, 0x5505262fu, 0xc5ba3bbeu, 0xb2bd0b28u,
+    0x2bb45a92u, 0x5cb36a04u, 0xc2d7ffa7u, 0xb5d0cf31u, 0x2cd99e8bu, 0x5bdeae1du,
+    0x9b64c2b0u, 0xec63f226u, 0x756aa39cu, 0x026d930au, 0x9c0906a9u, 0xeb0e363fu,
+    0x72076785u, 0x05005713u, 0x95bf4a82u, 0xe2b87a14u, 0x7bb12baeu, 0x0cb61b38u,
+    0x92d28e9bu, 0xe5d5be0du, 0x7cdcefb7u, 0x0bdbdf21u, 0x86d3d2d4u, 0xf1d4e242u,
+    0x68ddb3f8u, 0x1fda836eu, 0x81be16cdu, 0xf6b9265bu, 0x6fb077e1u, 0x18b74777u,
+    0x88085ae6u, 0xff0f6a70u, 0x66063bcau, 0x11010b5cu, 0x8f659effu, 0xf862ae69u,
+    0x616bffd3u, 0x166ccf45u, 0xa00ae278u, 0xd70dd2eeu, 0x4e048354u, 0x3903b3c2u,
+    0xa7672661u, 0xd06016f7u, 0x4969474du, 0x3e6e77dbu, 0xaed16a4au, 0xd9d65adcu,
+    0x40df0b66u, 0x37d83bf0u, 0xa9bcae53u, 0xdebb9ec5u, 0x47b2cf7fu, 0x30b5ffe9u,
+    0xbdbdf21cu, 0xcabac28au, 0x53b39330u, 0x24b4a3a6u, 0xbad03605u, 0xcdd70693u,
+    0x54de5729u, 0x23d967bfu, 0xb3667a2eu, 0xc4614ab8u, 0x5d681b02u, 0x2a6f2b94u,
+    0xb40bbe37u, 0xc30c8ea1u, 0x5a05df1bu, 0x2d02ef8du,
+};
+
+WGDEF uint32_t wg_crc32(uint32_t crc, const unsigned char *data, size_t n) {
+  size_t i;
+  crc ^= 0xffffffffu;
+  for (i = 0; i < n; i++)
+    crc = wg__png_crc_table[(crc ^ data[i]) & 0xffu] ^ (crc >> 8);
+  return crc ^ 0xffffffffu;
+}
+
+/* Adler-32 (RFC 1950 8.2): s1 = 1 + sum of bytes, s2 = sum of the s1's, both
+ * mod 65521. Reduced every 5552 bytes, the most for which s2 stays below
+ * 2^32: 65520 (k + 1) + 255 k (k + 1) / 2 < 2^32. */
+WGDEF uint32_t wg_adler32(uint32_t adler, const unsigned char *data,
+                          size_t n) {
+  uint32_t s1 = adler & 0xffffu, s2 = (adler >> 16) & 0xffffu;
+  while (n > 0) {
+    size_t k = n < 5552 ? n : 5552;
+    n -= k;
+    while (k--) {
+      s1 += *data++;
+      s2 += s1;
+    }
+    s1 %= 65521u;
+    s2 %= 65521u;
+  }
+  return (s2 << 16) | s1;
+}
+
+/* ---- deflate: output bits ------------------------------------------------ */
+
+#define WG__DEFLATE_WSIZE 32768u /* window: distances 1..32768 (3.2.5) */
+#define WG__DEFLATE_WMASK (WG__DEFLATE_WSIZE - 1u)
+#define WG__DEFLATE_HBITS 15
+#define WG__DEFLATE_HSIZE (1u << WG__DEFLATE_HBITS)
+#define WG__DEFLATE_MAX_MATCH 258u
+#define WG__DEFLATE_BLOCK_SYMS 32768u /* symbols per block */
+#define WG__DEFLATE_MAX_STORED 65535u /* bytes per stored block (3.2.4) */
+#define WG__DEFLATE_TOO_FAR 4096u /* length-3 matches farther are literals */
+
+/* The growing output and the bits not yet in it, packed from the least
+ * significant bit (3.1.1). */
+typedef struct wg__deflate_out {
+  const wg_allocator *a;
+  unsigned char *buf;
+  size_t len, cap;
+  uint64_t acc;  /* pending bits */
+  unsigned nacc; /* how many, < 32 between calls */
+} wg__deflate_out;
+
+/* Room for `extra` more bytes (geometric growth). */
+WG__PRIV wg_status wg__deflate_reserve(wg__deflate_out *o, size_t extra) {
+  size_t need, cap;
+  unsigned char *p;
+  if (!wg__add_size(o->len, extra, &need) || !wg__add_size(need, 8, &need))
+    return WG_ERR_OVERFLOW;
+  if (need <= o->cap) return WG_OK;
+  cap = o->cap < 4096 ? 4096 : o->cap;
+  while (cap < need) cap = cap > (size_t)-1 / 2 ? need : cap * 2;
+  p = (unsigned char *)wg__realloc_array(o->a, o->buf, cap, 1);
+  if (!p) return WG_ERR_NOMEM;
+  o->buf = p;
+  o->cap = cap;
+  return WG_OK;
+}
+
+/* Room for a block of `bits` bits (and the pending ones). */
+WG__PRIV wg_status wg__deflate_reserve_bits(wg__deflate_out *o, uint64_t bits) {
+  uint64_t bytes = bits / 8 + 16;
+  if (bytes > (uint64_t)((size_t)-1)) return WG_ERR_OVERFLOW;
+  return wg__deflate_reserve(o, (size_t)bytes);
+}
+
+/* Append the n <= 32 low bits of v; room was reserved. */
+WG__PRIV void wg__deflate_put(wg__deflate_out *o, uint32_t v, unsigned n) {
+  o->acc |= (uint64_t)v << o->nacc;
+  o->nacc += n;
+  if (o->nacc >= 32) {
+    unsigned char *p = o->buf + o->len;
+    p[0] = (unsigned char)o->acc;
+    p[1] = (unsigned char)(o->acc >> 8);
+    p[2] = (unsigned char)(o->acc >> 16);
+    p[3] = (unsigned char)(o->acc >> 24);
+    o->len += 4;
+    o->acc >>= 32;
+    o->nacc -= 32;
+  }
+}
+
+/* Pending bits out, the last byte padded with zero bits (3.2.4). */
+WG__PRIV void wg__deflate_align(wg__deflate_out *o) {
+  while (o->nacc > 0) {
+    o->buf[o->len++] = (unsigned char)o->acc;
+    o->acc >>= 8;
+    o->nacc = o->nacc > 8 ? o->nacc - 8 : 0;
+  }
+  o->acc = 0;
+}
+
+/* Bits of `bytes` bytes as stored blocks (3.2.4: 3 header bits, padding to
+ * a byte, LEN and NLEN, the bytes; 65535 bytes at most per block) starting
+ * nacc bits into the output. */
+WG__PRIV uint64_t wg__deflate_stored_bits(unsigned nacc, size_t bytes) {
+  uint64_t blocks = bytes == 0 ? 1 : ((uint64_t)bytes + 65534u) / 65535u;
+  unsigned pad = (8u - (nacc + 3u) % 8u) % 8u;
+  return 3u + pad + 32u + (blocks - 1u) * 40u + 8u * (uint64_t)bytes;
+}
+
+/* data[0..bytes) as stored blocks, BFINAL on the last if final (3.2.4);
+ * room was reserved. */
+WG__PRIV void wg__deflate_put_stored(wg__deflate_out *o,
+                                     const unsigned char *data, size_t bytes,
+                                     int final) {
+  do {
+    size_t k = bytes < WG__DEFLATE_MAX_STORED ? bytes : WG__DEFLATE_MAX_STORED;
+    unsigned char *p;
+    wg__deflate_put(o, (final && k == bytes) ? 1u : 0u, 3); /* BTYPE 00 */
+    wg__deflate_align(o);
+    p = o->buf + o->len;
+    p[0] = (unsigned char)k;
+    p[1] = (unsigned char)(k >> 8);
+    p[2] = (unsigned char)~k;
+    p[3] = (unsigned char)(~k >> 8);
+    if (k) memcpy(p + 4, data, k);
+    o->len += 4 + k;
+    data += k;
+    bytes -= k;
+  } while (bytes > 0);
+}
+
+/* ---- deflate: Huffman codes ---------------------------------------------- */
+
+/* Length and distance codes (3.2.5): base value and extra bits. */
+static const uint16_t wg__deflate_len_base[29] = {
+    3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+    31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+static const unsigned char wg__deflate_len_extra[29] = {
+    0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+    2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+static const uint16_t wg__deflate_dist_base[30] = {
+    1,    2,    3,    4,    5,    7,     9,     13,    17,  25,
+    33,   49,   65,   97,   129,  193,   257,   385,   513, 769,
+    1025, 1537, 2049, 3073, 4097, 6145,  8193, 12289, 16385, 24577};
+static const unsigned char wg__deflate_dist_extra[30] = {
+    0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
+    6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+/* Order of the code-length code's lengths in the header (3.2.7). */
+static const unsigned char wg__deflate_cl_order[19] = {
+    16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
+
+/* A prefix code: bit length per symbol (0: unused) and the code, bit
+ * reversed so that it goes out through wg__deflate_put (3.1.1). */
+typedef struct wg__deflate_huff {
+  unsigned char len[288];
+  uint16_t code[288];
+} wg__deflate_huff;
+
+/* Canonical codes from the lengths (3.2.2), n <= 288 symbols. */
+WG__PRIV void wg__deflate_codes(wg__deflate_huff *h, int n) {
+  unsigned count[16], next[16], c = 0;
+  int i, b;
+  memset(count, 0, sizeof count);
+  for (i = 0; i < n; i++) count[h->len[i]]++;
+  count[0] = 0;
+  next[0] = 0;
+  for (b = 1; b < 16; b++) {
+    c = (c + count[b - 1]) << 1;
+    next[b] = c;
+  }
+  for (i = 0; i < n; i++) {
+    unsigned len = h->len[i], v, r = 0, k;
+    if (!len) continue;
+    v = next[len]++;
+    for (k = 0; k < len; k++) r |= ((v >> k) & 1u) << (len - 1 - k);
+    h->code[i] = (uint16_t)r;
+  }
+}
+
+/* The fixed codes (3.2.6). */
+WG__PRIV void wg__deflate_fixed(wg__deflate_huff *lit, wg__deflate_huff *dist) {
+  int i;
+  for (i = 0; i < 288; i++)
+    lit->len[i] = (unsigned char)(i < 144 ? 8 : i < 256 ? 9 : i < 280 ? 7 : 8);
+  for (i = 0; i < 32; i++) dist->len[i] = 5;
+  wg__deflate_codes(lit, 288);
+  wg__deflate_codes(dist, 32);
+}
+
+WG__PRIV int wg__deflate_key_cmp(const void *x, const void *y) {
+  uint32_t a = *(const uint32_t *)x, b = *(const uint32_t *)y;
+  return a < b ? -1 : a > b;
+}
+
+/* Scratch of wg__deflate_lengths: two level lists' weights and, per
+ * level, which list entries are packages. */
+typedef struct wg__deflate_pm {
+  uint32_t key[288];    /* freq << 9 | symbol, sorted */
+  uint32_t w[2][576];   /* weights of the current and the next level */
+  unsigned char pkg[15][576];
+} wg__deflate_pm;
+
+/* Optimal code lengths of at most `limit` bits for freq[0..n) (n <= 288,
+ * 2^limit >= n): package-merge (Larmore and Hirschberg 1990). The lists run
+ * from the deepest level (the leaves) up; level d's list merges the sorted
+ * leaves with the pairs of level d+1's list. The 2m - 2 first entries of
+ * the top list are chosen; a chosen package chooses its two entries below;
+ * a symbol's length is the number of levels where its leaf is chosen, and
+ * the Kraft sum is exactly 1. Fewer than two used symbols get a partner of
+ * frequency 0 so that every code is complete (3.2.7 allows one distance
+ * code of one bit; two keep every decoder happy at the same cost). */
+WG__PRIV void wg__deflate_lengths(wg__deflate_pm *pm, const uint32_t *freq,
+                                  int n, int limit, unsigned char *len) {
+  int i, m = 0, lev, cur = 0, count, k;
+  memset(len, 0, (size_t)n);
+  for (i = 0; i < n; i++)
+    if (freq[i]) pm->key[m++] = (freq[i] << 9) | (uint32_t)i;
+  for (i = 0; m < 2 && i < n; i++)
+    if (!freq[i]) pm->key[m++] = (uint32_t)i;
+  qsort(pm->key, (size_t)m, sizeof pm->key[0], wg__deflate_key_cmp);
+  for (i = 0; i < m; i++) {
+    pm->w[cur][i] = pm->key[i] >> 9;
+    pm->pkg[limit - 1][i] = 0;
+  }
+  count = m;
+  for (lev = limit - 2; lev >= 0; lev--) {
+    int np = count / 2, a = 0, b = 0, o = 0;
+    const uint32_t *below = pm->w[cur];
+    uint32_t *w = pm->w[1 - cur];
+    while (a < m || b < np) {
+      uint32_t pw = b < np ? below[2 * b] + below[2 * b + 1] : 0;
+      if (b >= np || (a < m && (pm->key[a] >> 9) <= pw)) {
+        w[o] = pm->key[a++] >> 9;
+        pm->pkg[lev][o++] = 0;
+      } else {
+        w[o] = pw;
+        b++;
+        pm->pkg[lev][o++] = 1;
+      }
+    }
+    count = o;
+    cur = 1 - cur;
+  }
+  k = 2 * m - 2;
+  for (lev = 0; lev < limit && k > 0; lev++) {
+    int leaves = 0;
+    for (i = 0; i < k; i++) leaves += !pm->pkg[lev][i];
+    for (i = 0; i < leaves; i++) len[pm->key[i] & 511u]++;
+    k = 2 * (k - leaves);
+  }
+  WG_ASSERT(k == 0);
+}
+
+/* ---- deflate: blocks ----------------------------------------------------- */
+
+/* Effort per level, in the spirit of zlib's: a match this long halves the
+ * lazy search (good), no lazy search after a match this long (lazy; 0:
+ * greedy parsing), a match this long ends the search (nice), at most this
+ * many chain steps (chain). */
+typedef struct wg__deflate_level {
+  unsigned good, lazy, nice, chain;
+} wg__deflate_level;
+static const wg__deflate_level wg__deflate_levels[10] = {
+    {0, 0, 0, 0},        {4, 0, 8, 4},         {4, 0, 16, 8},
+    {4, 0, 32, 32},      {4, 4, 16, 16},       {8, 16, 32, 32},
+    {8, 16, 128, 128},   {8, 32, 128, 256},    {32, 128, 258, 1024},
+    {32, 258, 258, 4096}};
+
+/* The compressor: input, hash chains, the current block's symbols and
+ * frequencies, codes and scratch (one allocation, about 700 KB). */
+typedef struct wg__deflate {
+  const unsigned char *data;
+  size_t n;
+  wg__deflate_level lv;
+  wg__deflate_out *out;
+  size_t head[WG__DEFLATE_HSIZE]; /* per hash: latest position + 1, 0 none */
+  uint16_t prev[WG__DEFLATE_WSIZE]; /* per position mod 32768: distance
+                                       back along its hash chain */
+  uint16_t sym_a[WG__DEFLATE_BLOCK_SYMS]; /* literal byte or match length */
+  uint16_t sym_d[WG__DEFLATE_BLOCK_SYMS]; /* 0 literal, else distance */
+  size_t nsym, block_start, block_bytes;
+  uint32_t lfreq[286], dfreq[30];
+  unsigned char len_sym[256];  /* match length - 3 -> length code - 257 */
+  unsigned char dist_sym[512]; /* see wg__deflate_dist_code */
+  wg__deflate_huff lit, dist, cl, fixed_lit, fixed_dist;
+  int nl, nd, nc, nrle; /* HLIT + 257, HDIST + 1, HCLEN + 4, RLE entries */
+  unsigned char rle_sym[286 + 30], rle_extra[286 + 30];
+  wg__deflate_pm pm;
+} wg__deflate;
+
+/* Distance code of d in 1..32768 (3.2.5): codes 16 and up span multiples
+ * of 128, so (d - 1) >> 7 tells them apart. */
+WG__PRIV unsigned wg__deflate_dist_code(const wg__deflate *s, unsigned d) {
+  return d <= 256 ? s->dist_sym[d - 1] : s->dist_sym[256 + ((d - 1) >> 7)];
+}
+
+WG__PRIV void wg__deflate_init(wg__deflate *s, const unsigned char *data,
+                               size_t n, int level, wg__deflate_out *out) {
+  unsigned c, v;
+  s->data = data;
+  s->n = n;
+  s->lv = wg__deflate_levels[level];
+  s->out = out;
+  memset(s->head, 0, sizeof s->head);
+  s->nsym = s->block_start = s->block_bytes = 0;
+  memset(s->lfreq, 0, sizeof s->lfreq);
+  memset(s->dfreq, 0, sizeof s->dfreq);
+  s->lfreq[256] = 1; /* end of block */
+  for (c = 0; c < 29; c++)
+    for (v = wg__deflate_len_base[c] - 3u;
+         v < 256u && (c == 28 || v < wg__deflate_len_base[c + 1] - 3u); v++)
+      s->len_sym[v] = (unsigned char)c;
+  s->len_sym[255] = 28; /* 258 is code 285, not 284 + 31 (3.2.5) */
+  for (c = 0; c < 30; c++) {
+    unsigned lo = wg__deflate_dist_base[c], hi = lo + (1u << wg__deflate_dist_extra[c]);
+    for (v = lo; v < hi; v++) {
+      if (v <= 256) s->dist_sym[v - 1] = (unsigned char)c;
+      else s->dist_sym[256 + ((v - 1) >> 7)] = (unsigned char)c;
+    }
+  }
+  wg__deflate_fixed(&s->fixed_lit, &s->fixed_dist);
+}
+
+/* Bits of the block's symbols under the codes lit/dist, extra bits
+ * included (3.2.5). */
+WG__PRIV uint64_t wg__deflate_data_bits(const wg__deflate *s,
+                                        const wg__deflate_huff *lit,
+                                        const wg__deflate_huff *dist) {
+  uint64_t bits = 0;
+  int i;
+  for (i = 0; i < 286; i++)
+    bits += (uint64_t)s->lfreq[i] *
+            (lit->len[i] + (i > 256 ? wg__deflate_len_extra[i - 257] : 0u));
+  for (i = 0; i < 30; i++)
+    bits += (uint64_t)s->dfreq[i] * (dist->len[i] + wg__deflate_dist_extra[i]);
+  return bits;
+}
+
+/* Run-length code of the code lengths (3.2.7): 16 repeats the previous
+ * length 3-6 times, 17 a zero 3-10 times, 18 a zero 11-138 times; runs
+ * may cross from the literal/length to the distance lengths. Counts the
+ * code-length symbols into clfreq. */
+WG__PRIV void wg__deflate_rle(wg__deflate *s, const unsigned char *lens,
+                              int n, uint32_t *clfreq) {
+  int i = 0;
+  s->nrle = 0;
+  memset(clfreq, 0, 19 * sizeof *clfreq);
+#define WG__DEFLATE_RLE(sym, extra)                                         \
+  (s->rle_sym[s->nrle] = (unsigned char)(sym),                              \
+   s->rle_extra[s->nrle++] = (unsigned char)(extra), clfreq[sym]++)
+  while (i < n) {
+    int v = lens[i], run = 1;
+    while (i + run < n && lens[i + run] == v) run++;
+    i += run;
+    if (v == 0) {
+      while (run >= 11) {
+        int r = run < 138 ? run : 138;
+        WG__DEFLATE_RLE(18, r - 11);
+        run -= r;
+      }
+      if (run >= 3) {
+        WG__DEFLATE_RLE(17, run - 3);
+        run = 0;
+      }
+    } else {
+      WG__DEFLATE_RLE(v, 0);
+      run--;
+      while (run >= 3) {
+        int r = run < 6 ? run : 6;
+        WG__DEFLATE_RLE(16, r - 3);
+        run -= r;
+      }
+    }
+    while (run-- > 0) WG__DEFLATE_RLE(v, 0);
+  }
+#undef WG__DEFLATE_RLE
+}
+
+/* The block's dynamic codes (3.2.7): lengths of at most 15 bits for the
+ * literal/length and distance alphabets, their run-length code and its
+ * code of at most 7 bits. Returns the header's bits after BFINAL/BTYPE. */
+WG__PRIV uint64_t wg__deflate_build_dynamic(wg__deflate *s) {
+  static const unsigned char rep_bits[3] = {2, 3, 7}; /* of 16, 17, 18 */
+  unsigned char all[286 + 30];
+  uint32_t clfreq[19];
+  uint64_t bits;
+  int i;
+  wg__deflate_lengths(&s->pm, s->lfreq, 286, 15, s->lit.len);
+  wg__deflate_lengths(&s->pm, s->dfreq, 30, 15, s->dist.len);
+  wg__deflate_codes(&s->lit, 286);
+  wg__deflate_codes(&s->dist, 30);
+  for (s->nl = 286; s->nl > 257 && !s->lit.len[s->nl - 1]; s->nl--) {}
+  for (s->nd = 30; s->nd > 1 && !s->dist.len[s->nd - 1]; s->nd--) {}
+  memcpy(all, s->lit.len, (size_t)s->nl);
+  memcpy(all + s->nl, s->dist.len, (size_t)s->nd);
+  wg__deflate_rle(s, all, s->nl + s->nd, clfreq);
+  wg__deflate_lengths(&s->pm, clfreq, 19, 7, s->cl.len);
+  wg__deflate_codes(&s->cl, 19);
+  for (s->nc = 19; s->nc > 4 && !s->cl.len[wg__deflate_cl_order[s->nc - 1]];
+       s->nc--) {}
+  bits = 5 + 5 + 4 + 3 * (uint64_t)s->nc;
+  for (i = 0; i < s->nrle; i++) {
+    unsigned sym = s->rle_sym[i];
+    bits += s->cl.len[sym] + (sym >= 16 ? rep_bits[sym - 16] : 0u);
+  }
+  return bits;
+}
+
+/* The dynamic block's header after BFINAL/BTYPE (3.2.7). */
+WG__PRIV void wg__deflate_put_dynamic_header(wg__deflate *s) {
+  static const unsigned char rep_bits[3] = {2, 3, 7};
+  wg__deflate_out *o = s->out;
+  int i;
+  wg__deflate_put(o, (uint32_t)(s->nl - 257), 5);
+  wg__deflate_put(o, (uint32_t)(s->nd - 1), 5);
+  wg__deflate_put(o, (uint32_t)(s->nc - 4), 4);
+  for (i = 0; i < s->nc; i++)
+    wg__deflate_put(o, s->cl.len[wg__deflate_cl_order[i]], 3);
+  for (i = 0; i < s->nrle; i++) {
+    unsigned sym = s->rle_sym[i];
+    wg__deflate_put(o, s->cl.code[sym], s->cl.len[sym]);
+    if (sym >= 16) wg__deflate_put(o, s->rle_extra[i], rep_bits[sym - 16]);
+  }
+}
+
+/* The block's symbols and its end-of-block code (3.2.5). */
+WG__PRIV void wg__deflate_put_symbols(wg__deflate *s,
+                                      const wg__deflate_huff *lit,
+                                      const wg__deflate_huff *dist) {
+  wg__deflate_out *o = s->out;
+  size_t i;
+  for (i = 0; i < s->nsym; i++) {
+    unsigned a = s->sym_a[i], d = s->sym_d[i], lc, dc;
+    if (d == 0) {
+      wg__deflate_put(o, lit->code[a], lit->len[a]);
+      continue;
+    }
+    lc = s->len_sym[a - 3];
+    dc = wg__deflate_dist_code(s, d);
+    wg__deflate_put(o, lit->code[257 + lc], lit->len[257 + lc]);
+    wg__deflate_put(o, a - wg__deflate_len_base[lc], wg__deflate_len_extra[lc]);
+    wg__deflate_put(o, dist->code[dc], dist->len[dc]);
+    wg__deflate_put(o, d - wg__deflate_dist_base[dc], wg__deflate_dist_extra[dc]);
+  }
+  wg__deflate_put(o, lit->code[256], lit->len[256]);
+}
+
+/* The block so far out as the smallest of stored, fixed and dynamic
+ * Huffman (3.2.3; the exact bits of each are counted), then a new block. */
+WG__PRIV wg_status wg__deflate_flush(wg__deflate *s, int final) {
+  uint64_t dyn = 3 + wg__deflate_build_dynamic(s) +
+                 wg__deflate_data_bits(s, &s->lit, &s->dist);
+  uint64_t fix = 3 + wg__deflate_data_bits(s, &s->fixed_lit, &s->fixed_dist);
+  uint64_t sto = wg__deflate_stored_bits(s->out->nacc, s->block_bytes);
+  uint64_t best = dyn < fix ? dyn : fix;
+  wg_status st = wg__deflate_reserve_bits(s->out, best < sto ? best : sto);
+  if (st != WG_OK) return st;
+  if (sto <= best) {
+    wg__deflate_put_stored(s->out, s->data + s->block_start, s->block_bytes,
+                           final);
+  } else if (fix <= dyn) {
+    wg__deflate_put(s->out, (final ? 1u : 0u) | (1u << 1), 3);
+    wg__deflate_put_symbols(s, &s->fixed_lit, &s->fixed_dist);
+  } else {
+    wg__deflate_put(s->out, (final ? 1u : 0u) | (2u << 1), 3);
+    wg__deflate_put_dynamic_header(s);
+    wg__deflate_put_symbols(s, &s->lit, &s->dist);
+  }
+  s->block_start += s->block_bytes;
+  s->block_bytes = 0;
+  s->nsym = 0;
+  memset(s->lfreq, 0, sizeof s->lfreq);
+  memset(s->dfreq, 0, sizeof s->dfreq);
+  s->lfreq[256] = 1;
+  return WG_OK;
+}
+
+/* One literal or match (length 3..258, distance 1..32768) into the block,
+ * the block out first when full. */
+WG__PRIV wg_status wg__deflate_symbol(wg__deflate *s, unsigned a, unsigned d) {
+  if (s->nsym == WG__DEFLATE_BLOCK_SYMS) {
+    wg_status st = wg__deflate_flush(s, 0);
+    if (st != WG_OK) return st;
+  }
+  s->sym_a[s->nsym] = (uint16_t)a;
+  s->sym_d[s->nsym++] = (uint16_t)d; /* 32768 fits */
+  if (d == 0) {
+    s->lfreq[a]++;
+    s->block_bytes++;
+  } else {
+    s->lfreq[257 + s->len_sym[a - 3]]++;
+    s->dfreq[wg__deflate_dist_code(s, d)]++;
+    s->block_bytes += a;
+  }
+  return WG_OK;
+}
+
+/* ---- deflate: LZ77 ------------------------------------------------------- */
+
+/* Hash of the 3 bytes at p (multiplicative, Knuth TAOCP 6.4). */
+WG__PRIV unsigned wg__deflate_hash(const unsigned char *p) {
+  uint32_t v = (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16);
+  return (unsigned)((uint32_t)(v * 2654435761u) >> (32 - WG__DEFLATE_HBITS));
+}
+
+/* Position p (with 3 bytes from it) at the head of its hash chain; the
+ * chain link is the distance back to the previous position of the same
+ * hash (0: none within the window). */
+WG__PRIV void wg__deflate_insert(wg__deflate *s, size_t p) {
+  unsigned h = wg__deflate_hash(s->data + p);
+  size_t q = s->head[h];
+  s->prev[p & WG__DEFLATE_WMASK] =
+      (uint16_t)(q && p - (q - 1) <= WG__DEFLATE_WSIZE ? p - (q - 1) : 0);
+  s->head[h] = p + 1;
+}
+
+/* Common prefix of a and b, at most max bytes (8 at a time first). */
+WG__PRIV size_t wg__deflate_common(const unsigned char *a,
+                                   const unsigned char *b, size_t max) {
+  size_t k = 0;
+  while (k + 8 <= max) {
+    uint64_t x, y;
+    memcpy(&x, a + k, 8);
+    memcpy(&y, b + k, 8);
+    if (x != y) break;
+    k += 8;
+  }
+  while (k < max && a[k] == b[k]) k++;
+  return k;
+}
+
+/* Two bytes at p as one number (for comparing them at once). */
+WG__PRIV unsigned wg__deflate_two(const unsigned char *p) {
+  return (unsigned)p[0] | ((unsigned)p[1] << 8);
+}
+
+/* Longest match (4: hash chains of earlier positions within the window)
+ * for position p, not yet inserted, with 3 bytes from it: returns its
+ * length if longer than `best` (else 0) and its distance in *dist. The
+ * walk stops before leaving the window, so every chain link it reads was
+ * written by the position it belongs to (that slot is reused only 32768
+ * positions later). A candidate is compared in full only when its first
+ * two bytes and the two ending a longer match agree. */
+WG__PRIV size_t wg__deflate_longest(const wg__deflate *s, size_t p,
+                                    size_t best, unsigned chain,
+                                    size_t *dist) {
+  const unsigned char *d = s->data, *cur = d + p;
+  size_t max = s->n - p, nice = s->lv.nice, found = 0, c, back;
+  size_t head = s->head[wg__deflate_hash(cur)];
+  unsigned start = wg__deflate_two(cur), end;
+  if (max > WG__DEFLATE_MAX_MATCH) max = WG__DEFLATE_MAX_MATCH;
+  if (nice > max) nice = max;
+  if (best >= max || head == 0) return 0;
+  end = wg__deflate_two(cur + best - 1);
+  c = head - 1;
+  while (p - c <= WG__DEFLATE_WSIZE && chain-- > 0) {
+    const unsigned char *m = d + c;
+    if (wg__deflate_two(m + best - 1) == end && wg__deflate_two(m) == start) {
+      size_t len = 2 + wg__deflate_common(m + 2, cur + 2, max - 2);
+      if (len > best) {
+        best = found = len;
+        *dist = p - c;
+        if (len >= nice) break;
+        end = wg__deflate_two(cur + best - 1);
+      }
+    }
+    back = s->prev[c & WG__DEFLATE_WMASK];
+    if (back == 0 || back > c) break;
+    c -= back;
+  }
+  return found;
+}
+
+/* A match worth taking at p: longer than `best`, and not a far length 3
+ * (its distance code and extra bits cost more than 3 literals). */
+WG__PRIV size_t wg__deflate_find(const wg__deflate *s, size_t p, size_t best,
+                                 unsigned chain, size_t *dist) {
+  size_t len;
+  if (s->n - p < 3) return 0;
+  len = wg__deflate_longest(s, p, best, chain, dist);
+  if (len == 3 && *dist > WG__DEFLATE_TOO_FAR) len = 0;
+  return len;
+}
+
+/* Positions from..to-1 (those with 3 bytes) into the chains. */
+WG__PRIV void wg__deflate_insert_range(wg__deflate *s, size_t from,
+                                       size_t to) {
+  if (s->n < 3) return;
+  if (to > s->n - 2) to = s->n - 2;
+  for (; from < to; from++) wg__deflate_insert(s, from);
+}
+
+/* Greedy parsing (levels 1-3): the longest match at each position. */
+WG__PRIV wg_status wg__deflate_greedy(wg__deflate *s) {
+  size_t p = 0;
+  wg_status st = WG_OK;
+  while (p < s->n && st == WG_OK) {
+    size_t dist = 0, len = wg__deflate_find(s, p, 2, s->lv.chain, &dist);
+    wg__deflate_insert_range(s, p, p + 1);
+    if (len >= 3) {
+      st = wg__deflate_symbol(s, (unsigned)len, (unsigned)dist);
+      wg__deflate_insert_range(s, p + 1, p + len);
+      p += len;
+    } else {
+      st = wg__deflate_symbol(s, s->data[p], 0);
+      p++;
+    }
+  }
+  return st;
+}
+
+/* Lazy parsing (levels 4-9): the match found at p - 1 is taken only if p
+ * has none longer; otherwise p - 1 goes out as a literal. */
+WG__PRIV wg_status wg__deflate_lazy(wg__deflate *s) {
+  size_t p = 0, prev_len = 0, prev_dist = 0;
+  int pending = 0; /* the byte at p - 1 awaits the decision */
+  wg_status st = WG_OK;
+  while (p < s->n && st == WG_OK) {
+    size_t dist = 0, len = 0;
+    if (prev_len < s->lv.lazy) {
+      unsigned chain = prev_len >= s->lv.good ? s->lv.chain >> 2 : s->lv.chain;
+      len = wg__deflate_find(s, p, prev_len > 2 ? prev_len : 2, chain, &dist);
+    }
+    wg__deflate_insert_range(s, p, p + 1);
+    if (prev_len >= 3 && len <= prev_len) {
+      st = wg__deflate_symbol(s, (unsigned)prev_len, (unsigned)prev_dist);
+      wg__deflate_insert_range(s, p + 1, p - 1 + prev_len);
+      p = p - 1 + prev_len;
+      prev_len = 0;
+      pending = 0;
+    } else {
+      if (pending) st = wg__deflate_symbol(s, s->data[p - 1], 0);
+      pending = 1;
+      prev_len = len;
+      prev_dist = dist;
+      p++;
+    }
+  }
+  if (pending && st == WG_OK) st = wg__deflate_symbol(s, s->data[p - 1], 0);
+  return st;
+}
+
+/* Deflate data (RFC 1951) at level 1..9 into o. */
+WG__PRIV wg_status wg__deflate_compress(const unsigned char *data, size_t n,
+                                        int level, wg__deflate_out *o) {
+  wg_status st;
+  wg__deflate *s = WG__ALLOC(o->a, wg__deflate, 1);
+  if (!s) return WG_ERR_NOMEM;
+  wg__deflate_init(s, data, n, level, o);
+  st = s->lv.lazy ? wg__deflate_lazy(s) : wg__deflate_greedy(s);
+  if (st == WG_OK) st = wg__deflate_flush(s, 1);
+  wg__free(o->a, s);
+  return st;
+}
+
+/* ---- zlib (RFC 1950) ----------------------------------------------------- */
+
+/* zlib stream of data into o: CMF (deflate, 32 KiB window), FLG (FLEVEL
+ * and the check bits making CMF * 256 + FLG a multiple of 31), the deflate
+ * data, Adler-32 most significant byte first (2.2). Level -1: stored. */
+WG__PRIV wg_status wg__zlib_stream(const unsigned char *data, size_t n,
+                                   int level, wg__deflate_out *o) {
+  unsigned cmf = 0x78, flevel, flg;
+  uint32_t adler = wg_adler32(1, data, n);
+  wg_status st = wg__deflate_reserve(o, 2);
+  if (st != WG_OK) return st;
+  flevel = level < 2 ? 0u : level < 6 ? 1u : level == 6 ? 2u : 3u;
+  flg = flevel << 6;
+  flg += (31u - (cmf * 256u + flg) % 31u) % 31u;
+  o->buf[o->len++] = (unsigned char)cmf;
+  o->buf[o->len++] = (unsigned char)flg;
+  if (level < 0) {
+    st = wg__deflate_reserve_bits(o, wg__deflate_stored_bits(0, n));
+    if (st == WG_OK) wg__deflate_put_stored(o, data, n, 1);
+  } else {
+    st = wg__deflate_compress(data, n, level, o);
+  }
+  if (st != WG_OK) return st;
+  wg__deflate_align(o);
+  st = wg__deflate_reserve(o, 4);
+  if (st != WG_OK) return st;
+  o->buf[o->len++] = (unsigned char)(adler >> 24);
+  o->buf[o->len++] = (unsigned char)(adler >> 16);
+  o->buf[o->len++] = (unsigned char)(adler >> 8);
+  o->buf[o->len++] = (unsigned char)adler;
+  return WG_OK;
+}
+
+/* Message of a compressor failure. */
+WG__PRIV wg_status wg__zlib_fail(wg_error *err, wg_status st, const char *who,
+                                 size_t n) {
+  return wg__fail(err, st, NULL, 0, -1,
+                  st == WG_ERR_NOMEM ? "%s: out of memory compressing %lu bytes"
+                                     : "%s: output too large for %lu bytes",
+                  who, (unsigned long)n);
+}
+
+WGDEF wg_status wg_zlib_compress(const unsigned char *data, size_t n,
+                                 int level, const wg_allocator *a,
+                                 unsigned char **out, size_t *out_size,
+                                 wg_error *err) {
+  wg_allocator al;
+  wg__deflate_out o;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out || !out_size)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "zlib: out or out_size is NULL");
+  *out = NULL;
+  *out_size = 0;
+  if (!data && n > 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "zlib: data is NULL with %lu bytes", (unsigned long)n);
+  if (level < -1 || level > 9)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "zlib: level %d (-1 to 9)", level);
+  if (!wg__resolve_allocator(a, &al))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "zlib: allocator needs all three functions or none");
+  memset(&o, 0, sizeof o);
+  o.a = &al;
+  st = wg__zlib_stream(data, n, level == 0 ? 6 : level, &o);
+  if (st != WG_OK) {
+    wg__free(&al, o.buf);
+    return wg__zlib_fail(err, st, "zlib", n);
+  }
+  *out = o.buf;
+  *out_size = o.len;
+  return WG_OK;
+}
+
+/* ---- PNG (W3C PNG 2nd edition, ISO/IEC 15948) ----------------------------- */
+
+#define WG__PNG_IDAT_MAX ((size_t)1 << 20) /* compressed bytes per IDAT */
+
+/* Colour type (11.2.2) holding img exactly in the fewest channels: grey
+ * (0) when R = G = B everywhere (unless keep_rgb), alpha dropped when it is
+ * 255 everywhere (grey + alpha 4, RGB 2, RGBA 6); keep_alpha: always 6. */
+WG__PRIV int wg__png_colour_type(const wg_image *img, const wg_png_options *o) {
+  size_t i, n = (size_t)img->width * (size_t)img->height;
+  int opaque = 1, grey = !(o && o->keep_rgb);
+  const unsigned char *p = img->pixels;
+  if (o && o->keep_alpha) return 6;
+  for (i = 0; i < n && (opaque || grey); i++, p += 4) {
+    if (p[3] != 255) opaque = 0;
+    if (p[0] != p[1] || p[1] != p[2]) grey = 0;
+  }
+  return grey ? (opaque ? 0 : 4) : (opaque ? 2 : 6);
+}
+
+/* Channels of a colour type (bytes per pixel at 8 bits). */
+WG__PRIV size_t wg__png_channels(int colour_type) {
+  return colour_type == 0 ? 1 : colour_type == 4 ? 2 : colour_type == 2 ? 3 : 4;
+}
+
+/* Paeth predictor (9.4): of left a, above b, upper left c the one nearest
+ * to p = a + b - c, ties in the order a, b, c (|p - a| = |b - c|, ...;
+ * written for conditional moves). */
+WG__PRIV int wg__png_paeth(int a, int b, int c) {
+  int pa = b - c, pb = a - c, pc = a + b - 2 * c, r;
+  pa = pa < 0 ? -pa : pa;
+  pb = pb < 0 ? -pb : pb;
+  pc = pc < 0 ? -pc : pc;
+  r = pb <= pc ? b : c;
+  return ((pa <= pb) & (pa <= pc)) ? a : r;
+}
+
+/* Magnitude of a filtered byte read as signed (-128..127): v below 128,
+ * else 256 - v = (v ^ 255) + 1, without a branch. */
+#define WG__PNG_MAG(v) \
+  (((unsigned)(v) ^ (0xffu * ((unsigned)(v) >> 7))) + ((unsigned)(v) >> 7))
+
+/* Row cur (above it prev, zeros for the first row) filtered with type t
+ * (9.2: 0 None, 1 Sub, 2 Up, 3 Average, 4 Paeth; bytes left of the row
+ * count as 0) into out; returns the sum of the outputs' magnitudes as
+ * signed bytes, the selection heuristic of 12.8. */
+WG__PRIV uint64_t wg__png_filter_row(int t, const unsigned char *cur,
+                                     const unsigned char *prev, size_t len,
+                                     size_t bpp, unsigned char *out) {
+  uint64_t sum = 0;
+  size_t i, lead = bpp < len ? bpp : len;
+  unsigned char v;
+  for (i = 0; i < lead; i++) { /* no left neighbour: a = c = 0 */
+    v = (unsigned char)(cur[i] - (t == 2 || t == 4 ? prev[i]
+                                  : t == 3 ? prev[i] >> 1 : 0));
+    out[i] = v;
+    sum += WG__PNG_MAG(v);
+  }
+#define WG__PNG_FILTER_LOOP(pred)                                           \
+  for (; i < len; i++) {                                                    \
+    v = (unsigned char)(cur[i] - (pred));                                   \
+    out[i] = v;                                                             \
+    sum += WG__PNG_MAG(v);                                                  \
+  }
+  switch (t) {
+  case 0: WG__PNG_FILTER_LOOP(0) break;
+  case 1: WG__PNG_FILTER_LOOP(cur[i - bpp]) break;
+  case 2: WG__PNG_FILTER_LOOP(prev[i]) break;
+  case 3: WG__PNG_FILTER_LOOP((cur[i - bpp] + prev[i]) >> 1) break;
+  default:
+    WG__PNG_FILTER_LOOP(wg__png_paeth(cur[i - bpp], prev[i], prev[i - bpp]))
+    break;
+  }
+#undef WG__PNG_FILTER_LOOP
+  return sum;
+}
+
+/* Row y of img packed to bpp channels (1 grey, 2 grey + alpha, 3 RGB, 4
+ * RGBA: the pixels themselves). */
+WG__PRIV const unsigned char *wg__png_row(const wg_image *img, int y,
+                                          size_t bpp, unsigned char *buf) {
+  const unsigned char *src = img->pixels + 4 * (size_t)y * (size_t)img->width;
+  size_t x, w = (size_t)img->width;
+  if (bpp == 4) return src;
+  for (x = 0; x < w; x++, src += 4) {
+    if (bpp == 3) {
+      memcpy(buf + 3 * x, src, 3);
+    } else if (bpp == 2) {
+      buf[2 * x] = src[0];
+      buf[2 * x + 1] = src[3];
+    } else {
+      buf[x] = src[0];
+    }
+  }
+  return buf;
+}
+
+/* The filtered image (7.3, 9): per row a filter-type byte and the row
+ * under the filter of least wg__png_filter_row sum (ties: the lower
+ * type). scratch holds 5 rows of len bytes. */
+WG__PRIV void wg__png_filter_image(const wg_image *img, size_t bpp,
+                                   unsigned char *scratch,
+                                   unsigned char *filtered) {
+  size_t len = bpp * (size_t)img->width;
+  unsigned char *zero = scratch, *packed[2], *trial[2];
+  const unsigned char *prev = zero;
+  int y, t;
+  packed[0] = scratch + len;
+  packed[1] = scratch + 2 * len;
+  trial[0] = scratch + 3 * len;
+  trial[1] = scratch + 4 * len;
+  memset(zero, 0, len);
+  for (y = 0; y < img->height; y++) {
+    const unsigned char *cur = wg__png_row(img, y, bpp, packed[y & 1]);
+    unsigned char *row = filtered + (size_t)y * (len + 1);
+    uint64_t best = 0;
+    int best_t = 0, slot = 0;
+    for (t = 0; t < 5; t++) {
+      uint64_t sum = wg__png_filter_row(t, cur, prev, len, bpp, trial[slot]);
+      if (t == 0 || sum < best) {
+        best = sum;
+        best_t = t;
+        slot = 1 - slot; /* keep it; the next trial goes to the other */
+      }
+    }
+    row[0] = (unsigned char)best_t;
+    memcpy(row + 1, trial[1 - slot], len);
+    prev = cur;
+  }
+}
+
+WG__PRIV void wg__png_put32(unsigned char *p, uint32_t v) {
+  p[0] = (unsigned char)(v >> 24);
+  p[1] = (unsigned char)(v >> 16);
+  p[2] = (unsigned char)(v >> 8);
+  p[3] = (unsigned char)v;
+}
+
+/* One chunk at dst (5.3): length, type, data, CRC-32 of type and data.
+ * Returns its size. */
+WG__PRIV size_t wg__png_chunk(unsigned char *dst, const char *type,
+                              const unsigned char *data, size_t len) {
+  wg__png_put32(dst, (uint32_t)len);
+  memcpy(dst + 4, type, 4);
+  if (len) memcpy(dst + 8, data, len);
+  wg__png_put32(dst + 8 + len, wg_crc32(0, dst + 4, len + 4));
+  return len + 12;
+}
+
+/* The file (5.2 signature, 11.2.2 IHDR, IDAT chunks of at most
+ * WG__PNG_IDAT_MAX bytes, IEND) around the zlib stream z[0..zn). */
+WG__PRIV wg_status wg__png_assemble(const wg_image *img, int colour_type,
+                                    const unsigned char *z, size_t zn,
+                                    const wg_allocator *a,
+                                    unsigned char **png, size_t *size) {
+  static const unsigned char signature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+  unsigned char ihdr[13], *p;
+  size_t chunks = (zn + WG__PNG_IDAT_MAX - 1) / WG__PNG_IDAT_MAX, total, i, k;
+  if (!wg__mul_size(chunks, 12, &total) || !wg__add_size(total, zn, &total) ||
+      !wg__add_size(total, 8 + 25 + 12, &total))
+    return WG_ERR_OVERFLOW;
+  p = WG__ALLOC(a, unsigned char, total);
+  if (!p) return WG_ERR_NOMEM;
+  wg__png_put32(ihdr, (uint32_t)img->width);
+  wg__png_put32(ihdr + 4, (uint32_t)img->height);
+  ihdr[8] = 8;                          /* bit depth */
+  ihdr[9] = (unsigned char)colour_type; /* 0 grey, 2 RGB, 4 GA, 6 RGBA */
+  ihdr[10] = ihdr[11] = ihdr[12] = 0;   /* deflate, filter set 0, no interlace */
+  memcpy(p, signature, 8);
+  k = 8 + wg__png_chunk(p + 8, "IHDR", ihdr, 13);
+  for (i = 0; i < zn; i += WG__PNG_IDAT_MAX)
+    k += wg__png_chunk(p + k, "IDAT", z + i,
+                       zn - i < WG__PNG_IDAT_MAX ? zn - i : WG__PNG_IDAT_MAX);
+  k += wg__png_chunk(p + k, "IEND", NULL, 0);
+  WG_ASSERT(k == total);
+  *png = p;
+  *size = total;
+  return WG_OK;
+}
+
+/* Arguments of wg_image_encode_png; resolves the image's allocator. */
+WG__PRIV wg_status wg__png_check(const wg_image *img, const wg_png_options *o,
+                                 unsigned char **png, size_t *size,
+                                 wg_allocator *a, wg_error *err) {
+  int level = o ? o->level : 0;
+  if (!img || !png || !size)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "png: image, png or size is NULL");
+  if (level < -1 || level > 9)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "png: level %d (-1 to 9)", level);
+  if (img->width < 1 || img->height < 1 || img->width > WG_IMAGE_MAX_SIDE ||
+      img->height > WG_IMAGE_MAX_SIDE || !img->pixels)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "png: image of %d x %d with %s pixels", img->width,
+                    img->height, img->pixels ? "its" : "NULL");
+  if (!wg__resolve_allocator(&img->allocator, a))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "png: the image's allocator is partial");
+  return WG_OK;
+}
+
+WGDEF wg_status wg_image_encode_png(const wg_image *img,
+                                    const wg_png_options *o,
+                                    unsigned char **png, size_t *size,
+                                    wg_error *err) {
+  wg_allocator a;
+  wg__deflate_out z;
+  unsigned char *scratch, *filtered;
+  size_t bpp, len, rows;
+  int level, colour_type;
+  wg_status st;
+  wg__clear_error(err);
+  if (png) *png = NULL;
+  if (size) *size = 0;
+  st = wg__png_check(img, o, png, size, &a, err);
+  if (st != WG_OK) return st;
+  level = o && o->level ? o->level : 6;
+  colour_type = wg__png_colour_type(img, o);
+  bpp = wg__png_channels(colour_type);
+  len = bpp * (size_t)img->width;
+  if (!wg__add_size(len, 1, &rows) ||
+      !wg__mul_size(rows, (size_t)img->height, &rows))
+    return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1,
+                    "png: %d x %d image too large", img->width, img->height);
+  scratch = WG__ALLOC(&a, unsigned char, 5 * len);
+  filtered = WG__ALLOC(&a, unsigned char, rows);
+  if (!scratch || !filtered) {
+    wg__free(&a, scratch);
+    wg__free(&a, filtered);
+    return wg__zlib_fail(err, WG_ERR_NOMEM, "png", rows);
+  }
+  wg__png_filter_image(img, bpp, scratch, filtered);
+  wg__free(&a, scratch);
+  memset(&z, 0, sizeof z);
+  z.a = &a;
+  st = wg__zlib_stream(filtered, rows, level, &z);
+  wg__free(&a, filtered);
+  if (st == WG_OK)
+    st = wg__png_assemble(img, colour_type, z.buf, z.len, &a, png, size);
+  wg__free(&a, z.buf);
+  return st == WG_OK ? WG_OK : wg__zlib_fail(err, st, "png", rows);
+}
+
+WGDEF void wg_png_free(const wg_image *img, unsigned char *png) {
+  wg_allocator a;
+  if (!png || !wg__resolve_allocator(img ? &img->allocator : NULL, &a)) return;
+  wg__free(&a, png);
+}
+
+#ifndef WG_NO_STDIO
+WGDEF wg_status wg_image_write_png(const wg_image *img,
+                                   const wg_png_options *o, const char *path,
+                                   wg_error *err) {
+  unsigned char *png = NULL;
+  size_t size = 0;
+  FILE *f;
+  int bad;
+  wg_status st;
+  if (!path) {
+    wg__clear_error(err);
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "png: path is NULL");
+  }
+  st = wg_image_encode_png(img, o, &png, &size, err);
+  if (st != WG_OK) return st;
+  f = fopen(path, "wb");
+  if (!f) {
+    int e = errno;
+    wg_png_free(img, png);
+    return wg__fail(err, WG_ERR_IO, path, 0, -1, "cannot open for writing: %s",
+                    strerror(e));
+  }
+  errno = 0;
+  bad = fwrite(png, 1, size, f) != size;
+  if (bad) bad = errno ? errno : EIO;
+  errno = 0;
+  if (fclose(f) != 0 && !bad) bad = errno ? errno : EIO;
+  wg_png_free(img, png);
+  if (bad)
+    return wg__fail(err, WG_ERR_IO, path, 0, -1, "write error: %s",
+                    strerror(bad));
+  return WG_OK;
+}
+#endif
+
+/* WG-SECTION picture implementation END */
 
 #ifdef __cplusplus
 }

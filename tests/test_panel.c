@@ -364,6 +364,33 @@ static void test_joint_improves(void) {
       CHECKF(worst < 3 * r->report.ref_max,
              "corner off the reference by %g (ref_max %g)", worst,
              r->report.ref_max);
+      /* the baseline's panels: on their own molds, corners near the
+         reference within the baseline's own distance */
+      worst = off = 0;
+      CHECK(r->have_baseline && r->baseline_coeffs && r->baseline_rotation);
+      for (p = 0; r->have_baseline && p < r->num_panels; p++) {
+        const double *c0 = r->corners + 3 * r->face_offsets[p];
+        const double *R = r->baseline_rotation + 9 * p;
+        const double *t = r->baseline_translation + 3 * p;
+        double d[3], l[3], dd;
+        int a;
+        wg_panel_point_baseline(r, p, 0.3, 0.8, q);
+        for (a = 0; a < 3; a++) d[a] = q[a] - t[a];
+        for (a = 0; a < 3; a++)
+          l[a] = R[a] * d[0] + R[3 + a] * d[1] + R[6 + a] * d[2];
+        dd = fabs(l[2] - wg_mold_eval(r->shape, r->baseline_coeffs +
+                                                   r->num_coeffs * p,
+                                      l[0], l[1], NULL));
+        if (dd > off) off = dd;
+        wg_panel_point_baseline(r, p, 0, 0, q);
+        for (a = 0; a < 3; a++) d[a] = q[a] - c0[a];
+        dd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (dd > worst) worst = dd;
+      }
+      CHECK(off < 1e-12);
+      CHECKF(worst < 3 * r->baseline.ref_max,
+             "baseline corner off the reference by %g (ref_max %g)", worst,
+             r->baseline.ref_max);
     }
     /* deterministic */
     if (shape == 2) CHECK_STATUS(wg_panel_solve(m, &o, &r2, NULL), WG_OK);
