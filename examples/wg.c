@@ -98,9 +98,11 @@ WGC_UNUSED static void wgc_json_num(FILE *f, double v) {
 /* ---- subcommands ---------------------------------------------------------- */
 #include "wg_info.c"
 #include "wg_curvature.c"
+#include "wg_pictures.c"
 #include "wg_panel.c"
 #include "wg_deform.c"
 #include "wg_weingarten.c"
+#include "wg_render.c"
 #include "wg_bench.c"
 #include "wg_demo.c"
 
@@ -116,6 +118,7 @@ static const wgc_command wgc_commands[] = {
     {"panel", wg_cmd_panel, "cluster panels into molds, fit, seam report"},
     {"deform", wg_cmd_deform, "isometric bending by handles"},
     {"weingarten", wg_cmd_weingarten, "make a mesh Weingarten, or measure how Weingarten it is"},
+    {"render", wg_cmd_render, "a picture (PNG): panels by mold, curvature, zebra, isolines"},
     {"bench", wg_cmd_bench, "benchmarks (bench iso: the ISO(n) problem)"},
     {"demo", wg_cmd_demo, "the whole pipeline on a built-in surface"},
 };

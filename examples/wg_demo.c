@@ -204,7 +204,8 @@ static int wg_cmd_demo(int argc, char **argv) {
   if (!rc) rc = wgd_design_step(dir);
   if (!rc)
     printf("outputs in %s/: surface.obj panels.ply (colour per mold) "
-           "labels.csv report.json gaps.svg kinks.svg panels.obj\n"
+           "labels.csv report.json gaps.svg kinks.svg panels.obj panels.png\n"
+           "zebra.png gaps.png kinks.png\n"
            "(rerun on them: build/wg panel %s/surface.obj --out %s)\n",
            dir, dir, dir);
   printf("total %.1f s\n", wgc_seconds() - t0);

@@ -22,7 +22,9 @@ static const char *wgp_usage_text =
     "  for the shared molds, then for one mold per panel (the baseline).\n"
     "  Gaps are in the mesh's units, kinks in degrees.\n"
     "  --out DIR  also write DIR/panels.ply (colour per mold), labels.csv,\n"
-    "             report.json, gaps.svg, kinks.svg, panels.obj (fitted panels)\n"
+    "             report.json, gaps.svg, kinks.svg, panels.obj (fitted panels),\n"
+    "             panels.png (by mold), zebra.png (shared molds beside one mold\n"
+    "             per panel), gaps.png, kinks.png (histograms)\n"
     "  --json     print the report as one JSON object (keys panels, molds,\n"
     "             gap_median, gap_max, kink_median_deg, kink_max_deg,\n"
     "             seam_samples, converged, stop_reason, baseline {same\n"
@@ -243,6 +245,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
             45.0 / atan(1.0), r->report.kink_max_deg);
   }
   fclose(f);
+  if ((i = wgpic_write_all(cmd, dir, m, r)) != 0) return i;
   /* the fitted panels: a g x g grid of points on each, one group each */
   f = wgp_open(dir, "panels.obj", path, sizeof path);
   if (!f) return wgc_usage(cmd, "%s: cannot write", path);
@@ -352,7 +355,7 @@ static int wg_cmd_panel(int argc, char **argv) {
     rc = wgp_write_outputs("panel", dir, m, r);
     if (!rc && !json)
       printf("wrote %s/panels.ply labels.csv report.json gaps.svg kinks.svg "
-             "panels.obj\n",
+             "panels.obj panels.png zebra.png gaps.png kinks.png\n",
              dir);
   }
   if (!rc && !wgp_converged(r)) rc = wgp_warn(r);
