@@ -13,6 +13,8 @@
 #   make bench      benchmarks (figures go to docs/PERFORMANCE.md by hand)
 #                   needs: CC (with -march=native), ../shared for the NIST
 #                   and mesh benchmarks. Installs nothing.
+#   make figures    docs/figures/*.png (the demo's panels, zebra and
+#                   histograms, isolines, the bent shapes); needs: CC
 #   make lib        build/libweingarten.so for hosts (ctypes, Blender):
 #                   only the wg_ functions exported; needs: CC
 #   make fuzz SECONDS=N   libFuzzer on the OBJ and OFF readers (clang)
@@ -53,6 +55,7 @@ TEST_SRCS := $(sort $(wildcard tests/test_*.c))
 TEST_NAMES:= $(patsubst tests/%.c,%,$(TEST_SRCS))
 EXAMPLE_SRCS := $(filter-out examples/wg.c examples/wg_%.c,$(wildcard examples/*.c))
 EXAMPLES  := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRCS))
+EXAMPLE_CHECKS := $(patsubst examples/%.c,$(B)/examples-check/%.ok,$(EXAMPLE_SRCS))
 WG_SRCS   := examples/wg.c $(wildcard examples/wg_*.c)
 BENCH_SRCS:= $(sort $(wildcard tests/bench/bench_*.c))
 BENCHES   := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
@@ -85,7 +88,7 @@ MISSING_VARIANTS += clangxx: $(CLANGXX) not found (apt-get install clang adds it
 endif
 LINKFLAGS_asan := -fsanitize=address,undefined
 
-.PHONY: all test test-build check-tools demo bench fuzz clean check-static lib
+.PHONY: all test test-build check-tools demo bench fuzz clean check-static lib figures
 all: $(B)/wg $(EXAMPLES)
 
 $(B)/wg: $(WG_SRCS) weingarten.h
@@ -166,7 +169,13 @@ test: check-tools
 	  FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
 	  bash tests/run.sh
 
-test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/wg $(EXAMPLES)
+test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/wg $(EXAMPLE_CHECKS)
+
+# make test checks that every example compiles without a warning (no test
+# runs them; a full -O2 build of each costs about 10 s, `make` does it).
+$(B)/examples-check/%.ok: examples/%.c weingarten.h
+	@mkdir -p $(B)/examples-check
+	$(CC) -std=c99 -fsyntax-only $(POSIX) $(WARN) $< && touch $@
 
 comma := ,
 check-tools:
@@ -174,9 +183,28 @@ check-tools:
 	$(call need,$(CXX),make test needs a C++ compiler: CXX=$(CXX) not found (apt-get install g++$(comma) or make CXX=...))
 	@command -v bash > /dev/null || { echo "make test needs bash (tests/run.sh)"; exit 1; }
 
-# ---- demo, bench ----------------------------------------------------------
+# ---- demo, bench, figures ---------------------------------------------------
 demo: $(B)/wg
 	$(B)/wg demo --out out
+
+# docs/figures/: the demo's pictures (panels by mold, zebra, histograms), the
+# k1 and k2 isolines of a roof before and after its Weingarten design (the
+# paper's Fig. 3 a), its molds, and the bent shapes of the isometry examples.
+FIG := docs/figures
+FIGTMP := $(B)/figures
+figures: $(B)/wg $(B)/examples/weingarten_fig3 $(B)/examples/bend_sphere $(B)/examples/bend_revolution
+	@mkdir -p $(FIG) $(FIGTMP)
+	$(B)/wg demo --out $(FIGTMP)/demo > $(FIGTMP)/demo.txt
+	cp $(FIGTMP)/demo/panels.png $(FIGTMP)/demo/zebra.png $(FIGTMP)/demo/gaps.png $(FIGTMP)/demo/kinks.png $(FIG)/
+	$(B)/examples/weingarten_fig3 $(FIGTMP) > $(FIGTMP)/fig3.txt
+	$(B)/wg render $(FIGTMP)/fig3_roof.obj --isolines k1,k2 --view -90,90 --size 900x900 -o $(FIG)/isolines_roof.png
+	$(B)/wg render $(FIGTMP)/fig3_weingarten.obj --isolines k1,k2 --view -90,90 --size 900x900 -o $(FIG)/isolines_weingarten.png
+	$(B)/wg render $(FIGTMP)/fig3_weingarten.obj --labels $(FIGTMP)/fig3_labels.csv --size 900x700 -o $(FIG)/fig3_molds.png
+	$(B)/examples/bend_sphere $(FIGTMP) > $(FIGTMP)/bend_sphere.txt
+	$(B)/examples/bend_revolution $(FIGTMP) > $(FIGTMP)/bend_revolution.txt
+	@for f in $(FIGTMP)/sphere_*.obj $(FIGTMP)/revolution_*.obj; do \
+	  n=$$(basename $$f .obj); echo "$(B)/wg render $$f --color K -o $(FIG)/bent_$$n.png"; \
+	  $(B)/wg render $$f --color K --size 800x600 -o $(FIG)/bent_$$n.png || exit 1; done
 
 bench: $(B)/wg $(BENCHES)
 	@for b in $(BENCHES); do echo "== $$b"; WG_SHARED=$(SHARED) $$b || exit 1; done

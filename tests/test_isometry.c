@@ -1345,13 +1345,15 @@ static void test_gauss_bending(void) {
   const int *sizes = wgt_quick() ? quick : full;
   const double turns[2] = {0.0, PI / 4};
   wg_curvature_options co;
-  int t, r;
+  /* under the sanitizers (5 x slower) the code paths of 17 x 17 only */
+  int t, r, nsizes = strcmp(wgt_variant(), "asan") == 0 ? 1 : 2;
   memset(&co, 0, sizeof co);
   co.rings = 3;
   if (wgt_quick())
-    wgt_quick_note("test_gauss_bending at 17 x 17 and 25 x 25 (33 x 33 in "
-                   "the full run; every check holds at all three, measured)");
-  for (t = 0; t < 2; t++)
+    wgt_quick_note("test_gauss_bending at 17 x 17 and 25 x 25, in asan at "
+                   "17 x 17 only (33 x 33 in the full run; every check holds "
+                   "at all three, measured)");
+  for (t = 0; t < nsizes; t++)
     for (r = 0; r < 2; r++) {
       int n = sizes[t];
       double *y = (double *)malloc(sizeof(double) * 3 * n * n), k_est;
