@@ -230,6 +230,13 @@ typedef struct wg_mesh {
   int num_boundary_loops;
   int num_isolated_vertices;
 
+  /* Reading an OBJ file: statements the reader does not know, skipped as
+   * tinyobjloader and assimp skip them (subdivision tags "t", skin weights
+   * "vw", ...), and the line of the first; 0 otherwise. Statements known to
+   * carry no surface geometry (vn, vt, g, usemtl, ...) are not counted. */
+  int num_skipped_statements;
+  long first_skipped_line;
+
   wg_allocator allocator;
 } wg_mesh;
 
@@ -380,6 +387,8 @@ typedef struct wg_mesh_stats {
   int euler_characteristic;
   double edge_min, edge_mean, edge_max; /* 0 without edges */
   double bbox_min[3], bbox_max[3];      /* 0 without vertices */
+  int skipped_statements;  /* the mesh's num_skipped_statements (OBJ) */
+  long first_skipped_line; /* and first_skipped_line */
 } wg_mesh_stats;
 WGDEF void wg_mesh_get_stats(const wg_mesh *m, wg_mesh_stats *s);
 /* 1 if v is irregular by the rule above. */
@@ -3335,6 +3344,8 @@ WGDEF void wg_mesh_get_stats(const wg_mesh *m, wg_mesh_stats *s) {
   s->boundary_loops = m->num_boundary_loops;
   s->isolated_vertices = m->num_isolated_vertices;
   s->euler_characteristic = m->num_vertices - m->num_edges + m->num_faces;
+  s->skipped_statements = m->num_skipped_statements;
+  s->first_skipped_line = m->first_skipped_line;
   for (f = 0; f < m->num_faces; f++) {
     int n = wg_mesh_face_size(m, f);
     s->face_size_count[n < WG_MESH_STATS_FACE_SIZES ? n
@@ -3619,6 +3630,8 @@ typedef struct wg__text {
   const char *begin, *p, *end;
   long line;        /* physical line of p, 1-based */
   const char *name; /* file or buffer name for errors */
+  int skipped;      /* OBJ statements skipped as unknown */
+  long first_skipped_line;
 } wg__text;
 
 /* The current locale's decimal point, found by printing 0.5: printf
@@ -3642,6 +3655,8 @@ WG__PRIV void wg__text_init(wg__text *t, const char *data, size_t size,
   t->end = data + size;
   t->line = 1;
   t->name = name ? name : "<memory>";
+  t->skipped = 0;
+  t->first_skipped_line = 0;
 }
 
 /* Line of the end of input: the last line, not the empty one after the
@@ -3908,7 +3923,9 @@ WG__PRIV wg_status wg__obj_vertex(wg__text *t, wg__meshbuf *b,
   return wg__meshbuf_add_vertex(b, a, xyz, line, t, err);
 }
 
-/* One corner "v", "v/vt", "v//vn" or "v/vt/vn" to a 0-based vertex. */
+/* One corner "v", "v/vt", "v//vn" or "v/vt/vn" to a 0-based vertex; the
+ * texture and normal indices may be left empty ("v/", "v//", as some
+ * exporters write). */
 WG__PRIV wg_status wg__obj_corner(const wg__text *t, const char *tok,
                                   size_t n, int nv, long line, int *out,
                                   wg_error *err) {
@@ -3925,10 +3942,10 @@ WG__PRIV wg_status wg__obj_corner(const wg__text *t, const char *tok,
       start[parts++] = i + 1;
     }
   len[parts - 1] = n - start[parts - 1];
-  if (len[0] == 0 || (parts >= 2 && len[parts - 1] == 0)) goto bad;
+  if (len[0] == 0) goto bad;
   for (k = 1; k < parts; k++) {
     int dummy;
-    if (len[k] == 0) continue; /* the empty vt of v//vn */
+    if (len[k] == 0) continue; /* an empty vt or vn: v//vn, v/, v// */
     if (wg__parse_int(tok + start[k], len[k], &dummy) == 0) goto bad;
   }
   r = wg__parse_int(tok, len[0], &idx);
@@ -4015,9 +4032,8 @@ WG__PRIV wg_status wg__obj_parse(wg__text *t, wg__meshbuf *b,
                       "is not supported",
                       wg__token_show(tok, n, show, sizeof show));
     } else if (!wg__obj_ignored(tok, n)) {
-      return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
-                      "unknown OBJ statement '%s'",
-                      wg__token_show(tok, n, show, sizeof show));
+      /* an unknown statement: skipped and counted (wg info reports it) */
+      if (t->skipped++ == 0) t->first_skipped_line = line;
     }
     if (s != WG_OK) return s;
     wg__text_end_line(t, 1);
@@ -4040,6 +4056,10 @@ WGDEF wg_status wg_mesh_read_obj_memory(const char *data, size_t size,
   wg__meshbuf_init(&b);
   s = wg__obj_parse(&t, &b, &a, err);
   if (s == WG_OK) s = wg__meshbuf_finish(&b, &a, &t, 1, out, err);
+  if (s == WG_OK) {
+    (*out)->num_skipped_statements = t.skipped;
+    (*out)->first_skipped_line = t.first_skipped_line;
+  }
   wg__meshbuf_free(&b, &a);
   return s;
 }

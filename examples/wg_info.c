@@ -68,7 +68,8 @@ static void wgc_info_json(FILE *f, const char *path, const wg_mesh_stats *s) {
     if (k) fprintf(f, ", ");
     wgc_json_num(f, s->bbox_max[k]);
   }
-  fprintf(f, "]}\n");
+  fprintf(f, "], \"skipped_statements\": %d, \"first_skipped_line\": %ld}\n",
+          s->skipped_statements, s->first_skipped_line);
 }
 
 static void wgc_info_text(FILE *f, const char *path, const wg_mesh_stats *s) {
@@ -97,6 +98,9 @@ static void wgc_info_text(FILE *f, const char *path, const wg_mesh_stats *s) {
   fprintf(f, "  bounding box          [%.6g, %.6g] x [%.6g, %.6g] x [%.6g, %.6g]\n",
           s->bbox_min[0], s->bbox_max[0], s->bbox_min[1], s->bbox_max[1],
           s->bbox_min[2], s->bbox_max[2]);
+  if (s->skipped_statements)
+    fprintf(f, "  skipped statements    %d (unknown to the OBJ reader; the first "
+            "on line %ld)\n", s->skipped_statements, s->first_skipped_line);
 }
 
 static int wg_cmd_info(int argc, char **argv) {

@@ -98,7 +98,6 @@ static void test_obj_rejections(void) {
   CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 1e999\n", WG_ERR_NONFINITE, 2);
   CHECK_REJECT(read_obj, "v 0 0 0\ncurv 0 1 1 2\n", WG_ERR_UNSUPPORTED, 2);
   CHECK_REJECT(read_obj, "v 0 0 0\n\\\ncstype bspline\n", WG_ERR_UNSUPPORTED, 2);
-  CHECK_REJECT(read_obj, "v 0 0 0\nvx 1 2\n", WG_ERR_PARSE, 2);
   CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n",
                WG_ERR_INDEX_RANGE, 4);
   CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n",
@@ -107,7 +106,9 @@ static void test_obj_rejections(void) {
                WG_ERR_INDEX_RANGE, 4);
   CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\n# c\nf 1 2 3\nf 1 3 4\n",
                WG_ERR_INDEX_RANGE, 6);
-  CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/\n",
+  CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3//1/\n",
+               WG_ERR_PARSE, 4);
+  CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 /3\n",
                WG_ERR_PARSE, 4);
   CHECK_REJECT(read_obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/1/1/1\n",
                WG_ERR_PARSE, 4);
@@ -593,7 +594,37 @@ static void test_alloc_failures(void) {
   alloc_failures(wg_mesh_read_off_memory, big, "grid.off");
 }
 
+/* Real files (issue "wg for the people who build it"): corners with empty
+ * texture and normal indices ("197//", "3/"), and statements the reader
+ * does not know (subdivision tags, skin weights, typos) skipped and
+ * counted; known non-geometry statements not counted; free-form geometry
+ * still refused (above). */
+static void test_obj_tolerant(void) {
+  static const char *const text =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+      "vn 0 0 1\nvt 0 0\ng roof\nusemtl steel\n"
+      "f 1// 2// 3/ 4/1/\n"
+      "t crease 2/1/0 1 5 4.7\n"
+      "vw 1 0 0.5 1 0.5\n"
+      "vx 1 2\n";
+  wg_mesh *m = NULL;
+  wg_error e;
+  CHECK_STATUS(read_obj(text, &m, &e), WG_OK);
+  if (!m) return;
+  CHECKF(m->num_faces == 1 && m->face_offsets[1] == 4 &&
+             m->face_vertices[0] == 0 && m->face_vertices[3] == 3,
+         "faces %d", m->num_faces);
+  CHECKF(m->num_skipped_statements == 3 && m->first_skipped_line == 10,
+         "skipped %d statements, first on line %ld (want 3, 10)",
+         m->num_skipped_statements, m->first_skipped_line);
+  wg_mesh_free(m);
+  CHECK_STATUS(read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &m, &e), WG_OK);
+  if (m) CHECK(m->num_skipped_statements == 0 && m->first_skipped_line == 0);
+  wg_mesh_free(m);
+}
+
 int main(void) {
+  test_obj_tolerant();
   test_obj_features();
   test_obj_rejections();
   test_off();

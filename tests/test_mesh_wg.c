@@ -88,6 +88,22 @@ int main(void) {
   rc = run_wg("info --help");
   CHECK(rc == 0 && strstr(out_buf, "usage: wg info") != NULL);
 
+  /* a file with corners "v//" and statements the reader skips, counted */
+  write_text("build/test_mesh_wg_skip.obj",
+             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1// 2// 3// 4//\n"
+             "t crease 2/1/0 1 2 4.7\nvw 1 0 0.5\n");
+  rc = run_wg("info --json build/test_mesh_wg_skip.obj");
+  CHECKF(rc == 0 && json_int(out_buf, "faces") == 1 &&
+             json_int(out_buf, "skipped_statements") == 2 &&
+             json_int(out_buf, "first_skipped_line") == 6,
+         "skipped statements: exit %d, %s", rc, out_buf);
+  rc = run_wg("info build/test_mesh_wg_skip.obj");
+  CHECK(rc == 0 && strstr(out_buf, "skipped statements    2") != NULL &&
+        strstr(out_buf, "line 6") != NULL);
+  rc = run_wg("info build/test_mesh_wg_torus.obj");
+  CHECK(rc == 0 && strstr(out_buf, "skipped statements") == NULL);
+  remove("build/test_mesh_wg_skip.obj");
+
   /* bad input: exit 2, one line naming file, line and problem */
   write_text("build/test_mesh_wg_bad.obj",
              "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n");
