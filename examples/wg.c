@@ -15,6 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <errno.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 
 /* the tool's own unused-helper marker (the header's is private) */
 #if defined(__GNUC__) || defined(__clang__)
@@ -93,6 +96,106 @@ WGC_UNUSED static void wgc_json_num(FILE *f, double v) {
     fprintf(f, "%.17g", v);
   else
     fputs("null", f);
+}
+
+/* ---- output directories ---------------------------------------------------- */
+
+/* The longest output directory name: room for "/" and the longest file
+ * name written into it within WGC_PATH_MAX. */
+#define WGC_PATH_MAX 4096
+#define WGC_DIR_MAX (WGC_PATH_MAX - 64)
+
+/* mkdir -p dir with the system call (no shell, so any name works): 1 on
+ * success, else 0 with errno set. */
+WGC_UNUSED static int wgc_make_dir(const char *dir) {
+  char buf[WGC_PATH_MAX];
+  size_t n = strlen(dir), i;
+  struct stat st;
+  if (n == 0 || n >= sizeof buf) {
+    errno = ENAMETOOLONG;
+    return 0;
+  }
+  memcpy(buf, dir, n + 1);
+  for (i = 1; i <= n; i++) {
+    if (buf[i] != '/' && buf[i] != '\0') continue;
+    buf[i] = '\0';
+    if (stat(buf, &st) != 0) {
+      if (mkdir(buf, 0777) != 0 && errno != EEXIST) return 0;
+    } else if (!S_ISDIR(st.st_mode)) {
+      errno = ENOTDIR;
+      return 0;
+    }
+    buf[i] = dir[i];
+  }
+  return 1;
+}
+
+/* The --out directory checked and created before any work, so that a bad
+ * name costs nothing: 0, or exit status 2 with one line on stderr. */
+WGC_UNUSED static int wgc_prepare_out_dir(const char *cmd, const char *dir) {
+  size_t n = strlen(dir);
+  if (n > WGC_DIR_MAX) {
+    fprintf(stderr, "wg %s: --out: the directory name has %lu characters "
+            "(at most %d)\n", cmd, (unsigned long)n, WGC_DIR_MAX);
+    return 2;
+  }
+  if (!wgc_make_dir(dir)) {
+    fprintf(stderr, "wg %s: --out: cannot create the directory '%s': %s\n",
+            cmd, dir, strerror(errno));
+    return 2;
+  }
+  return 0;
+}
+
+/* ---- mesh output by extension ---------------------------------------------- */
+
+/* 1 if path ends in ext (ASCII case-insensitive, ext with its dot). */
+WGC_UNUSED static int wgc_has_ext(const char *path, const char *ext) {
+  size_t n = strlen(path), k = strlen(ext), i;
+  if (n < k) return 0;
+  for (i = 0; i < k; i++) {
+    char c = path[n - k + i];
+    if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
+    if (c != ext[i]) return 0;
+  }
+  return 1;
+}
+
+/* OFF text (Shilane et al.'s Princeton format: "OFF", counts, %.17g
+ * coordinates, 0-based faces). */
+WGC_UNUSED static wg_status wgc_write_off(const wg_mesh *m, const char *path,
+                                          wg_error *e) {
+  FILE *f = fopen(path, "w");
+  int i, k, ok;
+  if (!f) goto fail;
+  ok = fprintf(f, "OFF\n%d %d 0\n", m->num_vertices, m->num_faces) > 0;
+  for (i = 0; ok && i < m->num_vertices; i++)
+    ok = fprintf(f, "%.17g %.17g %.17g\n", m->positions[3 * i],
+                 m->positions[3 * i + 1], m->positions[3 * i + 2]) > 0;
+  for (i = 0; ok && i < m->num_faces; i++) {
+    ok = fprintf(f, "%d", m->face_offsets[i + 1] - m->face_offsets[i]) > 0;
+    for (k = m->face_offsets[i]; ok && k < m->face_offsets[i + 1]; k++)
+      ok = fprintf(f, " %d", m->face_vertices[k]) > 0;
+    ok = ok && fputc('\n', f) != EOF;
+  }
+  if (fclose(f) != 0 || !ok) goto fail;
+  return WG_OK;
+fail:
+  memset(e, 0, sizeof *e);
+  e->status = WG_ERR_IO;
+  e->index = -1;
+  snprintf(e->file, sizeof e->file, "%s", path);
+  snprintf(e->what, sizeof e->what, "cannot write: %s", strerror(errno));
+  return WG_ERR_IO;
+}
+
+/* A mesh into path in the format its extension names: .ply (ASCII PLY),
+ * .off (OFF), anything else OBJ. */
+WGC_UNUSED static wg_status wgc_write_mesh(const wg_mesh *m, const char *path,
+                                           wg_error *e) {
+  if (wgc_has_ext(path, ".ply")) return wg_mesh_write_ply_file(m, NULL, path, e);
+  if (wgc_has_ext(path, ".off")) return wgc_write_off(m, path, e);
+  return wg_mesh_write_obj_file(m, path, e);
 }
 
 /* ---- subcommands ---------------------------------------------------------- */

@@ -32,7 +32,8 @@ static void wgc_deform_help(FILE *f) {
           "0.01, docs/isometry.md)\n"
           "  --fixed     hold the handle vertices at their targets exactly "
           "(default: soft, weight 1)\n"
-          "  -o          the bent mesh (OBJ)\n"
+          "  -o          the bent mesh: OBJ, or OFF / PLY (ASCII) by the .off / "
+          ".ply extension\n"
           "  --json      one JSON object on stdout: iterations, cost, "
           "diag_rel_max, diag_rel_mean,\n"
           "              angle_max_deg, seconds (and more)\n"
@@ -208,7 +209,7 @@ static int wg_cmd_deform(int argc, char **argv) {
   if (st == WG_OK) {
     memcpy(m->positions, wg_bend_positions(b),
            sizeof(double) * 3 * (size_t)m->num_vertices);
-    st = wg_mesh_write_obj_file(m, out, &e);
+    st = wgc_write_mesh(m, out, &e);
   }
   if (st != WG_OK)
     rc = wgc_fail("deform", st, &e);

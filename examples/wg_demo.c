@@ -132,7 +132,7 @@ static int wg_cmd_demo(int argc, char **argv) {
   wg_error e;
   wg_status s;
   int i, rc;
-  char path[1100];
+  char path[WGC_PATH_MAX];
   for (i = 1; i < argc; i++) {
     if (wgc_is_help(argv[i])) {
       printf("usage: wg demo [--out DIR]\n"
@@ -154,6 +154,7 @@ static int wg_cmd_demo(int argc, char **argv) {
       return wgc_usage("demo", "unknown argument '%s'", argv[i]);
     }
   }
+  if ((rc = wgc_prepare_out_dir("demo", dir)) != 0) return rc;
   t0 = wgc_seconds();
   memset(&g, 0, sizeof g);
   g.nu = 33;

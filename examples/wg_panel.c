@@ -53,18 +53,18 @@ static void wgp_mold_rgb(int j, unsigned char *rgb) {
   rgb[2] = (unsigned char)(255 * b + 0.5);
 }
 
-/* Open DIR/name for writing, creating DIR once if needed. */
+/* One line on stderr: the file and why; exit status 2. */
+static int wgp_cannot_write(const char *cmd, const char *path) {
+  fprintf(stderr, "wg %s: %s: cannot write: %s\n", cmd, path, strerror(errno));
+  return 2;
+}
+
+/* Open DIR/name for writing (DIR made by wgc_prepare_out_dir, its name
+ * short enough for path). */
 static FILE *wgp_open(const char *dir, const char *name, char *path,
                       size_t size) {
-  FILE *f;
   snprintf(path, size, "%s/%s", dir, name);
-  f = fopen(path, "wb");
-  if (!f && !strchr(dir, '\'')) {
-    char cmd[1200];
-    snprintf(cmd, sizeof cmd, "mkdir -p '%s'", dir);
-    if (system(cmd) == 0) f = fopen(path, "wb");
-  }
-  return f;
+  return fopen(path, "wb");
 }
 
 static void wgp_json_report(FILE *f, const wg_seam_report *r) {
@@ -198,7 +198,7 @@ static void wgp_svg(FILE *f, const char *title, const char *unit,
 /* Every output file; returns 0 or the exit status 2 (message printed). */
 static int wgp_write_outputs(const char *cmd, const char *dir,
                              const wg_mesh *m, const wg_panel_result *r) {
-  char path[1100];
+  char path[WGC_PATH_MAX];
   FILE *f;
   int i, p, j, g = 5;
   unsigned char *rgb;
@@ -214,16 +214,16 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   free(rgb);
   if (s != WG_OK) return wgc_fail(cmd, s, &e);
   f = wgp_open(dir, "labels.csv", path, sizeof path);
-  if (!f) return wgc_usage(cmd, "%s: cannot write", path);
+  if (!f) return wgp_cannot_write(cmd, path);
   fputs("panel,mold\n", f);
   for (p = 0; p < r->num_panels; p++) fprintf(f, "%d,%d\n", p, r->labels[p]);
   fclose(f);
   f = wgp_open(dir, "report.json", path, sizeof path);
-  if (!f) return wgc_usage(cmd, "%s: cannot write", path);
+  if (!f) return wgp_cannot_write(cmd, path);
   wgp_json(f, r);
   fclose(f);
   f = wgp_open(dir, "gaps.svg", path, sizeof path);
-  if (!f) return wgc_usage(cmd, "%s: cannot write", path);
+  if (!f) return wgp_cannot_write(cmd, path);
   {
     char t[200];
     snprintf(t, sizeof t, "gaps: %d molds, %d panels, median %.3g, max %.3g",
@@ -234,7 +234,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   }
   fclose(f);
   f = wgp_open(dir, "kinks.svg", path, sizeof path);
-  if (!f) return wgc_usage(cmd, "%s: cannot write", path);
+  if (!f) return wgp_cannot_write(cmd, path);
   {
     char t[200];
     snprintf(t, sizeof t,
@@ -248,7 +248,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   if ((i = wgpic_write_all(cmd, dir, m, r)) != 0) return i;
   /* the fitted panels: a g x g grid of points on each, one group each */
   f = wgp_open(dir, "panels.obj", path, sizeof path);
-  if (!f) return wgc_usage(cmd, "%s: cannot write", path);
+  if (!f) return wgp_cannot_write(cmd, path);
   fprintf(f, "# %d fitted panels on %d molds (wg panel)\n", r->num_panels,
           r->num_molds);
   for (p = 0; p < r->num_panels; p++)
@@ -267,7 +267,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
                 base + j * g + i + 1, base + (j + 1) * g + i + 1,
                 base + (j + 1) * g + i);
   }
-  if (fclose(f) != 0) return wgc_usage(cmd, "%s: write failed", path);
+  if (fclose(f) != 0) return wgp_cannot_write(cmd, path);
   return 0;
 }
 
@@ -297,8 +297,15 @@ static int wg_cmd_panel(int argc, char **argv) {
       fputs(wgp_usage_text, stdout);
       return 0;
     } else if (strcmp(argv[i], "--molds") == 0) {
-      if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 1, 100000000, &o.molds))
+      if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 1, 2147483647, &o.molds)) {
+        const char *v = i + 1 < argc ? argv[i + 1] : "";
+        size_t k = v[0] == '+' ? 1 : 0;
+        while (v[k] >= '0' && v[k] <= '9') k++;
+        if (v[0] && !v[k] && strspn(v, "+0") < strlen(v))
+          return wgc_usage("panel", "--molds %s is more than any mesh has panels",
+                           v);
         return wgc_usage("panel", "--molds needs a positive integer");
+      }
       i++;
     } else if (strcmp(argv[i], "--shape") == 0) {
       if (i + 1 >= argc)
@@ -328,6 +335,10 @@ static int wg_cmd_panel(int argc, char **argv) {
   if (!mesh_path) return wgc_usage("panel", "no mesh given");
   s = wg_mesh_read_file(mesh_path, NULL, &m, &e);
   if (s != WG_OK) return wgc_fail("panel", s, &e);
+  if (dir && (rc = wgc_prepare_out_dir("panel", dir)) != 0) {
+    wg_mesh_free(m);
+    return rc;
+  }
   if (o.molds > m->num_faces) {
     fprintf(stderr, "wg panel: %s: --molds %d exceeds the %d panels\n",
             mesh_path, o.molds, m->num_faces);

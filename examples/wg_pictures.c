@@ -202,7 +202,7 @@ static wg_status wgpic_histogram(const char *path, const double *v, int n,
  * result without seams gets no histograms. */
 static int wgpic_write_all(const char *cmd, const char *dir, const wg_mesh *m,
                            const wg_panel_result *r) {
-  char path[1100], t[200];
+  char path[WGC_PATH_MAX], t[200];
   wg_error e;
   wg_status s;
   const double deg = 45.0 / atan(1.0);

@@ -44,7 +44,8 @@ static void wgc_weingarten_help(FILE *f) {
           "curvature pairs, its\n"
           "                    width W (rms, 90th percentile), spread S, rho "
           "= W / S, the best line\n"
-          "  -o OUT.obj        the designed mesh\n"
+          "  -o OUT.obj        the designed mesh (OFF / PLY by a .off / .ply "
+          "extension)\n"
           "  --json            one JSON object on stdout\n"
           "Figures over the vertices two rings or more inside. Exit status 1 "
           "with a warning when\n"
@@ -305,7 +306,7 @@ static wg_status wgc_wg_design(wg_mesh *m, const wgc_wg_args *a,
   if (st == WG_OK) {
     memcpy(m->positions, wg_design_positions(d),
            sizeof(double) * 3 * (size_t)m->num_vertices);
-    st = wg_mesh_write_obj_file(m, a->out, e);
+    st = wgc_write_mesh(m, a->out, e);
   }
   if (st == WG_OK) st = wgc_wg_measure2(m, rel, f, e);
   wg_design_free(d);
@@ -380,7 +381,7 @@ static int wgc_wg_snet(wg_mesh *m, const wgc_wg_args *a) {
     dmax /= diag;
     drms = sqrt(drms / m->num_vertices) / diag;
     memcpy(m->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
-    st = wg_mesh_write_obj_file(m, a->out, &e);
+    st = wgc_write_mesh(m, a->out, &e);
   }
   if (st == WG_OK) st = wgc_wg_measure2(m, &rel, f, &e);
   free(x);
@@ -454,7 +455,7 @@ static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
   if (st == WG_OK) st = wgc_wg_measure2(m, &r.relation, b, &e);
   if (st == WG_OK) {
     memcpy(m->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
-    st = wg_mesh_write_obj_file(m, a->out, &e);
+    st = wgc_write_mesh(m, a->out, &e);
   }
   if (st == WG_OK) st = wgc_wg_measure2(m, &r.relation, f, &e);
   free(x);

@@ -41,6 +41,38 @@ static void sphere(double u, double v, void *user, double out[3]) {
   out[2] = sin(v);
 }
 
+/* The format of -o follows the extension: .off (read back: the same
+ * points as the .obj), .ply (PLY text, not OBJ). */
+static void test_output_formats(void) {
+  wg_mesh *r = NULL, *off = NULL;
+  char ply[256];
+  int rc = run_wg("deform build/test_isometry_wg.obj --handles "
+                  "build/test_isometry_wg.h -o build/test_isometry_wg_fmt.obj");
+  CHECK(rc == 0);
+  CHECK_STATUS(wg_mesh_read_file("build/test_isometry_wg_fmt.obj", NULL, &r, NULL),
+               WG_OK);
+  rc = run_wg("deform build/test_isometry_wg.obj --handles "
+              "build/test_isometry_wg.h -o build/test_isometry_wg_out.off");
+  CHECK(rc == 0);
+  CHECK_STATUS(wg_mesh_read_file("build/test_isometry_wg_out.off", NULL, &off, NULL),
+               WG_OK);
+  if (off && r) {
+    int k, same = off->num_vertices == r->num_vertices &&
+                  off->num_faces == r->num_faces;
+    for (k = 0; same && k < 3 * r->num_vertices; k++)
+      same = off->positions[k] == r->positions[k];
+    CHECK(same);
+  }
+  wg_mesh_free(off);
+  wg_mesh_free(r);
+  rc = run_wg("deform build/test_isometry_wg.obj --handles "
+              "build/test_isometry_wg.h -o build/test_isometry_wg_out.PLY");
+  wgt_slurp("build/test_isometry_wg_out.PLY", ply, sizeof ply);
+  CHECKF(rc == 0 && strncmp(ply, "ply\nformat ascii 1.0\n", 21) == 0 &&
+             strstr(ply, "element vertex 49"),
+         "deform -o .PLY: exit %d, '%.40s'", rc, ply);
+}
+
 int main(void) {
   FILE *f = fopen(wgt_wg(), "rb");
   wg_grid_desc g;
@@ -144,6 +176,7 @@ int main(void) {
     CHECK(w != NULL);
     if (w) fclose(w);
   }
+  test_output_formats();
   /* bad handle files: exit 2, one line naming the file and the line */
   write_text("build/test_isometry_wg.h", "0 0 0 0\n1 2 3\n");
   rc = run_wg("deform build/test_isometry_wg.obj --handles "

@@ -139,6 +139,32 @@ int main(void) {
   CHECK(file_exists(buf));
   snprintf(buf, sizeof buf, "%s/kinks.svg", dir);
   CHECK(file_exists(buf));
+  {
+    /* the pictures: PNG files of the documented sizes (their pixels are
+       checked in test_picture and test_picture_wg) */
+    static const char *const png[4] = {"panels.png", "zebra.png", "gaps.png",
+                                       "kinks.png"};
+    static const long wh[4][2] = {{1200, 900}, {1600, 640}, {800, 500}, {800, 500}};
+    for (i = 0; i < 4; i++) {
+      unsigned char head[24];
+      FILE *pf;
+      size_t got = 0;
+      long w = 0, h = 0;
+      snprintf(buf, sizeof buf, "%s/%s", dir, png[i]);
+      pf = fopen(buf, "rb");
+      if (pf) {
+        got = fread(head, 1, sizeof head, pf);
+        fclose(pf);
+      }
+      if (got == sizeof head) {
+        w = ((long)head[16] << 24) | (head[17] << 16) | (head[18] << 8) | head[19];
+        h = ((long)head[20] << 24) | (head[21] << 16) | (head[22] << 8) | head[23];
+      }
+      CHECKF(got == sizeof head && memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0 &&
+                 memcmp(head + 12, "IHDR", 4) == 0 && w == wh[i][0] && h == wh[i][1],
+             "%s: %zu bytes read, %ld x %ld", buf, got, w, h);
+    }
+  }
   snprintf(buf, sizeof buf, "%s/panels.obj", dir);
   {
     wg_mesh *obj = NULL;
@@ -162,5 +188,44 @@ int main(void) {
            "'wg %s': exit %d, stderr '%s'", a, rc, err_buf);
   }
   CHECK(run_wg("demo --bogus") == 2 && count_lines(err_buf) == 1);
+  /* output directories: made before the fit by the system call (no shell),
+     any name, any depth; a long name is never truncated */
+  {
+    char deep[1400], path2[1500], big[1600];
+    int k;
+    snprintf(deep, sizeof deep, "build/test_panel_wg_deep");
+    for (k = 0; k < 11; k++)
+      strcat(deep, "/dddddddddddddddddddddddddddddddddddddddddddddddddddddddddd"
+                   "dddddddddddddddddddddddddddddddddddddddddd");
+    snprintf(big, sizeof big, "panel %s --molds 6 --shape paraboloid --out %s", mesh,
+             deep);
+    CHECK(strlen(deep) > 1090 && strlen(big) < sizeof big - 1);
+    {
+      rc = run_wg(big);
+      snprintf(path2, sizeof path2, "%s/panels.ply", deep);
+      CHECK(rc == 0 && file_exists(path2));
+      snprintf(path2, sizeof path2, "%s/zebra.png", deep);
+      CHECKF(file_exists(path2), "deep --out (%zu characters): exit %d, %s",
+             strlen(deep), rc, err_buf);
+    }
+    snprintf(args, sizeof args, "panel %s --molds 6 --shape paraboloid --out "
+             "\"build/test_panel_wg it's\"", mesh);
+    rc = run_wg(args);
+    CHECKF(rc == 0 && file_exists("build/test_panel_wg it's/labels.csv"),
+           "--out with a quote: exit %d, %s", rc, err_buf);
+    snprintf(args, sizeof args, "panel %s --out %s/report.json/sub", mesh, dir);
+    rc = run_wg(args);
+    CHECKF(rc == 2 && count_lines(err_buf) == 1 && strstr(err_buf, "Not a directory") &&
+               out_buf[0] == '\0',
+           "--out under a file: exit %d, '%s'", rc, err_buf);
+    rc = run_wg("panel build/no_such_mesh.obj --out build/test_panel_wg_never");
+    CHECK(rc == 2 && !file_exists("build/test_panel_wg_never"));
+  }
+  /* --molds beyond the panels: said so, not "needs a positive integer" */
+  snprintf(args, sizeof args, "panel %s --molds 1000000000", mesh);
+  CHECKF(run_wg(args) == 2 && strstr(err_buf, "exceeds the 30 panels"), "%s", err_buf);
+  snprintf(args, sizeof args, "panel %s --molds 99999999999", mesh);
+  CHECKF(run_wg(args) == 2 && strstr(err_buf, "more than any mesh has panels"), "%s",
+         err_buf);
   return wgt_summary();
 }
