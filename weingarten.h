@@ -394,6 +394,37 @@ WGDEF void wg_mesh_get_stats(const wg_mesh *m, wg_mesh_stats *s);
 /* 1 if v is irregular by the rule above. */
 WGDEF int wg_mesh_vertex_is_irregular(const wg_mesh *m, int v);
 
+/* ---- checks ------------------------------------------------------------------
+ * What can make a paneling meaningless, found before any solve (wg info
+ * prints them; wg panel and wg deform warn):
+ *   nonconvex_faces  a corner turns against the face's normal (a bow-tie
+ *                    quad, a folded or reflex polygon)
+ *   zero_area_faces  area <= 1e-12 times the squared mean edge length
+ *   folded_edges     interior edges whose two faces' normals point more
+ *                    than 90 degrees apart (the surface folds back there)
+ *   components       connected pieces of faces (through shared edges);
+ *                    a welded surface has 1, an unwelded export one per face
+ *   duplicate_vertices  vertices within weld_tolerance of an earlier one
+ *                    (unwelded copies; 0 tolerance: 1e-9 of the bounding-box
+ *                    diagonal)
+ *   planarity        per quad, the distance between its two diagonals over
+ *                    their mean length (0 for a planar quad): the largest
+ *                    (and its face) and the median.
+ * first_* name one offending face or edge (-1: none). */
+typedef struct wg_mesh_checks {
+  int nonconvex_faces, zero_area_faces, folded_edges, components;
+  int duplicate_vertices;
+  double weld_tolerance;               /* resolved */
+  int quads;                           /* quads measured for planarity */
+  double planarity_max, planarity_median;
+  int planarity_max_face;
+  int first_nonconvex_face, first_zero_area_face, first_folded_edge;
+} wg_mesh_checks;
+/* Errors: WG_ERR_INVALID_ARG (NULL, negative or non-finite tolerance),
+ * WG_ERR_NOMEM. */
+WGDEF wg_status wg_mesh_check(const wg_mesh *m, double weld_tolerance,
+                              wg_mesh_checks *c, wg_error *err);
+
 /* ---- numbers ------------------------------------------------------------------
  * Parse s[0..n) (no NUL needed) as a decimal [+-]digits[.digits][(e|E)
  * [+-]digits] ('.5' and '5.' too): WG_OK with *out the correctly rounded
@@ -4506,6 +4537,192 @@ WGDEF wg_status wg_mesh_write_ply_file(const wg_mesh *m,
   return wg__write_file(m, 0, face_rgb, path, err);
 }
 #endif /* WG_NO_STDIO */
+/* ---- checks ------------------------------------------------------------------ */
+
+/* Corners turning against the Newell normal n (each corner's (p - q) x
+ * (r - p) for neighbours q, r), and the face's area. */
+WG__PRIV int wg__check_face_convex(const wg_mesh *m, int f, const double *n) {
+  int b = m->face_offsets[f], e = m->face_offsets[f + 1], k;
+  for (k = b; k < e; k++) {
+    const double *p = m->positions + 3 * m->face_vertices[k];
+    const double *q = m->positions + 3 * m->face_vertices[m->he_prev[k]];
+    const double *r = m->positions + 3 * m->face_vertices[m->he_next[k]];
+    double a[3], c[3], x[3];
+    wg__sub3(a, p, q);
+    wg__sub3(c, r, p);
+    wg__cross3(x, a, c);
+    if (wg__dot3(x, n) < 0.0) return 0;
+  }
+  return 1;
+}
+
+/* Distance between the lines of the diagonals v0 v2 and v1 v3 over their
+ * mean length (the segment-line distance of two skew lines: |(b - a) .
+ * (u x w)| / |u x w|, Hill, Graphics Gems 1990; parallel diagonals: the
+ * quad is degenerate, 0). */
+WG__PRIV double wg__check_quad_planarity(const wg_mesh *m, int f) {
+  const int *v = m->face_vertices + m->face_offsets[f];
+  const double *p0 = m->positions + 3 * v[0], *p1 = m->positions + 3 * v[1];
+  const double *p2 = m->positions + 3 * v[2], *p3 = m->positions + 3 * v[3];
+  double u[3], w[3], d[3], x[3], len, mean;
+  wg__sub3(u, p2, p0);
+  wg__sub3(w, p3, p1);
+  wg__sub3(d, p1, p0);
+  wg__cross3(x, u, w);
+  len = wg__norm3(x);
+  mean = 0.5 * (wg__norm3(u) + wg__norm3(w));
+  if (!(len > 0.0) || !(mean > 0.0)) return 0.0;
+  return fabs(wg__dot3(d, x)) / len / mean;
+}
+
+/* Connected components of faces through twins: union-find with path
+ * halving (Tarjan 1975). parent has num_faces entries. */
+WG__PRIV int wg__check_components(const wg_mesh *m, int *parent) {
+  int f, h, n = 0;
+  for (f = 0; f < m->num_faces; f++) parent[f] = f;
+  for (h = 0; h < m->num_halfedges; h++) {
+    int a = m->he_face[h], b, t = m->he_twin[h];
+    if (t < 0) continue;
+    b = m->he_face[t];
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    while (parent[b] != b) b = parent[b] = parent[parent[b]];
+    if (a != b) parent[a < b ? b : a] = a < b ? a : b;
+  }
+  for (f = 0; f < m->num_faces; f++) n += parent[f] == f;
+  return n;
+}
+
+WG__PRIV int wg__check_cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+WG__PRIV int wg__check_cmp_x(const void *a, const void *b) {
+  const double *x = (const double *)a, *y = (const double *)b;
+  return x[0] < y[0] ? -1 : (x[0] > y[0] ? 1 : (x[1] < y[1] ? -1 : x[1] > y[1]));
+}
+
+/* Vertices within tol of an earlier one (in index order): sorted by x,
+ * each compared with those at most tol further in x. keys: 2 doubles per
+ * vertex (x, index). */
+WG__PRIV int wg__check_duplicates(const wg_mesh *m, double tol, double *keys) {
+  int i, j, n = m->num_vertices, dup = 0;
+  for (i = 0; i < n; i++) {
+    keys[2 * i] = m->positions[3 * i];
+    keys[2 * i + 1] = i;
+  }
+  qsort(keys, (size_t)n, 2 * sizeof(double), wg__check_cmp_x);
+  for (i = 0; i < n; i++) {
+    const double *p = m->positions + 3 * (int)keys[2 * i + 1];
+    for (j = i - 1; j >= 0 && keys[2 * i] - keys[2 * j] <= tol; j--) {
+      const double *q = m->positions + 3 * (int)keys[2 * j + 1];
+      double d[3];
+      wg__sub3(d, p, q);
+      if (wg__dot3(d, d) <= tol * tol) {
+        dup++;
+        break;
+      }
+    }
+  }
+  return dup;
+}
+
+/* The sum of the fan triangles' unsigned areas from the first corner: 0
+ * only when the face is degenerate (its vector area may cancel). */
+WG__PRIV double wg__check_fan_area(const wg_mesh *m, int f) {
+  int b = m->face_offsets[f], e = m->face_offsets[f + 1], k;
+  const double *p0 = m->positions + 3 * m->face_vertices[b];
+  double s = 0.0;
+  for (k = b + 1; k + 1 < e; k++) {
+    double u[3], w[3], x[3];
+    wg__sub3(u, m->positions + 3 * m->face_vertices[k], p0);
+    wg__sub3(w, m->positions + 3 * m->face_vertices[k + 1], p0);
+    wg__cross3(x, u, w);
+    s += 0.5 * wg__norm3(x);
+  }
+  return s;
+}
+
+/* The faces' normals and areas into nrm (3 per face) and area; convexity,
+ * zero area and planarity counted into c. */
+WG__PRIV void wg__check_faces(const wg_mesh *m, double *nrm, double *area,
+                              double *plan, wg_mesh_checks *c) {
+  double e2 = 0.0;
+  int f, h;
+  for (h = 0; h < m->num_halfedges; h++) {
+    double d[3];
+    wg__sub3(d, m->positions + 3 * m->face_vertices[m->he_next[h]],
+             m->positions + 3 * m->face_vertices[h]);
+    e2 += wg__norm3(d) / (m->num_halfedges ? m->num_halfedges : 1);
+  }
+  e2 *= e2;
+  for (f = 0; f < m->num_faces; f++) {
+    double fan = wg__check_fan_area(m, f);
+    area[f] = wg_mesh_face_normal(m, f, nrm + 3 * f);
+    if (fan <= 1e-12 * e2) {
+      if (c->zero_area_faces++ == 0) c->first_zero_area_face = f;
+      area[f] = 0.0;
+    } else if (area[f] <= 1e-9 * fan || !wg__check_face_convex(m, f, nrm + 3 * f)) {
+      /* a vector area that cancels (a symmetric bow-tie) folds too */
+      if (c->nonconvex_faces++ == 0) c->first_nonconvex_face = f;
+    }
+    if (m->face_offsets[f + 1] - m->face_offsets[f] == 4) {
+      double p = wg__check_quad_planarity(m, f);
+      plan[c->quads++] = p;
+      if (p > c->planarity_max || c->planarity_max_face < 0) {
+        c->planarity_max = p;
+        c->planarity_max_face = f;
+      }
+    }
+  }
+}
+
+WGDEF wg_status wg_mesh_check(const wg_mesh *m, double weld_tolerance,
+                              wg_mesh_checks *c, wg_error *err) {
+  wg_mesh_stats st;
+  double *work, diag, *nrm, *area, *plan;
+  int e, *parent;
+  size_t nf, nv;
+  wg__clear_error(err);
+  if (!m || !c || !(weld_tolerance >= 0.0 && weld_tolerance < HUGE_VAL))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "mesh check: NULL argument or a bad weld tolerance");
+  memset(c, 0, sizeof *c);
+  c->planarity_max_face = c->first_nonconvex_face = -1;
+  c->first_zero_area_face = c->first_folded_edge = -1;
+  nf = (size_t)m->num_faces;
+  nv = (size_t)m->num_vertices;
+  work = WG__ALLOC(&m->allocator, double, 5 * nf + 2 * nv + 1);
+  parent = WG__ALLOC(&m->allocator, int, nf + 1);
+  if (!work || !parent) {
+    wg__free(&m->allocator, work);
+    wg__free(&m->allocator, parent);
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "mesh check: out of memory");
+  }
+  nrm = work;
+  area = work + 3 * nf;
+  plan = work + 4 * nf;
+  wg__check_faces(m, nrm, area, plan, c);
+  for (e = 0; e < m->num_edges; e++) {
+    int h = m->edge_halfedge[e], t = m->he_twin[h];
+    if (t < 0 || area[m->he_face[h]] <= 0.0 || area[m->he_face[t]] <= 0.0) continue;
+    if (wg__dot3(nrm + 3 * m->he_face[h], nrm + 3 * m->he_face[t]) < 0.0)
+      if (c->folded_edges++ == 0) c->first_folded_edge = e;
+  }
+  qsort(plan, (size_t)c->quads, sizeof(double), wg__check_cmp_d);
+  c->planarity_median =
+      c->quads ? 0.5 * (plan[(c->quads - 1) / 2] + plan[c->quads / 2]) : 0.0;
+  c->components = wg__check_components(m, parent);
+  wg_mesh_get_stats(m, &st);
+  diag = sqrt((st.bbox_max[0] - st.bbox_min[0]) * (st.bbox_max[0] - st.bbox_min[0]) +
+              (st.bbox_max[1] - st.bbox_min[1]) * (st.bbox_max[1] - st.bbox_min[1]) +
+              (st.bbox_max[2] - st.bbox_min[2]) * (st.bbox_max[2] - st.bbox_min[2]));
+  c->weld_tolerance = weld_tolerance > 0.0 ? weld_tolerance : 1e-9 * diag;
+  c->duplicate_vertices = wg__check_duplicates(m, c->weld_tolerance, work + 5 * nf);
+  wg__free(&m->allocator, work);
+  wg__free(&m->allocator, parent);
+  return WG_OK;
+}
 /* WG-SECTION mesh implementation END */
 
 /* ==========================================================================

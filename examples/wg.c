@@ -147,6 +147,31 @@ WGC_UNUSED static int wgc_prepare_out_dir(const char *cmd, const char *dir) {
   return 0;
 }
 
+/* ---- input checks -------------------------------------------------------- */
+
+/* A warning on stderr (returns 1) when the mesh folds or has no shared
+ * edges at all: a paneling or a bending of it would be meaningless, and
+ * the command then ends with exit status 1 after writing its result. */
+WGC_UNUSED static int wgc_warn_input(const char *cmd, const char *path,
+                                     const wg_mesh *m) {
+  wg_mesh_checks c;
+  int warned = 0;
+  if (wg_mesh_check(m, 0.0, &c, NULL) != WG_OK) return 0;
+  if (c.nonconvex_faces || c.folded_edges) {
+    fprintf(stderr, "wg %s: warning: %s folds: %d non-convex or bow-tie faces "
+            "(the first: face %d), %d edges folding back (see wg info)\n", cmd,
+            path, c.nonconvex_faces, c.first_nonconvex_face, c.folded_edges);
+    warned = 1;
+  }
+  if (m->num_faces > 1 && c.components == m->num_faces) {
+    fprintf(stderr, "wg %s: warning: %s: no two faces share an edge (%d "
+            "duplicate vertices: an unwelded export?); there are no seams\n",
+            cmd, path, c.duplicate_vertices);
+    warned = 1;
+  }
+  return warned;
+}
+
 /* ---- mesh output by extension ---------------------------------------------- */
 
 /* 1 if path ends in ext (ASCII case-insensitive, ext with its dot). */

@@ -137,7 +137,7 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
 static int wg_cmd_deform(int argc, char **argv) {
   const char *mesh_path = NULL, *handle_path = NULL, *out = NULL;
   double fairness = WG_BEND_DEFAULT_FAIRNESS, edges = 0.0, weight = 1.0;
-  int rounds = 2, fixed = 0, json = 0, arc = 0, i, rc = 0;
+  int rounds = 2, fixed = 0, json = 0, arc = 0, i, rc = 0, bad_input;
   wg_mesh *m = NULL;
   wg_handle_set *hs = NULL;
   wg_bend *b = NULL;
@@ -192,6 +192,7 @@ static int wg_cmd_deform(int argc, char **argv) {
   if (!out) return wgc_usage("deform", "no -o OUT.obj given");
   st = wg_mesh_read_file(mesh_path, NULL, &m, &e);
   if (st != WG_OK) return wgc_fail("deform", st, &e);
+  bad_input = wgc_warn_input("deform", mesh_path, m);
   st = wg_handles_read_file(handle_path, m->num_vertices, NULL, &hs, &e);
   if (st == WG_OK) {
     for (i = 0; i < hs->count; i++) {
@@ -216,6 +217,7 @@ static int wg_cmd_deform(int argc, char **argv) {
   else {
     wgc_deform_print(&r, out, arc, json);
     if (!wgc_bend_converged(&r)) rc = wgc_deform_warn(&r, out);
+    if (bad_input) rc = 1;
   }
   wg_bend_free(b);
   wg_handle_set_free(hs);

@@ -30,7 +30,8 @@ static void wgc_json_str(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static void wgc_info_json(FILE *f, const char *path, const wg_mesh_stats *s) {
+static void wgc_info_json(FILE *f, const char *path, const wg_mesh_stats *s,
+                          const wg_mesh_checks *c) {
   int k, first = 1;
   fprintf(f, "{\"file\": ");
   wgc_json_str(f, path);
@@ -68,11 +69,22 @@ static void wgc_info_json(FILE *f, const char *path, const wg_mesh_stats *s) {
     if (k) fprintf(f, ", ");
     wgc_json_num(f, s->bbox_max[k]);
   }
-  fprintf(f, "], \"skipped_statements\": %d, \"first_skipped_line\": %ld}\n",
+  fprintf(f, "], \"skipped_statements\": %d, \"first_skipped_line\": %ld",
           s->skipped_statements, s->first_skipped_line);
+  fprintf(f, ", \"nonconvex_faces\": %d, \"zero_area_faces\": %d, "
+          "\"folded_edges\": %d, \"components\": %d, \"duplicate_vertices\": %d, "
+          "\"weld_tolerance\": ", c->nonconvex_faces, c->zero_area_faces,
+          c->folded_edges, c->components, c->duplicate_vertices);
+  wgc_json_num(f, c->weld_tolerance);
+  fputs(", \"planarity_max\": ", f);
+  wgc_json_num(f, c->planarity_max);
+  fputs(", \"planarity_median\": ", f);
+  wgc_json_num(f, c->planarity_median);
+  fputs("}\n", f);
 }
 
-static void wgc_info_text(FILE *f, const char *path, const wg_mesh_stats *s) {
+static void wgc_info_text(FILE *f, const char *path, const wg_mesh_stats *s,
+                          const wg_mesh_checks *c) {
   int k;
   fprintf(f, "%s\n", path);
   fprintf(f, "  vertices              %d\n", s->vertices);
@@ -101,6 +113,16 @@ static void wgc_info_text(FILE *f, const char *path, const wg_mesh_stats *s) {
   if (s->skipped_statements)
     fprintf(f, "  skipped statements    %d (unknown to the OBJ reader; the first "
             "on line %ld)\n", s->skipped_statements, s->first_skipped_line);
+  fprintf(f, "  components            %d\n", c->components);
+  fprintf(f, "  folded                %d non-convex or bow-tie faces, %d edges "
+          "folding back (> 90 deg)\n", c->nonconvex_faces, c->folded_edges);
+  fprintf(f, "  zero-area faces       %d\n", c->zero_area_faces);
+  fprintf(f, "  duplicate vertices    %d (within %.3g: unwelded copies)\n",
+          c->duplicate_vertices, c->weld_tolerance);
+  if (c->quads)
+    fprintf(f, "  quad planarity        max %.3g (face %d), median %.3g (diagonal "
+            "distance / diagonal length)\n", c->planarity_max,
+            c->planarity_max_face, c->planarity_median);
 }
 
 static int wg_cmd_info(int argc, char **argv) {
@@ -108,6 +130,7 @@ static int wg_cmd_info(int argc, char **argv) {
   int json = 0, i;
   wg_mesh *m = NULL;
   wg_mesh_stats s;
+  wg_mesh_checks c;
   wg_error e;
   wg_status st;
   for (i = 1; i < argc; i++) {
@@ -129,10 +152,15 @@ static int wg_cmd_info(int argc, char **argv) {
   st = wg_mesh_read_file(path, NULL, &m, &e);
   if (st != WG_OK) return wgc_fail("info", st, &e);
   wg_mesh_get_stats(m, &s);
+  st = wg_mesh_check(m, 0.0, &c, &e);
+  if (st != WG_OK) {
+    wg_mesh_free(m);
+    return wgc_fail("info", st, &e);
+  }
   if (json)
-    wgc_info_json(stdout, path, &s);
+    wgc_info_json(stdout, path, &s, &c);
   else
-    wgc_info_text(stdout, path, &s);
+    wgc_info_text(stdout, path, &s, &c);
   wg_mesh_free(m);
   return 0;
 }

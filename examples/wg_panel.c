@@ -370,6 +370,7 @@ static int wg_cmd_panel(int argc, char **argv) {
              dir);
   }
   if (!rc && !wgp_converged(r)) rc = wgp_warn(r);
+  if (!rc && wgc_warn_input("panel", mesh_path, m)) rc = 1;
   wg_panel_result_free(r);
   wg_mesh_free(m);
   return rc;

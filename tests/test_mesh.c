@@ -728,7 +728,90 @@ static void test_face_geometry(void) {
   }
 }
 
+/* wg_mesh_check on meshes with known defects: a bow-tie, a zero-area
+ * quad, a fold, an unwelded pair, a lifted corner (planarity h /
+ * sqrt(2 h^2 + 4) over the mean diagonal, by hand). */
+static wg_mesh *check_quads(const double *p, int nv, const int *q, int nq) {
+  wg_mesh *m = NULL;
+  wg_error e;
+  if (wg_mesh_create_quads(p, nv, q, nq, NULL, &m, &e) != WG_OK)
+    printf("check_quads: %s\n", e.what);
+  return m;
+}
+
+static void test_checks(void) {
+  static const double grid[24] = {0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0,
+                                  1, 1, 0, 2, 1, 0, 0, 2, 0, 1, 2, 0};
+  static const int gq[8] = {0, 1, 4, 3, 1, 2, 5, 4};
+  static const double bow[12] = {0, 0, 0, 1, 1, 0, 1, 0, 0, 0, 1, 0};
+  static const double flat[12] = {0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0};
+  static const int q1[4] = {0, 1, 2, 3};
+  /* the second quad folded back over the first along x = 1 */
+  static const double fold[18] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,
+                                  0.2, 0, 0.1, 0.2, 1, 0.1};
+  static const int fq[8] = {0, 1, 2, 3, 1, 4, 5, 2};
+  static const double apart[24] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0,
+                                   1, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0};
+  static const int aq[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  double lift[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0.1, 0, 1, 0}, want;
+  wg_mesh_checks c;
+  wg_mesh *m;
+  m = check_quads(grid, 6, gq, 2);
+  if (m) {
+    CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
+    CHECKF(c.nonconvex_faces == 0 && c.zero_area_faces == 0 && c.folded_edges == 0 &&
+               c.components == 1 && c.duplicate_vertices == 0 && c.quads == 2 &&
+               c.planarity_max == 0.0 && c.first_folded_edge == -1,
+           "clean grid: %d %d %d %d %d %g", c.nonconvex_faces, c.zero_area_faces,
+           c.folded_edges, c.components, c.duplicate_vertices, c.planarity_max);
+    CHECK_STATUS(wg_mesh_check(m, -1.0, &c, NULL), WG_ERR_INVALID_ARG);
+    CHECK_STATUS(wg_mesh_check(NULL, 0.0, &c, NULL), WG_ERR_INVALID_ARG);
+    wg_mesh_free(m);
+  }
+  m = check_quads(bow, 4, q1, 1);
+  if (m) {
+    CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
+    CHECKF(c.nonconvex_faces == 1 && c.first_nonconvex_face == 0, "bow-tie: %d",
+           c.nonconvex_faces);
+    wg_mesh_free(m);
+  }
+  m = check_quads(flat, 4, q1, 1);
+  if (m) {
+    CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
+    CHECKF(c.zero_area_faces == 1 && c.nonconvex_faces == 0, "zero area: %d",
+           c.zero_area_faces);
+    wg_mesh_free(m);
+  }
+  m = check_quads(fold, 6, fq, 2);
+  if (m) {
+    CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
+    CHECKF(c.folded_edges == 1 && c.first_folded_edge >= 0 && c.components == 1,
+           "fold: %d folded edges", c.folded_edges);
+    wg_mesh_free(m);
+  }
+  m = check_quads(apart, 8, aq, 2);
+  if (m) {
+    CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
+    CHECKF(c.components == 2 && c.duplicate_vertices == 2,
+           "unwelded: %d components, %d duplicates", c.components,
+           c.duplicate_vertices);
+    CHECK_STATUS(wg_mesh_check(m, 0.5, &c, NULL), WG_OK);
+    CHECK(c.duplicate_vertices == 2 && c.weld_tolerance == 0.5);
+    wg_mesh_free(m);
+  }
+  m = check_quads(lift, 4, q1, 1);
+  if (m) {
+    want = 0.1 / sqrt(2 * 0.01 + 4) / (0.5 * (sqrt(2.01) + sqrt(2.0)));
+    CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
+    CHECKF(fabs(c.planarity_max - want) < 1e-14 && c.planarity_max_face == 0 &&
+               fabs(c.planarity_median - want) < 1e-14,
+           "planarity %.17g, want %.17g", c.planarity_max, want);
+    wg_mesh_free(m);
+  }
+}
+
 int main(void) {
+  test_checks();
   test_generators();
   test_stats();
   test_face_geometry();

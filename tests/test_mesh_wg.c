@@ -102,6 +102,27 @@ int main(void) {
         strstr(out_buf, "line 6") != NULL);
   rc = run_wg("info build/test_mesh_wg_torus.obj");
   CHECK(rc == 0 && strstr(out_buf, "skipped statements") == NULL);
+  /* the checks: the torus is one clean piece; an unwelded pair with a
+     bow-tie is not */
+  rc = run_wg("info --json build/test_mesh_wg_torus.obj");
+  CHECKF(rc == 0 && json_int(out_buf, "components") == 1 &&
+             json_int(out_buf, "nonconvex_faces") == 0 &&
+             json_int(out_buf, "folded_edges") == 0 &&
+             json_int(out_buf, "duplicate_vertices") == 0 &&
+             json_int(out_buf, "zero_area_faces") == 0,
+         "torus checks: %s", out_buf);
+  write_text("build/test_mesh_wg_skip.obj",
+             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+             "v 1 0 0\nv 2 1 0\nv 2 0 0\nv 1 1 0\n"
+             "f 1 2 3 4\nf 5 6 7 8\n");
+  rc = run_wg("info --json build/test_mesh_wg_skip.obj");
+  CHECKF(rc == 0 && json_int(out_buf, "components") == 2 &&
+             json_int(out_buf, "nonconvex_faces") == 1 &&
+             json_int(out_buf, "duplicate_vertices") == 2,
+         "unwelded bow-tie checks: %s", out_buf);
+  rc = run_wg("info build/test_mesh_wg_skip.obj");
+  CHECK(rc == 0 && strstr(out_buf, "components            2") &&
+        strstr(out_buf, "1 non-convex or bow-tie faces"));
   remove("build/test_mesh_wg_skip.obj");
 
   /* bad input: exit 2, one line naming file, line and problem */

@@ -221,6 +221,29 @@ int main(void) {
     rc = run_wg("panel build/no_such_mesh.obj --out build/test_panel_wg_never");
     CHECK(rc == 2 && !file_exists("build/test_panel_wg_never"));
   }
+  /* inputs that make a paneling meaningless: reported, exit 1 (the
+     result is still written) */
+  {
+    FILE *w = fopen("build/test_panel_wg_unwelded.obj", "w");
+    if (w) {
+      fputs("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 1 0 0\nv 2 0 0\n"
+            "v 2 1 0.1\nv 1 1 0\nf 1 2 3 4\nf 5 6 7 8\n", w);
+      fclose(w);
+    }
+    rc = run_wg("panel build/test_panel_wg_unwelded.obj");
+    CHECKF(rc == 1 && strstr(err_buf, "no two faces share an edge") &&
+               strstr(out_buf, "molds panels"),
+           "unwelded: exit %d, '%s'", rc, err_buf);
+    w = fopen("build/test_panel_wg_bowtie.obj", "w");
+    if (w) {
+      fputs("v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\n"
+            "f 1 2 5 4\nf 2 6 3 5\n", w);
+      fclose(w);
+    }
+    rc = run_wg("panel build/test_panel_wg_bowtie.obj");
+    CHECKF(rc == 1 && strstr(err_buf, "folds"), "bow-tie: exit %d, '%s'", rc,
+           err_buf);
+  }
   /* --molds beyond the panels: said so, not "needs a positive integer" */
   snprintf(args, sizeof args, "panel %s --molds 1000000000", mesh);
   CHECKF(run_wg(args) == 2 && strstr(err_buf, "exceeds the 30 panels"), "%s", err_buf);
