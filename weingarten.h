@@ -1980,7 +1980,14 @@ WGDEF void wg_image_fill_rect(wg_image *img, int x, int y, int w, int h,
  * the bottom); a histogram's bars sit on the bottom frame, the tallest
  * reaching row y0.
  * Colours: the bars and series from the Okabe-Ito palette; the marker line
- * solid vermillion (213, 94, 0); the tolerance line dashed black. */
+ * solid vermillion (213, 94, 0); the tolerance line dashed black.
+ * The _svg functions write the same plot as a standalone SVG document of
+ * width x height user units (one unit = one pixel): the same layout,
+ * ticks, colours, markers and legend, as rect, line, circle and text
+ * elements (coordinates to 1/100 unit with '.' whatever the locale; text
+ * in font-family monospace, font-size 9 x scale, pinned to where the
+ * bitmap text would be, XML-escaped, bytes outside 32..126 as '?' as the
+ * bitmap font draws them). Tick labels use '.' in every locale. */
 
 /* Options of wg_plot_histogram and wg_plot_lines; all zero = the defaults. */
 typedef struct wg_plot_options {
@@ -2043,6 +2050,24 @@ typedef struct wg_plot_series {
 WGDEF wg_status wg_plot_lines(wg_image *img, const wg_plot_series *series,
                               int num_series, const wg_plot_options *o,
                               wg_error *err);
+
+/* The same plots as standalone SVG documents of width x height user units
+ * (pixels) into buf, as wg_mesh_write_obj_memory: at most capacity - 1
+ * bytes and a NUL, *length the full length (NUL excluded); buf NULL: only
+ * measure (WG_OK). Errors as wg_plot_histogram's and wg_plot_lines's
+ * (width x height in place of the image's size; buf and *length untouched
+ * then), and WG_ERR_OVERFLOW for a buf too small (it holds the truncated
+ * text). */
+WGDEF wg_status wg_plot_histogram_svg(int width, int height,
+                                      const double *values, int n,
+                                      const wg_plot_options *o, char *buf,
+                                      size_t capacity, size_t *length,
+                                      wg_error *err);
+WGDEF wg_status wg_plot_lines_svg(int width, int height,
+                                  const wg_plot_series *series, int num_series,
+                                  const wg_plot_options *o, char *buf,
+                                  size_t capacity, size_t *length,
+                                  wg_error *err);
 /* ---- palette and colour maps ---------------------------------------------- */
 
 /* Colour of label `index` (a mold, a cluster): the first 64 colours are a
@@ -17768,6 +17793,25 @@ WG__PRIV void wg__plot_choose_sci(wg__plot_axis *a) {
   }
 }
 
+/* The locale's decimal point (printf follows LC_NUMERIC) in buf turned
+ * back into '.', so that a label reads, and measures, the same in every
+ * locale, in the pixels and in SVG. */
+WG__PRIV void wg__plot_c_point(char *buf) {
+  char dp[8];
+  size_t len, i = 0, k = 0, n = strlen(buf);
+  wg__locale_point(dp, sizeof dp, &len);
+  if (len == 1 && dp[0] == '.') return;
+  while (i < n) {
+    if (i + len <= n && memcmp(buf + i, dp, len) == 0) {
+      buf[k++] = '.';
+      i += len;
+    } else {
+      buf[k++] = buf[i++];
+    }
+  }
+  buf[k] = '\0';
+}
+
 /* A tick label: v to the decade k ("0.25", "40", "1.5e-6", "1e6"). */
 WG__PRIV void wg__plot_format(char *buf, size_t size, double v, int k,
                               int sci) {
@@ -17778,10 +17822,12 @@ WG__PRIV void wg__plot_format(char *buf, size_t size, double v, int k,
   }
   if (!sci) {
     snprintf(buf, size, "%.*f", k < 0 ? (-k > 20 ? 20 : -k) : 0, v);
+    wg__plot_c_point(buf);
     return;
   }
   k = wg__plot_decade(fabs(v)) - k;
   snprintf(tmp, sizeof tmp, "%.*e", k < 0 ? 0 : (k > 15 ? 15 : k), v);
+  wg__plot_c_point(tmp);
   e = strchr(tmp, 'e');
   if (!e) {
     snprintf(buf, size, "%s", tmp);
@@ -17835,6 +17881,376 @@ WG__PRIV void wg__plot_axis_ticks(wg__plot_axis *a, int pixels, int room, int s,
   }
 }
 
+
+/* ---- plots: canvas ---------------------------------------------------------
+ * The plots draw through a canvas with two back ends: the pixels of a
+ * wg_image (the raster primitives above), or an SVG document written into
+ * a wg__sink (the mesh writers' text buffer), shape for shape in the same
+ * user units (one unit = one pixel), so that one layout gives both.
+ * Rectangles are cut to their clip exactly in both; SVG lines and discs
+ * that reach out of their clip get a clipPath. Text: the bitmap font, or
+ * monospace text of the cell's height, pinned to the start, the middle or
+ * the end of the box the bitmap text would cover, so the layout made with
+ * the bitmap font's metrics holds for both. */
+
+#define WG__SVG_MAX_CLIPS 8
+
+typedef struct wg__plot_canvas {
+  wg_image *img; /* the pixel back end, or NULL */
+  wg__sink *svg; /* the SVG back end, or NULL */
+  int width, height;
+  int num_clips; /* clipPaths defined so far: ids wg-clip-0, 1, ... */
+  wg__draw_clip clips[WG__SVG_MAX_CLIPS];
+} wg__plot_canvas;
+
+/* Where SVG text is pinned to its bitmap box: left edge, centre, right. */
+enum { WG__PLOT_START, WG__PLOT_MIDDLE, WG__PLOT_END };
+
+WG__PRIV void wg__plot_canvas_image(wg__plot_canvas *cv, wg_image *img) {
+  memset(cv, 0, sizeof *cv);
+  cv->img = img;
+  cv->width = img->width;
+  cv->height = img->height;
+}
+
+WG__PRIV void wg__plot_canvas_svg(wg__plot_canvas *cv, wg__sink *s, int width,
+                                  int height) {
+  memset(cv, 0, sizeof *cv);
+  cv->svg = s;
+  cv->width = width;
+  cv->height = height;
+}
+
+/* The whole canvas as a clip rectangle. */
+WG__PRIV wg__draw_clip wg__plot_clip_all(const wg__plot_canvas *cv) {
+  wg__draw_clip c;
+  c.x0 = 0;
+  c.y0 = 0;
+  c.x1 = cv->width;
+  c.y1 = cv->height;
+  return c;
+}
+
+/* ---- plots: SVG text -------------------------------------------------------
+ */
+
+/* A coordinate to 1/100 unit, '.' whatever the locale (digits by hand);
+ * trailing zeros dropped ("12", "12.5", "-0.25"). The callers clip first,
+ * so values stay near the canvas; anything beyond 1e15 prints as 0. */
+WG__PRIV void wg__svg_num(wg__sink *s, double v) {
+  char b[40];
+  int n = (int)sizeof b, neg = v < 0.0;
+  unsigned long long c;
+  if (!(fabs(v) < 1e15)) v = 0.0;
+  c = (unsigned long long)floor(fabs(v) * 100.0 + 0.5);
+  if (c % 100) {
+    if (c % 10) b[--n] = (char)('0' + c % 10);
+    b[--n] = (char)('0' + c / 10 % 10);
+    b[--n] = '.';
+  }
+  c /= 100;
+  do {
+    b[--n] = (char)('0' + c % 10);
+    c /= 10;
+  } while (c);
+  if (neg && !(n == (int)sizeof b - 1 && b[n] == '0')) b[--n] = '-';
+  wg__sink_put(s, b + n, sizeof b - (size_t)n);
+}
+
+/* ` name="v"` */
+WG__PRIV void wg__svg_attr(wg__sink *s, const char *name, double v) {
+  wg__sink_str(s, " ");
+  wg__sink_str(s, name);
+  wg__sink_str(s, "=\"");
+  wg__svg_num(s, v);
+  wg__sink_str(s, "\"");
+}
+
+/* ` fill="#rrggbb"` (or stroke), with its opacity when not opaque. */
+WG__PRIV void wg__svg_paint(wg__sink *s, const char *what,
+                            const unsigned char rgba[4]) {
+  static const char hex[] = "0123456789abcdef";
+  char b[8];
+  int k;
+  b[0] = '#';
+  for (k = 0; k < 3; k++) {
+    b[1 + 2 * k] = hex[rgba[k] >> 4];
+    b[2 + 2 * k] = hex[rgba[k] & 15];
+  }
+  wg__sink_str(s, " ");
+  wg__sink_str(s, what);
+  wg__sink_str(s, "=\"");
+  wg__sink_put(s, b, 7);
+  wg__sink_str(s, "\"");
+  if (rgba[3] == 255) return;
+  wg__sink_str(s, " ");
+  wg__sink_str(s, what);
+  wg__sink_str(s, "-opacity=\"");
+  wg__svg_num(s, rgba[3] / 255.0);
+  wg__sink_str(s, "\"");
+}
+
+/* n bytes of text as XML character data: the five special characters as
+ * entities, bytes the bitmap font has no glyph for (outside 32..126) as
+ * '?', as it draws them; so the document is well-formed whatever the
+ * bytes. */
+WG__PRIV void wg__svg_escaped(wg__sink *s, const char *text, size_t n) {
+  size_t i;
+  for (i = 0; i < n; i++) {
+    unsigned char ch = (unsigned char)text[i];
+    if (ch == '&')
+      wg__sink_str(s, "&amp;");
+    else if (ch == '<')
+      wg__sink_str(s, "&lt;");
+    else if (ch == '>')
+      wg__sink_str(s, "&gt;");
+    else if (ch == '"')
+      wg__sink_str(s, "&quot;");
+    else if (ch == '\'')
+      wg__sink_str(s, "&apos;");
+    else
+      wg__sink_put(s, ch < 32 || ch > 126 ? "?" : text + i, 1);
+  }
+}
+
+/* ---- plots: SVG shapes -----------------------------------------------------
+ */
+
+/* Whether the box [x0, x1] x [y0, y1] lies inside clip c. */
+WG__PRIV int wg__svg_inside(wg__draw_clip c, double x0, double y0, double x1,
+                            double y1) {
+  return x0 >= c.x0 && y0 >= c.y0 && x1 <= c.x1 && y1 <= c.y1;
+}
+
+/* The id of clip c's clipPath, written out before its first use (the
+ * first few are remembered; past them each use gets its own). */
+WG__PRIV int wg__svg_clip_id(wg__plot_canvas *cv, wg__draw_clip c) {
+  int i, id;
+  for (i = 0; i < cv->num_clips && i < WG__SVG_MAX_CLIPS; i++)
+    if (memcmp(&cv->clips[i], &c, sizeof c) == 0) return i;
+  id = cv->num_clips++;
+  if (id < WG__SVG_MAX_CLIPS) cv->clips[id] = c;
+  wg__sink_str(cv->svg, "<clipPath id=\"wg-clip-");
+  wg__sink_int(cv->svg, id);
+  wg__sink_str(cv->svg, "\"><rect");
+  wg__svg_attr(cv->svg, "x", c.x0);
+  wg__svg_attr(cv->svg, "y", c.y0);
+  wg__svg_attr(cv->svg, "width", c.x1 - c.x0);
+  wg__svg_attr(cv->svg, "height", c.y1 - c.y0);
+  wg__sink_str(cv->svg, "/></clipPath>\n");
+  return id;
+}
+
+/* The end of an element: its clip-path (id >= 0) and "/>". */
+WG__PRIV void wg__svg_close(wg__sink *s, int clip_id) {
+  if (clip_id >= 0) {
+    wg__sink_str(s, " clip-path=\"url(#wg-clip-");
+    wg__sink_int(s, clip_id);
+    wg__sink_str(s, ")\"");
+  }
+  wg__sink_str(s, "/>\n");
+}
+
+/* A rectangle cut to the clip, as wg__draw_rect cuts it. */
+WG__PRIV void wg__svg_rect(wg__sink *s, wg__draw_clip c, long long x,
+                           long long y, long long w, long long h,
+                           const unsigned char rgba[4]) {
+  long long xa = x < c.x0 ? c.x0 : x, xb = x + w > c.x1 ? c.x1 : x + w;
+  long long ya = y < c.y0 ? c.y0 : y, yb = y + h > c.y1 ? c.y1 : y + h;
+  if (w <= 0 || h <= 0 || xa >= xb || ya >= yb || rgba[3] == 0) return;
+  wg__sink_str(s, "<rect");
+  wg__svg_attr(s, "x", (double)xa);
+  wg__svg_attr(s, "y", (double)ya);
+  wg__svg_attr(s, "width", (double)(xb - xa));
+  wg__svg_attr(s, "height", (double)(yb - ya));
+  wg__svg_paint(s, "fill", rgba);
+  wg__svg_close(s, -1);
+}
+
+/* wg__draw_segment's line: round caps, a circle when of zero length; cut
+ * first as the pixels are (huge coordinates), then clipped exactly. */
+WG__PRIV void wg__svg_segment(wg__plot_canvas *cv, wg__draw_clip c, double x0,
+                              double y0, double x1, double y1, double width,
+                              const unsigned char rgba[4]) {
+  double r = 0.5 * width;
+  int id = -1;
+  if (!(width > 0.0 && width < 1e6) || rgba[3] == 0 || c.x0 >= c.x1 ||
+      c.y0 >= c.y1 || !wg__draw_clip_segment(c, r + 0.5, &x0, &y0, &x1, &y1))
+    return;
+  if (!wg__svg_inside(c, (x0 < x1 ? x0 : x1) - r, (y0 < y1 ? y0 : y1) - r,
+                      (x0 < x1 ? x1 : x0) + r, (y0 < y1 ? y1 : y0) + r))
+    id = wg__svg_clip_id(cv, c);
+  if (x0 == x1 && y0 == y1) {
+    wg__sink_str(cv->svg, "<circle");
+    wg__svg_attr(cv->svg, "cx", x0);
+    wg__svg_attr(cv->svg, "cy", y0);
+    wg__svg_attr(cv->svg, "r", r);
+    wg__svg_paint(cv->svg, "fill", rgba);
+  } else {
+    wg__sink_str(cv->svg, "<line");
+    wg__svg_attr(cv->svg, "x1", x0);
+    wg__svg_attr(cv->svg, "y1", y0);
+    wg__svg_attr(cv->svg, "x2", x1);
+    wg__svg_attr(cv->svg, "y2", y1);
+    wg__svg_paint(cv->svg, "stroke", rgba);
+    wg__svg_attr(cv->svg, "stroke-width", width);
+    wg__sink_str(cv->svg, " stroke-linecap=\"round\"");
+  }
+  wg__svg_close(cv->svg, id);
+}
+
+/* One line of text of n bytes, its bitmap box's top-left corner at (u, v)
+ * of the text block (x, y), turned as the bitmap text is (vertical). */
+WG__PRIV void wg__svg_text_line(wg__sink *s, long long x, long long y,
+                                double u, double v, int size, int vertical,
+                                int anchor, const unsigned char rgba[4],
+                                const char *text, size_t n) {
+  static const char *const anchors[3] = {"start", "middle", "end"};
+  wg__sink_str(s, "<text");
+  if (vertical) {
+    wg__sink_str(s, " transform=\"translate(");
+    wg__svg_num(s, (double)x);
+    wg__sink_str(s, " ");
+    wg__svg_num(s, (double)y);
+    wg__sink_str(s, ") rotate(-90)\"");
+    x = y = 0;
+  }
+  wg__svg_attr(s, "x", (double)x + u);
+  wg__svg_attr(s, "y", (double)y + v);
+  wg__sink_str(s, " font-family=\"monospace\"");
+  wg__svg_attr(s, "font-size", size);
+  wg__sink_str(s, " text-anchor=\"");
+  wg__sink_str(s, anchors[anchor]);
+  wg__sink_str(s, "\"");
+  wg__svg_paint(s, "fill", rgba);
+  wg__sink_str(s, ">");
+  wg__svg_escaped(s, text, n);
+  wg__sink_str(s, "</text>\n");
+}
+
+/* wg__font_draw's text block at (x, y), scale sc: a <text> per line on the
+ * baseline under the capitals (row 7 of the cell), pinned to the start,
+ * middle or end of the glyphs' ink (the cell's last column is blank). */
+WG__PRIV void wg__svg_text(wg__sink *s, long long x, long long y, int sc,
+                           int vertical, int anchor,
+                           const unsigned char rgba[4], const char *text) {
+  double v = 7.0 * sc;
+  while (*text) {
+    size_t n = strcspn(text, "\n");
+    double ink = (double)n * WG_FONT_CELL_W * sc - sc;
+    double u = anchor == WG__PLOT_START ? 0.0
+                                        : (anchor == WG__PLOT_MIDDLE ? 0.5 * ink
+                                                                     : ink);
+    if (n > 0 && rgba[3] > 0)
+      wg__svg_text_line(s, x, y, u, v, WG_FONT_CELL_H * sc, vertical, anchor,
+                        rgba, text, n);
+    text += n;
+    if (*text == '\n') text++;
+    v += WG_FONT_CELL_H * sc;
+  }
+}
+
+/* ---- plots: drawing on the canvas ------------------------------------------
+ */
+
+/* The whole canvas in one colour (the background). */
+WG__PRIV void wg__plot_fill(wg__plot_canvas *cv, const unsigned char rgba[4]) {
+  if (cv->img) {
+    wg_image_fill(cv->img, rgba);
+    return;
+  }
+  wg__svg_rect(cv->svg, wg__plot_clip_all(cv), 0, 0, cv->width, cv->height,
+               rgba);
+}
+
+/* The pixels [x, x + w) x [y, y + h) inside clip c. */
+WG__PRIV void wg__plot_rect(wg__plot_canvas *cv, wg__draw_clip c, long long x,
+                            long long y, long long w, long long h,
+                            const unsigned char rgba[4]) {
+  if (cv->img)
+    wg__draw_rect(cv->img, c, x, y, w, h, rgba);
+  else
+    wg__svg_rect(cv->svg, c, x, y, w, h, rgba);
+}
+
+/* An anti-aliased line with round caps (zero length: a disc) in clip c. */
+WG__PRIV void wg__plot_segment(wg__plot_canvas *cv, wg__draw_clip c, double x0,
+                               double y0, double x1, double y1, double width,
+                               const unsigned char rgba[4]) {
+  if (cv->img)
+    wg__draw_segment(cv->img, c, x0, y0, x1, y1, width, rgba);
+  else
+    wg__svg_segment(cv, c, x0, y0, x1, y1, width, rgba);
+}
+
+/* Text in the bitmap font's layout (top-left corner of its first cell at
+ * (x, y), or turned, see wg__font_draw), pinned by anchor in SVG. */
+WG__PRIV void wg__plot_text(wg__plot_canvas *cv, long long x, long long y,
+                            int s, int vertical, int anchor,
+                            const unsigned char rgba[4], const char *text) {
+  if (cv->img)
+    wg__font_draw(cv->img, wg__draw_clip_of(cv->img), x, y, s, vertical, rgba,
+                  text);
+  else
+    wg__svg_text(cv->svg, x, y, s, vertical, anchor, rgba, text);
+}
+
+/* A crisp dashed band w wide from its first pixel q across, from `from`
+ * towards `to` (either way) along: dashes of `dash`, one every `period`,
+ * the first starting at `from`; vertical: x = q, running in y. SVG: one
+ * dashed line, so the dashes start at the same places. */
+WG__PRIV void wg__plot_dashes(wg__plot_canvas *cv, wg__draw_clip c, int q,
+                              int w, int vertical, int from, int to, int dash,
+                              int period, const unsigned char rgba[4]) {
+  int dir = to >= from ? 1 : -1, a, id = -1, lo = from < to ? from : to;
+  int hi = from < to ? to : from;
+  if (cv->img) {
+    for (a = from; dir > 0 ? a < to : a > to; a += dir * period) {
+      int t = dir > 0 ? a : a - dash;
+      if (vertical)
+        wg__draw_rect(cv->img, c, q, t, w, dash, rgba);
+      else
+        wg__draw_rect(cv->img, c, t, q, dash, w, rgba);
+    }
+    return;
+  }
+  if (from == to || w <= 0 || rgba[3] == 0 || c.x0 >= c.x1 || c.y0 >= c.y1)
+    return;
+  if (vertical ? !wg__svg_inside(c, q, lo, q + w, hi)
+               : !wg__svg_inside(c, lo, q, hi, q + w))
+    id = wg__svg_clip_id(cv, c);
+  wg__sink_str(cv->svg, "<line");
+  wg__svg_attr(cv->svg, "x1", vertical ? q + 0.5 * w : from);
+  wg__svg_attr(cv->svg, "y1", vertical ? from : q + 0.5 * w);
+  wg__svg_attr(cv->svg, "x2", vertical ? q + 0.5 * w : to);
+  wg__svg_attr(cv->svg, "y2", vertical ? to : q + 0.5 * w);
+  wg__svg_paint(cv->svg, "stroke", rgba);
+  wg__svg_attr(cv->svg, "stroke-width", w);
+  wg__sink_str(cv->svg, " stroke-dasharray=\"");
+  wg__sink_int(cv->svg, dash);
+  wg__sink_str(cv->svg, " ");
+  wg__sink_int(cv->svg, period - dash);
+  wg__sink_str(cv->svg, "\"");
+  wg__svg_close(cv->svg, id);
+}
+
+/* The SVG document's start and end around the shapes. xml:space keeps
+ * runs of blanks in labels, as the bitmap font does; stroke="none" is
+ * SVG's default already, said for ImageMagick's own renderer, which
+ * outlines fills otherwise. */
+WG__PRIV void wg__svg_begin(wg__sink *s, int width, int height) {
+  wg__sink_str(s, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"");
+  wg__svg_attr(s, "width", width);
+  wg__svg_attr(s, "height", height);
+  wg__sink_str(s, " viewBox=\"0 0 ");
+  wg__sink_int(s, width);
+  wg__sink_str(s, " ");
+  wg__sink_int(s, height);
+  wg__sink_str(s, "\" xml:space=\"preserve\" stroke=\"none\">\n");
+}
+WG__PRIV void wg__svg_end(wg__sink *s) { wg__sink_str(s, "</svg>\n"); }
+
 /* ---- plots: options, ranges, layout ----------------------------------------
  */
 
@@ -17848,10 +18264,11 @@ static const unsigned char wg__plot_palette[7][4] = {
     {204, 121, 167, 255}, {230, 159, 0, 255}, {86, 180, 233, 255},
     {0, 0, 0, 255}};
 
-/* The options with every default filled in, or an error for a bad one. */
+/* The options with every default filled in for a plot `width` wide, or an
+ * error for a bad one. */
 WG__PRIV wg_status wg__plot_resolve_options(const wg_plot_options *in,
-                                            const wg_image *img,
-                                            wg_plot_options *o, wg_error *err) {
+                                            int width, wg_plot_options *o,
+                                            wg_error *err) {
   static const unsigned char zero[4] = {0, 0, 0, 0};
   if (in)
     *o = *in;
@@ -17865,7 +18282,7 @@ WG__PRIV wg_status wg__plot_resolve_options(const wg_plot_options *in,
                     "plot: text scale %d (0 for automatic, or 1 to 16)",
                     o->scale);
   if (o->bins == 0) o->bins = 20;
-  if (o->scale == 0) o->scale = img->width > 1200 ? 2 : 1;
+  if (o->scale == 0) o->scale = width > 1200 ? 2 : 1;
   if (!o->marker_label) o->marker_label = "median";
   if (memcmp(o->bar_rgba, zero, 4) == 0)
     memcpy(o->bar_rgba, wg__plot_palette[0], 4);
@@ -17874,15 +18291,11 @@ WG__PRIV wg_status wg__plot_resolve_options(const wg_plot_options *in,
   return WG_OK;
 }
 
-/* The common first checks: an image big enough for a plot. */
-WG__PRIV wg_status wg__plot_check_image(const wg_image *img, wg_error *err) {
-  if (!img)
+/* The common first check: a canvas big enough for a plot. */
+WG__PRIV wg_status wg__plot_check_size(int width, int height, wg_error *err) {
+  if (width < 120 || height < 80)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "plot: image is NULL");
-  if (img->width < 120 || img->height < 80)
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "plot: image %d x %d (at least 120 x 80)", img->width,
-                    img->height);
+                    "plot: image %d x %d (at least 120 x 80)", width, height);
   return WG_OK;
 }
 
@@ -17939,11 +18352,13 @@ WG__PRIV wg_status wg__plot_check_span(const wg__plot_axis *a, const char *name,
                   a->hi);
 }
 
-/* A plot in progress: the image, the text scale, the plot area (interior
- * [x0, x1) x [y0, y1), the frame lw pixels around it) and the axes. */
+/* A plot in progress: the canvas (set once the layout is done), the
+ * resolved options, the text scale, the plot area (interior [x0, x1) x
+ * [y0, y1), the frame lw pixels around it) and the axes. */
 typedef struct wg__plot {
-  wg_image *img;
-  const wg_plot_options *o;
+  wg__plot_canvas *cv;
+  wg_plot_options o;
+  int width, height;
   int s, lw, cell_w, cell_h, tick, gap, pad;
   int x0, y0, x1, y1;
   wg__plot_axis ax, ay;
@@ -17952,13 +18367,13 @@ typedef struct wg__plot {
 /* The vertical layout: rows for the title, the x tick labels and the x
  * label; then the y ticks for that height. */
 WG__PRIV void wg__plot_layout_rows(wg__plot *p) {
-  p->y0 = p->pad + (p->o->title ? p->cell_h + 2 * p->gap : p->cell_h / 2);
-  p->y1 = p->img->height - p->pad - p->cell_h - p->gap - p->tick - p->lw -
-          (p->o->x_label ? p->cell_h + p->gap : 0);
+  p->y0 = p->pad + (p->o.title ? p->cell_h + 2 * p->gap : p->cell_h / 2);
+  p->y1 = p->height - p->pad - p->cell_h - p->gap - p->tick - p->lw -
+          (p->o.x_label ? p->cell_h + p->gap : 0);
 }
 
 /* The whole layout from the axes' ranges (ticks may widen loose ranges).
- * Returns 0 when the image is too small for the text scale. */
+ * Returns 0 when the canvas is too small for the text scale. */
 WG__PRIV int wg__plot_layout(wg__plot *p, int loose_x, int loose_y,
                              int integer_y) {
   int left;
@@ -17966,11 +18381,10 @@ WG__PRIV int wg__plot_layout(wg__plot *p, int loose_x, int loose_y,
   if (p->y1 - p->y0 < 3 * p->cell_h) return 0;
   wg__plot_axis_ticks(&p->ay, p->y1 - p->y0, 3 * p->cell_h, p->s, loose_y,
                       integer_y);
-  left = p->pad + (p->o->y_label ? p->cell_h + p->gap : 0) +
+  left = p->pad + (p->o.y_label ? p->cell_h + p->gap : 0) +
          wg__plot_label_width(&p->ay, p->s) + p->gap + p->tick + p->lw;
   p->x0 = left;
-  p->x1 =
-      p->img->width - p->lw - (p->pad > 3 * p->cell_w ? p->pad : 3 * p->cell_w);
+  p->x1 = p->width - p->lw - (p->pad > 3 * p->cell_w ? p->pad : 3 * p->cell_w);
   if (p->x1 - p->x0 < 6 * p->cell_w) return 0;
   wg__plot_axis_ticks(&p->ax, p->x1 - p->x0, -1, p->s, loose_x, 0);
   /* lo and hi sit on the centres of the frame lines */
@@ -17981,12 +18395,14 @@ WG__PRIV int wg__plot_layout(wg__plot *p, int loose_x, int loose_y,
   return 1;
 }
 
-/* Start a plot: sizes from the text scale. */
-WG__PRIV void wg__plot_init(wg__plot *p, wg_image *img,
+/* Start a plot of width x height with resolved options: sizes from the
+ * text scale. */
+WG__PRIV void wg__plot_init(wg__plot *p, int width, int height,
                             const wg_plot_options *o) {
   memset(p, 0, sizeof *p);
-  p->img = img;
-  p->o = o;
+  p->o = *o;
+  p->width = width;
+  p->height = height;
   p->s = o->scale;
   p->lw = o->scale;
   p->cell_w = WG_FONT_CELL_W * o->scale;
@@ -17996,6 +18412,13 @@ WG__PRIV void wg__plot_init(wg__plot *p, wg_image *img,
   p->pad = 6 * o->scale;
   p->ax.log = o->log_x;
   p->ay.log = o->log_y;
+}
+
+/* The error of a canvas too small for the text scale. */
+WG__PRIV wg_status wg__plot_too_small(const wg__plot *p, wg_error *err) {
+  return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                  "plot: image %d x %d too small for text scale %d", p->width,
+                  p->height, p->s);
 }
 
 /* The first pixel of a crisp line `width` pixels wide centred at p (far
@@ -18012,47 +18435,52 @@ WG__PRIV int wg__plot_on_axis(const wg__plot_axis *a, double v) {
   return v >= a->lo - slack && v <= a->hi + slack;
 }
 
+/* The plot area as a clip rectangle. */
+WG__PRIV wg__draw_clip wg__plot_clip_area(const wg__plot *p) {
+  return wg__draw_clip_to(wg__plot_clip_all(p->cv), p->x0, p->y0, p->x1,
+                          p->y1);
+}
+
 /* ---- plots: axes and labels ------------------------------------------------
  */
 
 /* Grid lines at the major ticks, inside the plot area. */
 WG__PRIV void wg__plot_draw_grid(wg__plot *p) {
-  wg__draw_clip in =
-      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  wg__draw_clip in = wg__plot_clip_area(p);
   int i;
   for (i = 0; i < p->ax.num_ticks; i++)
-    wg__draw_rect(p->img, in,
+    wg__plot_rect(p->cv, in,
                   wg__plot_snap(wg__plot_map(&p->ax, p->ax.ticks[i]), 1), p->y0,
                   1, p->y1 - p->y0, wg__plot_grid);
   for (i = 0; i < p->ay.num_ticks; i++)
-    wg__draw_rect(p->img, in, p->x0,
+    wg__plot_rect(p->cv, in, p->x0,
                   wg__plot_snap(wg__plot_map(&p->ay, p->ay.ticks[i]), 1),
                   p->x1 - p->x0, 1, wg__plot_grid);
 }
 
 /* The frame and the outward ticks (minor ones half as long). */
 WG__PRIV void wg__plot_draw_frame(wg__plot *p) {
-  wg__draw_clip c = wg__draw_clip_of(p->img);
+  wg__draw_clip c = wg__plot_clip_all(p->cv);
   int lw = p->lw, i, t;
-  wg__draw_rect(p->img, c, p->x0 - lw, p->y0 - lw, p->x1 - p->x0 + 2 * lw, lw,
+  wg__plot_rect(p->cv, c, p->x0 - lw, p->y0 - lw, p->x1 - p->x0 + 2 * lw, lw,
                 wg__plot_black);
-  wg__draw_rect(p->img, c, p->x0 - lw, p->y1, p->x1 - p->x0 + 2 * lw, lw,
+  wg__plot_rect(p->cv, c, p->x0 - lw, p->y1, p->x1 - p->x0 + 2 * lw, lw,
                 wg__plot_black);
-  wg__draw_rect(p->img, c, p->x0 - lw, p->y0, lw, p->y1 - p->y0,
+  wg__plot_rect(p->cv, c, p->x0 - lw, p->y0, lw, p->y1 - p->y0,
                 wg__plot_black);
-  wg__draw_rect(p->img, c, p->x1, p->y0, lw, p->y1 - p->y0, wg__plot_black);
+  wg__plot_rect(p->cv, c, p->x1, p->y0, lw, p->y1 - p->y0, wg__plot_black);
   for (i = 0; i < p->ax.num_ticks + p->ax.num_minor; i++) {
     int major = i < p->ax.num_ticks;
     double v = major ? p->ax.ticks[i] : p->ax.minor[i - p->ax.num_ticks];
     t = major ? p->tick : p->tick / 2;
-    wg__draw_rect(p->img, c, wg__plot_snap(wg__plot_map(&p->ax, v), lw),
+    wg__plot_rect(p->cv, c, wg__plot_snap(wg__plot_map(&p->ax, v), lw),
                   p->y1 + lw, lw, t, wg__plot_black);
   }
   for (i = 0; i < p->ay.num_ticks + p->ay.num_minor; i++) {
     int major = i < p->ay.num_ticks;
     double v = major ? p->ay.ticks[i] : p->ay.minor[i - p->ay.num_ticks];
     t = major ? p->tick : p->tick / 2;
-    wg__draw_rect(p->img, c, p->x0 - lw - t,
+    wg__plot_rect(p->cv, c, p->x0 - lw - t,
                   wg__plot_snap(wg__plot_map(&p->ay, v), lw), t, lw,
                   wg__plot_black);
   }
@@ -18061,7 +18489,6 @@ WG__PRIV void wg__plot_draw_frame(wg__plot *p) {
 /* Tick labels: centred under the x ticks, right-aligned left of the y
  * ticks and centred on them (on the capitals' height, 7 of the 9 rows). */
 WG__PRIV void wg__plot_draw_tick_labels(wg__plot *p) {
-  wg__draw_clip c = wg__draw_clip_of(p->img);
   char buf[64];
   int i, w;
   for (i = 0; i < p->ax.num_ticks; i++) {
@@ -18069,48 +18496,49 @@ WG__PRIV void wg__plot_draw_tick_labels(wg__plot *p) {
     wg__plot_format(buf, sizeof buf, p->ax.ticks[i], p->ax.tick_k[i],
                     p->ax.sci);
     w = wg_image_text_width(buf, p->s);
-    wg__font_draw(p->img, c, (long long)floor(x - 0.5 * w + 0.5),
-                  p->y1 + p->lw + p->tick + p->gap, p->s, 0, wg__plot_black,
-                  buf);
+    wg__plot_text(p->cv, (long long)floor(x - 0.5 * w + 0.5),
+                  p->y1 + p->lw + p->tick + p->gap, p->s, 0, WG__PLOT_MIDDLE,
+                  wg__plot_black, buf);
   }
   for (i = 0; i < p->ay.num_ticks; i++) {
     double y = wg__plot_map(&p->ay, p->ay.ticks[i]);
     wg__plot_format(buf, sizeof buf, p->ay.ticks[i], p->ay.tick_k[i],
                     p->ay.sci);
     w = wg_image_text_width(buf, p->s);
-    wg__font_draw(p->img, c, p->x0 - p->lw - p->tick - p->gap - w,
+    wg__plot_text(p->cv, p->x0 - p->lw - p->tick - p->gap - w,
                   (long long)floor(y - 3.5 * p->s + 0.5), p->s, 0,
-                  wg__plot_black, buf);
+                  WG__PLOT_END, wg__plot_black, buf);
   }
 }
 
 /* Title centred above the plot area, the x label under the tick labels,
  * the y label turned a quarter at the left edge; each centred on the plot
- * area, or moved in to stay inside the image. */
+ * area, or moved in to stay inside the canvas. */
 WG__PRIV void wg__plot_draw_titles(wg__plot *p) {
-  wg__draw_clip c = wg__draw_clip_of(p->img);
-  const wg_plot_options *o = p->o;
+  const wg_plot_options *o = &p->o;
   int w, x, y;
   if (o->title) {
     w = wg_image_text_width(o->title, p->s);
     x = (p->x0 + p->x1 - w) / 2;
-    if (x + w > p->img->width - p->pad) x = p->img->width - p->pad - w;
+    if (x + w > p->width - p->pad) x = p->width - p->pad - w;
     if (x < p->pad) x = p->pad;
-    wg__font_draw(p->img, c, x, p->pad, p->s, 0, wg__plot_black, o->title);
+    wg__plot_text(p->cv, x, p->pad, p->s, 0, WG__PLOT_MIDDLE, wg__plot_black,
+                  o->title);
   }
   if (o->x_label) {
     w = wg_image_text_width(o->x_label, p->s);
     x = (p->x0 + p->x1 - w) / 2;
     if (x < p->pad) x = p->pad;
-    wg__font_draw(p->img, c, x,
+    wg__plot_text(p->cv, x,
                   p->y1 + p->lw + p->tick + p->gap + p->cell_h + p->gap, p->s,
-                  0, wg__plot_black, o->x_label);
+                  0, WG__PLOT_MIDDLE, wg__plot_black, o->x_label);
   }
   if (o->y_label) {
     w = wg_image_text_width(o->y_label, p->s);
     y = (p->y0 + p->y1 + w) / 2;
-    if (y > p->img->height - p->pad) y = p->img->height - p->pad;
-    wg__font_draw(p->img, c, p->pad, y, p->s, 1, wg__plot_black, o->y_label);
+    if (y > p->height - p->pad) y = p->height - p->pad;
+    wg__plot_text(p->cv, p->pad, y, p->s, 1, WG__PLOT_MIDDLE, wg__plot_black,
+                  o->y_label);
   }
 }
 
@@ -18121,10 +18549,9 @@ WG__PRIV void wg__plot_draw_boxed_text(wg__plot *p, int x, int y,
   int w = wg_image_text_width(text, p->s), h = 7 * p->s, m = p->s;
   if (x + w + m > p->x1) x = p->x1 - w - m;
   if (x - m < p->x0) x = p->x0 + m;
-  wg__draw_rect(p->img, wg__draw_clip_of(p->img), x - m, y - m, w + 2 * m,
+  wg__plot_rect(p->cv, wg__plot_clip_all(p->cv), x - m, y - m, w + 2 * m,
                 h + 2 * m, wg__plot_white);
-  wg__font_draw(p->img, wg__draw_clip_of(p->img), x, y, p->s, 0, wg__plot_black,
-                text);
+  wg__plot_text(p->cv, x, y, p->s, 0, WG__PLOT_MIDDLE, wg__plot_black, text);
 }
 
 /* Width of the marker and tolerance lines: two text pixels. */
@@ -18134,21 +18561,18 @@ WG__PRIV void wg__plot_draw_boxed_text(wg__plot *p, int x, int y,
  * the plot area: dashes 5 and gaps 3 text pixels long, from the x axis
  * (vertical) or the y axis. */
 WG__PRIV void wg__plot_draw_dashed(wg__plot *p, double at, int vertical) {
-  wg__draw_clip in =
-      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
-  int dash = 5 * p->s, period = 8 * p->s, w = WG__PLOT_MARK_W(p);
-  int q = wg__plot_snap(at, w), t;
+  int w = WG__PLOT_MARK_W(p), q = wg__plot_snap(at, w);
   if (vertical)
-    for (t = p->y1 - dash; t + dash > p->y0; t -= period)
-      wg__draw_rect(p->img, in, q, t, w, dash, wg__plot_black);
+    wg__plot_dashes(p->cv, wg__plot_clip_area(p), q, w, 1, p->y1, p->y0,
+                    5 * p->s, 8 * p->s, wg__plot_black);
   else
-    for (t = p->x0; t < p->x1; t += period)
-      wg__draw_rect(p->img, in, t, q, dash, w, wg__plot_black);
+    wg__plot_dashes(p->cv, wg__plot_clip_area(p), q, w, 0, p->x0, p->x1,
+                    5 * p->s, 8 * p->s, wg__plot_black);
 }
 
 /* Everything around the data: grid, frame, ticks, labels, titles. */
 WG__PRIV void wg__plot_draw_axes(wg__plot *p) {
-  wg_image_fill(p->img, wg__plot_white);
+  wg__plot_fill(p->cv, wg__plot_white);
   wg__plot_draw_grid(p);
   wg__plot_draw_frame(p);
   wg__plot_draw_tick_labels(p);
@@ -18221,11 +18645,16 @@ WG__PRIV void wg__plot_histogram_range(const double *v, int n, int log,
   wg__plot_widen(lo, hi, log);
 }
 
+/* A histogram laid out and counted, ready to draw on either canvas. */
+typedef struct wg__plot_histogram_job {
+  wg__plot p;
+  int counts[1000], outside;
+} wg__plot_histogram_job;
+
 /* The bars: bin b spans the b-th bins-th of the axis; a one-pixel gap
  * between bars when they are 4 pixels wide or more. */
 WG__PRIV void wg__plot_draw_bars(wg__plot *p, const int *counts, int bins) {
-  wg__draw_clip in =
-      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  wg__draw_clip in = wg__plot_clip_area(p);
   double span = p->ax.p_hi - p->ax.p_lo;
   int b;
   for (b = 0; b < bins; b++) {
@@ -18236,16 +18665,14 @@ WG__PRIV void wg__plot_draw_bars(wg__plot *p, const int *counts, int bins) {
               ? p->y0 /* above a given range: cut */
               : (int)floor(wg__plot_map(&p->ay, counts[b]) + 0.5);
     if (c1 - c0 >= 4) c1--;
-    wg__draw_rect(p->img, in, c0, top, c1 - c0, p->y1 - top, p->o->bar_rgba);
+    wg__plot_rect(p->cv, in, c0, top, c1 - c0, p->y1 - top, p->o.bar_rgba);
   }
 }
 
 /* The marker and tolerance lines with their labels, and the number of
  * values outside the range. */
 WG__PRIV void wg__plot_draw_histogram_marks(wg__plot *p, int outside) {
-  const wg_plot_options *o = p->o;
-  wg__draw_clip in =
-      wg__draw_clip_to(wg__draw_clip_of(p->img), p->x0, p->y0, p->x1, p->y1);
+  const wg_plot_options *o = &p->o;
   int row = p->y0 + 2 * p->s, step = 7 * p->s + 4 * p->s, col;
   int w = WG__PLOT_MARK_W(p);
   char buf[48];
@@ -18256,7 +18683,7 @@ WG__PRIV void wg__plot_draw_histogram_marks(wg__plot *p, int outside) {
   }
   if (o->has_marker && wg__plot_on_axis(&p->ax, o->marker)) {
     col = wg__plot_snap(wg__plot_map(&p->ax, o->marker), w);
-    wg__draw_rect(p->img, in, col, p->y0, w, p->y1 - p->y0,
+    wg__plot_rect(p->cv, wg__plot_clip_area(p), col, p->y0, w, p->y1 - p->y0,
                   wg__plot_marker_rgba);
     wg__plot_draw_boxed_text(p, col + w + 2 * p->s, row, o->marker_label);
     row += step;
@@ -18268,56 +18695,107 @@ WG__PRIV void wg__plot_draw_histogram_marks(wg__plot *p, int outside) {
   }
 }
 
-WGDEF wg_status wg_plot_histogram(wg_image *img, const double *values, int n,
-                                  const wg_plot_options *opt, wg_error *err) {
-  wg_plot_options o;
-  wg__plot p;
-  int counts[1000], given, given_y, most, outside = 0, ok;
+/* The histogram's checks (the canvas size first, as for an image). */
+WG__PRIV wg_status wg__plot_histogram_check(int width, int height,
+                                            const double *values, int n,
+                                            const wg_plot_options *opt,
+                                            wg_plot_options *o, int *given_x,
+                                            int *given_y, wg_error *err) {
   wg_status st;
-  wg__clear_error(err);
-  if ((st = wg__plot_check_image(img, err)) != WG_OK) return st;
+  if ((st = wg__plot_check_size(width, height, err)) != WG_OK) return st;
   if (n < 0 || (n > 0 && !values))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "plot: histogram of %d values at %p", n,
                     (const void *)values);
   if (n == 0)
     return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "plot: no values");
-  if ((st = wg__plot_resolve_options(opt, img, &o, err)) != WG_OK) return st;
-  if ((st = wg__plot_check_values(values, n, o.log_x, "value", 0, err)) !=
-      WG_OK)
-    return st;
-  if ((st = wg__plot_given_range(o.x_min, o.x_max, o.log_x, "x", &given,
-                                 err)) != WG_OK ||
-      (st = wg__plot_given_range(o.y_min, o.y_max, o.log_y, "y", &given_y,
+  if ((st = wg__plot_resolve_options(opt, width, o, err)) != WG_OK ||
+      (st = wg__plot_check_values(values, n, o->log_x, "value", 0, err)) !=
+          WG_OK ||
+      (st = wg__plot_given_range(o->x_min, o->x_max, o->log_x, "x", given_x,
                                  err)) != WG_OK)
     return st;
-  wg__plot_init(&p, img, &o);
+  return wg__plot_given_range(o->y_min, o->y_max, o->log_y, "y", given_y,
+                              err);
+}
+
+/* Check, lay out and count a histogram of width x height; nothing drawn. */
+WG__PRIV wg_status wg__plot_histogram_prepare(wg__plot_histogram_job *h,
+                                              int width, int height,
+                                              const double *values, int n,
+                                              const wg_plot_options *opt,
+                                              wg_error *err) {
+  wg__plot *p = &h->p;
+  wg_plot_options o;
+  int given, given_y, most, ok;
+  wg_status st = wg__plot_histogram_check(width, height, values, n, opt, &o,
+                                          &given, &given_y, err);
+  if (st != WG_OK) return st;
+  wg__plot_init(p, width, height, &o);
   if (given) {
-    p.ax.lo = o.x_min;
-    p.ax.hi = o.x_max;
+    p->ax.lo = o.x_min;
+    p->ax.hi = o.x_max;
   } else {
-    wg__plot_histogram_range(values, n, o.log_x, &p.ax.lo, &p.ax.hi);
+    wg__plot_histogram_range(values, n, o.log_x, &p->ax.lo, &p->ax.hi);
   }
-  if ((st = wg__plot_check_span(&p.ax, "x", err)) != WG_OK) return st;
+  if ((st = wg__plot_check_span(&p->ax, "x", err)) != WG_OK) return st;
   /* first pass: the x range (its ticks) with room for counts up to n;
    * second: the counts' axis, the x range kept */
-  p.ay.lo = o.log_y ? 0.5 : 0.0;
-  p.ay.hi = n > 1 ? n : 1.0;
-  ok = wg__plot_layout(&p, !given && !o.log_x, 0, 1);
+  p->ay.lo = o.log_y ? 0.5 : 0.0;
+  p->ay.hi = n > 1 ? n : 1.0;
+  ok = wg__plot_layout(p, !given && !o.log_x, 0, 1);
   if (ok) {
-    most = wg__plot_count(&p.ax, values, n, o.bins, counts, &outside);
-    p.ay.lo = given_y ? o.y_min : (o.log_y ? 0.5 : 0.0);
-    p.ay.hi = given_y ? o.y_max : (most > p.ay.lo ? most : 1.0);
-    ok = wg__plot_layout(&p, 0, 0, !given_y);
+    most = wg__plot_count(&p->ax, values, n, o.bins, h->counts, &h->outside);
+    p->ay.lo = given_y ? o.y_min : (o.log_y ? 0.5 : 0.0);
+    p->ay.hi = given_y ? o.y_max : (most > p->ay.lo ? most : 1.0);
+    ok = wg__plot_layout(p, 0, 0, !given_y);
   }
-  if (!ok)
+  return ok ? WG_OK : wg__plot_too_small(p, err);
+}
+
+WG__PRIV void wg__plot_histogram_draw(wg__plot_histogram_job *h,
+                                      wg__plot_canvas *cv) {
+  h->p.cv = cv;
+  wg__plot_draw_axes(&h->p);
+  wg__plot_draw_bars(&h->p, h->counts, h->p.o.bins);
+  wg__plot_draw_histogram_marks(&h->p, h->outside);
+}
+
+WGDEF wg_status wg_plot_histogram(wg_image *img, const double *values, int n,
+                                  const wg_plot_options *opt, wg_error *err) {
+  wg__plot_histogram_job h;
+  wg__plot_canvas cv;
+  wg_status st;
+  wg__clear_error(err);
+  if (!img)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "plot: image %d x %d too small for text scale %d",
-                    img->width, img->height, o.scale);
-  wg__plot_draw_axes(&p);
-  wg__plot_draw_bars(&p, counts, o.bins);
-  wg__plot_draw_histogram_marks(&p, outside);
+                    "plot: image is NULL");
+  st = wg__plot_histogram_prepare(&h, img->width, img->height, values, n, opt,
+                                  err);
+  if (st != WG_OK) return st;
+  wg__plot_canvas_image(&cv, img);
+  wg__plot_histogram_draw(&h, &cv);
   return WG_OK;
+}
+
+WGDEF wg_status wg_plot_histogram_svg(int width, int height,
+                                      const double *values, int n,
+                                      const wg_plot_options *opt, char *buf,
+                                      size_t capacity, size_t *length,
+                                      wg_error *err) {
+  wg__plot_histogram_job h;
+  wg__plot_canvas cv;
+  wg__sink s;
+  wg_status st;
+  wg__clear_error(err);
+  st = wg__plot_histogram_prepare(&h, width, height, values, n, opt, err);
+  if (st != WG_OK) return st;
+  wg__sink_init(&s, buf, capacity, NULL);
+  wg__plot_canvas_svg(&cv, &s, width, height);
+  wg__svg_begin(&s, width, height);
+  wg__plot_histogram_draw(&h, &cv);
+  wg__svg_end(&s);
+  return wg__sink_finish_memory(&s, length, err);
 }
 
 /* ---- plots: lines ----------------------------------------------------------
@@ -18385,14 +18863,14 @@ WG__PRIV const unsigned char *wg__plot_series_rgba(const wg_plot_series *s,
  * a disc at every point inside the ranges (whole, also on the frame). */
 WG__PRIV void wg__plot_draw_series(wg__plot *p, const wg_plot_series *s,
                                    const unsigned char *rgba) {
-  wg__draw_clip all = wg__draw_clip_of(p->img);
+  wg__draw_clip all = wg__plot_clip_all(p->cv);
   wg__draw_clip line = wg__draw_clip_to(all, p->x0 - p->lw, p->y0 - p->lw,
                                         p->x1 + p->lw, p->y1 + p->lw);
   int j, r = 3 * p->s + 1;
   wg__draw_clip dot =
       wg__draw_clip_to(all, p->x0 - r, p->y0 - r, p->x1 + r, p->y1 + r);
   for (j = 0; j + 1 < s->n; j++)
-    wg__draw_segment(p->img, line, wg__plot_map(&p->ax, wg__plot_px(s, j)),
+    wg__plot_segment(p->cv, line, wg__plot_map(&p->ax, wg__plot_px(s, j)),
                      wg__plot_map(&p->ay, s->y[j]),
                      wg__plot_map(&p->ax, wg__plot_px(s, j + 1)),
                      wg__plot_map(&p->ay, s->y[j + 1]), 1.5 * p->s, rgba);
@@ -18401,7 +18879,7 @@ WG__PRIV void wg__plot_draw_series(wg__plot *p, const wg_plot_series *s,
     if (!wg__plot_on_axis(&p->ax, x) || !wg__plot_on_axis(&p->ay, y)) continue;
     x = wg__plot_map(&p->ax, x);
     y = wg__plot_map(&p->ay, y);
-    wg__draw_segment(p->img, dot, x, y, x, y, 5.0 * p->s, rgba);
+    wg__plot_segment(p->cv, dot, x, y, x, y, 5.0 * p->s, rgba);
   }
 }
 
@@ -18420,48 +18898,57 @@ WG__PRIV long wg__plot_points_in(const wg__plot *p,
   return count;
 }
 
-/* The legend of the labelled series, in the corner of the plot area that
- * covers the fewest points (top right first on a tie); none when it would
- * not fit. */
+/* The legend's box: w x h for the labelled series (*rows of them) at
+ * (*bx, *by), the corner of the plot area that covers the fewest points
+ * (top right first on a tie). 0 when there is none or it would not fit. */
+WG__PRIV int wg__plot_legend_box(const wg__plot *p,
+                                 const wg_plot_series *series, int num,
+                                 int *bx, int *by, int *w, int *h) {
+  int i, k, rows = 0, widest = 0, m = 4 * p->s, inset = 3 * p->s;
+  long best = -1;
+  for (i = 0; i < num; i++) {
+    int tw = series[i].label ? wg_image_text_width(series[i].label, p->s) : 0;
+    if (!series[i].label || !series[i].label[0]) continue;
+    rows++;
+    if (tw > widest) widest = tw;
+  }
+  *w = m + 3 * p->cell_w + p->gap + widest + m;
+  *h = m + rows * (7 * p->s) + (rows - 1) * 4 * p->s + m;
+  if (rows == 0 || *w + 2 * inset > p->x1 - p->x0 ||
+      *h + 2 * inset > p->y1 - p->y0)
+    return 0;
+  for (k = 0; k < 4; k++) {
+    int x = k % 2 == 0 ? p->x1 - inset - *w : p->x0 + inset;
+    int y = k < 2 ? p->y0 + inset : p->y1 - inset - *h;
+    long n = wg__plot_points_in(p, series, num, x, y, *w, *h);
+    if (best < 0 || n < best) {
+      best = n;
+      *bx = x;
+      *by = y;
+    }
+  }
+  return 1;
+}
+
+/* The legend of the labelled series: a grey-bordered white box, each row a
+ * sample of the line with its disc, then the label. */
 WG__PRIV void wg__plot_draw_legend(wg__plot *p, const wg_plot_series *series,
                                    int num) {
   static const unsigned char border[4] = {150, 150, 150, 255};
-  wg__draw_clip c = wg__draw_clip_of(p->img);
-  int i, k, rows = 0, widest = 0, m = 4 * p->s, sample = 3 * p->cell_w;
-  int w, h, inset = 3 * p->s, bx = 0, by = 0, y;
-  long best = -1;
-  for (i = 0; i < num; i++) {
-    if (!series[i].label || !series[i].label[0]) continue;
-    rows++;
-    w = wg_image_text_width(series[i].label, p->s);
-    if (w > widest) widest = w;
-  }
-  w = m + sample + p->gap + widest + m;
-  h = m + rows * (7 * p->s) + (rows - 1) * 4 * p->s + m;
-  if (rows == 0 || w + 2 * inset > p->x1 - p->x0 ||
-      h + 2 * inset > p->y1 - p->y0)
-    return;
-  for (k = 0; k < 4; k++) {
-    int x = k % 2 == 0 ? p->x1 - inset - w : p->x0 + inset;
-    int yy = k < 2 ? p->y0 + inset : p->y1 - inset - h;
-    long n = wg__plot_points_in(p, series, num, x, yy, w, h);
-    if (best < 0 || n < best) {
-      best = n;
-      bx = x;
-      by = yy;
-    }
-  }
-  wg__draw_rect(p->img, c, bx, by, w, h, border);
-  wg__draw_rect(p->img, c, bx + 1, by + 1, w - 2, h - 2, wg__plot_white);
+  wg__draw_clip c = wg__plot_clip_all(p->cv);
+  int i, m = 4 * p->s, sample = 3 * p->cell_w, bx = 0, by = 0, w, h, y;
+  if (!wg__plot_legend_box(p, series, num, &bx, &by, &w, &h)) return;
+  wg__plot_rect(p->cv, c, bx, by, w, h, border);
+  wg__plot_rect(p->cv, c, bx + 1, by + 1, w - 2, h - 2, wg__plot_white);
   for (i = 0, y = by + m; i < num; i++) {
     const unsigned char *rgba = wg__plot_series_rgba(&series[i], i);
     double mid = y + 3.5 * p->s;
     if (!series[i].label || !series[i].label[0]) continue;
-    wg__draw_segment(p->img, c, bx + m, mid, bx + m + sample, mid, 1.5 * p->s,
+    wg__plot_segment(p->cv, c, bx + m, mid, bx + m + sample, mid, 1.5 * p->s,
                      rgba);
-    wg__draw_segment(p->img, c, bx + m + 0.5 * sample, mid,
+    wg__plot_segment(p->cv, c, bx + m + 0.5 * sample, mid,
                      bx + m + 0.5 * sample, mid, 5.0 * p->s, rgba);
-    wg__font_draw(p->img, c, bx + m + sample + p->gap, y, p->s, 0,
+    wg__plot_text(p->cv, bx + m + sample + p->gap, y, p->s, 0, WG__PLOT_START,
                   wg__plot_black, series[i].label);
     y += 11 * p->s;
   }
@@ -18472,9 +18959,9 @@ WG__PRIV void wg__plot_draw_legend(wg__plot *p, const wg_plot_series *series,
 WG__PRIV void wg__plot_draw_lines_tolerance(wg__plot *p) {
   double yy;
   int row, ty;
-  if (!p->o->has_tolerance || !wg__plot_on_axis(&p->ay, p->o->tolerance))
+  if (!p->o.has_tolerance || !wg__plot_on_axis(&p->ay, p->o.tolerance))
     return;
-  yy = wg__plot_map(&p->ay, p->o->tolerance);
+  yy = wg__plot_map(&p->ay, p->o.tolerance);
   wg__plot_draw_dashed(p, yy, 0);
   row = wg__plot_snap(yy, WG__PLOT_MARK_W(p));
   ty = row - 3 * p->s - 7 * p->s;
@@ -18482,57 +18969,113 @@ WG__PRIV void wg__plot_draw_lines_tolerance(wg__plot *p) {
   wg__plot_draw_boxed_text(p, p->x1, ty, "tol");
 }
 
-WGDEF wg_status wg_plot_lines(wg_image *img, const wg_plot_series *series,
-                              int num_series, const wg_plot_options *opt,
-                              wg_error *err) {
-  wg_plot_options o;
-  wg__plot p;
-  int given_x, given_y, i;
+/* The line plot's checks (the canvas size first, as for an image). */
+WG__PRIV wg_status wg__plot_lines_check(int width, int height,
+                                        const wg_plot_series *series,
+                                        int num_series,
+                                        const wg_plot_options *opt,
+                                        wg_plot_options *o, int *given_x,
+                                        int *given_y, wg_error *err) {
   long points;
   wg_status st;
-  wg__clear_error(err);
-  if ((st = wg__plot_check_image(img, err)) != WG_OK) return st;
+  if ((st = wg__plot_check_size(width, height, err)) != WG_OK) return st;
   if (num_series < 0 || (num_series > 0 && !series))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "plot: %d series at %p", num_series, (const void *)series);
-  if ((st = wg__plot_resolve_options(opt, img, &o, err)) != WG_OK ||
-      (st = wg__plot_check_series(series, num_series, &o, &points, err)) !=
+  if ((st = wg__plot_resolve_options(opt, width, o, err)) != WG_OK ||
+      (st = wg__plot_check_series(series, num_series, o, &points, err)) !=
           WG_OK ||
-      (st = wg__plot_given_range(o.x_min, o.x_max, o.log_x, "x", &given_x,
+      (st = wg__plot_given_range(o->x_min, o->x_max, o->log_x, "x", given_x,
                                  err)) != WG_OK ||
-      (st = wg__plot_given_range(o.y_min, o.y_max, o.log_y, "y", &given_y,
+      (st = wg__plot_given_range(o->y_min, o->y_max, o->log_y, "y", given_y,
                                  err)) != WG_OK)
     return st;
   if (points == 0)
     return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "plot: no points");
-  wg__plot_init(&p, img, &o);
-  wg__plot_series_bounds(series, num_series, &p.ax.lo, &p.ax.hi, &p.ay.lo,
-                         &p.ay.hi);
+  return WG_OK;
+}
+
+/* Check and lay out a line plot of width x height; nothing drawn. */
+WG__PRIV wg_status wg__plot_lines_prepare(wg__plot *p, int width, int height,
+                                          const wg_plot_series *series,
+                                          int num_series,
+                                          const wg_plot_options *opt,
+                                          wg_error *err) {
+  wg_plot_options o;
+  int given_x, given_y;
+  wg_status st = wg__plot_lines_check(width, height, series, num_series, opt,
+                                      &o, &given_x, &given_y, err);
+  if (st != WG_OK) return st;
+  wg__plot_init(p, width, height, &o);
+  wg__plot_series_bounds(series, num_series, &p->ax.lo, &p->ax.hi, &p->ay.lo,
+                         &p->ay.hi);
   if (given_x) {
-    p.ax.lo = o.x_min;
-    p.ax.hi = o.x_max;
+    p->ax.lo = o.x_min;
+    p->ax.hi = o.x_max;
   } else {
-    wg__plot_widen(&p.ax.lo, &p.ax.hi, o.log_x);
+    wg__plot_widen(&p->ax.lo, &p->ax.hi, o.log_x);
   }
   if (given_y) {
-    p.ay.lo = o.y_min;
-    p.ay.hi = o.y_max;
+    p->ay.lo = o.y_min;
+    p->ay.hi = o.y_max;
   } else {
-    wg__plot_widen(&p.ay.lo, &p.ay.hi, o.log_y);
+    wg__plot_widen(&p->ay.lo, &p->ay.hi, o.log_y);
   }
-  if ((st = wg__plot_check_span(&p.ax, "x", err)) != WG_OK ||
-      (st = wg__plot_check_span(&p.ay, "y", err)) != WG_OK)
+  if ((st = wg__plot_check_span(&p->ax, "x", err)) != WG_OK ||
+      (st = wg__plot_check_span(&p->ay, "y", err)) != WG_OK)
     return st;
-  if (!wg__plot_layout(&p, !given_x, !given_y, 0))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "plot: image %d x %d too small for text scale %d",
-                    img->width, img->height, o.scale);
-  wg__plot_draw_axes(&p);
-  wg__plot_draw_lines_tolerance(&p);
+  return wg__plot_layout(p, !given_x, !given_y, 0) ? WG_OK
+                                                   : wg__plot_too_small(p, err);
+}
+
+WG__PRIV void wg__plot_lines_draw(wg__plot *p, wg__plot_canvas *cv,
+                                  const wg_plot_series *series,
+                                  int num_series) {
+  int i;
+  p->cv = cv;
+  wg__plot_draw_axes(p);
+  wg__plot_draw_lines_tolerance(p);
   for (i = 0; i < num_series; i++)
-    wg__plot_draw_series(&p, &series[i], wg__plot_series_rgba(&series[i], i));
-  wg__plot_draw_legend(&p, series, num_series);
+    wg__plot_draw_series(p, &series[i], wg__plot_series_rgba(&series[i], i));
+  wg__plot_draw_legend(p, series, num_series);
+}
+
+WGDEF wg_status wg_plot_lines(wg_image *img, const wg_plot_series *series,
+                              int num_series, const wg_plot_options *opt,
+                              wg_error *err) {
+  wg__plot p;
+  wg__plot_canvas cv;
+  wg_status st;
+  wg__clear_error(err);
+  if (!img)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "plot: image is NULL");
+  st = wg__plot_lines_prepare(&p, img->width, img->height, series, num_series,
+                              opt, err);
+  if (st != WG_OK) return st;
+  wg__plot_canvas_image(&cv, img);
+  wg__plot_lines_draw(&p, &cv, series, num_series);
   return WG_OK;
+}
+
+WGDEF wg_status wg_plot_lines_svg(int width, int height,
+                                  const wg_plot_series *series, int num_series,
+                                  const wg_plot_options *opt, char *buf,
+                                  size_t capacity, size_t *length,
+                                  wg_error *err) {
+  wg__plot p;
+  wg__plot_canvas cv;
+  wg__sink s;
+  wg_status st;
+  wg__clear_error(err);
+  st = wg__plot_lines_prepare(&p, width, height, series, num_series, opt, err);
+  if (st != WG_OK) return st;
+  wg__sink_init(&s, buf, capacity, NULL);
+  wg__plot_canvas_svg(&cv, &s, width, height);
+  wg__svg_begin(&s, width, height);
+  wg__plot_lines_draw(&p, &cv, series, num_series);
+  wg__svg_end(&s);
+  return wg__sink_finish_memory(&s, length, err);
 }
 /* ---- palette and colour maps ---------------------------------------------- */
 
