@@ -153,47 +153,6 @@ static void wgp_json(FILE *f, const wg_panel_result *r) {
   fputs("}\n", f);
 }
 
-/* Histogram of the final fit's seam values as a small standalone SVG
- * (WG_PANEL_HIST_BINS bars over [0, max]). */
-static void wgp_svg(FILE *f, const char *title, const char *unit,
-                    const double *vals, int n, double scale, double vmax) {
-  enum { BINS = WG_PANEL_HIST_BINS, W = 640, H = 360, L = 60, B = 300 };
-  int hist[BINS], i, top = 1;
-  double bw = vmax > 0 ? vmax / BINS : 1;
-  for (i = 0; i < BINS; i++) hist[i] = 0;
-  for (i = 0; i < n; i++) {
-    int b = (int)(vals[i] * scale / bw);
-    hist[b < BINS ? (b < 0 ? 0 : b) : BINS - 1]++;
-  }
-  for (i = 0; i < BINS; i++)
-    if (hist[i] > top) top = hist[i];
-  fprintf(f,
-          "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" "
-          "height=\"%d\" font-family=\"sans-serif\" font-size=\"12\">\n",
-          W, H);
-  fprintf(f, "<rect width=\"%d\" height=\"%d\" fill=\"white\"/>\n", W, H);
-  fprintf(f, "<text x=\"%d\" y=\"20\" font-size=\"14\">%s</text>\n", L,
-          title);
-  for (i = 0; i < BINS; i++) {
-    double h = 240.0 * hist[i] / top;
-    fprintf(f,
-            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
-            "fill=\"#4a7ab5\"/>\n",
-            L + i * 27.0, B - h, 25.0, h);
-  }
-  fprintf(f, "<line x1=\"%d\" y1=\"%d\" x2=\"%d\" y2=\"%d\" stroke=\"black\"/>\n",
-          L, B, L + BINS * 27, B);
-  fprintf(f, "<text x=\"%d\" y=\"%d\">0</text>\n", L, B + 16);
-  fprintf(f, "<text x=\"%d\" y=\"%d\" text-anchor=\"end\">%.4g %s</text>\n",
-          L + BINS * 27, B + 16, vmax, unit);
-  fprintf(f, "<text x=\"%d\" y=\"%d\" text-anchor=\"end\">%d</text>\n", L - 4,
-          B - 240 + 4, top);
-  fprintf(f, "<text x=\"%d\" y=\"%d\" text-anchor=\"end\">0</text>\n", L - 4,
-          B + 4);
-  fprintf(f, "<text x=\"%d\" y=\"%d\">%d seam samples; bins of %.4g %s</text>\n",
-          L, B + 40, n, bw, unit);
-  fputs("</svg>\n", f);
-}
 
 /* Every output file; returns 0 or the exit status 2 (message printed). */
 static int wgp_write_outputs(const char *cmd, const char *dir,
@@ -221,29 +180,6 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   f = wgp_open(dir, "report.json", path, sizeof path);
   if (!f) return wgp_cannot_write(cmd, path);
   wgp_json(f, r);
-  fclose(f);
-  f = wgp_open(dir, "gaps.svg", path, sizeof path);
-  if (!f) return wgp_cannot_write(cmd, path);
-  {
-    char t[200];
-    snprintf(t, sizeof t, "gaps: %d molds, %d panels, median %.3g, max %.3g",
-             r->num_molds, r->num_panels, r->report.gap_median,
-             r->report.gap_max);
-    wgp_svg(f, t, "", r->seam_gap, r->num_seam_samples, 1.0,
-            r->report.gap_max);
-  }
-  fclose(f);
-  f = wgp_open(dir, "kinks.svg", path, sizeof path);
-  if (!f) return wgp_cannot_write(cmd, path);
-  {
-    char t[200];
-    snprintf(t, sizeof t,
-             "kinks: %d molds, %d panels, median %.3g deg, max %.3g deg",
-             r->num_molds, r->num_panels, r->report.kink_median_deg,
-             r->report.kink_max_deg);
-    wgp_svg(f, t, "deg", r->seam_kink, r->num_seam_samples,
-            45.0 / atan(1.0), r->report.kink_max_deg);
-  }
   fclose(f);
   if ((i = wgpic_write_all(cmd, dir, m, r)) != 0) return i;
   /* the fitted panels: a g x g grid of points on each, one group each */

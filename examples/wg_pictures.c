@@ -2,8 +2,8 @@
  * docs/picture.md): panels.png (the panels coloured by mold, outlined),
  * zebra.png (zebra stripes over the fitted panels, the shared molds beside
  * one mold per panel: every kink shows as a break in the stripes),
- * gaps.png and kinks.png (the seam histograms, median and tolerance
- * marked). */
+ * gaps.png and kinks.png with gaps.svg and kinks.svg (the seam
+ * histograms, median and tolerance marked; the same plot twice). */
 
 /* The fitted panels ids[0..n) as one unwelded mesh: a g x g grid of
  * points on each panel (its own vertices, so that shading and zebra see
@@ -169,15 +169,18 @@ static wg_status wgpic_zebra(const char *path, const wg_panel_result *r,
   return s;
 }
 
-/* A seam histogram (values times scale) with its median and tolerance. */
-static wg_status wgpic_histogram(const char *path, const double *v, int n,
-                                 double scale, double median, double tol,
-                                 const char *title, const char *xlabel,
-                                 wg_error *e) {
+/* A seam histogram (values times scale) with its median and tolerance,
+ * as DIR/NAME.png and DIR/NAME.svg (the same plot). */
+static wg_status wgpic_histogram(const char *dir, const char *name,
+                                 const double *v, int n, double scale,
+                                 double median, double tol, const char *title,
+                                 const char *xlabel, wg_error *e) {
   wg_image *im = NULL;
   wg_plot_options o;
   wg_status s;
+  char path[WGC_PATH_MAX], *svg = NULL;
   double *x = (double *)malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+  size_t len = 0;
   int i;
   if (!x) return WG_ERR_NOMEM;
   for (i = 0; i < n; i++) x[i] = v[i] * scale;
@@ -192,7 +195,25 @@ static wg_status wgpic_histogram(const char *path, const double *v, int n,
   o.has_tolerance = tol > 0.0;
   s = wg_image_create(800, 500, NULL, &im, e);
   if (s == WG_OK) s = wg_plot_histogram(im, x, n, &o, e);
+  snprintf(path, sizeof path, "%s/%s.png", dir, name);
   if (s == WG_OK) s = wg_image_write_png(im, NULL, path, e);
+  if (s == WG_OK) s = wg_plot_histogram_svg(800, 500, x, n, &o, NULL, 0, &len, e);
+  if (s == WG_OK && !(svg = (char *)malloc(len + 1))) s = WG_ERR_NOMEM;
+  if (s == WG_OK) s = wg_plot_histogram_svg(800, 500, x, n, &o, svg, len + 1, &len, e);
+  if (s == WG_OK) {
+    FILE *f;
+    snprintf(path, sizeof path, "%s/%s.svg", dir, name);
+    f = fopen(path, "wb");
+    if (!f || fwrite(svg, 1, len, f) != len) s = WG_ERR_IO;
+    if (f && fclose(f) != 0) s = WG_ERR_IO;
+    if (s == WG_ERR_IO) {
+      size_t k = strlen(path) < sizeof e->file ? strlen(path) : sizeof e->file - 1;
+      memcpy(e->file, path, k);
+      e->file[k] = '\0';
+      snprintf(e->what, sizeof e->what, "cannot write: %s", strerror(errno));
+    }
+  }
+  free(svg);
   wg_image_free(im);
   free(x);
   return s;
@@ -214,19 +235,17 @@ static int wgpic_write_all(const char *cmd, const char *dir, const wg_mesh *m,
     s = wgpic_zebra(path, r, &e);
   }
   if (s == WG_OK && r->num_seam_samples > 0) {
-    snprintf(path, sizeof path, "%s/gaps.png", dir);
     snprintf(t, sizeof t, "gaps: %d molds, %d panels, median %.3g, max %.3g",
              r->num_molds, r->num_panels, r->report.gap_median,
              r->report.gap_max);
-    s = wgpic_histogram(path, r->seam_gap, r->num_seam_samples, 1.0,
+    s = wgpic_histogram(dir, "gaps", r->seam_gap, r->num_seam_samples, 1.0,
                         r->report.gap_median, r->tol_gap, t, "gap", &e);
   }
   if (s == WG_OK && r->num_seam_samples > 0) {
-    snprintf(path, sizeof path, "%s/kinks.png", dir);
     snprintf(t, sizeof t, "kinks: %d molds, %d panels, median %.3g deg, max %.3g deg",
              r->num_molds, r->num_panels, r->report.kink_median_deg,
              r->report.kink_max_deg);
-    s = wgpic_histogram(path, r->seam_kink, r->num_seam_samples, deg,
+    s = wgpic_histogram(dir, "kinks", r->seam_kink, r->num_seam_samples, deg,
                         r->report.kink_median_deg, r->tol_kink * deg, t,
                         "kink (deg)", &e);
   }
