@@ -397,7 +397,7 @@ WGDEF int wg_mesh_vertex_is_irregular(const wg_mesh *m, int v);
 /* ---- checks ------------------------------------------------------------------
  * What can make a paneling meaningless, found before any solve (wg info
  * prints them; wg panel and wg deform warn):
- *   nonconvex_faces  a corner turns against the face's normal (a bow-tie
+ *   folded_faces     a corner turns against the face's normal (a bow-tie
  *                    quad, a folded or reflex polygon)
  *   zero_area_faces  area <= 1e-12 times the squared mean edge length
  *   folded_edges     interior edges whose two faces' normals point more
@@ -408,17 +408,17 @@ WGDEF int wg_mesh_vertex_is_irregular(const wg_mesh *m, int v);
  *                    (unwelded copies; 0 tolerance: 1e-9 of the bounding-box
  *                    diagonal)
  *   planarity        per quad, the distance between its two diagonals over
- *                    their mean length (0 for a planar quad): the largest
+ *                    its mean edge length (0 for a planar quad): the largest
  *                    (and its face) and the median.
  * first_* name one offending face or edge (-1: none). */
 typedef struct wg_mesh_checks {
-  int nonconvex_faces, zero_area_faces, folded_edges, components;
+  int folded_faces, zero_area_faces, folded_edges, components;
   int duplicate_vertices;
   double weld_tolerance;               /* resolved */
   int quads;                           /* quads measured for planarity */
   double planarity_max, planarity_median;
   int planarity_max_face;
-  int first_nonconvex_face, first_zero_area_face, first_folded_edge;
+  int first_folded_face, first_zero_area_face, first_folded_edge;
 } wg_mesh_checks;
 /* Errors: WG_ERR_INVALID_ARG (NULL, negative or non-finite tolerance),
  * WG_ERR_NOMEM. */
@@ -4562,10 +4562,17 @@ WGDEF wg_status wg_mesh_write_ply_file(const wg_mesh *m,
   return wg__write_file(m, 0, face_rgb, path, err);
 }
 #endif /* WG_NO_STDIO */
+
 /* ---- checks ------------------------------------------------------------------ */
 
-/* Corners turning against the Newell normal n (each corner's (p - q) x
- * (r - p) for neighbours q, r), and the face's area. */
+WG__PRIV double wg__dist3(const double *a, const double *b) {
+  double d[3];
+  wg__sub3(d, a, b);
+  return wg__norm3(d);
+}
+
+/* 1 unless a corner turns against the Newell normal n (each corner's
+ * (p - q) x (r - p) for its neighbours q, r). */
 WG__PRIV int wg__check_face_convex(const wg_mesh *m, int f, const double *n) {
   int b = m->face_offsets[f], e = m->face_offsets[f + 1], k;
   for (k = b; k < e; k++) {
@@ -4581,8 +4588,8 @@ WG__PRIV int wg__check_face_convex(const wg_mesh *m, int f, const double *n) {
   return 1;
 }
 
-/* Distance between the lines of the diagonals v0 v2 and v1 v3 over their
- * mean length (the segment-line distance of two skew lines: |(b - a) .
+/* Distance between the lines of the diagonals v0 v2 and v1 v3 over the
+ * quad's mean edge length (the distance of two skew lines: |(b - a) .
  * (u x w)| / |u x w|, Hill, Graphics Gems 1990; parallel diagonals: the
  * quad is degenerate, 0). */
 WG__PRIV double wg__check_quad_planarity(const wg_mesh *m, int f) {
@@ -4595,7 +4602,8 @@ WG__PRIV double wg__check_quad_planarity(const wg_mesh *m, int f) {
   wg__sub3(d, p1, p0);
   wg__cross3(x, u, w);
   len = wg__norm3(x);
-  mean = 0.5 * (wg__norm3(u) + wg__norm3(w));
+  mean = 0.25 * (wg__norm3(d) + wg__dist3(p2, p1) + wg__dist3(p3, p2) +
+                 wg__dist3(p0, p3));
   if (!(len > 0.0) || !(mean > 0.0)) return 0.0;
   return fabs(wg__dot3(d, x)) / len / mean;
 }
@@ -4689,7 +4697,7 @@ WG__PRIV void wg__check_faces(const wg_mesh *m, double *nrm, double *area,
       area[f] = 0.0;
     } else if (area[f] <= 1e-9 * fan || !wg__check_face_convex(m, f, nrm + 3 * f)) {
       /* a vector area that cancels (a symmetric bow-tie) folds too */
-      if (c->nonconvex_faces++ == 0) c->first_nonconvex_face = f;
+      if (c->folded_faces++ == 0) c->first_folded_face = f;
     }
     if (m->face_offsets[f + 1] - m->face_offsets[f] == 4) {
       double p = wg__check_quad_planarity(m, f);
@@ -4713,7 +4721,7 @@ WGDEF wg_status wg_mesh_check(const wg_mesh *m, double weld_tolerance,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "mesh check: NULL argument or a bad weld tolerance");
   memset(c, 0, sizeof *c);
-  c->planarity_max_face = c->first_nonconvex_face = -1;
+  c->planarity_max_face = c->first_folded_face = -1;
   c->first_zero_area_face = c->first_folded_edge = -1;
   nf = (size_t)m->num_faces;
   nv = (size_t)m->num_vertices;

@@ -157,10 +157,10 @@ WGC_UNUSED static int wgc_warn_input(const char *cmd, const char *path,
   wg_mesh_checks c;
   int warned = 0;
   if (wg_mesh_check(m, 0.0, &c, NULL) != WG_OK) return 0;
-  if (c.nonconvex_faces || c.folded_edges) {
+  if (c.folded_faces || c.folded_edges) {
     fprintf(stderr, "wg %s: warning: %s folds: %d non-convex or bow-tie faces "
             "(the first: face %d), %d edges folding back (see wg info)\n", cmd,
-            path, c.nonconvex_faces, c.first_nonconvex_face, c.folded_edges);
+            path, c.folded_faces, c.first_folded_face, c.folded_edges);
     warned = 1;
   }
   if (m->num_faces > 1 && c.components == m->num_faces) {
@@ -227,6 +227,7 @@ WGC_UNUSED static wg_status wgc_write_mesh(const wg_mesh *m, const char *path,
 #include "wg_info.c"
 #include "wg_curvature.c"
 #include "wg_pictures.c"
+#include "wg_fabrication.c"
 #include "wg_panel.c"
 #include "wg_deform.c"
 #include "wg_weingarten.c"

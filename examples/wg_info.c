@@ -71,9 +71,9 @@ static void wgc_info_json(FILE *f, const char *path, const wg_mesh_stats *s,
   }
   fprintf(f, "], \"skipped_statements\": %d, \"first_skipped_line\": %ld",
           s->skipped_statements, s->first_skipped_line);
-  fprintf(f, ", \"nonconvex_faces\": %d, \"zero_area_faces\": %d, "
+  fprintf(f, ", \"folded_faces\": %d, \"zero_area_faces\": %d, "
           "\"folded_edges\": %d, \"components\": %d, \"duplicate_vertices\": %d, "
-          "\"weld_tolerance\": ", c->nonconvex_faces, c->zero_area_faces,
+          "\"weld_tolerance\": ", c->folded_faces, c->zero_area_faces,
           c->folded_edges, c->components, c->duplicate_vertices);
   wgc_json_num(f, c->weld_tolerance);
   fputs(", \"planarity_max\": ", f);
@@ -115,13 +115,13 @@ static void wgc_info_text(FILE *f, const char *path, const wg_mesh_stats *s,
             "on line %ld)\n", s->skipped_statements, s->first_skipped_line);
   fprintf(f, "  components            %d\n", c->components);
   fprintf(f, "  folded                %d non-convex or bow-tie faces, %d edges "
-          "folding back (> 90 deg)\n", c->nonconvex_faces, c->folded_edges);
+          "folding back (> 90 deg)\n", c->folded_faces, c->folded_edges);
   fprintf(f, "  zero-area faces       %d\n", c->zero_area_faces);
   fprintf(f, "  duplicate vertices    %d (within %.3g: unwelded copies)\n",
           c->duplicate_vertices, c->weld_tolerance);
   if (c->quads)
     fprintf(f, "  quad planarity        max %.3g (face %d), median %.3g (diagonal "
-            "distance / diagonal length)\n", c->planarity_max,
+            "distance / mean edge)\n", c->planarity_max,
             c->planarity_max_face, c->planarity_median);
 }
 

@@ -730,7 +730,7 @@ static void test_face_geometry(void) {
 
 /* wg_mesh_check on meshes with known defects: a bow-tie, a zero-area
  * quad, a fold, an unwelded pair, a lifted corner (planarity h /
- * sqrt(2 h^2 + 4) over the mean diagonal, by hand). */
+ * sqrt(2 h^2 + 4) over the mean edge, by hand). */
 static wg_mesh *check_quads(const double *p, int nv, const int *q, int nq) {
   wg_mesh *m = NULL;
   wg_error e;
@@ -759,10 +759,10 @@ static void test_checks(void) {
   m = check_quads(grid, 6, gq, 2);
   if (m) {
     CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
-    CHECKF(c.nonconvex_faces == 0 && c.zero_area_faces == 0 && c.folded_edges == 0 &&
+    CHECKF(c.folded_faces == 0 && c.zero_area_faces == 0 && c.folded_edges == 0 &&
                c.components == 1 && c.duplicate_vertices == 0 && c.quads == 2 &&
                c.planarity_max == 0.0 && c.first_folded_edge == -1,
-           "clean grid: %d %d %d %d %d %g", c.nonconvex_faces, c.zero_area_faces,
+           "clean grid: %d %d %d %d %d %g", c.folded_faces, c.zero_area_faces,
            c.folded_edges, c.components, c.duplicate_vertices, c.planarity_max);
     CHECK_STATUS(wg_mesh_check(m, -1.0, &c, NULL), WG_ERR_INVALID_ARG);
     CHECK_STATUS(wg_mesh_check(NULL, 0.0, &c, NULL), WG_ERR_INVALID_ARG);
@@ -771,14 +771,14 @@ static void test_checks(void) {
   m = check_quads(bow, 4, q1, 1);
   if (m) {
     CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
-    CHECKF(c.nonconvex_faces == 1 && c.first_nonconvex_face == 0, "bow-tie: %d",
-           c.nonconvex_faces);
+    CHECKF(c.folded_faces == 1 && c.first_folded_face == 0, "bow-tie: %d",
+           c.folded_faces);
     wg_mesh_free(m);
   }
   m = check_quads(flat, 4, q1, 1);
   if (m) {
     CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
-    CHECKF(c.zero_area_faces == 1 && c.nonconvex_faces == 0, "zero area: %d",
+    CHECKF(c.zero_area_faces == 1 && c.folded_faces == 0, "zero area: %d",
            c.zero_area_faces);
     wg_mesh_free(m);
   }
@@ -801,7 +801,8 @@ static void test_checks(void) {
   }
   m = check_quads(lift, 4, q1, 1);
   if (m) {
-    want = 0.1 / sqrt(2 * 0.01 + 4) / (0.5 * (sqrt(2.01) + sqrt(2.0)));
+    /* edges 1, sqrt(1.01), sqrt(1.01), 1 */
+    want = 0.1 / sqrt(2 * 0.01 + 4) / (0.5 * (1.0 + sqrt(1.01)));
     CHECK_STATUS(wg_mesh_check(m, 0.0, &c, NULL), WG_OK);
     CHECKF(fabs(c.planarity_max - want) < 1e-14 && c.planarity_max_face == 0 &&
                fabs(c.planarity_median - want) < 1e-14,
