@@ -24,7 +24,9 @@ static const char *wgp_usage_text =
     "  --out DIR  also write DIR/panels.ply (colour per mold), labels.csv,\n"
     "             report.json, gaps.svg, kinks.svg, panels.obj (fitted panels),\n"
     "             panels.png (by mold), zebra.png (shared molds beside one mold\n"
-    "             per panel), gaps.png, kinks.png (histograms)\n"
+    "             per panel), gaps.png, kinks.png (histograms), and for the\n"
+    "             workshop molds.csv, panels.csv, footprints.csv, seams.csv\n"
+    "             (worst first), panels.mtl (DESIGN.md: fabrication files)\n"
     "  --json     print the report as one JSON object (keys panels, molds,\n"
     "             gap_median, gap_max, kink_median_deg, kink_max_deg,\n"
     "             seam_samples, converged, stop_reason, baseline {same\n"
@@ -32,26 +34,6 @@ static const char *wgp_usage_text =
     "  Exit status 1 with a warning when the joint fit did not converge (the\n"
     "  result is still printed and written), 2 for a bad argument or file.\n";
 
-/* Colour of mold j: hues spread by the golden ratio, full saturation. */
-static void wgp_mold_rgb(int j, unsigned char *rgb) {
-  double h = fmod(j * 0.618033988749895, 1.0) * 6, f, v = 0.95, s = 0.75;
-  double p = v * (1 - s), q, t, r, g, b;
-  int i = (int)h;
-  f = h - i;
-  q = v * (1 - s * f);
-  t = v * (1 - s * (1 - f));
-  switch (i % 6) {
-    case 0: r = v; g = t; b = p; break;
-    case 1: r = q; g = v; b = p; break;
-    case 2: r = p; g = v; b = t; break;
-    case 3: r = p; g = q; b = v; break;
-    case 4: r = t; g = p; b = v; break;
-    default: r = v; g = p; b = q; break;
-  }
-  rgb[0] = (unsigned char)(255 * r + 0.5);
-  rgb[1] = (unsigned char)(255 * g + 0.5);
-  rgb[2] = (unsigned char)(255 * b + 0.5);
-}
 
 /* One line on stderr: the file and why; exit status 2. */
 static int wgp_cannot_write(const char *cmd, const char *path) {
@@ -165,7 +147,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   wg_status s;
   rgb = (unsigned char *)malloc(3 * (size_t)m->num_faces);
   if (!rgb) return wgc_usage(cmd, "out of memory");
-  for (p = 0; p < m->num_faces; p++) wgp_mold_rgb(r->labels[p], rgb + 3 * p);
+  for (p = 0; p < m->num_faces; p++) wg_palette_color(r->labels[p], rgb + 3 * p);
   snprintf(path, sizeof path, "%s/panels.ply", dir);
   f = wgp_open(dir, "panels.ply", path, sizeof path);
   if (f) fclose(f);
@@ -182,11 +164,12 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   wgp_json(f, r);
   fclose(f);
   if ((i = wgpic_write_all(cmd, dir, m, r)) != 0) return i;
+  if ((i = wgf_write_all(cmd, dir, m, r)) != 0) return i;
   /* the fitted panels: a g x g grid of points on each, one group each */
   f = wgp_open(dir, "panels.obj", path, sizeof path);
   if (!f) return wgp_cannot_write(cmd, path);
-  fprintf(f, "# %d fitted panels on %d molds (wg panel)\n", r->num_panels,
-          r->num_molds);
+  fprintf(f, "# %d fitted panels on %d molds (wg panel)\nmtllib panels.mtl\n",
+          r->num_panels, r->num_molds);
   for (p = 0; p < r->num_panels; p++)
     for (j = 0; j < g; j++)
       for (i = 0; i < g; i++) {
@@ -196,7 +179,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
       }
   for (p = 0; p < r->num_panels; p++) {
     long base = (long)p * g * g + 1;
-    fprintf(f, "g panel%d_mold%d\n", p, r->labels[p]);
+    fprintf(f, "g panel%d_mold%d\nusemtl mold%d\n", p, r->labels[p], r->labels[p]);
     for (j = 0; j + 1 < g; j++)
       for (i = 0; i + 1 < g; i++)
         fprintf(f, "f %ld %ld %ld %ld\n", base + j * g + i,
