@@ -106,7 +106,7 @@ int main(void) {
      bow-tie is not */
   rc = run_wg("info --json build/test_mesh_wg_torus.obj");
   CHECKF(rc == 0 && json_int(out_buf, "components") == 1 &&
-             json_int(out_buf, "nonconvex_faces") == 0 &&
+             json_int(out_buf, "folded_faces") == 0 &&
              json_int(out_buf, "folded_edges") == 0 &&
              json_int(out_buf, "duplicate_vertices") == 0 &&
              json_int(out_buf, "zero_area_faces") == 0,
@@ -117,7 +117,7 @@ int main(void) {
              "f 1 2 3 4\nf 5 6 7 8\n");
   rc = run_wg("info --json build/test_mesh_wg_skip.obj");
   CHECKF(rc == 0 && json_int(out_buf, "components") == 2 &&
-             json_int(out_buf, "nonconvex_faces") == 1 &&
+             json_int(out_buf, "folded_faces") == 1 &&
              json_int(out_buf, "duplicate_vertices") == 2,
          "unwelded bow-tie checks: %s", out_buf);
   rc = run_wg("info build/test_mesh_wg_skip.obj");
