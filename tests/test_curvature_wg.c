@@ -70,6 +70,7 @@ int main(void) {
     return wgt_summary();
   }
   fclose(f);
+  if (wgt_wg_quick("curvature")) return wgt_summary();
   memset(&g, 0, sizeof g);
   g.nu = 9;
   g.nv = 7;

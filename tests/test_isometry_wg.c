@@ -84,6 +84,7 @@ int main(void) {
     return wgt_summary();
   }
   fclose(f);
+  if (wgt_wg_quick("deform")) return wgt_summary();
   memset(&g, 0, sizeof g);
   g.nu = g.nv = 7;
   g.u0 = g.v0 = -0.5;

@@ -49,6 +49,7 @@ int main(void) {
     return wgt_summary();
   }
   fclose(f);
+  if (wgt_wg_quick("info")) return wgt_summary();
   memset(&g, 0, sizeof g);
   g.nu = 12;
   g.nv = 8;

@@ -138,6 +138,7 @@ int main(void) {
     return wgt_summary();
   }
   fclose(f);
+  if (wgt_wg_quick("panel")) return wgt_summary();
   memset(&g, 0, sizeof g);
   g.nu = 7;
   g.nv = 6;

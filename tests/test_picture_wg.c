@@ -188,13 +188,9 @@ int main(void) {
     wgt_skip("the wg tool is not built (%s)", wgt_wg());
     return wgt_summary();
   }
+  if (wgt_wg_quick("render")) return wgt_summary();
   python = have_python();
-  if (python && wgt_quick()) {
-    /* the tool is one binary for every variant: decode its pictures once */
-    wgt_quick_note("wg render's PNG files are decoded and compared in the full "
-                   "variant only (here: the exit statuses)");
-    python = 0;
-  } else if (!python)
+  if (!python)
     wgt_skip("python3 with zlib not found: the PNG files of wg render are not "
              "decoded (the exit statuses are checked)");
   test_pictures(python);

@@ -47,6 +47,7 @@ int main(void) {
     return wgt_summary();
   }
   fclose(f);
+  if (wgt_wg_quick("weingarten")) return wgt_summary();
   memset(&g, 0, sizeof g);
   g.rel.kind = WG_RELATION_CMC;
   g.rel.c = 0.3;

@@ -313,6 +313,22 @@ WGT_FN void wgt_slurp(const char *path, char *buf, size_t cap) {
   buf[n] = '\0';
 }
 
+/* The wg tool is one binary ($WGT_WG) for every build variant, so its
+ * runs are checked once, in the full variant. In a quick variant this says
+ * so, checks that `wg CMD --help` answers, and returns 1: the caller then
+ * ends (its harness, built in this variant, has run). */
+WGT_FN int wgt_wg_quick(const char *cmd) {
+  char line[512];
+  int rc;
+  if (!wgt_quick()) return 0;
+  wgt_quick_note("the wg tool is one binary for every variant: its runs are "
+                 "checked in the full variant (here: wg %s --help)", cmd);
+  snprintf(line, sizeof line, "%s %s --help > /dev/null 2>&1", wgt_wg(), cmd);
+  rc = system(line);
+  CHECKF(rc == 0, "wg %s --help: exit %d", cmd, rc);
+  return 1;
+}
+
 /* Run `$WGT_WG ARGS` (build/wg), its stdout and stderr captured through
  * build/TAG.out and build/TAG.err into out and err; returns its exit
  * status, -1 if it could not be run. */
