@@ -1419,6 +1419,11 @@ typedef struct wg_panel_options {
   int check_jacobian;      /* 1 = compare the joint fit's analytic block
                               Jacobians with central differences at its
                               start (result->jacobian_error) */
+  wg_lm_progress_fn progress; /* NULL, or called after every trial step of
+                                 the joint fit of the shared molds (not of
+                                 the baseline), as the lm section's
+                                 progress; nonzero stops that fit */
+  void *progress_user;
 } wg_panel_options;
 
 /* Seam statistics of one state of the fit. Gaps in the mesh's units,
@@ -13348,6 +13353,8 @@ WG__PRIV void wg__mold_rotate(int nc, const double *c, double phi,
 typedef struct wg__pctx {
   const wg_mesh *m;
   wg_allocator al;
+  wg_lm_progress_fn progress; /* of the joint fit (NULL for the baseline) */
+  void *progress_user;
   int n, nc, nmolds, ns_max;
   double h;                     /* mean edge length */
   double tol_ref, tol_gap, tol_kink, w_prior;
@@ -14402,6 +14409,8 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   memset(&lo, 0, sizeof lo);
   lo.max_iterations = max_it;
   lo.allocator = c->al;
+  lo.progress = c->progress;
+  lo.progress_user = c->progress_user;
   memset(&rep, 0, sizeof rep);
   if (jac_error) *jac_error = wg__jac_check(c, blocks, n + c->nseam, x);
   st = wg_lm_solve(&prob, x, &lo, &rep, err);
@@ -14898,8 +14907,11 @@ WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
   t_mark = wg__seconds();
   res->lm_status = WG_OK;
   if (o.max_it > 0) {
+    c.progress = options->progress;
+    c.progress_user = options->progress_user;
     st = wg__joint(&c, o.max_it, &iters, &res->lm_stop,
                    options->check_jacobian ? &res->jacobian_error : NULL, err);
+    c.progress = NULL;
     if (st == WG_ERR_NOMEM) goto fail;
     res->lm_status = st;
     st = WG_OK;

@@ -128,6 +128,7 @@ static int wg_cmd_demo(int argc, char **argv) {
   wg_mesh *m = NULL;
   wg_panel_options o;
   wg_panel_result *r = NULL;
+  wgpic_costs costs = {NULL, 0, 0};
   wg_curvature *cv = NULL;
   wg_error e;
   wg_status s;
@@ -182,10 +183,13 @@ static int wg_cmd_demo(int argc, char **argv) {
   }
   o.face_k1 = cv->mean_k1;
   o.face_k2 = cv->mean_k2;
+  o.progress = wgpic_record_cost;
+  o.progress_user = &costs;
   s = wg_panel_solve(m, &o, &r, &e);
   wg_curvature_free(cv);
   if (s != WG_OK) {
     wg_mesh_free(m);
+    free(costs.cost);
     return wgc_fail("demo", s, &e);
   }
   printf("clustered into %d molds (feature spread rms %.3g 1/m), fitted in "
@@ -196,7 +200,7 @@ static int wg_cmd_demo(int argc, char **argv) {
   printf("paper, Table 1, Fig. 6(a): 30 960 0.0023 0.0544 0.549 12.954\n");
   printf("seam samples: %d; distance to the surface rms %.3g m\n\n",
          r->num_seam_samples, r->report.ref_rms);
-  rc = wgp_write_outputs("demo", dir, m, r);
+  rc = wgp_write_outputs("demo", dir, m, r, &costs);
   if (!rc) {
     snprintf(path, sizeof path, "%s/surface.obj", dir);
     s = wg_mesh_write_obj_file(m, path, &e);
@@ -206,10 +210,12 @@ static int wg_cmd_demo(int argc, char **argv) {
   if (!rc)
     printf("outputs in %s/: surface.obj panels.ply (colour per mold) "
            "labels.csv report.json gaps.svg kinks.svg panels.obj panels.png\n"
-           "zebra.png gaps.png kinks.png\n"
+           "zebra.png gaps.png kinks.png lm.png molds.csv panels.csv footprints.csv\n"
+           "seams.csv panels.mtl\n"
            "(rerun on them: build/wg panel %s/surface.obj --out %s)\n",
            dir, dir, dir);
   printf("total %.1f s\n", wgc_seconds() - t0);
+  free(costs.cost);
   wg_panel_result_free(r);
   wg_mesh_free(m);
   return rc;

@@ -138,7 +138,8 @@ static void wgp_json(FILE *f, const wg_panel_result *r) {
 
 /* Every output file; returns 0 or the exit status 2 (message printed). */
 static int wgp_write_outputs(const char *cmd, const char *dir,
-                             const wg_mesh *m, const wg_panel_result *r) {
+                             const wg_mesh *m, const wg_panel_result *r,
+                             const wgpic_costs *costs) {
   char path[WGC_PATH_MAX];
   FILE *f;
   int i, p, j, g = 5;
@@ -163,7 +164,7 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   if (!f) return wgp_cannot_write(cmd, path);
   wgp_json(f, r);
   fclose(f);
-  if ((i = wgpic_write_all(cmd, dir, m, r)) != 0) return i;
+  if ((i = wgpic_write_all(cmd, dir, m, r, costs)) != 0) return i;
   if ((i = wgf_write_all(cmd, dir, m, r)) != 0) return i;
   /* the fitted panels: a g x g grid of points on each, one group each */
   f = wgp_open(dir, "panels.obj", path, sizeof path);
@@ -204,6 +205,7 @@ static void wgp_print_rows(const wg_panel_result *r) {
 static int wg_cmd_panel(int argc, char **argv) {
   const char *mesh_path = NULL, *dir = NULL;
   int json = 0, i, rc = 0;
+  wgpic_costs costs = {NULL, 0, 0};
   wg_panel_options o;
   wg_mesh *m = NULL;
   wg_panel_result *r = NULL;
@@ -270,11 +272,14 @@ static int wg_cmd_panel(int argc, char **argv) {
     o.face_k1 = cv->mean_k1;
     o.face_k2 = cv->mean_k2;
   }
+  o.progress = wgpic_record_cost;
+  o.progress_user = &costs;
   s = wg_panel_solve(m, &o, &r, &e);
   wg_curvature_free(cv);
   if (s != WG_OK) {
     rc = wgc_fail("panel", s, &e);
     wg_mesh_free(m);
+    free(costs.cost);
     return rc;
   }
   if (json)
@@ -282,14 +287,16 @@ static int wg_cmd_panel(int argc, char **argv) {
   else
     wgp_print_rows(r);
   if (dir) {
-    rc = wgp_write_outputs("panel", dir, m, r);
+    rc = wgp_write_outputs("panel", dir, m, r, &costs);
     if (!rc && !json)
       printf("wrote %s/panels.ply labels.csv report.json gaps.svg kinks.svg "
-             "panels.obj panels.png zebra.png gaps.png kinks.png\n",
+             "panels.obj panels.png zebra.png gaps.png kinks.png lm.png\n"
+             "  molds.csv panels.csv footprints.csv seams.csv panels.mtl\n",
              dir);
   }
   if (!rc && !wgp_converged(r)) rc = wgp_warn(r);
   if (!rc && wgc_warn_input("panel", mesh_path, m)) rc = 1;
+  free(costs.cost);
   wg_panel_result_free(r);
   wg_mesh_free(m);
   return rc;

@@ -3,7 +3,8 @@
  * zebra.png (zebra stripes over the fitted panels, the shared molds beside
  * one mold per panel: every kink shows as a break in the stripes),
  * gaps.png and kinks.png with gaps.svg and kinks.svg (the seam
- * histograms, median and tolerance marked; the same plot twice). */
+ * histograms, median and tolerance marked; the same plot twice), lm.png
+ * (the joint fit's cost against iterations). */
 
 /* The fitted panels ids[0..n) as one unwelded mesh: a g x g grid of
  * points on each panel (its own vertices, so that shading and zebra see
@@ -219,10 +220,57 @@ static wg_status wgpic_histogram(const char *dir, const char *name,
   return s;
 }
 
+/* The joint fit's cost after each trial step, gathered by the panel
+ * section's progress callback (wgpic_record_cost) for lm.png. */
+typedef struct wgpic_costs {
+  double *cost;
+  int n, cap;
+} wgpic_costs;
+
+static int wgpic_record_cost(const wg_lm_iteration *it, void *user) {
+  wgpic_costs *c = (wgpic_costs *)user;
+  if (c->n == c->cap) {
+    int cap = c->cap ? 2 * c->cap : 128;
+    double *p = (double *)realloc(c->cost, sizeof(double) * (size_t)cap);
+    if (!p) return 0; /* keep what we have; the fit goes on */
+    c->cost = p;
+    c->cap = cap;
+  }
+  c->cost[c->n++] = it->cost;
+  return 0;
+}
+
+/* lm.png: the joint fit's cost against iterations, logarithmic. */
+static wg_status wgpic_lm_plot(const char *dir, const wgpic_costs *c,
+                               wg_error *e) {
+  wg_image *im = NULL;
+  wg_plot_options o;
+  wg_plot_series sr;
+  wg_status s;
+  char path[WGC_PATH_MAX];
+  int i, ok = 1;
+  for (i = 0; i < c->n; i++) ok &= c->cost[i] > 0.0;
+  memset(&o, 0, sizeof o);
+  memset(&sr, 0, sizeof sr);
+  o.title = "joint fit of the shared molds: cost after each trial step";
+  o.x_label = "iteration";
+  o.y_label = "cost (1/2 sum r^2)";
+  o.log_y = ok;
+  sr.y = c->cost;
+  sr.n = c->n;
+  sr.label = "cost";
+  s = wg_image_create(800, 500, NULL, &im, e);
+  if (s == WG_OK) s = wg_plot_lines(im, &sr, 1, &o, e);
+  snprintf(path, sizeof path, "%s/lm.png", dir);
+  if (s == WG_OK) s = wg_image_write_png(im, NULL, path, e);
+  wg_image_free(im);
+  return s;
+}
+
 /* Every picture of a paneling into dir; 0 or exit status 2 (printed). A
  * result without seams gets no histograms. */
 static int wgpic_write_all(const char *cmd, const char *dir, const wg_mesh *m,
-                           const wg_panel_result *r) {
+                           const wg_panel_result *r, const wgpic_costs *costs) {
   char path[WGC_PATH_MAX], t[200];
   wg_error e;
   wg_status s;
@@ -249,6 +297,7 @@ static int wgpic_write_all(const char *cmd, const char *dir, const wg_mesh *m,
                         r->report.kink_median_deg, r->tol_kink * deg, t,
                         "kink (deg)", &e);
   }
+  if (s == WG_OK && costs && costs->n > 0) s = wgpic_lm_plot(dir, costs, &e);
   if (s != WG_OK) return wgc_fail(cmd, s, &e);
   return 0;
 }

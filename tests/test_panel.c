@@ -538,7 +538,57 @@ static void test_nomem(void) {
   wg_mesh_free(m);
 }
 
+/* The progress callback sees every trial step of the joint fit of the
+ * shared molds (not the baseline's): as many calls as lm_iterations, the
+ * cost never rising; returning nonzero stops the fit (stop: callback). */
+typedef struct progress_log {
+  int calls, stop_at, rising;
+  double last;
+} progress_log;
+
+static int log_progress(const wg_lm_iteration *it, void *user) {
+  progress_log *p = (progress_log *)user;
+  if (p->calls > 0 && it->cost > p->last * (1 + 1e-12)) p->rising++;
+  p->last = it->cost;
+  p->calls++;
+  return p->stop_at && p->calls >= p->stop_at;
+}
+
+static void test_progress(void) {
+  double scale = 1.0;
+  wg_mesh *m = grid(enneper, &scale, 7, 6, -1, 1, -1, 1, 0);
+  wg_panel_options o;
+  wg_panel_result *r = NULL;
+  progress_log lg;
+  if (!m) {
+    CHECK(m != NULL);
+    return;
+  }
+  memset(&o, 0, sizeof o);
+  memset(&lg, 0, sizeof lg);
+  o.molds = 4;
+  o.max_iterations = 30;
+  o.progress = log_progress;
+  o.progress_user = &lg;
+  CHECK_STATUS(wg_panel_solve(m, &o, &r, NULL), WG_OK);
+  if (r)
+    CHECKF(lg.calls == r->lm_iterations && lg.calls > 0 && lg.rising == 0,
+           "progress: %d calls, %d iterations, %d rises", lg.calls,
+           r->lm_iterations, lg.rising);
+  wg_panel_result_free(r);
+  r = NULL;
+  memset(&lg, 0, sizeof lg);
+  lg.stop_at = 3;
+  CHECK_STATUS(wg_panel_solve(m, &o, &r, NULL), WG_OK);
+  if (r)
+    CHECKF(lg.calls == 3 && r->lm_stop == WG_LM_STOP_CALLBACK,
+           "stopped by the callback: %d calls, stop %d", lg.calls, (int)r->lm_stop);
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
 int main(void) {
+  test_progress();
   test_mold_eval();
   test_seam_measure();
   test_plane();

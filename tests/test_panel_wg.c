@@ -222,10 +222,11 @@ int main(void) {
   {
     /* the pictures: PNG files of the documented sizes (their pixels are
        checked in test_picture and test_picture_wg) */
-    static const char *const png[4] = {"panels.png", "zebra.png", "gaps.png",
-                                       "kinks.png"};
-    static const long wh[4][2] = {{1200, 900}, {1600, 640}, {800, 500}, {800, 500}};
-    for (i = 0; i < 4; i++) {
+    static const char *const png[5] = {"panels.png", "zebra.png", "gaps.png",
+                                       "kinks.png", "lm.png"};
+    static const long wh[5][2] = {{1200, 900}, {1600, 640}, {800, 500}, {800, 500},
+                                  {800, 500}};
+    for (i = 0; i < 5; i++) {
       unsigned char head[24];
       FILE *pf;
       size_t got = 0;
