@@ -55,6 +55,24 @@ static long file_size(const char *path) {
   return n;
 }
 
+/* 1 when the raw RGB file holds im's pixels exactly, 0 when not, -1 when
+ * unreadable. */
+static long rgb_matches(const char *path, const wg_image *im) {
+  FILE *f = fopen(path, "rb");
+  long i, n = (long)im->width * im->height, ok = 1;
+  if (!f) return -1;
+  for (i = 0; i < n && ok; i++) {
+    unsigned char c[3];
+    if (fread(c, 1, 3, f) != 3) {
+      fclose(f);
+      return -1;
+    }
+    ok = memcmp(c, im->pixels + 4 * i, 3) == 0;
+  }
+  fclose(f);
+  return ok;
+}
+
 /* PNG size and encode time, and convert's size for the same pixels. */
 static void png_row(const char *name, const wg_image *im, double t_render,
                     const char *convert) {
@@ -69,8 +87,20 @@ static void png_row(const char *name, const wg_image *im, double t_render,
   }
   t_png = wg__seconds() - t0;
   if (convert) {
+    /* ImageMagick reads our file back to the same pixels */
     char cmd[512];
-    FILE *f = fopen("build/bench_picture.ppm", "wb");
+    FILE *f = fopen("build/bench_picture_ours.png", "wb");
+    long same = -1;
+    if (f) {
+      fwrite(png, 1, size, f);
+      fclose(f);
+      snprintf(cmd, sizeof cmd, "%s build/bench_picture_ours.png -depth 8 rgb:build/bench_picture_back.rgb",
+               convert);
+      if (system(cmd) == 0) same = rgb_matches("build/bench_picture_back.rgb", im);
+    }
+    printf("%-10s ImageMagick reads it back: %s\n", name,
+           same == 1 ? "the same pixels" : same == 0 ? "DIFFERENT pixels" : "FAILED");
+    f = fopen("build/bench_picture.ppm", "wb");
     int i;
     fprintf(f, "P6 %d %d 255\n", im->width, im->height);
     for (i = 0; i < im->width * im->height; i++) fwrite(im->pixels + 4 * i, 1, 3, f);
