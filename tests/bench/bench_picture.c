@@ -8,7 +8,9 @@
  * Size: each PNG against what ImageMagick's convert writes for the same
  * pixels at its default compression (bar: <= 1.5x), when an ImageMagick
  * convert is installed (apt-get install imagemagick); skipped, saying so,
- * otherwise.
+ * otherwise. Readability: ImageMagick reads each file back, and a
+ * headless Chromium (apt-get install chromium) shows it, to the same
+ * pixels.
  *
  * usage: bench_picture [FACES]   (default 100000) */
 #define WEINGARTEN_IMPLEMENTATION
@@ -73,6 +75,41 @@ static long rgb_matches(const char *path, const wg_image *im) {
   return ok;
 }
 
+/* 1 when a headless Chromium (Debian's chromium) shows the PNG file at
+ * its natural size with im's pixels (within 2 levels: colour handling),
+ * 0 when not, -1 when it could not be run. The screenshot is decoded by
+ * tests/png_decode.py. */
+static long browser_matches(const char *png_path, const wg_image *im) {
+  char cmd[1024];
+  FILE *f = fopen("build/bench_picture.html", "w");
+  long i, n = (long)im->width * im->height, ok = 1;
+  if (!f) return -1;
+  fprintf(f, "<!doctype html><html><body style=\"margin:0;background:#f0f\">"
+          "<img src=\"%s\" style=\"display:block\"></body></html>\n", png_path);
+  fclose(f);
+  snprintf(cmd, sizeof cmd,
+           "cd build && timeout 120 chromium --headless --no-sandbox --disable-gpu "
+           "--hide-scrollbars --force-device-scale-factor=1 --window-size=%d,%d "
+           "--screenshot=bench_picture_shot.png file://$PWD/bench_picture.html "
+           "> /dev/null 2>&1 && cd .. && python3 tests/png_decode.py decode "
+           "build/bench_picture_shot.png build/bench_picture_shot.rgba > /dev/null",
+           im->width, im->height);
+  if (system(cmd) != 0) return -1;
+  f = fopen("build/bench_picture_shot.rgba", "rb");
+  if (!f) return -1;
+  for (i = 0; i < n && ok; i++) {
+    unsigned char c[4];
+    int k;
+    if (fread(c, 1, 4, f) != 4) {
+      fclose(f);
+      return -1;
+    }
+    for (k = 0; k < 3; k++) ok &= abs((int)c[k] - (int)im->pixels[4 * i + k]) <= 2;
+  }
+  fclose(f);
+  return ok;
+}
+
 /* PNG size and encode time, and convert's size for the same pixels. */
 static void png_row(const char *name, const wg_image *im, double t_render,
                     const char *convert) {
@@ -100,6 +137,14 @@ static void png_row(const char *name, const wg_image *im, double t_render,
     }
     printf("%-10s ImageMagick reads it back: %s\n", name,
            same == 1 ? "the same pixels" : same == 0 ? "DIFFERENT pixels" : "FAILED");
+    if (system("command -v chromium > /dev/null 2>&1") == 0) {
+      same = browser_matches("bench_picture_ours.png", im);
+      printf("%-10s Chromium shows it: %s\n", name,
+             same == 1 ? "the same pixels" : same == 0 ? "DIFFERENT pixels" : "FAILED");
+    } else {
+      printf("%-10s skip: no chromium (apt-get install chromium): browser not tried\n",
+             name);
+    }
     f = fopen("build/bench_picture.ppm", "wb");
     int i;
     fprintf(f, "P6 %d %d 255\n", im->width, im->height);
