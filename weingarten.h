@@ -9200,6 +9200,14 @@ WG__PRIV unsigned char wg__curv_face(wg__curv_ws *w, int f, wg__curv_pt *r) {
   o[1] /= nc;
   o[2] /= nc;
   while (levels < rings && wg__curv_grow(w) > 0) levels++;
+  /* as at a boundary vertex: a one-sided neighbourhood needs one ring more
+   * to hold degree + 1 rows of samples across the boundary (without it a
+   * boundary face's cubic was fitted to 3 rows: k1 0.61 for 0.18 on a
+   * hyperbolic paraboloid) */
+  if ((flags & WG_CURVATURE_BOUNDARY) && levels == rings && wg__curv_grow(w) > 0) {
+    levels++;
+    flags |= WG_CURVATURE_GREW;
+  }
   return (unsigned char)(flags | wg__curv_estimate(w, o, an, 0, 1, levels, r));
 }
 

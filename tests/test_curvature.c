@@ -1165,7 +1165,66 @@ static void test_alloc_failure(void) {
   wg_mesh_free(m);
 }
 
+/* Boundary faces (issue "wg for the people who build it", defect 2): on
+ * the hyperbolic paraboloid z = 3 - 0.6 x - 0.6 y + 0.24 x y over [0, 5]^2
+ * (8 x 8 quads, as the shared hypar.obj), every face's k1 and k2 against
+ * the exact values at its centroid's (x, y): within 6 % of the largest
+ * |k| (measured 3.3 %, at a corner face; a boundary face had k1 0.61
+ * for 0.18 before the boundary got its extra ring). */
+static void hypar_fn(double u, double v, void *user, double o[3]) {
+  (void)user;
+  o[0] = u;
+  o[1] = v;
+  o[2] = 3 - 0.6 * u - 0.6 * v + 0.24 * u * v;
+}
+
+static void test_boundary_faces(void) {
+  wg_mesh *m = wgt_grid(hypar_fn, NULL, 9, 9, 0, 5, 0, 5, 0, 0);
+  wg_curvature *c = NULL;
+  double worst = 0, kmax = 0;
+  int f, wf = -1;
+  if (!m) {
+    CHECK(m != NULL);
+    return;
+  }
+  CHECK_STATUS(wg_curvature_faces(m, NULL, &c, NULL), WG_OK);
+  for (f = 0; c && f < m->num_faces; f++) {
+    double x = 0, y = 0, zx, zy, W, E, F, G, M, K, H, d, k1, k2, e;
+    int k;
+    for (k = m->face_offsets[f]; k < m->face_offsets[f + 1]; k++) {
+      x += 0.25 * m->positions[3 * m->face_vertices[k]];
+      y += 0.25 * m->positions[3 * m->face_vertices[k] + 1];
+    }
+    /* Monge patch, normal +z (the grid's X_u x X_v): L = N = 0 */
+    zx = -0.6 + 0.24 * y;
+    zy = -0.6 + 0.24 * x;
+    W = sqrt(1 + zx * zx + zy * zy);
+    E = 1 + zx * zx;
+    F = zx * zy;
+    G = 1 + zy * zy;
+    M = 0.24 / W;
+    K = -M * M / (E * G - F * F);
+    H = -F * M / (E * G - F * F);
+    /* the header's sign: positive where the surface bends away from the
+       normal, the opposite of the second fundamental form's sign here */
+    H = -H;
+    d = sqrt(H * H - K > 0 ? H * H - K : 0);
+    k1 = H + d;
+    k2 = H - d;
+    e = fabs(c->k1[f] - k1) > fabs(c->k2[f] - k2) ? fabs(c->k1[f] - k1)
+                                                   : fabs(c->k2[f] - k2);
+    if (e > worst) worst = e, wf = f;
+    kmax = fabs(k1) > kmax ? fabs(k1) : kmax;
+    kmax = fabs(k2) > kmax ? fabs(k2) : kmax;
+  }
+  CHECKF(c && worst <= 0.06 * kmax, "hypar faces: worst error %.4g at face %d, "
+         "%.1f %% of max |k| %.4g", worst, wf, 100 * worst / kmax, kmax);
+  wg_curvature_free(c);
+  wg_mesh_free(m);
+}
+
 int main(void) {
+  test_boundary_faces();
   test_reference();
   test_sign();
   test_convergence();
