@@ -24,17 +24,26 @@ static void wgc_curvature_help(FILE *f) {
           "rings, grown at\n"
           "boundaries and where the fit is ill conditioned "
           "(docs/curvature.md).\n"
-          "Exit status 2 with one line on stderr for a bad argument or file.\n");
+          "Vertices on no face have no curvature: their rows are nan, with a "
+          "warning and exit\nstatus 1. Exit status 2 with one line on stderr "
+          "for a bad argument or file\n(a file without faces, too).\n");
 }
 
-/* One CSV row per element; %.17g round-trips every double. */
-static int wgc_curvature_write(FILE *f, const wg_curvature *c, int faces) {
+/* One CSV row per element; %.17g round-trips every double. A vertex on
+ * no face (isolated[i]) has no curvature: its row is nan. */
+static int wgc_curvature_write(FILE *f, const wg_curvature *c, int faces,
+                               const wg_mesh *m) {
   int i;
   if (fprintf(f, "%s,k1,k2,H,K,d1x,d1y,d1z,d2x,d2y,d2z\n",
               faces ? "face" : "vertex") < 0)
     return 0;
   for (i = 0; i < c->count; i++) {
     const double *d1 = c->d1 + 3 * i, *d2 = c->d2 + 3 * i;
+    if (!faces && m->vertex_halfedge[i] < 0) {
+      if (fprintf(f, "%d,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan\n", i) < 0)
+        return 0;
+      continue;
+    }
     if (fprintf(f,
                 "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,"
                 "%.17g\n",
@@ -75,6 +84,12 @@ static int wg_cmd_curvature(int argc, char **argv) {
   if (!path) return wgc_usage("curvature", "no MESH given");
   st = wg_mesh_read_file(path, NULL, &m, &e);
   if (st != WG_OK) return wgc_fail("curvature", st, &e);
+  if (m->num_faces == 0) {
+    fprintf(stderr, "wg curvature: %s: no faces: curvature needs a surface "
+            "(only vertices were read)\n", path);
+    wg_mesh_free(m);
+    return 2;
+  }
   st = faces ? wg_curvature_faces(m, NULL, &c, &e)
              : wg_curvature_vertices(m, NULL, &c, &e);
   if (st != WG_OK) {
@@ -95,17 +110,25 @@ static int wg_cmd_curvature(int argc, char **argv) {
     wg_mesh_free(m);
     return 2;
   }
-  ok = wgc_curvature_write(f, c, faces);
+  ok = wgc_curvature_write(f, c, faces, m);
   if (out_path)
     ok &= fclose(f) == 0;
   else
     ok &= fflush(f) == 0;
-  wg_curvature_free(c);
-  wg_mesh_free(m);
   if (!ok) {
     fprintf(stderr, "wg curvature: %s: write failed\n",
             out_path ? out_path : "stdout");
+    wg_curvature_free(c);
+    wg_mesh_free(m);
     return 2;
   }
+  wg_curvature_free(c);
+  if (!faces && m->num_isolated_vertices > 0) {
+    fprintf(stderr, "wg curvature: warning: %s: %d vertices on no face have no "
+            "curvature (written as nan)\n", path, m->num_isolated_vertices);
+    wg_mesh_free(m);
+    return 1;
+  }
+  wg_mesh_free(m);
   return 0;
 }

@@ -129,6 +129,29 @@ int main(void) {
         strstr(err_buf, "test_curvature_wg_bad.obj:3") != NULL);
   rc = run_wg("curvature build/test_curvature_wg.obj -o build/no_such_dir/x.csv");
   CHECK(rc == 2 && count_lines(err_buf) == 1 && strstr(err_buf, "no_such_dir"));
+  /* no surface, no curvature: a file of vertices only is refused; a vertex
+     on no face gets nan (not 0 with arbitrary directions), a warning, exit 1 */
+  {
+    FILE *w = fopen("build/test_curvature_wg_iso.obj", "w");
+    if (w) {
+      fputs("v 0 0 0\nv 1 0 0\nv 0 1 0\n", w);
+      fclose(w);
+    }
+    rc = run_wg("curvature build/test_curvature_wg_iso.obj");
+    CHECKF(rc == 2 && count_lines(err_buf) == 1 && strstr(err_buf, "no faces"),
+           "vertices only: exit %d, '%s'", rc, err_buf);
+    w = fopen("build/test_curvature_wg_iso.obj", "w");
+    if (w) {
+      fputs("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 5 5 5\nf 1 2 3 4\n", w);
+      fclose(w);
+    }
+    rc = run_wg("curvature build/test_curvature_wg_iso.obj");
+    CHECKF(rc == 1 && strstr(err_buf, "1 vertices on no face") &&
+               strstr(out_buf, "\n4,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan\n") &&
+               strstr(out_buf, "\n3,nan") == NULL,
+           "isolated vertex: exit %d, '%s'", rc, err_buf);
+    remove("build/test_curvature_wg_iso.obj");
+  }
 
   wg_curvature_free(cv);
   wg_curvature_free(cf);
