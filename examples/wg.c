@@ -172,6 +172,39 @@ WGC_UNUSED static int wgc_warn_input(const char *cmd, const char *path,
   return warned;
 }
 
+/* ---- standard input and output ---------------------------------------------- */
+
+/* A mesh from a file, or from standard input for "-" (OBJ or OFF by its
+ * content, named "<stdin>" in messages). */
+WGC_UNUSED static wg_status wgc_read_mesh(const char *path, wg_mesh **m,
+                                          wg_error *e) {
+  char *buf = NULL;
+  size_t n = 0, cap = 0;
+  wg_status s;
+  if (strcmp(path, "-") != 0) return wg_mesh_read_file(path, NULL, m, e);
+  for (;;) {
+    size_t got;
+    if (n == cap) {
+      char *p = (char *)realloc(buf, cap ? 2 * cap : 65536);
+      if (!p) {
+        free(buf);
+        memset(e, 0, sizeof *e);
+        e->status = WG_ERR_NOMEM;
+        snprintf(e->what, sizeof e->what, "out of memory reading standard input");
+        return WG_ERR_NOMEM;
+      }
+      buf = p;
+      cap = cap ? 2 * cap : 65536;
+    }
+    got = fread(buf + n, 1, cap - n, stdin);
+    n += got;
+    if (got == 0) break;
+  }
+  s = wg_mesh_read_memory(buf, n, "<stdin>", NULL, m, e);
+  free(buf);
+  return s;
+}
+
 /* ---- mesh output by extension ---------------------------------------------- */
 
 /* 1 if path ends in ext (ASCII case-insensitive, ext with its dot). */

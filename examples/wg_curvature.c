@@ -82,7 +82,7 @@ static int wg_cmd_curvature(int argc, char **argv) {
     }
   }
   if (!path) return wgc_usage("curvature", "no MESH given");
-  st = wg_mesh_read_file(path, NULL, &m, &e);
+  st = wgc_read_mesh(path, &m, &e);
   if (st != WG_OK) return wgc_fail("curvature", st, &e);
   if (m->num_faces == 0) {
     fprintf(stderr, "wg curvature: %s: no faces: curvature needs a surface "
@@ -102,6 +102,7 @@ static int wg_cmd_curvature(int argc, char **argv) {
     }
     return wgc_fail("curvature", st, &e);
   }
+  if (out_path && strcmp(out_path, "-") == 0) out_path = NULL; /* stdout */
   f = out_path ? fopen(out_path, "w") : stdout;
   if (!f) {
     fprintf(stderr, "wg curvature: %s: cannot open for writing: %s\n",

@@ -190,7 +190,10 @@ static int wg_cmd_deform(int argc, char **argv) {
   if (!mesh_path) return wgc_usage("deform", "no MESH given");
   if (!handle_path) return wgc_usage("deform", "no --handles FILE given");
   if (!out) return wgc_usage("deform", "no -o OUT.obj given");
-  st = wg_mesh_read_file(mesh_path, NULL, &m, &e);
+  if (strcmp(out, "-") == 0)
+    return wgc_usage("deform", "-o -: the report goes to standard output; "
+                     "name a file for the mesh");
+  st = wgc_read_mesh(mesh_path, &m, &e);
   if (st != WG_OK) return wgc_fail("deform", st, &e);
   bad_input = wgc_warn_input("deform", mesh_path, m);
   st = wg_handles_read_file(handle_path, m->num_vertices, NULL, &hs, &e);

@@ -149,7 +149,7 @@ static int wg_cmd_info(int argc, char **argv) {
     }
   }
   if (!path) return wgc_usage("info", "no MESH given");
-  st = wg_mesh_read_file(path, NULL, &m, &e);
+  st = wgc_read_mesh(path, &m, &e);
   if (st != WG_OK) return wgc_fail("info", st, &e);
   wg_mesh_get_stats(m, &s);
   st = wg_mesh_check(m, 0.0, &c, &e);

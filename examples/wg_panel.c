@@ -254,7 +254,7 @@ static int wg_cmd_panel(int argc, char **argv) {
     }
   }
   if (!mesh_path) return wgc_usage("panel", "no mesh given");
-  s = wg_mesh_read_file(mesh_path, NULL, &m, &e);
+  s = wgc_read_mesh(mesh_path, &m, &e);
   if (s != WG_OK) return wgc_fail("panel", s, &e);
   if (dir && (rc = wgc_prepare_out_dir("panel", dir)) != 0) {
     wg_mesh_free(m);

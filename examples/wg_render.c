@@ -12,7 +12,7 @@ static const char *const wgr_usage_text =
     "[--zoom Z]\n"
     "                 [--perspective] [--flat] [--outline | --no-outline] "
     "-o OUT.png\n"
-    "  MESH             an OBJ or OFF file\n"
+    "  MESH             an OBJ or OFF file; - for standard input\n"
     "  --labels FILE    colour each face by its mold: a CSV 'panel,mold' "
     "(wg panel's\n"
     "                   labels.csv; faces not listed are grey); panel "
@@ -36,7 +36,7 @@ static const char *const wgr_usage_text =
     "  --perspective    perspective projection (default orthographic)\n"
     "  --flat           flat shading (one normal per face)\n"
     "  --outline        outline every face; --no-outline none\n"
-    "  -o OUT.png       the picture (PNG, RGB)\n"
+    "  -o OUT.png       the picture (PNG); - for standard output\n"
     "Exit status 2 with one line on stderr for a bad argument or file.\n";
 
 typedef struct wgr_args {
@@ -275,13 +275,24 @@ static int wg_cmd_render(int argc, char **argv) {
   wg_error e;
   wg_status s;
   if (rc >= 0) return rc;
-  s = wg_mesh_read_file(a.mesh, NULL, &m, &e);
+  s = wgc_read_mesh(a.mesh, &m, &e);
   if (s != WG_OK) return wgc_fail("render", s, &e);
   rc = wgr_options(&a, m, &cv, &labels, &fval, &o);
   if (!rc) {
     s = wg_image_create(a.width, a.height, NULL, &im, &e);
     if (s == WG_OK) s = wg_render_mesh(m, &o, im, &e);
-    if (s == WG_OK) s = wg_image_write_png(im, NULL, a.out, &e);
+    if (s == WG_OK && strcmp(a.out, "-") == 0) {
+      unsigned char *png = NULL;
+      size_t size = 0;
+      s = wg_image_encode_png(im, NULL, &png, &size, &e);
+      if (s == WG_OK && (fwrite(png, 1, size, stdout) != size || fflush(stdout) != 0)) {
+        fprintf(stderr, "wg render: standard output: write failed\n");
+        rc = 2;
+      }
+      wg_png_free(im, png);
+    } else if (s == WG_OK) {
+      s = wg_image_write_png(im, NULL, a.out, &e);
+    }
     if (s != WG_OK) rc = wgc_fail("render", s, &e);
   }
   wg_image_free(im);

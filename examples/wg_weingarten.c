@@ -109,6 +109,9 @@ static int wgc_wg_parse(int argc, char **argv, wgc_wg_args *a) {
     return wgc_usage("weingarten", "no --relation SPEC given (or --measure)");
   if (!a->measure && !a->out)
     return wgc_usage("weingarten", "no -o OUT.obj given");
+  if (a->out && strcmp(a->out, "-") == 0)
+    return wgc_usage("weingarten", "-o -: the report goes to standard output; "
+                     "name a file for the mesh");
   return -1; /* go on */
 }
 
@@ -509,7 +512,7 @@ static int wg_cmd_weingarten(int argc, char **argv) {
   wg_status st;
   int rc = wgc_wg_parse(argc, argv, &a);
   if (rc >= 0) return rc;
-  st = wg_mesh_read_file(a.mesh, NULL, &m, &e);
+  st = wgc_read_mesh(a.mesh, &m, &e);
   if (st != WG_OK) return wgc_fail("weingarten", st, &e);
   if (a.measure) {
     rc = wgc_wg_measure_only(m, &a);

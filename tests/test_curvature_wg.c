@@ -150,6 +150,9 @@ int main(void) {
                strstr(out_buf, "\n4,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan\n") &&
                strstr(out_buf, "\n3,nan") == NULL,
            "isolated vertex: exit %d, '%s'", rc, err_buf);
+    rc = run_wg("curvature - -o - < build/test_curvature_wg_iso.obj");
+    CHECKF(rc == 1 && strstr(out_buf, "vertex,k1,k2") == out_buf,
+           "curvature - -o -: exit %d, '%s'", rc, err_buf);
     remove("build/test_curvature_wg_iso.obj");
   }
 

@@ -75,6 +75,10 @@ int main(void) {
   CHECK(rc == 0);
   CHECK(strstr(out_buf, "euler characteristic  0") != NULL);
   CHECK(strstr(out_buf, "vertices              96") != NULL);
+  /* "-": the mesh from standard input */
+  rc = run_wg("info --json - < build/test_mesh_wg_torus.obj");
+  CHECKF(rc == 0 && json_int(out_buf, "faces") == 96, "info -: exit %d, %s", rc,
+         err_buf);
 
   /* an irregular disc as OFF, 1-based */
   write_text("build/test_mesh_wg_hex.off",

@@ -180,6 +180,19 @@ static void test_errors(void) {
                 "no_such_dir/x.png");
   check_rejects("build/test_picture_wg.obj --bogus -o build/x.png", "--bogus");
   CHECK(run_wg("render --help") == 0 && strstr(out_buf, "usage: wg render"));
+  /* "-": the mesh from standard input, the PNG to standard output */
+  {
+    unsigned char head[8] = {0};
+    FILE *f2;
+    int rc2 = run_wg("render - --size 64x48 -o - < build/test_picture_wg.obj");
+    f2 = fopen("build/test_picture_wg.out", "rb");
+    if (f2) {
+      if (fread(head, 1, 8, f2) != 8) head[0] = 0;
+      fclose(f2);
+    }
+    CHECKF(rc2 == 0 && memcmp(head, "\x89PNG\r\n\x1a\n", 8) == 0,
+           "render - -o -: exit %d, %s", rc2, err_buf);
+  }
 }
 
 int main(void) {
