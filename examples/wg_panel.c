@@ -27,6 +27,13 @@ static const char *wgp_usage_text =
     "             per panel), gaps.png, kinks.png (histograms), and for the\n"
     "             workshop molds.csv, panels.csv, footprints.csv, seams.csv\n"
     "             (worst first), panels.mtl (DESIGN.md: fabrication files)\n"
+    "  --iterations N  joint-fit iterations, shared molds and baseline (default\n"
+    "             100 and 20; 0: none, the per-cluster fit only)\n"
+    "  --seed S   clustering seed (default 0)\n"
+    "  --tol-gap G, --tol-kink DEG  the joint fit's tolerances, by which the gap\n"
+    "             (mesh units) and kink (degrees) residuals are divided (defaults\n"
+    "             1e-3 of the mean edge and 0.115 deg)\n"
+    "  --no-baseline  skip the one-mold-per-panel baseline (its row)\n"
     "  --json     print the report as one JSON object (keys panels, molds,\n"
     "             gap_median, gap_max, kink_median_deg, kink_max_deg,\n"
     "             seam_samples, converged, stop_reason, baseline {same\n"
@@ -243,6 +250,32 @@ static int wg_cmd_panel(int argc, char **argv) {
       if (i + 1 >= argc || !argv[i + 1][0])
         return wgc_usage("panel", "--out needs a directory");
       dir = argv[++i];
+    } else if (strcmp(argv[i], "--iterations") == 0) {
+      if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 0, 1000000, &o.max_iterations))
+        return wgc_usage("panel", "--iterations needs an integer 0 to 1000000 "
+                         "(0: none, only the per-cluster fit)");
+      if (o.max_iterations == 0) o.max_iterations = -1;
+      i++;
+    } else if (strcmp(argv[i], "--seed") == 0) {
+      int seed;
+      if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 0, 2147483647, &seed))
+        return wgc_usage("panel", "--seed needs an integer 0 to 2147483647");
+      o.seed = (uint64_t)seed;
+      i++;
+    } else if (strcmp(argv[i], "--tol-gap") == 0 || strcmp(argv[i], "--tol-kink") == 0) {
+      double v;
+      int kink = argv[i][6] == 'k';
+      if (i + 1 >= argc || !wgc_parse_double(argv[i + 1], &v) || !(v > 0.0) ||
+          (kink && v >= 90.0))
+        return wgc_usage("panel", "%s needs a number > 0%s", argv[i],
+                         kink ? " and < 90 (degrees)" : " (mesh units)");
+      if (kink)
+        o.tol_kink = v * atan(1.0) / 45.0;
+      else
+        o.tol_gap = v;
+      i++;
+    } else if (strcmp(argv[i], "--no-baseline") == 0) {
+      o.skip_baseline = 1;
     } else if (strcmp(argv[i], "--json") == 0) {
       json = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {

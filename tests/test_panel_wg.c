@@ -342,6 +342,21 @@ int main(void) {
     CHECKF(rc == 1 && strstr(err_buf, "folds"), "bow-tie: exit %d, '%s'", rc,
            err_buf);
   }
+  /* the fit's controls from the command line */
+  snprintf(args, sizeof args, "panel %s --iterations 3 --no-baseline --seed 7 "
+           "--tol-gap 0.01 --tol-kink 0.5 --json", mesh);
+  rc = run_wg(args);
+  CHECKF(rc == 1 && json_num(out_buf, "lm_iterations") == 3 &&
+             strstr(out_buf, "\"baseline\": null") != NULL,
+         "--iterations 3 --no-baseline: exit %d, %s", rc, out_buf);
+  snprintf(args, sizeof args, "panel %s --tol-kink 90", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--tol-kink"));
+  snprintf(args, sizeof args, "panel %s --tol-gap -1", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--tol-gap"));
+  snprintf(args, sizeof args, "panel %s --iterations x", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--iterations"));
+  snprintf(args, sizeof args, "panel %s --seed -2", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--seed"));
   /* --molds beyond the panels: said so, not "needs a positive integer" */
   snprintf(args, sizeof args, "panel %s --molds 1000000000", mesh);
   CHECKF(run_wg(args) == 2 && strstr(err_buf, "exceeds the 30 panels"), "%s", err_buf);
