@@ -306,6 +306,43 @@ static void test_revolution_bands(void) {
 
 /* The joint fit never makes the report worse than the per-cluster fit; on
  * a Weingarten surface shared molds come close to one mold per panel. */
+/* The placed panels of r (baseline: one mold per panel): a point of each
+ * lies on its placed mold (1e-12), and its first corner within 3 x ref_max
+ * of the reference corner. */
+static void check_panel_points(const wg_panel_result *r, int baseline) {
+  const wg_seam_report *rep = baseline ? &r->baseline : &r->report;
+  double q[3], worst = 0, off = 0;
+  int p;
+  for (p = 0; p < r->num_panels; p++) {
+    const double *c0 = r->corners + 3 * r->face_offsets[p];
+    const double *R = (baseline ? r->baseline_rotation : r->rotation) + 9 * p;
+    const double *t = (baseline ? r->baseline_translation : r->translation) + 3 * p;
+    const double *cf = baseline ? r->baseline_coeffs + r->num_coeffs * p
+                                : r->coeffs + r->num_coeffs * r->labels[p];
+    double d[3], l[3], dd;
+    int a;
+    if (baseline)
+      wg_panel_point_baseline(r, p, 0.3, 0.8, q);
+    else
+      wg_panel_point(r, p, 0.3, 0.8, q);
+    for (a = 0; a < 3; a++) d[a] = q[a] - t[a];
+    for (a = 0; a < 3; a++) l[a] = R[a] * d[0] + R[3 + a] * d[1] + R[6 + a] * d[2];
+    dd = fabs(l[2] - wg_mold_eval(r->shape, cf, l[0], l[1], NULL));
+    if (dd > off) off = dd;
+    if (baseline)
+      wg_panel_point_baseline(r, p, 0, 0, q);
+    else
+      wg_panel_point(r, p, 0, 0, q);
+    for (a = 0; a < 3; a++) d[a] = q[a] - c0[a];
+    dd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (dd > worst) worst = dd;
+  }
+  CHECKF(off < 1e-12, "%s: a panel point off its mold by %g",
+         baseline ? "baseline" : "shared molds", off);
+  CHECKF(worst < 3 * rep->ref_max, "%s: corner off the reference by %g (ref_max %g)",
+         baseline ? "baseline" : "shared molds", worst, rep->ref_max);
+}
+
 static void test_joint_improves(void) {
   double s = 2.0;
   wg_mesh *m = grid(enneper, &s, 8, 7, -0.6, 0.6, -0.6, 0.6, 0);
@@ -339,59 +376,11 @@ static void test_joint_improves(void) {
     CHECK(r->num_molds == 7 && r->num_coeffs == (shape == 1 ? 3 : 7));
     /* wg_panel_point lies on the placed mold, and a fitted panel's corner
        stays near the reference corner (the corner is not a reference
-       sample: within 3 times the largest sample distance) */
-    {
-      double q[3], worst = 0, off = 0;
-      for (p = 0; p < r->num_panels; p++) {
-        const double *c0 = r->corners + 3 * r->face_offsets[p];
-        const double *R = r->rotation + 9 * p, *t = r->translation + 3 * p;
-        double d[3], l[3], dd;
-        int a;
-        wg_panel_point(r, p, 0.3, 0.8, q);
-        for (a = 0; a < 3; a++) d[a] = q[a] - t[a];
-        for (a = 0; a < 3; a++)
-          l[a] = R[a] * d[0] + R[3 + a] * d[1] + R[6 + a] * d[2];
-        dd = fabs(l[2] - wg_mold_eval(r->shape, r->coeffs + r->num_coeffs *
-                                                   r->labels[p],
-                                      l[0], l[1], NULL));
-        if (dd > off) off = dd;
-        wg_panel_point(r, p, 0, 0, q);
-        for (a = 0; a < 3; a++) d[a] = q[a] - c0[a];
-        dd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (dd > worst) worst = dd;
-      }
-      CHECK(off < 1e-12);
-      CHECKF(worst < 3 * r->report.ref_max,
-             "corner off the reference by %g (ref_max %g)", worst,
-             r->report.ref_max);
-      /* the baseline's panels: on their own molds, corners near the
-         reference within the baseline's own distance */
-      worst = off = 0;
-      CHECK(r->have_baseline && r->baseline_coeffs && r->baseline_rotation);
-      for (p = 0; r->have_baseline && p < r->num_panels; p++) {
-        const double *c0 = r->corners + 3 * r->face_offsets[p];
-        const double *R = r->baseline_rotation + 9 * p;
-        const double *t = r->baseline_translation + 3 * p;
-        double d[3], l[3], dd;
-        int a;
-        wg_panel_point_baseline(r, p, 0.3, 0.8, q);
-        for (a = 0; a < 3; a++) d[a] = q[a] - t[a];
-        for (a = 0; a < 3; a++)
-          l[a] = R[a] * d[0] + R[3 + a] * d[1] + R[6 + a] * d[2];
-        dd = fabs(l[2] - wg_mold_eval(r->shape, r->baseline_coeffs +
-                                                   r->num_coeffs * p,
-                                      l[0], l[1], NULL));
-        if (dd > off) off = dd;
-        wg_panel_point_baseline(r, p, 0, 0, q);
-        for (a = 0; a < 3; a++) d[a] = q[a] - c0[a];
-        dd = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (dd > worst) worst = dd;
-      }
-      CHECK(off < 1e-12);
-      CHECKF(worst < 3 * r->baseline.ref_max,
-             "baseline corner off the reference by %g (ref_max %g)", worst,
-             r->baseline.ref_max);
-    }
+       sample: within 3 times the largest sample distance); the same for
+       the baseline's panels on their own molds */
+    check_panel_points(r, 0);
+    CHECK(r->have_baseline && r->baseline_coeffs && r->baseline_rotation);
+    if (r->have_baseline) check_panel_points(r, 1);
     /* deterministic */
     if (shape == 2) CHECK_STATUS(wg_panel_solve(m, &o, &r2, NULL), WG_OK);
     if (r2) {
