@@ -19682,9 +19682,12 @@ WG__PRIV void wg__rd_mark_lines(wg__rd *r) {
  * few outliers (boundary curvature) do not wash the map out. */
 WG__PRIV void wg__rd_percentiles(wg__rd *r, const double *v, int n, double *lo,
                                  double *hi) {
+  double pos = 0.99 * (n - 1);
+  int i = (int)pos;
   memcpy(r->tmp, v, sizeof(double) * (size_t)n);
-  *lo = wg__quantile_sort(r->tmp, n, 0.01);
-  *hi = wg__quantile_sort(r->tmp, n, 0.99);
+  *lo = wg__quantile_sort(r->tmp, n, 0.01); /* sorts r->tmp once */
+  *hi = i >= n - 1 ? r->tmp[n - 1]
+                   : r->tmp[i] + (pos - i) * (r->tmp[i + 1] - r->tmp[i]);
 }
 
 /* The colour map's range and kind, and the isoline spacings. */

@@ -42,6 +42,7 @@ static const char *const wgr_usage_text =
 typedef struct wgr_args {
   const char *mesh, *labels, *out, *color;
   const char *iso[2];
+  char iso_buf[64]; /* the --isolines names, split in place */
   int zebra, width, height, perspective, flat, outline; /* outline: -1 no */
   double az, el, zoom;
   int view_set;
@@ -86,10 +87,9 @@ static int wgr_parse_size(const char *s, int *w, int *h) {
 
 /* "--isolines k1,k2": one or two curvature names. */
 static int wgr_parse_isolines(const char *s, wgr_args *a) {
-  static char buf[64];
-  char *comma;
+  char *buf = a->iso_buf, *comma;
   size_t n = strlen(s);
-  if (n >= sizeof buf) return 0;
+  if (n >= sizeof a->iso_buf) return 0;
   memcpy(buf, s, n + 1);
   comma = strchr(buf, ',');
   if (comma) *comma = '\0';
