@@ -29,54 +29,85 @@ add_once() {
   arr+=("$2")
 }
 mkdir -p build # the programs' scratch files (tests/wgtest.h)
+# run_one VARIANT NAME COMMAND...: one test program, its summary added up
+run_one() {
+  local v=$1 t=$2; shift 2
+  local t0 t1 out rc secs last p f k line name
+  t0=$(now)
+  out=$(WGT_VARIANT=$v WGT_QUICK=$quick WGT_WG="$B/wg" "$@" 2>&1); rc=$?
+  t1=$(now)
+  secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
+  times+=("$secs $v/$t")
+  vtime[$v]=$(awk -v a="${vtime[$v]}" -v b="$secs" 'BEGIN { printf "%.2f", a + b }')
+  last=$(printf '%s\n' "$out" | tail -n 1)
+  k=0
+  if [[ "$last" =~ ^([0-9]+)\ passed,\ ([0-9]+)\ failed(,\ ([0-9]+)\ skipped)?$ ]]; then
+    p=${BASH_REMATCH[1]}; f=${BASH_REMATCH[2]}; k=${BASH_REMATCH[4]:-0}
+  else
+    p=0; f=1
+    echo "FAIL [$v] $t: crashed or ended without a summary (exit $rc)"
+    printf '%s\n' "$out" | tail -n 20 | sed "s/^/  [$v $t] /"
+  fi
+  if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+    f=1; echo "FAIL [$v] $t: exit status $rc with no failed check"
+  fi
+  if [ "$p" -eq 0 ] && [ "$f" -eq 0 ] && [ "$k" -eq 0 ]; then
+    f=1; echo "FAIL [$v] $t: ran no check and skipped none"
+  fi
+  printf '%s\n' "$out" | grep -E '^(FAIL|skip:|skipped everything|note:)' | sed "s/^/[$v $t] /"
+  while IFS= read -r line; do
+    add_once skiplines "$t: ${line#skip: }"
+  done < <(printf '%s\n' "$out" | grep -E '^skip: ')
+  if printf '%s\n' "$out" | grep -q '^skipped everything'; then
+    allskipped+=("$v/$t")
+  fi
+  while IFS= read -r line; do
+    add_once quicklines "$t: ${line#quick: }"
+  done < <(printf '%s\n' "$out" | grep -E '^quick: ')
+  while IFS= read -r line; do
+    echo "[$v $t] $line"
+    name=${line#expected failure: }; name=${name%%:*}
+    add_once xnames "$name"
+    xcount=$((xcount + 1))
+  done < <(printf '%s\n' "$out" | grep -E '^expected failure: ')
+  if [ "$k" -gt 0 ]; then
+    echo "  $v/$t: $p passed, $f failed, $k skipped ($secs s)"
+  else
+    echo "  $v/$t: $p passed, $f failed ($secs s)"
+  fi
+  passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + k))
+}
 for v in $VARIANTS; do
   vtime[$v]=0
   quick=1; [ "$v" = "$FULL_VARIANT" ] && quick=
   for t in $TESTS; do
-    bin="$B/$v/$t"
-    t0=$(now)
-    out=$(WGT_VARIANT=$v WGT_QUICK=$quick WGT_WG="$B/wg" "$bin" 2>&1); rc=$?
-    t1=$(now)
-    secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
-    times+=("$secs $v/$t")
-    vtime[$v]=$(awk -v a="${vtime[$v]}" -v b="$secs" 'BEGIN { printf "%.2f", a + b }')
-    last=$(printf '%s\n' "$out" | tail -n 1)
-    k=0
-    if [[ "$last" =~ ^([0-9]+)\ passed,\ ([0-9]+)\ failed(,\ ([0-9]+)\ skipped)?$ ]]; then
-      p=${BASH_REMATCH[1]}; f=${BASH_REMATCH[2]}; k=${BASH_REMATCH[4]:-0}
-    else
-      p=0; f=1
-      echo "FAIL [$v] $t: crashed or ended without a summary (exit $rc)"
-      printf '%s\n' "$out" | tail -n 20 | sed "s/^/  [$v $t] /"
-    fi
-    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
-      f=1; echo "FAIL [$v] $t: exit status $rc with no failed check"
-    fi
-    if [ "$p" -eq 0 ] && [ "$f" -eq 0 ] && [ "$k" -eq 0 ]; then
-      f=1; echo "FAIL [$v] $t: ran no check and skipped none"
-    fi
-    printf '%s\n' "$out" | grep -E '^(FAIL|skip:|skipped everything|note:)' | sed "s/^/[$v $t] /"
-    while IFS= read -r line; do
-      add_once skiplines "$t: ${line#skip: }"
-    done < <(printf '%s\n' "$out" | grep -E '^skip: ')
-    if printf '%s\n' "$out" | grep -q '^skipped everything'; then
-      allskipped+=("$v/$t")
-    fi
-    while IFS= read -r line; do
-      add_once quicklines "$t: ${line#quick: }"
-    done < <(printf '%s\n' "$out" | grep -E '^quick: ')
-    while IFS= read -r line; do
-      echo "[$v $t] $line"
-      name=${line#expected failure: }; name=${name%%:*}
-      add_once xnames "$name"
-      xcount=$((xcount + 1))
-    done < <(printf '%s\n' "$out" | grep -E '^expected failure: ')
-    if [ "$k" -gt 0 ]; then
-      echo "  $v/$t: $p passed, $f failed, $k skipped ($secs s)"
-    else
-      echo "  $v/$t: $p passed, $f failed ($secs s)"
-    fi
-    passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + k))
+    run_one "$v" "$t" "$B/$v/$t"
+  done
+done
+# The Python module's tests (tests/python/test_*.py), once per Python
+# found: python3 on the PATH and Debian's /usr/bin/python3 (which has
+# numpy when python3-numpy is installed), each only once. A missing
+# python3 is one named skip.
+quick=
+pys=(); pyreal=()
+for py in python3 /usr/bin/python3; do
+  command -v "$py" > /dev/null 2>&1 || continue
+  r=$(command -v "$py"); r=$(readlink -f "$r")
+  seen=
+  for x in "${pyreal[@]}"; do [ "$x" = "$r" ] && seen=1; done
+  [ -n "$seen" ] && continue
+  pyreal+=("$r"); pys+=("$py")
+done
+if [ ${#pys[@]} -eq 0 ]; then
+  add_once skiplines "python: python3 not found: the Python module's tests did not run (apt-get install python3)"
+  skipped=$((skipped + 1))
+fi
+for py in "${pys[@]}"; do
+  v=py; [ "$py" = /usr/bin/python3 ] && v=py-debian
+  vtime[$v]=0
+  VARIANTS="$VARIANTS $v"
+  for t in $PY_TESTS; do
+    run_one "$v" "$(basename "$t" .py)" env B="$B" WG_SHARED="${WG_SHARED-}" "$py" "$t"
   done
 done
 echo "---"

@@ -1,0 +1,169 @@
+"""The pipeline from Python gives the C API's figures on the same meshes:
+the C side is the wg tool (the same header compiled into its own binary),
+the Python side the module over build/libweingarten.so. Curvature,
+paneling (the Table-1 row), isometric bending with handles, Weingarten
+design and measurement, clustering; a shared real mesh when ../shared is
+there. Errors of the pipeline come back as exceptions."""
+import csv
+import io
+import json
+import math
+import os
+
+import wgpy
+from wgpy import check, close, raises, skip, run_wg, SCRATCH, SHARED
+
+import weingarten as wg
+
+
+def flat(a):
+    return list(a.ravel()) if wg.has_numpy() else list(a)
+
+
+def obj_vertices(path):
+    out = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("v "):
+                out.extend(float(x) for x in line.split()[1:4])
+    return out
+
+
+def max_rel(a, b):
+    scale = max(1e-300, max(abs(x) for x in b))
+    return max(abs(x - y) for x, y in zip(a, b)) / scale if len(a) == len(b) else float("inf")
+
+
+cat_path = os.path.join(SCRATCH, "py_catenoid.obj")
+with wg.Mesh.grid("catenoid", 13, 13, u=(-1.0, 1.0), v=(0.0, 3.0)) as m:
+    m.write(cat_path)
+
+meshes = [("catenoid", cat_path)]
+shared_mesh = os.path.join(SHARED, "data", "meshes", "cmc1.obj")
+if os.path.exists(shared_mesh):
+    meshes.append(("cmc1", shared_mesh))
+else:
+    skip("shared_mesh_cmc1", "%s not found (the shared folder is not beside the project)"
+         % shared_mesh)
+
+for tag, path in meshes:
+    mesh = wg.Mesh.read(path)
+    # curvature: every column of wg curvature's CSV, vertices and faces
+    for at, flag in (("vertices", []), ("faces", ["--faces"])):
+        rc, out, err = run_wg("curvature", path, "-o", "-", *flag)
+        rows = list(csv.DictReader(io.StringIO(out)))
+        c = mesh.curvature(at=at)
+        worst = 0.0
+        for name in ("k1", "k2", "H", "K"):
+            worst = max(worst, max_rel(flat(getattr(c, name)), [float(r[name]) for r in rows]))
+        check("%s_curvature_%s_as_wg" % (tag, at),
+              rc in (0, 1) and len(rows) == c.count and worst <= 1e-12,
+              "exit %d, %d rows for %d, worst relative difference %.3g" % (rc, len(rows), c.count, worst))
+
+    # paneling: the Table-1 row of wg panel --json
+    rc, out, err = run_wg("panel", path, "--json")
+    row = json.loads(out) if out.strip() else {}
+    with mesh.panel() as p:
+        keys = ("gap_median", "gap_max", "kink_median_deg", "kink_max_deg", "ref_rms", "cost")
+        worst = max(abs(p.report[k] - row.get(k, float("nan"))) / max(abs(row.get(k, 1.0)), 1e-300)
+                    for k in keys) if row else float("inf")
+        check("%s_panel_as_wg" % tag,
+              row and p.report["molds"] == row["molds"] and p.report["panels"] == row["panels"] and
+              p.report["seam_samples"] == row["seam_samples"] and
+              p.lm_iterations == row["lm_iterations"] and worst <= 1e-9,
+              "molds %s/%s, worst relative difference %.3g" % (p.report["molds"], row.get("molds"), worst))
+        labels = flat(p.labels)
+        check("%s_panel_labels" % tag, len(labels) == mesh.num_faces and
+              set(labels) <= set(range(p.num_molds)) and len(set(labels)) == p.num_molds,
+              "%d labels, %d distinct of %d molds" % (len(labels), len(set(labels)), p.num_molds))
+        # a placed panel's centre lies near its face (the fit is close)
+        cx = [sum(x) / len(x) for x in zip(*[flat(mesh.vertices)[3 * v:3 * v + 3]
+                                              for v in mesh.faces[0]])]
+        q = p.point(0, 0.5, 0.5)
+        d = math.sqrt(sum((a - b) ** 2 for a, b in zip(q, cx)))
+        check("%s_panel_point" % tag, d < 0.05 * mesh.stats()["edge_mean"] * 10,
+              "centre of panel 0 is %.3g from the face's centroid" % d)
+    if tag != "catenoid":
+        mesh.close()
+        continue
+
+    # isometric bending with two handles: wg deform with the same settings
+    v = flat(mesh.vertices)
+    hfile = os.path.join(SCRATCH, "py_handles.txt")
+    last = mesh.num_vertices - 1
+    targets = [(0, (v[0] + 0.3, v[1], v[2] + 0.1)), (last, tuple(v[3 * last:3 * last + 3]))]
+    with open(hfile, "w") as f:
+        for i, t in targets:
+            f.write("%d %.17g %.17g %.17g\n" % ((i,) + t))
+    outp = os.path.join(SCRATCH, "py_bent.obj")
+    rc, out, err = run_wg("deform", path, "--handles", hfile, "-o", outp, "--json")
+    row = json.loads(out) if out.strip() else {}
+    with mesh.bend(targets, fairness=0.1, fairness_rounds=2) as b:
+        rep = b.solve()
+        diff = max_rel(flat(b.positions), obj_vertices(outp))
+        check("bend_as_wg_deform", row and rep["iterations"] == row["iterations"] and diff <= 1e-12,
+              "iterations %s/%s, positions differ by %.3g relative" % (rep["iterations"],
+                                                                      row.get("iterations"), diff))
+        iso = mesh.isometry_error(b.positions)
+        close("bend_isometry_measure", iso["diag_rel_max"], rep["error"]["diag_rel_max"], 1e-12)
+        # the same handles from a handle file's text
+    with mesh.bend(open(hfile).read(), fairness=0.1, fairness_rounds=2) as b2:
+        b2.solve()
+        check("bend_handle_text", max_rel(flat(b2.positions), obj_vertices(outp)) <= 1e-12, "")
+        # dragging: move a handle, re-solve warm
+        b2.move(0, (v[0] + 0.35, v[1], v[2] + 0.1))
+        r2 = b2.resolve()
+        p0 = flat(b2.positions)[:3]
+        check("bend_drag", abs(p0[0] - (v[0] + 0.35)) < 0.02, "handle 0 at x %.4f, target %.4f (%s)"
+              % (p0[0], v[0] + 0.35, r2["stop"]))
+    raises("bend_bad_handle", wg.Error, lambda: mesh.bend([(10 ** 6, (0, 0, 0))]),
+           lambda e: e.status_name in ("WG_ERR_INDEX_RANGE", "WG_ERR_INVALID_ARG"))
+    raises("bend_bad_option", ValueError, lambda: mesh.bend(targets, fairnes=0.1))
+
+    # Weingarten design and measurement: wg weingarten
+    outw = os.path.join(SCRATCH, "py_cmc.obj")
+    rc, out, err = run_wg("weingarten", path, "--relation", "cmc", "-o", outw, "--json")
+    row = json.loads(out) if out.strip() else {}
+    pos, rep = mesh.weingarten_design("cmc")
+    diff = max_rel(flat(pos), obj_vertices(outw))
+    check("design_as_wg_weingarten", row and rep["relation"] == row["relation"] and
+          rep["iterations"] == row["iterations"] and diff <= 1e-12,
+          "%s/%s, iterations %s/%s, positions differ by %.3g" % (
+              rep["relation"], row.get("relation"), rep["iterations"], row.get("iterations"), diff))
+    close("design_deviation_as_wg", rep["deviation_max"], row.get("deviation_max", float("nan")), 1e-12)
+    rc, out, err = run_wg("weingarten", path, "--measure", "--json")
+    row = json.loads(out) if out.strip() else {}
+    me = mesh.weingarten_measure(min_rings=2)
+    close("measure_rho_as_wg", me["rho"], row.get("rho", float("nan")), 1e-12)
+    close("measure_spread_as_wg", me["spread"], row.get("spread", float("nan")), 1e-12)
+
+    # a caller's relation as a Python function: F = H - c by finite
+    # differences and with its gradient, against the cmc preset
+    cval = float(rep["relation"].split(":")[1])  # the input's best H (converges)
+    pa, ra = mesh.weingarten_design("cmc:%r" % cval)
+    pf, rf = mesh.weingarten_design(wg.Relation(lambda H, K: H - cval))
+    pg, rg = mesh.weingarten_design(wg.Relation(lambda H, K: (H - cval, 1.0, 0.0), gradient=True))
+    check("design_python_relation_gradient", max_rel(flat(pg), flat(pa)) <= 1e-9,
+          "differs from cmc by %.3g" % max_rel(flat(pg), flat(pa)))
+    check("design_python_relation_fd", ra["stop"] == rf["stop"] and max_rel(flat(pf), flat(pa)) <= 1e-6,
+          "differs from cmc by %.3g" % max_rel(flat(pf), flat(pa)))
+
+    def boom(H, K):
+        raise KeyError("from the callback")
+    raises("design_relation_raises", KeyError, lambda: mesh.weingarten_design(wg.Relation(boom)))
+    raises("design_bad_relation", wg.Error, lambda: mesh.weingarten_design("cmc:x"),
+           lambda e: e.status_name in ("WG_ERR_PARSE", "WG_ERR_INVALID_ARG"))
+    mesh.close()
+
+# clustering: one-dimensional points with three clear groups
+pts = [0.0, 0.1, 0.2, 5.0, 5.1, 9.0, 9.2, 9.1]
+c = wg.cluster([(x,) for x in pts], k=3)
+labels = flat(c["labels"])
+check("cluster_groups", c["k"] == 3 and labels[0] == labels[1] == labels[2] and
+      labels[3] == labels[4] and labels[5] == labels[6] == labels[7] and
+      len({labels[0], labels[3], labels[5]}) == 3,
+      str(labels))
+close("cluster_sse", c["sse"], 0.02 + 0.005 + 0.02, 1e-12)
+raises("cluster_bad_k", wg.Error, lambda: wg.cluster([(x,) for x in pts], k=99),
+       lambda e: e.status_name == "WG_ERR_INVALID_ARG")
+wgpy.finish()
