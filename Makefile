@@ -7,7 +7,10 @@
 #                   clang variants, which are skipped, saying so, when
 #                   missing (apt-get install clang adds them); ../shared
 #                   (or SHARED=DIR) for the tests on shared data, which
-#                   skip, saying so, when it is absent. Installs nothing.
+#                   skip, saying so, when it is absent; python3 (each
+#                   one found: PATH and /usr/bin) for tests/python, one
+#                   named skip without any. Installs nothing (.ci/run
+#                   installs blender and python3-numpy).
 #   make demo       the main job on a built-in surface (writes out/)
 #                   needs: CC
 #   make bench      benchmarks (figures go to docs/PERFORMANCE.md by hand)
@@ -15,8 +18,13 @@
 #                   and mesh benchmarks. Installs nothing.
 #   make figures    docs/figures/*.png (the demo's panels, zebra and
 #                   histograms, isolines, the bent shapes); needs: CC
-#   make lib        build/libweingarten.so for hosts (ctypes, Blender):
-#                   only the wg_ functions exported; needs: CC
+#   make lib        build/libweingarten.so (soname libweingarten.so.MAJOR)
+#                   and build/libweingarten.a for hosts (ctypes,
+#                   Blender, plugins): only the wg_ functions exported;
+#                   needs: CC
+#   make test-blender  the Blender add-on inside Blender (blender -b);
+#                   needs: blender (apt-get install blender; .ci/run
+#                   installs it), skips saying so without it
 #   make fuzz SECONDS=N   libFuzzer on the OBJ and OFF readers (clang)
 #                   needs: clang with its fuzzer runtime; installs both
 #                   (apt-get install clang libclang-rt-VERSION-dev, as root)
@@ -88,7 +96,7 @@ MISSING_VARIANTS += clangxx: $(CLANGXX) not found (apt-get install clang adds it
 endif
 LINKFLAGS_asan := -fsanitize=address,undefined
 
-.PHONY: all test test-build check-tools demo bench fuzz clean check-static lib figures
+.PHONY: all test test-build check-tools demo bench fuzz clean check-static lib figures test-blender
 all: $(B)/wg $(EXAMPLES)
 
 $(B)/wg: $(WG_SRCS) weingarten.h
@@ -141,14 +149,30 @@ $(B)/static/no_simd: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
 	$(CC) -std=c99 -O1 $(WARN) -DWG_NO_SIMD -o $@ $< -lm
 
-# The shared library for hosts (Python's ctypes, Blender): only wg_ names
-# exported (-fvisibility=hidden, WGDEF with WG_SHARED_LIBRARY).
-lib: $(B)/libweingarten.so
+# The libraries for hosts (Python's ctypes, Blender, a plugin's build):
+# build/libweingarten.so exports only the wg_ names (-fvisibility=hidden,
+# WGDEF with WG_SHARED_LIBRARY) under the soname libweingarten.so.MAJOR
+# (a link of that name beside it); build/libweingarten.a is the same code
+# as a static archive. The version is the header's WG_VERSION_STRING.
+LIB_VERSION := $(shell sed -n 's/^\#define WG_VERSION_STRING "\(.*\)"/\1/p' weingarten.h)
+LIB_MAJOR   := $(firstword $(subst ., ,$(LIB_VERSION)))
+lib: $(B)/libweingarten.so $(B)/libweingarten.a
 $(B)/libweingarten.so: tests/shared_lib.c weingarten.h
 	@mkdir -p $(B)
-	$(CC) -std=c99 -O2 -fPIC -shared -fvisibility=hidden -DWG_SHARED_LIBRARY $(POSIX) $(WARN) -o $@ $< -lm
+	$(CC) -std=c99 -O2 -fPIC -shared -fvisibility=hidden -DWG_SHARED_LIBRARY $(POSIX) $(WARN) -Wl,-soname,libweingarten.so.$(LIB_MAJOR) -o $@ $< -lm
+	@ln -sf libweingarten.so $(B)/libweingarten.so.$(LIB_MAJOR)
+$(B)/libweingarten.a: tests/shared_lib.c weingarten.h
+	@mkdir -p $(B)/lib
+	$(CC) -std=c99 -O2 -fPIC $(POSIX) $(WARN) -c -o $(B)/lib/weingarten.o $<
+	rm -f $@ && ar rcs $@ $(B)/lib/weingarten.o
 
-check-static: $(STATIC_BINS) $(B)/libweingarten.so
+# The Python module's tests (run by tests/run.sh with each python3 found).
+PY_TESTS := $(sort $(wildcard tests/python/test_*.py))
+
+check-static: $(STATIC_BINS) $(B)/libweingarten.so $(B)/libweingarten.a
+	$(CC) -std=c99 -O1 $(WARN) -o $(B)/static/lib_client_a tests/lib_client.c $(B)/libweingarten.a -lm
+	$(CC) -std=c99 -O1 $(WARN) -o $(B)/static/lib_client_so tests/lib_client.c -L$(B) -lweingarten -Wl,-rpath,'$$ORIGIN/..' -lm
+	$(B)/static/lib_client_a && $(B)/static/lib_client_so
 	$(B)/static/static_c > $(B)/static/static_c.out
 	$(B)/static/static_cxx > $(B)/static/static_cxx.out
 	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null && $(B)/static/no_simd > /dev/null
@@ -157,6 +181,10 @@ check-static: $(STATIC_BINS) $(B)/libweingarten.so
 	  bad=$$(nm -D --defined-only $(B)/libweingarten.so | awk 'NF == 3 {print $$3}' | grep -v '^wg_' | head -3); \
 	  if [ -n "$$bad" ] || [ "$$n" -lt 50 ]; then echo "libweingarten.so exports $$n wg_ functions and: $$bad"; exit 1; fi; \
 	  echo "libweingarten.so: $$n wg_ functions exported, nothing else"; \
+	  bad=$$(nm --defined-only -g $(B)/libweingarten.a | awk 'NF == 3 {print $$3}' | grep -v '^wg_' | head -3); \
+	  if [ -n "$$bad" ]; then echo "libweingarten.a defines global names other than wg_: $$bad"; exit 1; fi; \
+	  so=$$(objdump -p $(B)/libweingarten.so 2>/dev/null | awk '$$1 == "SONAME" {print $$2}'); \
+	  if [ -n "$$so" ] && [ "$$so" != "libweingarten.so.$(LIB_MAJOR)" ]; then echo "libweingarten.so: soname $$so"; exit 1; fi; \
 	else echo "skip: nm not found (binutils): export list of libweingarten.so not checked"; fi
 
 # Plain `make test` builds with -j$(JOBS); `make -jN test` keeps N.
@@ -166,16 +194,30 @@ test: check-tools
 	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(JOBS)) test-build
 	@$(MAKE) --no-print-directory check-static
 	@WG_SHARED=$(SHARED) B=$(B) VARIANTS="$(VARIANTS)" TESTS="$(TEST_NAMES)" \
-	  FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
+	  PY_TESTS="$(PY_TESTS)" FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
 	  bash tests/run.sh
 
-test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/wg $(EXAMPLE_CHECKS)
+test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/libweingarten.a $(B)/wg $(EXAMPLE_CHECKS)
 
 # make test checks that every example compiles without a warning (no test
 # runs them; a full -O2 build of each costs about 10 s, `make` does it).
 $(B)/examples-check/%.ok: examples/%.c weingarten.h
 	@mkdir -p $(B)/examples-check
 	$(CC) -std=c99 -fsyntax-only $(POSIX) $(WARN) $< && touch $@
+
+# The Blender add-on inside Blender, headless; its own summary line. Skips,
+# saying so, without blender (.ci/run installs Debian's package first).
+test-blender: $(B)/libweingarten.so
+	@if command -v blender > /dev/null; then \
+	  echo "make test-blender: $$(blender --version 2>/dev/null | head -n 1), log in $(B)/test-blender.log"; \
+	  WG_SHARED=$(SHARED) B=$(B) blender -b --factory-startup -noaudio --python-exit-code 1 \
+	    --python tests/blender/test_addon.py > $(B)/test-blender.log 2>&1; rc=$$?; \
+	  grep -E '^(FAIL|skip:|note:|expected failure:|[0-9]+ passed)' $(B)/test-blender.log; \
+	  if [ $$rc -ne 0 ]; then tail -n 20 $(B)/test-blender.log; fi; exit $$rc; \
+	else \
+	  echo "skip: blender not found (apt-get install blender): the add-on's tests did not run"; \
+	  echo "0 passed, 0 failed, 1 skipped"; \
+	fi
 
 comma := ,
 check-tools:
@@ -206,9 +248,11 @@ figures: $(B)/wg $(B)/examples/weingarten_fig3 $(B)/examples/bend_sphere $(B)/ex
 	  n=$$(basename $$f .obj); echo "$(B)/wg render $$f --color K -o $(FIG)/bent_$$n.png"; \
 	  $(B)/wg render $$f --color K --size 800x600 -o $(FIG)/bent_$$n.png || exit 1; done
 
-bench: $(B)/wg $(BENCHES)
+bench: $(B)/wg $(BENCHES) $(B)/libweingarten.so
 	@for b in $(BENCHES); do echo "== $$b"; WG_SHARED=$(SHARED) $$b || exit 1; done
 	$(B)/wg bench iso
+	@if command -v python3 > /dev/null; then echo "== tests/bench/bench_hosts.py"; B=$(B) python3 tests/bench/bench_hosts.py; \
+	else echo "skip: python3 not found: bench_hosts (the Python module and Blender) not run"; fi
 
 $(B)/bench/%: tests/bench/%.c $(TEST_HDRS) tests/test_lm_nist.c
 	$(call need_cc,$(CC))
