@@ -261,6 +261,9 @@ typedef struct wg_mesh {
 /* Options of mesh creation and reading; zero = defaults. */
 typedef struct wg_mesh_desc {
   wg_allocator allocator; /* zero: WG_MALLOC/WG_REALLOC/WG_FREE */
+  double weld_tolerance;  /* STL: corners at most this far apart are one
+                             vertex (greedy, in file order); 0: corners
+                             with equal coordinates. Must be >= 0 */
 } wg_mesh_desc;
 
 /* ---- creation and queries ------------------------------------------------ */
@@ -452,14 +455,14 @@ WGDEF wg_status wg_mesh_check(const wg_mesh *m, double weld_tolerance,
  * Used by the OBJ/OFF readers; free for any host. */
 WGDEF wg_status wg_parse_double(const char *s, size_t n, double *out);
 
-/* ---- reading OBJ and OFF ------------------------------------------------------
+/* ---- reading OBJ, OFF, PLY and STL ----------------------------------------------
  * From memory: `data` holds `size` bytes (no terminating NUL needed);
  * `name` names the buffer in error messages (NULL: "<memory>"). Every
  * rejection fills err with file (the name), line and the reason:
  *   WG_ERR_PARSE       malformed number, keyword or count, NUL byte
  *   WG_ERR_UNSUPPORTED OBJ free-form geometry (cstype, curv, surf, ...) or
- *                      commands (call, csh); an unknown statement is
- *                      WG_ERR_PARSE
+ *                      commands (call, csh); other unknown statements
+ *                      are skipped and counted (num_skipped_statements)
  *   WG_ERR_NONFINITE   nan/inf or a number beyond the double range
  *   WG_ERR_EMPTY       no vertices at all
  *   WG_ERR_INDEX_RANGE, ... and the validation statuses of wg_mesh_create,
@@ -477,7 +480,15 @@ WGDEF wg_status wg_parse_double(const char *s, size_t n, double *out);
  * or the next line; # comments and blank lines anywhere; a vertex or face
  * may span several lines, the rest of the line after its last value
  * (colours) is ignored; indices are 1-based when the largest is
- * num_vertices (and none is 0), 0-based otherwise. */
+ * num_vertices (and none is 0), 0-based otherwise.
+ * PLY: ASCII, binary little- and big-endian; the vertex element's x, y, z
+ * (any numeric type) and the face element's vertex_indices (or
+ * vertex_index) list; other elements and properties (colours, normals,
+ * edges) are read past. Binary errors name the byte offset, not a line.
+ * STL: ASCII and binary (binary when the size is exactly 84 + 50 x its
+ * triangle count); corners are welded into vertices by
+ * desc->weld_tolerance (0: equal coordinates), so a closed STL surface
+ * reads as one manifold mesh. */
 WGDEF wg_status wg_mesh_read_obj_memory(const char *data, size_t size,
                                         const char *name,
                                         const wg_mesh_desc *desc,
@@ -486,8 +497,17 @@ WGDEF wg_status wg_mesh_read_off_memory(const char *data, size_t size,
                                         const char *name,
                                         const wg_mesh_desc *desc,
                                         wg_mesh **out, wg_error *err);
-/* OFF when `name` ends in .off (any case) or the data starts with an OFF
- * keyword, OBJ otherwise. */
+WGDEF wg_status wg_mesh_read_ply_memory(const char *data, size_t size,
+                                        const char *name,
+                                        const wg_mesh_desc *desc,
+                                        wg_mesh **out, wg_error *err);
+WGDEF wg_status wg_mesh_read_stl_memory(const char *data, size_t size,
+                                        const char *name,
+                                        const wg_mesh_desc *desc,
+                                        wg_mesh **out, wg_error *err);
+/* By the name's extension (.off, .ply, .stl, any case) or the content
+ * (an OFF keyword, the line "ply", a binary STL's size or "solid" first),
+ * OBJ otherwise. */
 WGDEF wg_status wg_mesh_read_memory(const char *data, size_t size,
                                     const char *name,
                                     const wg_mesh_desc *desc, wg_mesh **out,
@@ -517,7 +537,7 @@ WGDEF wg_status wg_mesh_read_obj_file(const char *path,
 WGDEF wg_status wg_mesh_read_off_file(const char *path,
                                       const wg_mesh_desc *desc, wg_mesh **out,
                                       wg_error *err);
-/* By extension (.off: OFF) or content, as wg_mesh_read_memory. */
+/* By extension or content, as wg_mesh_read_memory. */
 WGDEF wg_status wg_mesh_read_file(const char *path, const wg_mesh_desc *desc,
                                   wg_mesh **out, wg_error *err);
 WGDEF wg_status wg_mesh_write_obj(const wg_mesh *m, FILE *f, wg_error *err);
@@ -2620,7 +2640,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_mesh, num_skipped_statements)
     WG__ABI_F(wg_mesh, first_skipped_line) WG__ABI_F(wg_mesh, allocator)
     WG__ABI_T(wg_mesh_desc)
-    WG__ABI_F(wg_mesh_desc, allocator)
+    WG__ABI_F(wg_mesh_desc, allocator) WG__ABI_F(wg_mesh_desc, weld_tolerance)
     WG__ABI_T(wg_grid_desc)
     WG__ABI_F(wg_grid_desc, nu) WG__ABI_F(wg_grid_desc, nv)
     WG__ABI_F(wg_grid_desc, u0) WG__ABI_F(wg_grid_desc, u1)
@@ -3041,6 +3061,10 @@ WG__PRIV wg_status wg__mesh_desc_resolve(const wg_mesh_desc *d,
   if (!wg__resolve_allocator(d ? &d->allocator : NULL, a))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "allocator: give alloc, realloc and free, or none");
+  if (d && !(d->weld_tolerance >= 0.0 && d->weld_tolerance < 1e300))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "weld tolerance %g: a distance >= 0 (0: equal points)",
+                    d->weld_tolerance);
   return WG_OK;
 }
 
@@ -4547,27 +4571,54 @@ WG__PRIV wg_status wg__obj_parse(wg__text *t, wg__meshbuf *b,
   return WG_OK;
 }
 
-WGDEF wg_status wg_mesh_read_obj_memory(const char *data, size_t size,
-                                        const char *name,
-                                        const wg_mesh_desc *desc,
-                                        wg_mesh **out, wg_error *err) {
+/* A format's parser: fills b from t; *base is its index base (OBJ 1,
+ * OFF as detected, PLY and STL 0). */
+typedef wg_status (*wg__parse_fn)(wg__text *t, wg__meshbuf *b,
+                                  const wg_allocator *a,
+                                  const wg_mesh_desc *desc, int *base,
+                                  wg_error *err);
+
+/* The readers' common frame: the options resolved, the arguments checked,
+ * the data parsed into a meshbuf and handed to the validating builder; the
+ * statements an OBJ reader skipped are recorded on the mesh. */
+WG__PRIV wg_status wg__read_mesh_with(wg__parse_fn parse, const char *data,
+                                      size_t size, const char *name,
+                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      wg_error *err) {
   wg_allocator a;
   wg__text t;
   wg__meshbuf b;
+  int base = 0;
   wg_status s = wg__mesh_desc_resolve(desc, &a, err);
   if (s != WG_OK) return s;
   if (!out || (!data && size))
     return wg__fail(err, WG_ERR_INVALID_ARG, name, 0, -1, "NULL data or out");
   wg__text_init(&t, data, size, name);
   wg__meshbuf_init(&b);
-  s = wg__obj_parse(&t, &b, &a, err);
-  if (s == WG_OK) s = wg__meshbuf_finish(&b, &a, &t, 1, out, err);
+  s = parse(&t, &b, &a, desc, &base, err);
+  if (s == WG_OK) s = wg__meshbuf_finish(&b, &a, &t, base, out, err);
   if (s == WG_OK) {
     (*out)->num_skipped_statements = t.skipped;
     (*out)->first_skipped_line = t.first_skipped_line;
   }
   wg__meshbuf_free(&b, &a);
   return s;
+}
+
+WG__PRIV wg_status wg__obj_reader(wg__text *t, wg__meshbuf *b,
+                                  const wg_allocator *a,
+                                  const wg_mesh_desc *desc, int *base,
+                                  wg_error *err) {
+  (void)desc;
+  *base = 1;
+  return wg__obj_parse(t, b, a, err);
+}
+
+WGDEF wg_status wg_mesh_read_obj_memory(const char *data, size_t size,
+                                        const char *name,
+                                        const wg_mesh_desc *desc,
+                                        wg_mesh **out, wg_error *err) {
+  return wg__read_mesh_with(wg__obj_reader, data, size, name, desc, out, err);
 }
 
 /* ---- OFF -------------------------------------------------------------------- */
@@ -4676,24 +4727,605 @@ WG__PRIV wg_status wg__off_parse(wg__text *t, wg__meshbuf *b,
   return s;
 }
 
+WG__PRIV wg_status wg__off_reader(wg__text *t, wg__meshbuf *b,
+                                  const wg_allocator *a,
+                                  const wg_mesh_desc *desc, int *base,
+                                  wg_error *err) {
+  (void)desc;
+  return wg__off_parse(t, b, a, base, err);
+}
+
 WGDEF wg_status wg_mesh_read_off_memory(const char *data, size_t size,
                                         const char *name,
                                         const wg_mesh_desc *desc,
                                         wg_mesh **out, wg_error *err) {
-  wg_allocator a;
-  wg__text t;
-  wg__meshbuf b;
-  int base = 0;
-  wg_status s = wg__mesh_desc_resolve(desc, &a, err);
+  return wg__read_mesh_with(wg__off_reader, data, size, name, desc, out, err);
+}
+
+/* ---- PLY (Turk 1994, "The PLY polygon file format"; the header grammar as
+ * Paul Bourke's description of it) --------------------------------------------
+ * Header: "ply", "format ascii|binary_little_endian|binary_big_endian
+ * 1.0", comments, then per element "element NAME COUNT" and its
+ * "property TYPE NAME" / "property list COUNTTYPE ITEMTYPE NAME" lines,
+ * "end_header". The vertex element's x, y, z (any numeric type) and the
+ * face element's vertex_indices (or vertex_index) list are read; every
+ * other element and property (colours, normals, texture coordinates,
+ * edges, materials) is read past. */
+
+#define WG__PLY_MAX_PROPS 64
+#define WG__PLY_MAX_ELEMS 16
+
+enum { WG__PLY_ASCII = 0, WG__PLY_LE = 1, WG__PLY_BE = 2 };
+enum { WG__PLY_OTHER = 0, WG__PLY_X, WG__PLY_Y, WG__PLY_Z, WG__PLY_INDICES };
+
+typedef struct wg__ply_prop {
+  int type;       /* scalar type: size in bytes, negative for float types */
+  int count_type; /* list: the count's type, 0 for a scalar property */
+  int is_signed;  /* of type (integer types) */
+  int role;       /* WG__PLY_X .. WG__PLY_INDICES */
+} wg__ply_prop;
+
+typedef struct wg__ply_elem {
+  int kind; /* 0 other, 1 vertex, 2 face */
+  long count;
+  int num_props;
+  long line;
+  wg__ply_prop props[WG__PLY_MAX_PROPS];
+} wg__ply_elem;
+
+typedef struct wg__ply {
+  int format, num_elems;
+  wg__ply_elem elems[WG__PLY_MAX_ELEMS];
+} wg__ply;
+
+/* A PLY type name: its size (negative for float and double), 0 if
+ * unknown; *is_signed for the integer types. */
+WG__PRIV int wg__ply_type(const char *tok, size_t n, int *is_signed) {
+  static const struct {
+    const char *name;
+    int size, is_signed;
+  } types[] = {{"char", 1, 1},   {"int8", 1, 1},     {"uchar", 1, 0},
+               {"uint8", 1, 0},  {"short", 2, 1},    {"int16", 2, 1},
+               {"ushort", 2, 0}, {"uint16", 2, 0},   {"int", 4, 1},
+               {"int32", 4, 1},  {"uint", 4, 0},     {"uint32", 4, 0},
+               {"float", -4, 1}, {"float32", -4, 1}, {"double", -8, 1},
+               {"float64", -8, 1}};
+  size_t i;
+  for (i = 0; i < sizeof types / sizeof types[0]; i++)
+    if (wg__token_is(tok, n, types[i].name)) {
+      *is_signed = types[i].is_signed;
+      return types[i].size;
+    }
+  return 0;
+}
+
+/* One "property ..." line of element e. */
+WG__PRIV wg_status wg__ply_property(wg__text *t, wg__ply_elem *e, long line,
+                                    wg_error *err) {
+  const char *tok;
+  char show[48];
+  size_t n = wg__text_token(t, 0, &tok);
+  wg__ply_prop *p;
+  int sgn = 0;
+  if (e->num_props == WG__PLY_MAX_PROPS)
+    return wg__fail(err, WG_ERR_UNSUPPORTED, t->name, line, -1,
+                    "more than %d properties in one element",
+                    WG__PLY_MAX_PROPS);
+  p = &e->props[e->num_props++];
+  memset(p, 0, sizeof *p);
+  if (n && wg__token_is(tok, n, "list")) {
+    n = wg__text_token(t, 0, &tok);
+    p->count_type = n ? wg__ply_type(tok, n, &sgn) : 0;
+    if (p->count_type <= 0)
+      return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                      "'%s' is not an integer type for a list count",
+                      n ? wg__token_show(tok, n, show, sizeof show) : "");
+    n = wg__text_token(t, 0, &tok);
+  }
+  p->type = n ? wg__ply_type(tok, n, &p->is_signed) : 0;
+  if (!p->type)
+    return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                    "'%s' is not a PLY type",
+                    n ? wg__token_show(tok, n, show, sizeof show) : "");
+  n = wg__text_token(t, 0, &tok);
+  if (!n)
+    return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                    "property without a name");
+  if (e->kind == 1 && !p->count_type)
+    p->role = wg__token_is(tok, n, "x")   ? WG__PLY_X
+              : wg__token_is(tok, n, "y") ? WG__PLY_Y
+              : wg__token_is(tok, n, "z") ? WG__PLY_Z
+                                          : WG__PLY_OTHER;
+  if (e->kind == 2 && p->count_type && p->type > 0 &&
+      (wg__token_is(tok, n, "vertex_indices") ||
+       wg__token_is(tok, n, "vertex_index")))
+    p->role = WG__PLY_INDICES;
+  return WG_OK;
+}
+
+/* One "element NAME COUNT" line. */
+WG__PRIV wg_status wg__ply_element(wg__text *t, wg__ply *ply, long line,
+                                   wg_error *err) {
+  const char *tok, *name;
+  char show[48];
+  size_t n, nn = wg__text_token(t, 0, &name);
+  wg__ply_elem *e;
+  int count = 0, r;
+  if (ply->num_elems == WG__PLY_MAX_ELEMS)
+    return wg__fail(err, WG_ERR_UNSUPPORTED, t->name, line, -1,
+                    "more than %d elements", WG__PLY_MAX_ELEMS);
+  n = nn ? wg__text_token(t, 0, &tok) : 0;
+  r = n ? wg__parse_int(tok, n, &count) : 0;
+  if (r != 1 || count < 0)
+    return wg__fail(err, r == 2 ? WG_ERR_OVERFLOW : WG_ERR_PARSE, t->name,
+                    line, -1, "element '%s' without a valid count",
+                    nn ? wg__token_show(name, nn, show, sizeof show) : "");
+  e = &ply->elems[ply->num_elems++];
+  memset(e, 0, sizeof *e);
+  e->kind = wg__token_is(name, nn, "vertex") ? 1
+            : wg__token_is(name, nn, "face") ? 2
+                                              : 0;
+  e->count = count;
+  e->line = line;
+  return WG_OK;
+}
+
+/* The header up to and including end_header; t is left after it. */
+WG__PRIV wg_status wg__ply_header(wg__text *t, wg__ply *ply, wg_error *err) {
+  const char *tok;
+  char show[48];
+  size_t n;
+  long line;
+  wg_status s = WG_OK;
+  memset(ply, 0, sizeof *ply);
+  ply->format = -1;
+  n = wg__text_token(t, 0, &tok);
+  if (!wg__token_is(tok, n, "ply"))
+    return wg__fail(err, WG_ERR_PARSE, t->name, 1, -1,
+                    "a PLY file starts with the line 'ply'");
+  wg__text_end_line(t, 0);
+  for (;;) {
+    line = t->line;
+    if (t->p >= t->end)
+      return wg__fail(err, WG_ERR_PARSE, t->name, wg__text_last_line(t), -1,
+                      "the PLY header has no end_header");
+    n = wg__text_token(t, 0, &tok);
+    if (n && wg__token_is(tok, n, "end_header")) break;
+    if (!n || wg__token_is(tok, n, "comment") ||
+        wg__token_is(tok, n, "obj_info")) {
+      /* blank, comment or information line */
+    } else if (wg__token_is(tok, n, "format")) {
+      n = wg__text_token(t, 0, &tok);
+      ply->format = wg__token_is(tok, n, "ascii") ? WG__PLY_ASCII
+                    : wg__token_is(tok, n, "binary_little_endian") ? WG__PLY_LE
+                    : wg__token_is(tok, n, "binary_big_endian") ? WG__PLY_BE
+                                                                 : -2;
+      if (ply->format == -2)
+        return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                        "unknown PLY format '%s'",
+                        wg__token_show(tok, n, show, sizeof show));
+    } else if (wg__token_is(tok, n, "element")) {
+      s = wg__ply_element(t, ply, line, err);
+    } else if (wg__token_is(tok, n, "property")) {
+      if (ply->num_elems == 0)
+        return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                        "property before any element");
+      s = wg__ply_property(t, &ply->elems[ply->num_elems - 1], line, err);
+    } else {
+      return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                      "unknown PLY header line '%s'",
+                      wg__token_show(tok, n, show, sizeof show));
+    }
+    if (s != WG_OK) return s;
+    wg__text_end_line(t, 0);
+  }
+  /* the data start after end_header's line: one newline (\n or \r\n) */
+  while (t->p < t->end && *t->p != '\n') t->p++;
+  if (t->p < t->end) {
+    t->p++;
+    t->line++;
+  }
+  if (ply->format < 0)
+    return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                    "the PLY header has no format line");
+  return WG_OK;
+}
+
+/* Next value of PLY type `type` (sign is_signed) from the body: a token of
+ * an ASCII file or the bytes of a binary one. */
+WG__PRIV wg_status wg__ply_value(wg__text *t, int format, int type,
+                                 int is_signed, double *out, wg_error *err) {
+  unsigned char b[8];
+  int size = type < 0 ? -type : type, i;
+  if (format == WG__PLY_ASCII) {
+    const char *tok;
+    size_t n = wg__text_token_any(t, &tok);
+    if (!n)
+      return wg__fail(err, WG_ERR_PARSE, t->name, wg__text_last_line(t), -1,
+                      "the PLY data end early");
+    return wg__text_number(t, tok, n, t->line, out, err);
+  }
+  if ((size_t)(t->end - t->p) < (size_t)size)
+    return wg__fail(err, WG_ERR_PARSE, t->name, 0, -1,
+                    "the PLY data end early (at byte %lu)",
+                    (unsigned long)(t->p - t->begin));
+  for (i = 0; i < size; i++) /* to little-endian order */
+    b[i] = (unsigned char)t->p[format == WG__PLY_LE ? i : size - 1 - i];
+  t->p += size;
+  if (type == -4) {
+    float f;
+    memcpy(&f, b, 4);
+    *out = f;
+  } else if (type == -8) {
+    memcpy(out, b, 8);
+  } else {
+    uint32_t u = 0;
+    for (i = size - 1; i >= 0; i--) u = (u << 8) | b[i];
+    if (is_signed && size < 4 && (u >> (8 * size - 1)))
+      *out = (double)u - (double)(1u << (8 * size));
+    else if (is_signed && size == 4)
+      *out = u >= 0x80000000u ? (double)u - 4294967296.0 : (double)u;
+    else
+      *out = (double)u;
+  }
+  if (!(*out - *out == 0.0))
+    return wg__fail(err, WG_ERR_NONFINITE, t->name, 0, -1,
+                    "NaN or infinite value in the PLY data");
+  return WG_OK;
+}
+
+/* The roles an element needs: x, y, z of vertices, the index list of
+ * faces. */
+WG__PRIV wg_status wg__ply_check_elem(const wg__text *t, const wg__ply_elem *e,
+                                      wg_error *err) {
+  int i, have = 0;
+  if (e->kind == 0) return WG_OK;
+  for (i = 0; i < e->num_props; i++)
+    if (e->props[i].role) have |= 1 << e->props[i].role;
+  if (e->kind == 1 && (have & 14) != 14)
+    return wg__fail(err, WG_ERR_PARSE, t->name, e->line, -1,
+                    "the vertex element has no x, y and z properties");
+  if (e->kind == 2 && !(have & (1 << WG__PLY_INDICES)))
+    return wg__fail(err, WG_ERR_PARSE, t->name, e->line, -1,
+                    "the face element has no vertex_indices list of an "
+                    "integer type");
+  return WG_OK;
+}
+
+/* One list property: its count, then the items (corners of a face when
+ * it is the index list). */
+WG__PRIV wg_status wg__ply_list(wg__text *t, int format, const wg__ply_prop *p,
+                                wg__meshbuf *b, const wg_allocator *a,
+                                long line, wg_error *err) {
+  double c, v;
+  long k;
+  wg_status s = wg__ply_value(t, format, p->count_type, 0, &c, err);
   if (s != WG_OK) return s;
-  if (!out || (!data && size))
-    return wg__fail(err, WG_ERR_INVALID_ARG, name, 0, -1, "NULL data or out");
-  wg__text_init(&t, data, size, name);
-  wg__meshbuf_init(&b);
-  s = wg__off_parse(&t, &b, &a, &base, err);
-  if (s == WG_OK) s = wg__meshbuf_finish(&b, &a, &t, base, out, err);
-  wg__meshbuf_free(&b, &a);
+  if (c < 0 || c > 65536.0 || c != (double)(long)c)
+    return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                    "list of %g items", c);
+  for (k = 0; k < (long)c && s == WG_OK; k++) {
+    s = wg__ply_value(t, format, p->type, p->is_signed, &v, err);
+    if (s != WG_OK || p->role != WG__PLY_INDICES) continue;
+    if (v != (double)(long)v || v < -2147483647.0 || v > 2147483647.0)
+      return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                      "vertex index %g", v);
+    s = wg__meshbuf_add_corner(b, a, (int)v, line, t, err);
+  }
   return s;
+}
+
+/* Record r of element e: a vertex, a face, or read past. */
+WG__PRIV wg_status wg__ply_record(wg__text *t, int format,
+                                  const wg__ply_elem *e, wg__meshbuf *b,
+                                  const wg_allocator *a, wg_error *err) {
+  double xyz[3] = {0, 0, 0}, v;
+  long line = format == WG__PLY_ASCII ? t->line : 0;
+  int i;
+  wg_status s = WG_OK;
+  if (e->kind == 2) s = wg__meshbuf_begin_face(b, a, line, t, err);
+  for (i = 0; i < e->num_props && s == WG_OK; i++) {
+    const wg__ply_prop *p = &e->props[i];
+    if (p->count_type) {
+      s = wg__ply_list(t, format, p, b, a, line, err);
+      continue;
+    }
+    s = wg__ply_value(t, format, p->type, p->is_signed, &v, err);
+    if (p->role >= WG__PLY_X && p->role <= WG__PLY_Z) xyz[p->role - 1] = v;
+  }
+  if (s == WG_OK && e->kind == 1)
+    s = wg__meshbuf_add_vertex(b, a, xyz, line, t, err);
+  if (s == WG_OK && e->kind == 2) s = wg__meshbuf_end_face(b, a, line, t, err);
+  return s;
+}
+
+WG__PRIV wg_status wg__ply_parse(wg__text *t, wg__meshbuf *b,
+                                 const wg_allocator *a, wg_error *err) {
+  wg__ply ply;
+  int i;
+  long r;
+  wg_status s = wg__ply_header(t, &ply, err);
+  for (i = 0; i < ply.num_elems && s == WG_OK; i++)
+    s = wg__ply_check_elem(t, &ply.elems[i], err);
+  for (i = 0; i < ply.num_elems && s == WG_OK; i++) {
+    const wg__ply_elem *e = &ply.elems[i];
+    if (e->num_props == 0) continue; /* nothing stored per record */
+    for (r = 0; r < e->count && s == WG_OK; r++)
+      s = wg__ply_record(t, ply.format, e, b, a, err);
+  }
+  return s;
+}
+
+WG__PRIV wg_status wg__ply_reader(wg__text *t, wg__meshbuf *b,
+                                  const wg_allocator *a,
+                                  const wg_mesh_desc *desc, int *base,
+                                  wg_error *err) {
+  (void)desc;
+  *base = 0;
+  return wg__ply_parse(t, b, a, err);
+}
+
+WGDEF wg_status wg_mesh_read_ply_memory(const char *data, size_t size,
+                                        const char *name,
+                                        const wg_mesh_desc *desc,
+                                        wg_mesh **out, wg_error *err) {
+  return wg__read_mesh_with(wg__ply_reader, data, size, name, desc, out, err);
+}
+
+/* ---- STL (3D Systems 1989, "StereoLithography Interface Specification")
+ * ASCII: solid / facet normal n / outer loop / vertex x y z (3) / endloop /
+ * endfacet ... endsolid. Binary: an 80-byte header, a little-endian
+ * uint32 triangle count, 50 bytes per triangle (normal and three corners
+ * as float32, a uint16 attribute). Corners are one vertex per position
+ * (welded, wg_mesh_desc.weld_tolerance). ---------------------------------- */
+
+/* Binary when the size is exactly that of its triangle count (ASCII files
+ * start with "solid", but so do some binary headers). */
+WG__PRIV int wg__stl_is_binary(const char *data, size_t size) {
+  uint32_t n;
+  const unsigned char *p = (const unsigned char *)data + 80;
+  if (size < 84) return 0;
+  n = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 |
+      (uint32_t)p[3] << 24;
+  return (size - 84) / 50 == n && (size - 84) % 50 == 0;
+}
+
+WG__PRIV wg_status wg__stl_binary(wg__text *t, wg__meshbuf *b,
+                                  const wg_allocator *a, wg_error *err) {
+  size_t n = ((size_t)(t->end - t->begin) - 84) / 50, f;
+  int k, c;
+  wg_status s = WG_OK;
+  t->p = t->begin + 84;
+  for (f = 0; f < n && s == WG_OK; f++) {
+    t->p += 12; /* the normal: recomputed from the corners */
+    s = wg__meshbuf_begin_face(b, a, 0, t, err);
+    for (c = 0; c < 3 && s == WG_OK; c++) {
+      double xyz[3];
+      for (k = 0; k < 3 && s == WG_OK; k++)
+        s = wg__ply_value(t, WG__PLY_LE, -4, 1, &xyz[k], err);
+      if (s == WG_OK) s = wg__meshbuf_add_vertex(b, a, xyz, 0, t, err);
+      if (s == WG_OK)
+        s = wg__meshbuf_add_corner(b, a, wg__meshbuf_vertices(b) - 1, 0, t, err);
+    }
+    if (s == WG_OK) s = wg__meshbuf_end_face(b, a, 0, t, err);
+    t->p += 2; /* attribute byte count */
+  }
+  return s;
+}
+
+/* Next ASCII STL keyword; 0 at the end of input. */
+WG__PRIV size_t wg__stl_word(wg__text *t, const char **tok) {
+  return wg__text_token_any(t, tok);
+}
+
+WG__PRIV wg_status wg__stl_ascii(wg__text *t, wg__meshbuf *b,
+                                 const wg_allocator *a, wg_error *err) {
+  const char *tok;
+  char show[48];
+  size_t n;
+  int corners = 0, in_facet = 0, k;
+  long facet_line = 0;
+  wg_status s = WG_OK;
+  n = wg__stl_word(t, &tok);
+  if (!wg__token_is_ci(tok, n, "solid", 0))
+    return wg__fail(err, WG_ERR_PARSE, t->name, t->line, -1,
+                    "an ASCII STL file starts with 'solid'");
+  wg__text_end_line(t, 0); /* the solid's name */
+  while (s == WG_OK && (n = wg__stl_word(t, &tok)) > 0) {
+    long line = t->line;
+    if (wg__token_is_ci(tok, n, "facet", 0)) {
+      if (in_facet)
+        return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                        "facet inside a facet (endfacet missing)");
+      in_facet = 1;
+      corners = 0;
+      facet_line = line;
+      s = wg__meshbuf_begin_face(b, a, line, t, err);
+      wg__text_end_line(t, 0); /* normal nx ny nz */
+    } else if (wg__token_is_ci(tok, n, "vertex", 0)) {
+      double xyz[3];
+      if (!in_facet || corners == 3)
+        return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                        in_facet ? "a facet with more than 3 vertices"
+                                 : "vertex outside a facet");
+      for (k = 0; k < 3 && s == WG_OK; k++) {
+        n = wg__text_token(t, 0, &tok);
+        if (!n)
+          return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                          "vertex with %d coordinates (3 needed)", k);
+        s = wg__text_number(t, tok, n, line, &xyz[k], err);
+      }
+      if (s == WG_OK) s = wg__meshbuf_add_vertex(b, a, xyz, line, t, err);
+      if (s == WG_OK)
+        s = wg__meshbuf_add_corner(b, a, wg__meshbuf_vertices(b) - 1, line,
+                                   t, err);
+      corners++;
+    } else if (wg__token_is_ci(tok, n, "endfacet", 0)) {
+      if (!in_facet || corners != 3)
+        return in_facet ? wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                                   "a facet with %d vertices (3 needed)",
+                                   corners)
+                        : wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                                   "endfacet without facet");
+      in_facet = 0;
+      s = wg__meshbuf_end_face(b, a, facet_line, t, err);
+    } else if (wg__token_is_ci(tok, n, "endsolid", 0)) {
+      break;
+    } else if (!wg__token_is_ci(tok, n, "outer", 0) &&
+               !wg__token_is_ci(tok, n, "loop", 0) &&
+               !wg__token_is_ci(tok, n, "endloop", 0)) {
+      return wg__fail(err, WG_ERR_PARSE, t->name, line, -1,
+                      "'%s' in an ASCII STL file",
+                      wg__token_show(tok, n, show, sizeof show));
+    }
+  }
+  if (s == WG_OK && in_facet)
+    return wg__fail(err, WG_ERR_PARSE, t->name, facet_line, -1,
+                    "the file ends inside a facet");
+  return s;
+}
+
+/* A point for welding: its cell (tol > 0) or its coordinates (tol = 0). */
+typedef struct wg__weld_pt {
+  double key[3];
+  int index;
+} wg__weld_pt;
+
+WG__PRIV int wg__weld_same(const double a[3], const double b[3]) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+static int wg__weld_cmp(const void *pa, const void *pb) {
+  const wg__weld_pt *p = (const wg__weld_pt *)pa, *q = (const wg__weld_pt *)pb;
+  int k;
+  for (k = 0; k < 3; k++)
+    if (p->key[k] != q->key[k]) return p->key[k] < q->key[k] ? -1 : 1;
+  return p->index < q->index ? -1 : (p->index > q->index);
+}
+
+/* First sorted position whose key is >= key (lower bound). */
+WG__PRIV size_t wg__weld_find(const wg__weld_pt *s, size_t n,
+                              const double key[3]) {
+  size_t lo = 0, hi = n;
+  wg__weld_pt probe;
+  memcpy(probe.key, key, sizeof probe.key);
+  probe.index = -1;
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (wg__weld_cmp(&s[mid], &probe) < 0) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+/* rep[i]: the point i is welded to (a point of smaller or equal index).
+ * tol = 0: equal coordinates (sorted runs). tol > 0: greedily, in index
+ * order, every point not yet welded becomes a representative and takes
+ * the unwelded points within tol of it, looked up in the 27 grid cells of
+ * side tol around it. */
+WG__PRIV void wg__weld_classes(const double *pos, int n, double tol,
+                               wg__weld_pt *s, int *rep) {
+  int i, k, dx, dy, dz;
+  for (i = 0; i < n; i++) {
+    for (k = 0; k < 3; k++)
+      s[i].key[k] = tol > 0 ? floor(pos[3 * i + k] / tol) : pos[3 * i + k];
+    s[i].index = i;
+    rep[i] = -1;
+  }
+  qsort(s, (size_t)n, sizeof *s, wg__weld_cmp);
+  if (tol <= 0) {
+    for (i = 0; i < n; i++)
+      rep[s[i].index] = (i > 0 && wg__weld_same(s[i - 1].key, s[i].key))
+                            ? rep[s[i - 1].index]
+                            : s[i].index;
+    return;
+  }
+  for (i = 0; i < n; i++) {
+    const double *p = pos + 3 * i;
+    double c[3];
+    if (rep[i] >= 0) continue;
+    rep[i] = i;
+    for (k = 0; k < 3; k++) c[k] = floor(p[k] / tol);
+    for (dx = -1; dx <= 1; dx++)
+      for (dy = -1; dy <= 1; dy++)
+        for (dz = -1; dz <= 1; dz++) {
+          double cell[3];
+          size_t j;
+          cell[0] = c[0] + dx;
+          cell[1] = c[1] + dy;
+          cell[2] = c[2] + dz;
+          for (j = wg__weld_find(s, (size_t)n, cell);
+               j < (size_t)n && wg__weld_same(s[j].key, cell); j++) {
+            int q = s[j].index;
+            double d[3];
+            if (rep[q] >= 0) continue;
+            wg__sub3(d, pos + 3 * q, p);
+            if (wg__norm3(d) <= tol) rep[q] = i;
+          }
+        }
+  }
+}
+
+/* Weld b's points (wg__weld_classes) and renumber the corners: each
+ * class becomes one vertex at its representative's position, in the
+ * order of first appearance. */
+WG__PRIV wg_status wg__meshbuf_weld(wg__meshbuf *b, const wg_allocator *a,
+                                    double tol, const wg__text *t,
+                                    wg_error *err) {
+  int n = wg__meshbuf_vertices(b), i, m = 0;
+  double *pos = (double *)b->pos.data;
+  long *vline = (long *)b->vline.data;
+  int *fv = (int *)b->fv.data, *rep, *id;
+  size_t c;
+  wg__weld_pt *s;
+  if (n == 0) return WG_OK;
+  s = WG__ALLOC(a, wg__weld_pt, (size_t)n);
+  rep = WG__ALLOC(a, int, (size_t)n);
+  id = WG__ALLOC(a, int, (size_t)n);
+  if (!s || !rep || !id) {
+    wg__free(a, s);
+    wg__free(a, rep);
+    wg__free(a, id);
+    return wg__fail(err, WG_ERR_NOMEM, t->name, 0, -1,
+                    "out of memory welding %d points", n);
+  }
+  wg__weld_classes(pos, n, tol, s, rep);
+  for (i = 0; i < n; i++) {
+    if (rep[i] != i) {
+      id[i] = id[rep[i]];
+      continue;
+    }
+    id[i] = m;
+    memmove(pos + 3 * m, pos + 3 * i, 3 * sizeof(double));
+    vline[m++] = vline[i];
+  }
+  for (c = 0; c < b->fv.len; c++) fv[c] = id[fv[c]];
+  b->pos.len = 3 * (size_t)m;
+  b->vline.len = (size_t)m;
+  wg__free(a, s);
+  wg__free(a, rep);
+  wg__free(a, id);
+  return WG_OK;
+}
+
+/* Binary or ASCII (by wg__stl_is_binary), then the corners welded. */
+WG__PRIV wg_status wg__stl_reader(wg__text *t, wg__meshbuf *b,
+                                  const wg_allocator *a,
+                                  const wg_mesh_desc *desc, int *base,
+                                  wg_error *err) {
+  size_t size = (size_t)(t->end - t->begin);
+  wg_status s = wg__stl_is_binary(t->begin, size) ? wg__stl_binary(t, b, a, err)
+                                                  : wg__stl_ascii(t, b, a, err);
+  *base = 0;
+  if (s != WG_OK) return s;
+  return wg__meshbuf_weld(b, a, desc ? desc->weld_tolerance : 0.0, t, err);
+}
+
+WGDEF wg_status wg_mesh_read_stl_memory(const char *data, size_t size,
+                                        const char *name,
+                                        const wg_mesh_desc *desc,
+                                        wg_mesh **out, wg_error *err) {
+  return wg__read_mesh_with(wg__stl_reader, data, size, name, desc, out, err);
 }
 
 /* .off at the end of the name, or an OFF keyword as the first token. */
@@ -4711,12 +5343,42 @@ WG__PRIV int wg__looks_like_off(const char *data, size_t size,
          wg__token_is(tok, n, "NOFF") || wg__token_is(tok, n, "CNOFF");
 }
 
+/* Does the name end in ".ext" (ext lower case, compared without case)? */
+WG__PRIV int wg__name_has_ext(const char *name, const char *ext) {
+  size_t len = name ? strlen(name) : 0, k = strlen(ext);
+  return len > k && name[len - k - 1] == '.' &&
+         wg__token_is_ci(name + len - k, k, ext, 0);
+}
+
+/* PLY: .ply, or the line "ply" first. STL: .stl, a binary STL's exact
+ * size, or the keyword "solid" first. */
+WG__PRIV int wg__looks_like_ply(const char *data, size_t size,
+                                const char *name) {
+  if (wg__name_has_ext(name, "ply")) return 1;
+  return size >= 4 && memcmp(data, "ply", 3) == 0 &&
+         (data[3] == '\n' || data[3] == '\r');
+}
+WG__PRIV int wg__looks_like_stl(const char *data, size_t size,
+                                const char *name) {
+  wg__text t;
+  const char *tok;
+  size_t n;
+  if (wg__name_has_ext(name, "stl") || wg__stl_is_binary(data, size)) return 1;
+  wg__text_init(&t, data, size, name);
+  n = wg__text_token_any(&t, &tok);
+  return wg__token_is_ci(tok, n, "solid", 0);
+}
+
 WGDEF wg_status wg_mesh_read_memory(const char *data, size_t size,
                                     const char *name,
                                     const wg_mesh_desc *desc, wg_mesh **out,
                                     wg_error *err) {
   if (data && wg__looks_like_off(data, size, name))
     return wg_mesh_read_off_memory(data, size, name, desc, out, err);
+  if (data && wg__looks_like_ply(data, size, name))
+    return wg_mesh_read_ply_memory(data, size, name, desc, out, err);
+  if (data && wg__looks_like_stl(data, size, name))
+    return wg_mesh_read_stl_memory(data, size, name, desc, out, err);
   return wg_mesh_read_obj_memory(data, size, name, desc, out, err);
 }
 

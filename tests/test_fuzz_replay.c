@@ -24,6 +24,11 @@ static const seed seeds[] = {
     {"tests/fuzz/corpus/fuzz_off/coff.off", WG_OK},
     {"tests/fuzz/corpus/fuzz_off/nonfinite.off", WG_ERR_NONFINITE},
     {"tests/fuzz/corpus/fuzz_off/orientation.off", WG_ERR_ORIENTATION},
+    {"tests/fuzz/corpus/fuzz_ply/ascii.ply", WG_OK},
+    {"tests/fuzz/corpus/fuzz_ply/le.ply", WG_OK},
+    {"tests/fuzz/corpus/fuzz_ply/be.ply", WG_OK},
+    {"tests/fuzz/corpus/fuzz_stl/ascii.stl", WG_OK},
+    {"tests/fuzz/corpus/fuzz_stl/binary.stl", WG_OK},
     {"tests/fuzz/corpus/fuzz_number/a", WG_OK},
     {"tests/fuzz/corpus/fuzz_number/b", WG_OK},
     {"tests/fuzz/corpus/fuzz_number/c", WG_OK},
@@ -43,9 +48,11 @@ static unsigned char *read_all(const char *path, size_t *size) {
   return buf;
 }
 
+/* Every target on the input (each reader must cope with any bytes). */
 static int both(const unsigned char *d, size_t n) {
   int a = wg_fuzz_obj(d, n), b = wg_fuzz_off(d, n), c = wg_fuzz_number(d, n);
-  return a ? a : b ? b : c;
+  int p = wg_fuzz_ply(d, n), t = wg_fuzz_stl(d, n);
+  return a ? a : b ? b : c ? c : p ? p : t;
 }
 
 int main(void) {
@@ -72,6 +79,12 @@ int main(void) {
       double x;
       s = wg_parse_double((const char *)d, n, &x);
       e.what[0] = '\0';
+    } else if (strstr(seeds[i].path, ".ply")) {
+      s = wg_mesh_read_ply_memory((const char *)d, n, seeds[i].path, NULL, &m,
+                                  &e);
+    } else if (strstr(seeds[i].path, ".stl")) {
+      s = wg_mesh_read_stl_memory((const char *)d, n, seeds[i].path, NULL, &m,
+                                  &e);
     } else if (is_off) {
       s = wg_mesh_read_off_memory((const char *)d, n, seeds[i].path, NULL, &m,
                                   &e);

@@ -529,35 +529,10 @@ static void test_external(void) {
   wg_mesh_free(quad);
 }
 
-typedef wg_status (*reader_fn)(const char *, size_t, const char *,
-                               const wg_mesh_desc *, wg_mesh **, wg_error *);
-
 /* Fail the k-th allocation for every k until the load succeeds. */
-static void alloc_failures(reader_fn reader, const char *text,
+static void alloc_failures(wgt_reader_fn reader, const char *text,
                            const char *what) {
-  long k;
-  int done = 0, bad = 0;
-  for (k = 1; k < 10000 && !done && !bad; k++) {
-    wgt_counting c;
-    wg_mesh_desc d;
-    wg_mesh *m = NULL;
-    wg_error e;
-    wg_status s;
-    memset(&d, 0, sizeof d);
-    d.allocator = wgt_counting_allocator(&c, k);
-    s = reader(text, strlen(text), what, &d, &m, &e);
-    if (s == WG_OK) {
-      done = 1;
-      CHECK(m != NULL && m->num_vertices > 0);
-      wg_mesh_free(m);
-    } else if (s != WG_ERR_NOMEM || m != NULL) {
-      bad = 1;
-    }
-    if (c.live != 0) bad = 1;
-    CHECKF(!bad, "%s: failing allocation %ld gave %s, %ld blocks live", what,
-           k, wg_status_string(s), c.live);
-  }
-  CHECKF(done, "%s never succeeded", what);
+  wgt_reader_alloc_failures(reader, text, strlen(text), 0.0, what);
 }
 
 static void test_alloc_failures(void) {

@@ -287,6 +287,46 @@ WGT_FN wg_allocator wgt_counting_allocator(wgt_counting *c, long fail_at) {
   return a;
 }
 
+/* A mesh reader (wg_mesh_read_obj_memory, ...). */
+typedef wg_status (*wgt_reader_fn)(const char *, size_t, const char *,
+                                   const wg_mesh_desc *, wg_mesh **,
+                                   wg_error *);
+
+/* Fail the k-th allocation of reader(data) for every k until the read
+ * succeeds: every failing run must return WG_ERR_NOMEM, no mesh and no
+ * live block. weld: the desc's weld_tolerance. */
+WGT_FN void wgt_reader_alloc_failures(wgt_reader_fn reader, const char *data,
+                                      size_t size, double weld,
+                                      const char *what) {
+  long k;
+  int done = 0, bad = 0;
+  for (k = 1; k < 10000 && !done && !bad; k++) {
+    wgt_counting c;
+    wg_mesh_desc d;
+    wg_mesh *m = NULL;
+    wg_error e;
+    wg_status s;
+    memset(&d, 0, sizeof d);
+    d.allocator = wgt_counting_allocator(&c, k);
+    d.weld_tolerance = weld;
+    s = reader(data, size, what, &d, &m, &e);
+    if (s == WG_OK) {
+      done = 1;
+      wgt_report(m != NULL && m->num_vertices > 0, __FILE__, __LINE__,
+                 "%s: an empty mesh", what);
+      wg_mesh_free(m);
+    } else if (s != WG_ERR_NOMEM || m != NULL) {
+      bad = 1;
+    }
+    if (c.live != 0) bad = 1;
+    if (bad)
+      wgt_report(0, __FILE__, __LINE__,
+                 "%s: failing allocation %ld gave %s, %ld blocks live", what, k,
+                 wg_status_string(s), c.live);
+  }
+  wgt_report(done, __FILE__, __LINE__, "%s never succeeded", what);
+}
+
 /* ---- running the wg tool ------------------------------------------------
  * The tests run from the repository root and write their scratch files in
  * build/. The tool under test is $WGT_WG (tests/run.sh sets it to $B/wg,

@@ -103,6 +103,7 @@ class wg_mesh(ctypes.Structure):
 class wg_mesh_desc(ctypes.Structure):
     _fields_ = [
         ('allocator', wg_allocator),
+        ('weld_tolerance', ctypes.c_double),
     ]
 
 class wg_grid_desc(ctypes.Structure):
@@ -1111,17 +1112,23 @@ class Mesh(_Owner):
         return cls(out)
 
     @classmethod
-    def read(cls, path):
-        """OBJ, OFF or PLY by extension and content (wg_mesh_read_file)."""
-        return cls._made(library().wg_mesh_read_file, os.fsencode(path), None)
+    def read(cls, path, weld_tolerance=0.0):
+        """OBJ, OFF, PLY or STL by extension and content
+        (wg_mesh_read_file); STL corners at most weld_tolerance apart
+        become one vertex (0: equal coordinates)."""
+        d = wg_mesh_desc(weld_tolerance=weld_tolerance)
+        return cls._made(library().wg_mesh_read_file, os.fsencode(path), ctypes.byref(d))
 
     @classmethod
-    def from_string(cls, data, name="<string>"):
-        """A mesh from a file's text (str or bytes); name picks the format
-        as a file name would and appears in error messages."""
+    def from_string(cls, data, name="<string>", weld_tolerance=0.0):
+        """A mesh from a file's contents (str or bytes; binary PLY and STL
+        as bytes); name picks the format as a file name would and appears
+        in error messages."""
         if isinstance(data, str):
             data = data.encode()
-        return cls._made(library().wg_mesh_read_memory, data, len(data), name.encode(), None)
+        d = wg_mesh_desc(weld_tolerance=weld_tolerance)
+        return cls._made(library().wg_mesh_read_memory, data, len(data), name.encode(),
+                         ctypes.byref(d))
 
     @classmethod
     def from_arrays(cls, vertices, faces):

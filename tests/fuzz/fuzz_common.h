@@ -116,6 +116,12 @@ WG_FUZZ_FN int wg_fuzz_obj(const uint8_t *data, size_t size) {
 WG_FUZZ_FN int wg_fuzz_off(const uint8_t *data, size_t size) {
   return wg_fuzz_read(wg_mesh_read_off_memory, data, size);
 }
+WG_FUZZ_FN int wg_fuzz_ply(const uint8_t *data, size_t size) {
+  return wg_fuzz_read(wg_mesh_read_ply_memory, data, size);
+}
+WG_FUZZ_FN int wg_fuzz_stl(const uint8_t *data, size_t size) {
+  return wg_fuzz_read(wg_mesh_read_stl_memory, data, size);
+}
 
 /* wg_parse_double against the C library's strtod (correctly rounded in
  * glibc) on inputs our syntax accepts, in the C locale. */

@@ -31,8 +31,8 @@ with wg.Mesh.from_arrays(V, Q) as m:
     check("set_vertices", got == [x for p in moved for x in p], str(got[:6]))
     raises("set_vertices_nan", ValueError, lambda: setattr(m, "vertices", [float("nan")] * 36))
     raises("set_vertices_count", ValueError, lambda: setattr(m, "vertices", [0.0] * 35))
-    # round trip through an OBJ file (exact: 17 significant digits)
-    for ext in ("obj",):
+    # round trip through OBJ and PLY files (exact: 17 significant digits)
+    for ext in ("obj", "ply"):
         path = os.path.join(SCRATCH, "py_roundtrip." + ext)
         m.write(path)
         with wg.Mesh.read(path) as r:
@@ -45,6 +45,19 @@ with wg.Mesh.from_arrays(array.array("d", [0, 0, 0, 1, 0, 0, 1.5, 1, 0, 0.5, 1.6
                          [(0, 1, 2, 3, 4), (1, 5, 2)]) as m:
     check("mixed_faces", m.faces == [(0, 1, 2, 3, 4), (1, 5, 2)] and m.stats()["triangles"] == 1,
           str(m.faces))
+
+# binary STL from bytes, welded (a tetrahedron, one corner 1e-6 off)
+import struct  # noqa: E402
+tet = [((0, 0, 0), (0, 1, 0), (1, 0, 0)), ((0, 0, 0), (0, 0, 1), (0, 1, 0)),
+       ((0, 0, 0), (1, 0, 0), (0, 0, 1)), ((1, 0, 1e-6), (0, 1, 0), (0, 0, 1))]
+stl = b"binary tet".ljust(80, b" ") + struct.pack("<I", 4) + b"".join(
+    struct.pack("<12fH", 0, 0, 0, *[x for c in t for x in c], 0) for t in tet)
+with wg.Mesh.from_string(stl, "tet.stl") as a, \
+        wg.Mesh.from_string(stl, "tet.stl", weld_tolerance=1e-5) as w:
+    check("stl_weld", (a.num_vertices, w.num_vertices, w.stats()["boundary_loops"]) == (5, 4, 0),
+          str((a.num_vertices, w.num_vertices)))
+raises("stl_weld_negative", wg.Error, lambda: wg.Mesh.from_string(stl, "t.stl", weld_tolerance=-1),
+       lambda e: e.status_name == "WG_ERR_INVALID_ARG")
 
 # errors: the status and the detail of wg_error
 def is_error(name, fn, status, **detail):
