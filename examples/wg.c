@@ -172,16 +172,49 @@ WGC_UNUSED static int wgc_warn_input(const char *cmd, const char *path,
   return warned;
 }
 
+/* ---- options every command takes ----------------------------------------------- */
+
+/* --weld TOL: STL corners at most TOL apart become one vertex (0, the
+ * default: equal coordinates). Taken out of argv in main. */
+static double wgc_weld_tolerance = 0.0;
+
+/* Remove "--weld TOL" from argv (every occurrence; the last wins): argc
+ * after, or -1 with a message for a missing or bad value. */
+static int wgc_take_common_options(int argc, char **argv) {
+  int i, o = 0;
+  for (i = 0; i < argc; i++) {
+    if (strcmp(argv[i], "--weld") == 0) {
+      char *end = NULL;
+      double v = i + 1 < argc ? strtod(argv[i + 1], &end) : -1.0;
+      if (i + 1 >= argc || end == argv[i + 1] || *end || !(v >= 0.0) ||
+          v > 1e300) {
+        fprintf(stderr, "wg: --weld needs a distance >= 0 (mesh units), "
+                "got '%s'\n", i + 1 < argc ? argv[i + 1] : "");
+        return -1;
+      }
+      wgc_weld_tolerance = v;
+      i++;
+      continue;
+    }
+    argv[o++] = argv[i];
+  }
+  argv[o] = NULL;
+  return o;
+}
+
 /* ---- standard input and output ---------------------------------------------- */
 
-/* A mesh from a file, or from standard input for "-" (OBJ or OFF by its
- * content, named "<stdin>" in messages). */
+/* A mesh from a file, or from standard input for "-" (any format, by its
+ * content, named "<stdin>" in messages); STL welded by --weld. */
 WGC_UNUSED static wg_status wgc_read_mesh(const char *path, wg_mesh **m,
                                           wg_error *e) {
   char *buf = NULL;
   size_t n = 0, cap = 0;
   wg_status s;
-  if (strcmp(path, "-") != 0) return wg_mesh_read_file(path, NULL, m, e);
+  wg_mesh_desc desc;
+  memset(&desc, 0, sizeof desc);
+  desc.weld_tolerance = wgc_weld_tolerance;
+  if (strcmp(path, "-") != 0) return wg_mesh_read_file(path, &desc, m, e);
   for (;;) {
     size_t got;
     if (n == cap) {
@@ -200,7 +233,7 @@ WGC_UNUSED static wg_status wgc_read_mesh(const char *path, wg_mesh **m,
     n += got;
     if (got == 0) break;
   }
-  s = wg_mesh_read_memory(buf, n, "<stdin>", NULL, m, e);
+  s = wg_mesh_read_memory(buf, n, "<stdin>", &desc, m, e);
   free(buf);
   return s;
 }
@@ -261,6 +294,7 @@ WGC_UNUSED static wg_status wgc_write_mesh(const wg_mesh *m, const char *path,
 #include "wg_curvature.c"
 #include "wg_pictures.c"
 #include "wg_fabrication.c"
+#include "wg_report.c"
 #include "wg_panel.c"
 #include "wg_deform.c"
 #include "wg_weingarten.c"
@@ -290,7 +324,9 @@ static void wgc_print_usage(FILE *f) {
   fprintf(f, "usage: wg COMMAND [ARGS]   (weingarten.h %s)\n", WG_VERSION_STRING);
   for (i = 0; i < sizeof wgc_commands / sizeof wgc_commands[0]; i++)
     fprintf(f, "  %-10s %s\n", wgc_commands[i].name, wgc_commands[i].summary);
-  fprintf(f, "'wg COMMAND --help' describes each one.\n");
+  fprintf(f, "'wg COMMAND --help' describes each one. Meshes are OBJ, OFF, PLY or STL\n"
+          "(by extension or content; '-' reads standard input). Every command takes\n"
+          "  --weld TOL   STL corners at most TOL apart are one vertex (default 0: equal)\n");
 }
 
 int main(int argc, char **argv) {
@@ -304,8 +340,10 @@ int main(int argc, char **argv) {
     return 0;
   }
   for (i = 0; i < sizeof wgc_commands / sizeof wgc_commands[0]; i++)
-    if (strcmp(argv[1], wgc_commands[i].name) == 0)
-      return wgc_commands[i].run(argc - 1, argv + 1);
+    if (strcmp(argv[1], wgc_commands[i].name) == 0) {
+      int n = wgc_take_common_options(argc - 1, argv + 1);
+      return n < 0 ? 2 : wgc_commands[i].run(n, argv + 1);
+    }
   fprintf(stderr, "wg: unknown command '%s' (see 'wg --help')\n", argv[1]);
   return 2;
 }

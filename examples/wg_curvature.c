@@ -9,8 +9,8 @@
 static void wgc_curvature_help(FILE *f) {
   fprintf(f,
           "usage: wg curvature MESH [-o OUT.csv] [--faces]\n"
-          "  MESH        an OBJ or OFF file (chosen by the .off extension or the "
-          "OFF keyword)\n"
+          "  MESH        an OBJ, OFF, PLY or STL file (by extension or content; "
+          "- for stdin)\n"
           "  -o OUT.csv  write the CSV there instead of stdout\n"
           "  --faces     one row per face (curvature at the face centroid) "
           "instead of per vertex\n"

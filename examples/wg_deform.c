@@ -4,11 +4,12 @@
 
 static void wgc_deform_help(FILE *f) {
   fprintf(f,
-          "usage: wg deform MESH --handles FILE [--fairness W] [--rounds N] "
-          "[--edges E]\n"
+          "usage: wg deform MESH --handles FILE | --near FILE [--pin-boundary] "
+          "[--fairness W]\n"
+          "                 [--rounds N] [--edges E]\n"
           "                 [--weight H] [--arc] [--fixed] -o OUT.obj "
           "[--json]\n"
-          "  MESH        OBJ or OFF reference mesh (quads; other faces keep "
+          "  MESH        OBJ, OFF, PLY or STL reference mesh (quads; other faces keep "
           "their pairwise distances)\n"
           "  --handles   one handle per line: 'i x y z' (0-based vertex "
           "index, target position);\n"
@@ -32,6 +33,12 @@ static void wgc_deform_help(FILE *f) {
           "0.01, docs/isometry.md)\n"
           "  --fixed     hold the handle vertices at their targets exactly "
           "(default: soft, weight 1)\n"
+          "  --near FILE handles chosen by position: one per line 'x y z tx ty "
+          "tz', the vertex\n"
+          "              nearest to (x, y, z) pulled to (tx, ty, tz); with or "
+          "instead of --handles\n"
+          "  --pin-boundary  hold every boundary vertex without a handle where "
+          "it is\n"
           "  -o          the bent mesh: OBJ, or OFF / PLY (ASCII) by the .off / "
           ".ply extension\n"
           "  --json      one JSON object on stdout: iterations, cost, "
@@ -134,8 +141,104 @@ static void wgc_deform_print(const wg_bend_report *r, const char *out,
   printf("wrote %s\n", out);
 }
 
+/* A growing list of handles. */
+typedef struct wgc_handles {
+  wg_handle *h;
+  int n, cap;
+} wgc_handles;
+
+static int wgc_handles_add(wgc_handles *l, int v, const double *t, int fixed,
+                           double weight) {
+  if (l->n == l->cap) {
+    int cap = l->cap ? 2 * l->cap : 64;
+    wg_handle *h = (wg_handle *)realloc(l->h, sizeof(wg_handle) * (size_t)cap);
+    if (!h) return 0;
+    l->h = h;
+    l->cap = cap;
+  }
+  l->h[l->n].vertex = v;
+  memcpy(l->h[l->n].target, t, 3 * sizeof(double));
+  l->h[l->n].fixed = fixed;
+  l->h[l->n].weight = weight;
+  l->n++;
+  return 1;
+}
+
+/* The vertex nearest to p (the first of equals). */
+static int wgc_nearest_vertex(const wg_mesh *m, const double *p) {
+  int v, best = 0;
+  double bd = -1.0;
+  for (v = 0; v < m->num_vertices; v++) {
+    const double *x = m->positions + 3 * v;
+    double d = (x[0] - p[0]) * (x[0] - p[0]) + (x[1] - p[1]) * (x[1] - p[1]) +
+               (x[2] - p[2]) * (x[2] - p[2]);
+    if (bd < 0.0 || d < bd) {
+      bd = d;
+      best = v;
+    }
+  }
+  return best;
+}
+
+/* --near FILE: one handle per line, "x y z tx ty tz": the vertex nearest
+ * to (x, y, z) is pulled to (tx, ty, tz); blank lines and '#' comments
+ * allowed. 0, or exit status 2 with one line naming file:line. */
+static int wgc_near_handles(const char *path, const wg_mesh *m, int fixed,
+                            double weight, wgc_handles *l) {
+  char line[4096];
+  long ln = 0;
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    fprintf(stderr, "wg deform: %s: cannot open: %s\n", path, strerror(errno));
+    return 2;
+  }
+  while (fgets(line, sizeof line, f)) {
+    double x[6];
+    char *tok, *hash = strchr(line, '#');
+    int k = 0;
+    ln++;
+    if (!strchr(line, '\n') && !feof(f)) {
+      fclose(f);
+      return wgc_usage("deform", "%s:%ld: line longer than %d characters", path,
+                       ln, (int)sizeof line - 2);
+    }
+    if (hash) *hash = '\0';
+    for (tok = strtok(line, " \t\r\n"); tok && k < 7;
+         tok = strtok(NULL, " \t\r\n"))
+      if (k == 6 || !wgc_parse_double(tok, &x[k++])) k = 7;
+    if (k == 0) continue;
+    if (k != 6) {
+      fclose(f);
+      return wgc_usage("deform", "%s:%ld: a --near line is 'x y z tx ty tz' "
+                       "(six numbers)", path, ln);
+    }
+    if (!wgc_handles_add(l, wgc_nearest_vertex(m, x), x + 3, fixed, weight)) {
+      fclose(f);
+      return wgc_usage("deform", "out of memory");
+    }
+  }
+  fclose(f);
+  return 0;
+}
+
+/* --pin-boundary: every boundary vertex that has no handle yet is held
+ * where it is. */
+static int wgc_pin_boundary(const wg_mesh *m, wgc_handles *l) {
+  int v, k, had = l->n;
+  for (v = 0; v < m->num_vertices; v++) {
+    int taken = 0;
+    if (!wg_mesh_vertex_is_boundary(m, v)) continue;
+    for (k = 0; k < had && !taken; k++) taken = l->h[k].vertex == v;
+    if (!taken && !wgc_handles_add(l, v, m->positions + 3 * v, 1, 0.0)) return 0;
+  }
+  return 1;
+}
+
 static int wg_cmd_deform(int argc, char **argv) {
   const char *mesh_path = NULL, *handle_path = NULL, *out = NULL;
+  const char *near_path = NULL;
+  int pin_boundary = 0;
+  wgc_handles hl = {NULL, 0, 0};
   double fairness = WG_BEND_DEFAULT_FAIRNESS, edges = 0.0, weight = 1.0;
   int rounds = 2, fixed = 0, json = 0, arc = 0, i, rc = 0, bad_input;
   wg_mesh *m = NULL;
@@ -154,6 +257,11 @@ static int wg_cmd_deform(int argc, char **argv) {
       json = 1;
     } else if (strcmp(a, "--fixed") == 0) {
       fixed = 1;
+    } else if (strcmp(a, "--pin-boundary") == 0) {
+      pin_boundary = 1;
+    } else if (strcmp(a, "--near") == 0) {
+      if (i + 1 >= argc) return wgc_usage("deform", "--near needs a file");
+      near_path = argv[++i];
     } else if (strcmp(a, "--arc") == 0) {
       arc = 1;
     } else if (strcmp(a, "--edges") == 0 || strcmp(a, "--weight") == 0) {
@@ -188,7 +296,8 @@ static int wg_cmd_deform(int argc, char **argv) {
     }
   }
   if (!mesh_path) return wgc_usage("deform", "no MESH given");
-  if (!handle_path) return wgc_usage("deform", "no --handles FILE given");
+  if (!handle_path && !near_path)
+    return wgc_usage("deform", "no --handles FILE or --near FILE given");
   if (!out) return wgc_usage("deform", "no -o OUT.obj given");
   if (strcmp(out, "-") == 0)
     return wgc_usage("deform", "-o -: the report goes to standard output; "
@@ -196,18 +305,32 @@ static int wg_cmd_deform(int argc, char **argv) {
   st = wgc_read_mesh(mesh_path, &m, &e);
   if (st != WG_OK) return wgc_fail("deform", st, &e);
   bad_input = wgc_warn_input("deform", mesh_path, m);
-  st = wg_handles_read_file(handle_path, m->num_vertices, NULL, &hs, &e);
+  st = handle_path ? wg_handles_read_file(handle_path, m->num_vertices, NULL,
+                                          &hs, &e)
+                   : WG_OK;
+  for (i = 0; st == WG_OK && hs && i < hs->count; i++)
+    if (!wgc_handles_add(&hl, hs->handles[i].vertex, hs->handles[i].target,
+                         fixed, weight))
+      st = WG_ERR_NOMEM;
+  if (st == WG_OK && near_path &&
+      (rc = wgc_near_handles(near_path, m, fixed, weight, &hl)) != 0) {
+    free(hl.h);
+    wg_handle_set_free(hs);
+    wg_mesh_free(m);
+    return rc;
+  }
+  if (st == WG_OK && pin_boundary && !wgc_pin_boundary(m, &hl)) st = WG_ERR_NOMEM;
+  if (st == WG_ERR_NOMEM) {
+    memset(&e, 0, sizeof e);
+    snprintf(e.what, sizeof e.what, "out of memory for the handles");
+  }
   if (st == WG_OK) {
-    for (i = 0; i < hs->count; i++) {
-      hs->handles[i].fixed = fixed;
-      hs->handles[i].weight = weight;
-    }
     memset(&o, 0, sizeof o);
     o.fairness = fairness > 0.0 ? fairness : -1.0;
     o.fairness_rounds = rounds;
     o.edge_weight = edges;
     o.arc_length = arc;
-    st = wg_bend_create(m, hs->handles, hs->count, &o, &b, &e);
+    st = wg_bend_create(m, hl.h, hl.n, &o, &b, &e);
   }
   if (st == WG_OK) st = wg_bend_solve(b, &r, &e);
   if (st == WG_OK) {
@@ -223,6 +346,7 @@ static int wg_cmd_deform(int argc, char **argv) {
     if (bad_input) rc = 1;
   }
   wg_bend_free(b);
+  free(hl.h);
   wg_handle_set_free(hs);
   wg_mesh_free(m);
   return rc;

@@ -200,7 +200,14 @@ static int wg_cmd_demo(int argc, char **argv) {
   printf("paper, Table 1, Fig. 6(a): 30 960 0.0023 0.0544 0.549 12.954\n");
   printf("seam samples: %d; distance to the surface rms %.3g m\n\n",
          r->num_seam_samples, r->report.ref_rms);
-  rc = wgp_write_outputs("demo", dir, m, r, &costs);
+  {
+    wgh_info info;
+    info.input = "the demo surface (surface.obj)";
+    info.units = "m";
+    info.units_given = 1;
+    info.cmd = "demo";
+    rc = wgp_write_outputs(&info, dir, m, r, &costs);
+  }
   if (!rc) {
     snprintf(path, sizeof path, "%s/surface.obj", dir);
     s = wg_mesh_write_obj_file(m, path, &e);
@@ -211,7 +218,7 @@ static int wg_cmd_demo(int argc, char **argv) {
     printf("outputs in %s/: surface.obj panels.ply (colour per mold) "
            "labels.csv report.json gaps.svg kinks.svg panels.obj panels.png\n"
            "zebra.png gaps.png kinks.png lm.png molds.csv panels.csv footprints.csv\n"
-           "seams.csv panels.mtl\n"
+           "seams.csv panels.mtl report.html\n"
            "(rerun on them: build/wg panel %s/surface.obj --out %s)\n",
            dir, dir, dir);
   printf("total %.1f s\n", wgc_seconds() - t0);

@@ -4,8 +4,8 @@
 static void wgc_info_help(FILE *f) {
   fprintf(f,
           "usage: wg info MESH [--json]\n"
-          "  MESH    an OBJ or OFF file (chosen by the .off extension or the "
-          "OFF keyword)\n"
+          "  MESH    an OBJ, OFF, PLY or STL file (by extension or content; "
+          "- for stdin)\n"
           "  --json  one JSON object on stdout instead of text\n"
           "Prints vertices, faces (quads, triangles, others), edges, the face "
           "size histogram,\n"

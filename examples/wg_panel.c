@@ -12,8 +12,9 @@
 
 static const char *wgp_usage_text =
     "usage: wg panel MESH [--molds K] [--shape paraboloid|cubic] [--out DIR] "
-    "[--json]\n"
-    "  Clusters the faces of MESH (OBJ or OFF; every face is a panel) into K\n"
+    "[--units U] [--json]\n"
+    "  Clusters the faces of MESH (OBJ, OFF, PLY or STL; every face is a panel)\n"
+    "  into K\n"
     "  molds (default ceil(sqrt(N))) by their mean principal curvatures\n"
     "  (wg_curvature_faces), fits one shared mold\n"
     "  (cubic by default) per cluster and a rigid motion per panel, minimising\n"
@@ -26,7 +27,8 @@ static const char *wgp_usage_text =
     "             panels.png (by mold), zebra.png (shared molds beside one mold\n"
     "             per panel), gaps.png, kinks.png (histograms), and for the\n"
     "             workshop molds.csv, panels.csv, footprints.csv, seams.csv\n"
-    "             (worst first), panels.mtl (DESIGN.md: fabrication files)\n"
+    "             (worst first), panels.mtl (DESIGN.md: fabrication files),\n"
+    "             report.html (one self-contained page to hand on)\n"
     "  --iterations N  joint-fit iterations, shared molds and baseline (default\n"
     "             100 and 20; 0: none, the per-cluster fit only)\n"
     "  --seed S   clustering seed (default 0)\n"
@@ -34,6 +36,9 @@ static const char *wgp_usage_text =
     "             (mesh units) and kink (degrees) residuals are divided (defaults\n"
     "             1e-3 of the mean edge and 0.115 deg)\n"
     "  --no-baseline  skip the one-mold-per-panel baseline (its row)\n"
+    "  --units mm|cm|m|in|ft  the mesh's length unit: labels the figures in the\n"
+    "             text, the JSON (key units), the pictures and report.html; no\n"
+    "             figure changes\n"
     "  --json     print the report as one JSON object (keys panels, molds,\n"
     "             gap_median, gap_max, kink_median_deg, kink_max_deg,\n"
     "             seam_samples, converged, stop_reason, baseline {same\n"
@@ -103,10 +108,14 @@ static int wgp_warn(const wg_panel_result *r) {
   return 1;
 }
 
-static void wgp_json(FILE *f, const wg_panel_result *r) {
+static void wgp_json(FILE *f, const wg_panel_result *r, const char *units) {
   int i;
   fputs("{", f);
   wgp_json_report(f, &r->report);
+  if (units)
+    fprintf(f, ", \"units\": \"%s\"", units);
+  else
+    fputs(", \"units\": null", f);
   fprintf(f, ", \"converged\": %s, \"stop_reason\": \"%s\"",
           wgp_converged(r) ? "true" : "false",
           r->lm_status != WG_OK ? "failed" : wg_lm_stop_string(r->lm_stop));
@@ -143,25 +152,52 @@ static void wgp_json(FILE *f, const wg_panel_result *r) {
 }
 
 
+/* panels.ply: every panel with its own corners (so that a viewer shows
+ * each in its mold's colour, with no colour bleeding over a seam), a
+ * colour per vertex and per face from the palette. ASCII PLY (Turk 1994);
+ * coordinates %.17g. 0, or exit status 2 (printed). */
+static int wgp_panels_ply(const char *cmd, const char *dir, const wg_mesh *m,
+                          const wg_panel_result *r) {
+  int p, k, n = m->face_offsets[m->num_faces], ok;
+  FILE *f = wgf_open(cmd, dir, "panels.ply");
+  if (!f) return 2;
+  ok = fprintf(f, "ply\nformat ascii 1.0\ncomment %d panels on %d molds (wg "
+               "panel): each panel its own corners, coloured by its mold\n"
+               "element vertex %d\nproperty double x\nproperty double y\n"
+               "property double z\nproperty uchar red\nproperty uchar green\n"
+               "property uchar blue\nelement face %d\n"
+               "property list uchar int vertex_indices\nproperty uchar red\n"
+               "property uchar green\nproperty uchar blue\nend_header\n",
+               r->num_panels, r->num_molds, n, m->num_faces) > 0;
+  for (p = 0; ok && p < m->num_faces; p++) {
+    unsigned char c[3];
+    wg_palette_color(r->labels[p], c);
+    for (k = m->face_offsets[p]; ok && k < m->face_offsets[p + 1]; k++) {
+      const double *x = m->positions + 3 * m->face_vertices[k];
+      ok = fprintf(f, "%.17g %.17g %.17g %d %d %d\n", x[0], x[1], x[2], c[0],
+                   c[1], c[2]) > 0;
+    }
+  }
+  for (p = 0; ok && p < m->num_faces; p++) {
+    unsigned char c[3];
+    wg_palette_color(r->labels[p], c);
+    ok = fprintf(f, "%d", m->face_offsets[p + 1] - m->face_offsets[p]) > 0;
+    for (k = m->face_offsets[p]; ok && k < m->face_offsets[p + 1]; k++)
+      ok = fprintf(f, " %d", k) > 0;
+    ok = ok && fprintf(f, " %d %d %d\n", c[0], c[1], c[2]) > 0;
+  }
+  return wgf_close(cmd, dir, "panels.ply", f, ok);
+}
+
 /* Every output file; returns 0 or the exit status 2 (message printed). */
-static int wgp_write_outputs(const char *cmd, const char *dir,
+static int wgp_write_outputs(const wgh_info *in, const char *dir,
                              const wg_mesh *m, const wg_panel_result *r,
                              const wgpic_costs *costs) {
+  const char *cmd = in->cmd;
   char path[WGC_PATH_MAX];
   FILE *f;
   int i, p, j, g = 5;
-  unsigned char *rgb;
-  wg_error e;
-  wg_status s;
-  rgb = (unsigned char *)malloc(3 * (size_t)m->num_faces);
-  if (!rgb) return wgc_usage(cmd, "out of memory");
-  for (p = 0; p < m->num_faces; p++) wg_palette_color(r->labels[p], rgb + 3 * p);
-  snprintf(path, sizeof path, "%s/panels.ply", dir);
-  f = wgp_open(dir, "panels.ply", path, sizeof path);
-  if (f) fclose(f);
-  s = wg_mesh_write_ply_file(m, rgb, path, &e);
-  free(rgb);
-  if (s != WG_OK) return wgc_fail(cmd, s, &e);
+  if ((i = wgp_panels_ply(cmd, dir, m, r)) != 0) return i;
   f = wgp_open(dir, "labels.csv", path, sizeof path);
   if (!f) return wgp_cannot_write(cmd, path);
   fputs("panel,mold\n", f);
@@ -169,10 +205,11 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   fclose(f);
   f = wgp_open(dir, "report.json", path, sizeof path);
   if (!f) return wgp_cannot_write(cmd, path);
-  wgp_json(f, r);
+  wgp_json(f, r, in->units_given ? in->units : NULL);
   fclose(f);
-  if ((i = wgpic_write_all(cmd, dir, m, r, costs)) != 0) return i;
+  if ((i = wgpic_write_all(cmd, dir, m, r, costs, in->units)) != 0) return i;
   if ((i = wgf_write_all(cmd, dir, m, r)) != 0) return i;
+  if ((i = wgh_write_html(dir, in, m, r)) != 0) return i;
   /* the fitted panels: a g x g grid of points on each, one group each */
   f = wgp_open(dir, "panels.obj", path, sizeof path);
   if (!f) return wgp_cannot_write(cmd, path);
@@ -198,6 +235,15 @@ static int wgp_write_outputs(const char *cmd, const char *dir,
   return 0;
 }
 
+/* The --units labels the tool knows (a label only: no figure changes). */
+static int wgp_known_units(const char *u) {
+  static const char *const known[] = {"mm", "cm", "m", "in", "ft"};
+  size_t i;
+  for (i = 0; i < sizeof known / sizeof known[0]; i++)
+    if (strcmp(u, known[i]) == 0) return 1;
+  return 0;
+}
+
 static void wgp_print_rows(const wg_panel_result *r) {
   printf("molds panels gap_median gap_max kink_median_deg kink_max_deg\n");
   printf("%d %d %.6g %.6g %.6g %.6g\n", r->report.molds, r->report.panels,
@@ -210,7 +256,7 @@ static void wgp_print_rows(const wg_panel_result *r) {
 }
 
 static int wg_cmd_panel(int argc, char **argv) {
-  const char *mesh_path = NULL, *dir = NULL;
+  const char *mesh_path = NULL, *dir = NULL, *units = NULL;
   int json = 0, i, rc = 0;
   wgpic_costs costs = {NULL, 0, 0};
   wg_panel_options o;
@@ -276,6 +322,10 @@ static int wg_cmd_panel(int argc, char **argv) {
       i++;
     } else if (strcmp(argv[i], "--no-baseline") == 0) {
       o.skip_baseline = 1;
+    } else if (strcmp(argv[i], "--units") == 0) {
+      if (i + 1 >= argc || !wgp_known_units(argv[i + 1]))
+        return wgc_usage("panel", "--units needs mm, cm, m, in or ft");
+      units = argv[++i];
     } else if (strcmp(argv[i], "--json") == 0) {
       json = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {
@@ -315,16 +365,24 @@ static int wg_cmd_panel(int argc, char **argv) {
     free(costs.cost);
     return rc;
   }
-  if (json)
-    wgp_json(stdout, r);
-  else
+  if (json) {
+    wgp_json(stdout, r, units);
+  } else {
     wgp_print_rows(r);
+    if (units) printf("gaps and distances in %s, kinks in degrees\n", units);
+  }
   if (dir) {
-    rc = wgp_write_outputs("panel", dir, m, r, &costs);
+    wgh_info info;
+    info.input = mesh_path;
+    info.units = units ? units : "mesh units";
+    info.units_given = units != NULL;
+    info.cmd = "panel";
+    rc = wgp_write_outputs(&info, dir, m, r, &costs);
     if (!rc && !json)
       printf("wrote %s/panels.ply labels.csv report.json gaps.svg kinks.svg "
              "panels.obj panels.png zebra.png gaps.png kinks.png lm.png\n"
-             "  molds.csv panels.csv footprints.csv seams.csv panels.mtl\n",
+             "  molds.csv panels.csv footprints.csv seams.csv panels.mtl "
+             "report.html\n",
              dir);
   }
   if (!rc && !wgp_converged(r)) rc = wgp_warn(r);

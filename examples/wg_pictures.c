@@ -270,8 +270,9 @@ static wg_status wgpic_lm_plot(const char *dir, const wgpic_costs *c,
 /* Every picture of a paneling into dir; 0 or exit status 2 (printed). A
  * result without seams gets no histograms. */
 static int wgpic_write_all(const char *cmd, const char *dir, const wg_mesh *m,
-                           const wg_panel_result *r, const wgpic_costs *costs) {
-  char path[WGC_PATH_MAX], t[200];
+                           const wg_panel_result *r, const wgpic_costs *costs,
+                           const char *units) {
+  char path[WGC_PATH_MAX], t[200], xl[64];
   wg_error e;
   wg_status s;
   const double deg = 45.0 / atan(1.0);
@@ -283,11 +284,12 @@ static int wgpic_write_all(const char *cmd, const char *dir, const wg_mesh *m,
     s = wgpic_zebra(path, r, &e);
   }
   if (s == WG_OK && r->num_seam_samples > 0) {
-    snprintf(t, sizeof t, "gaps: %d molds, %d panels, median %.3g, max %.3g",
-             r->num_molds, r->num_panels, r->report.gap_median,
-             r->report.gap_max);
+    snprintf(t, sizeof t, "gaps: %d molds, %d panels, median %.3g %s, max %.3g %s",
+             r->num_molds, r->num_panels, r->report.gap_median, units,
+             r->report.gap_max, units);
+    snprintf(xl, sizeof xl, "gap (%s)", units);
     s = wgpic_histogram(dir, "gaps", r->seam_gap, r->num_seam_samples, 1.0,
-                        r->report.gap_median, r->tol_gap, t, "gap", &e);
+                        r->report.gap_median, r->tol_gap, t, xl, &e);
   }
   if (s == WG_OK && r->num_seam_samples > 0) {
     snprintf(t, sizeof t, "kinks: %d molds, %d panels, median %.3g deg, max %.3g deg",

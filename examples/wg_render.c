@@ -12,7 +12,7 @@ static const char *const wgr_usage_text =
     "[--zoom Z]\n"
     "                 [--perspective] [--flat] [--outline | --no-outline] "
     "-o OUT.png\n"
-    "  MESH             an OBJ or OFF file; - for standard input\n"
+    "  MESH             OBJ, OFF, PLY or STL; - for standard input\n"
     "  --labels FILE    colour each face by its mold: a CSV 'panel,mold' "
     "(wg panel's\n"
     "                   labels.csv; faces not listed are grey); panel "

@@ -14,7 +14,7 @@ static void wgc_weingarten_help(FILE *f) {
           "                     [--handles FILE] [--fixed-boundary] "
           "[--max-deviation F] -o OUT.obj [--json]\n"
           "       wg weingarten MESH --measure [--relation SPEC] [--json]\n"
-          "  MESH              OBJ or OFF mesh (quads or any polygons)\n"
+          "  MESH              OBJ, OFF, PLY or STL (quads or any polygons)\n"
           "  --relation SPEC   minimal | cmc[:H] | gauss[:K] | hk:a,b,c (a H + "
           "b K = c) |\n"
           "                    linear[:a,b,c] (a k1 + b k2 = c) | ratio[:c] "

@@ -215,6 +215,70 @@ int main(void) {
                "--weight 0") == 2 && strstr(err_buf, "--weight"));
   CHECK(run_wg("deform build/test_isometry_wg.obj --handles h.txt -o x.obj "
                "--weight") == 2);
+  /* handles by position: --near with points 1e-3 off the same three
+   * vertices gives the --handles result exactly */
+  {
+    char a[65536], b2[65536];
+    snprintf(text, sizeof text,
+             "# x y z tx ty tz\n%.17g %.17g %.17g %.17g %.17g %.17g\n\n"
+             "%.17g %.17g %.17g %.17g %.17g %.17g\n"
+             "%.17g %.17g %.17g %.17g %.17g %.17g  # lifted\n",
+             m->positions[0] + 1e-3, m->positions[1], m->positions[2],
+             m->positions[0], m->positions[1], m->positions[2],
+             m->positions[18], m->positions[19] - 1e-3, m->positions[20],
+             m->positions[18], m->positions[19], m->positions[20],
+             m->positions[144], m->positions[145], m->positions[146] + 1e-3,
+             m->positions[144], m->positions[145], m->positions[146] + 0.02);
+    write_text("build/test_isometry_wg.near", text);
+    snprintf(text, sizeof text, "0 %.17g %.17g %.17g\n6 %.17g %.17g %.17g\n"
+             "48 %.17g %.17g %.17g\n", m->positions[0], m->positions[1],
+             m->positions[2], m->positions[18], m->positions[19],
+             m->positions[20], m->positions[144], m->positions[145],
+             m->positions[146] + 0.02);
+    write_text("build/test_isometry_wg.h", text);
+    rc = run_wg("deform build/test_isometry_wg.obj --handles "
+                "build/test_isometry_wg.h -o build/test_isometry_wg_out.obj");
+    wgt_slurp("build/test_isometry_wg_out.obj", a, sizeof a);
+    rc += run_wg("deform build/test_isometry_wg.obj --near "
+                 "build/test_isometry_wg.near -o build/test_isometry_wg_out.obj");
+    wgt_slurp("build/test_isometry_wg_out.obj", b2, sizeof b2);
+    CHECKF(rc == 0 && a[0] && strcmp(a, b2) == 0, "--near: exit %d %s", rc,
+           err_buf);
+    /* --pin-boundary: the centre lifted, every boundary vertex held */
+    snprintf(text, sizeof text, "24 %.17g %.17g %.17g\n", m->positions[72],
+             m->positions[73], m->positions[74] + 0.01);
+    write_text("build/test_isometry_wg.h", text);
+    rc = run_wg("deform build/test_isometry_wg.obj --handles "
+                "build/test_isometry_wg.h --pin-boundary -o "
+                "build/test_isometry_wg_out.obj");
+    r = NULL;
+    if (rc <= 1)
+      CHECK_STATUS(wg_mesh_read_file("build/test_isometry_wg_out.obj", NULL,
+                                     &r, NULL), WG_OK);
+    if (r) {
+      int v, k, held = 1, nb = 0;
+      for (v = 0; v < 49; v++)
+        if (wg_mesh_vertex_is_boundary(m, v)) {
+          nb++;
+          for (k = 0; k < 3; k++)
+            held &= r->positions[3 * v + k] == m->positions[3 * v + k];
+        }
+      /* a soft handle against a held rim: the centre goes part of the way */
+      CHECKF(held && nb == 24 && r->positions[74] - m->positions[74] > 0.001 &&
+                 r->positions[74] - m->positions[74] < 0.01,
+             "boundary held %d (%d vertices), centre moved %.3g", held, nb,
+             r->positions[74] - m->positions[74]);
+      wg_mesh_free(r);
+    }
+    write_text("build/test_isometry_wg.near", "0 0 0 1 1\n");
+    rc = run_wg("deform build/test_isometry_wg.obj --near "
+                "build/test_isometry_wg.near -o x.obj");
+    CHECK(rc == 2 && count_lines(err_buf) == 1 &&
+          strstr(err_buf, "test_isometry_wg.near:1") && strstr(err_buf, "six"));
+    CHECK(run_wg("deform build/test_isometry_wg.obj --near build/none.near "
+                 "-o x.obj") == 2 && strstr(err_buf, "none.near"));
+    remove("build/test_isometry_wg.near");
+  }
   CHECK(run_wg("deform --help") == 0 && strstr(out_buf, "usage: wg deform"));
   remove("build/test_isometry_wg.obj");
   remove("build/test_isometry_wg_out.obj");

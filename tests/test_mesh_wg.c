@@ -155,7 +155,44 @@ int main(void) {
   rc = run_wg("info build/test_mesh_wg_torus.obj build/test_mesh_wg_hex.off");
   CHECK(rc == 2 && count_lines(err_buf) == 1);
 
+  /* PLY (the tool's own output) and STL in, by extension and by content;
+   * --weld on an STL whose corners are 1e-6 apart */
+  m = NULL;
+  CHECK_STATUS(wg_mesh_read_obj_file("build/test_mesh_wg_torus.obj", NULL, &m,
+                                     NULL), WG_OK);
+  CHECK_STATUS(wg_mesh_write_ply_file(m, NULL, "build/test_mesh_wg_torus.ply",
+                                      NULL), WG_OK);
+  wg_mesh_free(m);
+  rc = run_wg("info build/test_mesh_wg_torus.ply --json");
+  CHECKF(rc == 0 && json_int(out_buf, "vertices") == 96 &&
+             json_int(out_buf, "quads") == 96,
+         "wg info on PLY: exit %d %s", rc, err_buf);
+  write_text("build/test_mesh_wg_tet.stl",
+             "solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\n"
+             "vertex 0 1 0\nvertex 1 0 0\nendloop\nendfacet\n"
+             "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 1\n"
+             "vertex 0 1 0\nendloop\nendfacet\n"
+             "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+             "vertex 0 0 1\nendloop\nendfacet\n"
+             "facet normal 0 0 0\nouter loop\nvertex 1 0 0.000001\n"
+             "vertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid t\n");
+  rc = run_wg("info build/test_mesh_wg_tet.stl --json");
+  CHECKF(rc == 0 && json_int(out_buf, "vertices") == 5 &&
+             json_int(out_buf, "boundary_loops") == 1,
+         "tet, exact welding: exit %d, %s %s", rc, out_buf, err_buf);
+  rc = run_wg("info --weld 1e-5 build/test_mesh_wg_tet.stl --json");
+  CHECKF(rc == 0 && json_int(out_buf, "vertices") == 4 &&
+             json_int(out_buf, "boundary_loops") == 0 &&
+             json_int(out_buf, "euler_characteristic") == 2,
+         "tet, --weld 1e-5: exit %d, %s %s", rc, out_buf, err_buf);
+  rc = run_wg("info build/test_mesh_wg_tet.stl --weld -1");
+  CHECK(rc == 2 && count_lines(err_buf) == 1 && strstr(err_buf, "--weld"));
+  rc = run_wg("info build/test_mesh_wg_tet.stl --weld");
+  CHECK(rc == 2 && count_lines(err_buf) == 1 && strstr(err_buf, "--weld"));
+
   remove("build/test_mesh_wg_torus.obj");
+  remove("build/test_mesh_wg_torus.ply");
+  remove("build/test_mesh_wg_tet.stl");
   remove("build/test_mesh_wg_hex.off");
   remove("build/test_mesh_wg_bad.obj");
   remove("build/test_mesh_wg.out");

@@ -209,11 +209,45 @@ int main(void) {
   }
   snprintf(buf, sizeof buf, "%s/panels.ply", dir);
   {
-    wg_mesh *ply = NULL;
-    char txt[4096];
+    /* panels.ply: each panel its own corners (at the mesh's corners), the
+       vertex and face colours those of its mold in labels.csv */
+    wg_mesh *ply = NULL, *ref = NULL;
+    static char txt[65536], lab[4096];
+    int label[30], fc, k, ok = 1, nl = 0;
+    const char *q;
+    char path2[512];
+    snprintf(path2, sizeof path2, "%s/labels.csv", dir);
+    wgt_slurp(path2, lab, sizeof lab);
+    for (q = strchr(lab, '\n'); q && nl < 30; q = strchr(q + 1, '\n')) {
+      int pp, ll;
+      if (sscanf(q + 1, "%d,%d", &pp, &ll) == 2 && pp == nl) label[nl++] = ll;
+    }
     wgt_slurp(buf, txt, sizeof txt);
-    CHECK(strncmp(txt, "ply", 3) == 0 && strstr(txt, "element face 30"));
-    (void)ply;
+    CHECK_STATUS(wg_mesh_read_file(buf, NULL, &ply, NULL), WG_OK);
+    CHECK_STATUS(wg_mesh_read_file(mesh, NULL, &ref, NULL), WG_OK);
+    q = strstr(txt, "end_header\n");
+    ok = nl == 30 && ply && ref && q && ply->num_faces == 30 &&
+         ply->num_vertices == ref->face_offsets[30];
+    if (q) q += 11;
+    for (fc = 0; ok && fc < 30; fc++) {
+      unsigned char c[3];
+      wg_palette_color(label[fc], c);
+      for (k = ref->face_offsets[fc]; ok && k < ref->face_offsets[fc + 1]; k++) {
+        const double *a = ply->positions + 3 * ply->face_vertices[k];
+        const double *b3 = ref->positions + 3 * ref->face_vertices[k];
+        double x, y, z;
+        int rr, gg, bb;
+        ok = a[0] == b3[0] && a[1] == b3[1] && a[2] == b3[2] &&
+             sscanf(q, "%lf %lf %lf %d %d %d", &x, &y, &z, &rr, &gg, &bb) == 6 &&
+             rr == c[0] && gg == c[1] && bb == c[2];
+        q = strchr(q, '\n');
+        ok = ok && q++ != NULL;
+      }
+    }
+    CHECKF(ok, "panels.ply: %d faces, %d vertices, face %d", ply ? ply->num_faces : -1,
+           ply ? ply->num_vertices : -1, fc);
+    wg_mesh_free(ply);
+    wg_mesh_free(ref);
   }
   snprintf(buf, sizeof buf, "%s/gaps.svg", dir);
   CHECK(file_exists(buf));
