@@ -127,27 +127,29 @@ TEST_BINS := $(foreach v,$(VARIANTS),$(addprefix $(B)/$(v)/,$(TEST_NAMES)))
 
 # WEINGARTEN_STATIC: the implementation private to one file, as C and C++;
 # WG_NO_STDIO (C and C++) and host allocator macros. One target per
-# program, so that they build in parallel with the rest.
+# program, so that they build in parallel with the rest; at -O0, as they
+# check that the configurations compile and link (the variants compile
+# the same code optimised, with every warning).
 STATIC_BINS := $(addprefix $(B)/static/,static_c static_cxx no_stdio no_stdio_cxx host_alloc no_simd)
 $(B)/static/static_c: tests/static_build.c weingarten.h
 	@mkdir -p $(B)/static
-	$(CC) -std=c99 -O1 $(WARN) -o $@ $< -lm
+	$(CC) -std=c99 -O0 $(WARN) -o $@ $< -lm
 $(B)/static/static_cxx: tests/static_build.c weingarten.h
 	@mkdir -p $(B)/static
-	$(CXX) -x c++ -std=c++11 -O1 $(WARN) -o $@ $< -lm
+	$(CXX) -x c++ -std=c++11 -O0 $(WARN) -o $@ $< -lm
 $(B)/static/no_stdio: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
-	$(CC) -std=c99 -O1 $(WARN) -DWG_NO_STDIO -o $@ $< -lm
+	$(CC) -std=c99 -O0 $(WARN) -DWG_NO_STDIO -o $@ $< -lm
 $(B)/static/no_stdio_cxx: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
-	$(CXX) -x c++ -std=c++11 -O1 $(WARN) -DWG_NO_STDIO -o $@ $< -lm
+	$(CXX) -x c++ -std=c++11 -O0 $(WARN) -DWG_NO_STDIO -o $@ $< -lm
 $(B)/static/host_alloc: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
-	$(CC) -std=c99 -O1 $(WARN) -DCONFIG_HOST_ALLOCATOR -o $@ $< -lm
+	$(CC) -std=c99 -O0 $(WARN) -DCONFIG_HOST_ALLOCATOR -o $@ $< -lm
 
 $(B)/static/no_simd: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
-	$(CC) -std=c99 -O1 $(WARN) -DWG_NO_SIMD -o $@ $< -lm
+	$(CC) -std=c99 -O0 $(WARN) -DWG_NO_SIMD -o $@ $< -lm
 
 # The libraries for hosts (Python's ctypes, Blender, a plugin's build):
 # build/libweingarten.so exports only the wg_ names (-fvisibility=hidden,
@@ -157,14 +159,16 @@ $(B)/static/no_simd: tests/config_build.c weingarten.h
 LIB_VERSION := $(shell sed -n 's/^\#define WG_VERSION_STRING "\(.*\)"/\1/p' weingarten.h)
 LIB_MAJOR   := $(firstword $(subst ., ,$(LIB_VERSION)))
 lib: $(B)/libweingarten.so $(B)/libweingarten.a
-$(B)/libweingarten.so: tests/shared_lib.c weingarten.h
-	@mkdir -p $(B)
-	$(CC) -std=c99 -O2 -fPIC -shared -fvisibility=hidden -DWG_SHARED_LIBRARY $(POSIX) $(WARN) -Wl,-soname,libweingarten.so.$(LIB_MAJOR) -o $@ $< -lm
-	@ln -sf libweingarten.so $(B)/libweingarten.so.$(LIB_MAJOR)
-$(B)/libweingarten.a: tests/shared_lib.c weingarten.h
+# One object for both: position-independent, wg_ names of default
+# visibility, everything else hidden (a static link sees them all the same).
+$(B)/lib/weingarten.o: tests/shared_lib.c weingarten.h
 	@mkdir -p $(B)/lib
-	$(CC) -std=c99 -O2 -fPIC $(POSIX) $(WARN) -c -o $(B)/lib/weingarten.o $<
-	rm -f $@ && ar rcs $@ $(B)/lib/weingarten.o
+	$(CC) -std=c99 -O2 -fPIC -fvisibility=hidden -DWG_SHARED_LIBRARY $(POSIX) $(WARN) -c -o $@ $<
+$(B)/libweingarten.so: $(B)/lib/weingarten.o
+	$(CC) -shared -Wl,-soname,libweingarten.so.$(LIB_MAJOR) -o $@ $< -lm
+	@ln -sf libweingarten.so $(B)/libweingarten.so.$(LIB_MAJOR)
+$(B)/libweingarten.a: $(B)/lib/weingarten.o
+	rm -f $@ && ar rcs $@ $<
 
 # The Python module's tests (run by tests/run.sh with each python3 found).
 PY_TESTS := $(sort $(wildcard tests/python/test_*.py))

@@ -102,13 +102,21 @@ if [ ${#pys[@]} -eq 0 ]; then
   add_once skiplines "python: python3 not found: the Python module's tests did not run (apt-get install python3)"
   skipped=$((skipped + 1))
 fi
+# The first Python runs every test; a second one only those whose
+# results depend on the interpreter's numpy (they call has_numpy).
+first=1
 for py in "${pys[@]}"; do
-  v=py; [ "$py" = /usr/bin/python3 ] && v=py-debian
+  v=py; [ "$first" ] || v=py-debian
   vtime[$v]=0
   VARIANTS="$VARIANTS $v"
   for t in $PY_TESTS; do
+    if [ -z "$first" ] && ! grep -q has_numpy "$t"; then
+      add_once quicklines "$(basename "$t" .py): the same with every Python (no numpy path): run with the first one only"
+      continue
+    fi
     run_one "$v" "$(basename "$t" .py)" env B="$B" WG_SHARED="${WG_SHARED-}" "$py" "$t"
   done
+  first=
 done
 echo "---"
 if [ -n "$MISSING_VARIANTS" ]; then
