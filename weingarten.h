@@ -1554,6 +1554,56 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
                                 const double *coeffs_b, const double *rot_b,
                                 const double *trans_b, const double p[3],
                                 double *gap, double *kink);
+/* ---- the fewest molds for given tolerances --------------------------------
+ * Beyond the paper (which fixes ceil(sqrt(N))): the smallest mold count
+ * whose fit meets a largest gap and a largest kink at every seam sample
+ * (or at a percentile of them). Probes are fits without the baseline and
+ * with the joint fit capped at probe_iterations (about a quarter of a
+ * default fit's time). The search starts at ceil(sqrt(N)), doubles the
+ * count until a probe meets both tolerances (up to N, one mold per panel),
+ * or halves it while they still meet, then bisects between the largest
+ * count that failed and the smallest that met. The returned count gets
+ * the full fit (the options' own iterations and baseline); if that fit
+ * misses where its probe met, the count grows by one until a full fit
+ * meets (at most 4 times). The figures as a function of the count are
+ * not monotone in general: "fewest" means every probed smaller count
+ * failed, the one below the answer among them. */
+#define WG_MOLDS_CURVE_MAX 64
+
+typedef struct wg_molds_search_options {
+  double gap_tol;          /* largest gap, mesh units; > 0 */
+  double kink_tol_deg;     /* largest kink, degrees; > 0 and < 90 */
+  double percentile;       /* of the seam samples that must meet both
+                              (nearest rank); 0 -> 100: every sample */
+  int probe_iterations;    /* joint-fit iterations of a probe; 0 -> 30 */
+  wg_panel_options panel;  /* the fits' options; molds and labels are
+                              ignored (zero: the defaults) */
+} wg_molds_search_options;
+
+typedef struct wg_molds_search_report {
+  int met;                 /* 1: the returned fit meets both tolerances */
+  int molds;               /* its mold count (when not met: N, the last
+                              count tried) */
+  int probes, full_fits;   /* fits run of each kind */
+  double gap, kink_deg;    /* the returned fit's figures at the percentile */
+  int curve_points;        /* the counts probed, increasing; each with the
+                              figures at the percentile of its latest fit
+                              (the full fit's for the returned count) */
+  int curve_molds[WG_MOLDS_CURVE_MAX];
+  double curve_gap[WG_MOLDS_CURVE_MAX];
+  double curve_kink_deg[WG_MOLDS_CURVE_MAX];
+  double seconds;
+} wg_molds_search_report;
+
+/* Search as above; *out is the full fit at report->molds (free with
+ * wg_panel_result_free), also when no count met (exit status 1 material
+ * for a tool). Errors: WG_ERR_INVALID_ARG (NULL arguments, tolerances or
+ * percentile out of range, and as wg_panel_solve), and wg_panel_solve's. */
+WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
+                                      const wg_molds_search_options *o,
+                                      wg_panel_result **out,
+                                      wg_molds_search_report *report,
+                                      wg_error *err);
 /* WG-SECTION panel declarations END */
 
 /* ==========================================================================
@@ -2873,6 +2923,24 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_panel_result, face_offsets)
     WG__ABI_F(wg_panel_result, corners) WG__ABI_F(wg_panel_result, allocator)
     WG__ABI_F(wg_panel_result, jacobian_error)
+    WG__ABI_T(wg_molds_search_options)
+    WG__ABI_F(wg_molds_search_options, gap_tol)
+    WG__ABI_F(wg_molds_search_options, kink_tol_deg)
+    WG__ABI_F(wg_molds_search_options, percentile)
+    WG__ABI_F(wg_molds_search_options, probe_iterations)
+    WG__ABI_F(wg_molds_search_options, panel)
+    WG__ABI_T(wg_molds_search_report)
+    WG__ABI_F(wg_molds_search_report, met)
+    WG__ABI_F(wg_molds_search_report, molds)
+    WG__ABI_F(wg_molds_search_report, probes)
+    WG__ABI_F(wg_molds_search_report, full_fits)
+    WG__ABI_F(wg_molds_search_report, gap)
+    WG__ABI_F(wg_molds_search_report, kink_deg)
+    WG__ABI_F(wg_molds_search_report, curve_points)
+    WG__ABI_F(wg_molds_search_report, curve_molds)
+    WG__ABI_F(wg_molds_search_report, curve_gap)
+    WG__ABI_F(wg_molds_search_report, curve_kink_deg)
+    WG__ABI_F(wg_molds_search_report, seconds)
     WG__ABI_T(wg_relation)
     WG__ABI_F(wg_relation, kind) WG__ABI_F(wg_relation, a)
     WG__ABI_F(wg_relation, b) WG__ABI_F(wg_relation, c)
@@ -16111,6 +16179,180 @@ done:
   *out = res;
   return st;
 }
+/* ---- the fewest molds ------------------------------------------------------- */
+
+/* The p-th percentile (nearest rank, p in (0, 100]) of v[0..n) times
+ * scale; 0 for n = 0. tmp holds n doubles. */
+WG__PRIV double wg__percentile(const double *v, int n, double p, double scale,
+                               double *tmp) {
+  int r;
+  if (n <= 0) return 0.0;
+  memcpy(tmp, v, sizeof(double) * (size_t)n);
+  qsort(tmp, (size_t)n, sizeof(double), wg__dcmp);
+  r = (int)ceil(p / 100.0 * n) - 1;
+  return scale * tmp[r < 0 ? 0 : r >= n ? n - 1 : r];
+}
+
+typedef struct wg__msearch {
+  const wg_mesh *m;
+  const wg_molds_search_options *o;
+  wg_molds_search_report *rep;
+  const wg_allocator *a;
+  double pct;
+  int probe_iters;
+} wg__msearch;
+
+/* Record (k, gap, kink) in the curve, kept sorted by k; a count seen
+ * again takes the new figures. */
+WG__PRIV void wg__msearch_record(wg_molds_search_report *rep, int k, double gap,
+                                 double kink) {
+  int i = 0, j;
+  while (i < rep->curve_points && rep->curve_molds[i] < k) i++;
+  if (i == rep->curve_points || rep->curve_molds[i] != k) {
+    if (rep->curve_points == WG_MOLDS_CURVE_MAX) return;
+    for (j = rep->curve_points; j > i; j--) {
+      rep->curve_molds[j] = rep->curve_molds[j - 1];
+      rep->curve_gap[j] = rep->curve_gap[j - 1];
+      rep->curve_kink_deg[j] = rep->curve_kink_deg[j - 1];
+    }
+    rep->curve_points++;
+  }
+  rep->curve_molds[i] = k;
+  rep->curve_gap[i] = gap;
+  rep->curve_kink_deg[i] = kink;
+}
+
+/* One fit at k molds: a probe (capped joint fit, no baseline) or the full
+ * fit; *meets from its figures at the percentile. The result is kept in
+ * *keep when keep is not NULL, else freed. */
+WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
+                                   wg_panel_result **keep, wg_error *err) {
+  wg_panel_options po = s->o->panel;
+  wg_panel_result *r = NULL;
+  double gap, kink, *tmp;
+  wg_status st;
+  po.molds = k;
+  po.labels = NULL;
+  if (!full) {
+    po.max_iterations = s->probe_iters;
+    po.skip_baseline = 1;
+  }
+  st = wg_panel_solve(s->m, &po, &r, err);
+  if (st != WG_OK) return st;
+  tmp = WG__ALLOC(s->a, double, (size_t)r->num_seam_samples + 1);
+  if (!tmp) {
+    wg_panel_result_free(r);
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
+  }
+  gap = wg__percentile(r->seam_gap, r->num_seam_samples, s->pct, 1.0, tmp);
+  kink = wg__percentile(r->seam_kink, r->num_seam_samples, s->pct,
+                        45.0 / atan(1.0), tmp);
+  wg__free(s->a, tmp);
+  *meets = gap <= s->o->gap_tol && kink <= s->o->kink_tol_deg;
+  wg__msearch_record(s->rep, k, gap, kink);
+  if (full) {
+    s->rep->full_fits++;
+    s->rep->gap = gap;
+    s->rep->kink_deg = kink;
+  } else {
+    s->rep->probes++;
+  }
+  if (keep) *keep = r;
+  else wg_panel_result_free(r);
+  return WG_OK;
+}
+
+/* The bracket: lo the largest count that failed (0: none), hi the
+ * smallest that met (0: none up to N). */
+WG__PRIV wg_status wg__msearch_bracket(wg__msearch *s, int *lo, int *hi,
+                                       wg_error *err) {
+  int n = s->m->num_faces, k = (int)ceil(sqrt((double)n)), ok;
+  wg_status st;
+  if (k > n) k = n;
+  *lo = *hi = 0;
+  for (;;) { /* double while failing, halve while meeting */
+    st = wg__msearch_fit(s, k, 0, &ok, NULL, err);
+    if (st != WG_OK) return st;
+    if (ok) *hi = k;
+    else *lo = k;
+    if (ok && *lo == 0 && k > 1) k = k / 2;
+    else if (!ok && *hi == 0 && k < n) k = 2 * k < n ? 2 * k : n;
+    else break;
+  }
+  while (*hi && *hi - *lo > 1) { /* bisect */
+    k = *lo + (*hi - *lo) / 2;
+    st = wg__msearch_fit(s, k, 0, &ok, NULL, err);
+    if (st != WG_OK) return st;
+    if (ok) *hi = k;
+    else *lo = k;
+  }
+  return WG_OK;
+}
+
+WG__PRIV wg_status wg__msearch_check(const wg_mesh *m,
+                                     const wg_molds_search_options *o,
+                                     wg_panel_result **out,
+                                     wg_molds_search_report *rep,
+                                     wg_error *err) {
+  if (!m || !o || !out || !rep)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "fewest molds: NULL mesh, options, out or report");
+  if (!(o->gap_tol > 0.0 && o->gap_tol < 1e300) ||
+      !(o->kink_tol_deg > 0.0 && o->kink_tol_deg < 90.0))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "fewest molds: gap tolerance %g (> 0) and kink tolerance "
+                    "%g deg (> 0, < 90)", o->gap_tol, o->kink_tol_deg);
+  if (!(o->percentile >= 0.0 && o->percentile <= 100.0) || o->probe_iterations < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "fewest molds: percentile %g (0 to 100, 0 = 100), probe "
+                    "iterations %d (>= 0)", o->percentile, o->probe_iterations);
+  if (m->num_faces < 1)
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "fewest molds: no panels");
+  return WG_OK;
+}
+
+WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
+                                      const wg_molds_search_options *o,
+                                      wg_panel_result **out,
+                                      wg_molds_search_report *report,
+                                      wg_error *err) {
+  wg__msearch s;
+  wg_allocator a;
+  int lo, hi, k, ok = 0, tries;
+  double t0 = wg__seconds();
+  wg_status st = wg__msearch_check(m, o, out, report, err);
+  if (st != WG_OK) return st;
+  if (!wg__resolve_allocator(&o->panel.allocator, &a))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "fewest molds: the allocator is partial");
+  *out = NULL;
+  memset(report, 0, sizeof *report);
+  s.m = m;
+  s.o = o;
+  s.rep = report;
+  s.pct = o->percentile > 0 ? o->percentile : 100.0;
+  s.probe_iters = o->probe_iterations ? o->probe_iterations : 30;
+  s.a = &a;
+  st = wg__msearch_bracket(&s, &lo, &hi, err);
+  k = hi ? hi : m->num_faces;
+  for (tries = 0; st == WG_OK; tries++) { /* the full fit, one up if it misses */
+    wg_panel_result_free(*out);
+    *out = NULL;
+    st = wg__msearch_fit(&s, k, 1, &ok, out, err);
+    if (st != WG_OK || ok || !hi || k == m->num_faces || tries == 3) break;
+    k++;
+  }
+  if (st != WG_OK) {
+    wg_panel_result_free(*out);
+    *out = NULL;
+    return st;
+  }
+  report->met = ok;
+  report->molds = k;
+  report->seconds = wg__seconds() - t0;
+  return WG_OK;
+}
+
 /* WG-SECTION panel implementation END */
 
 /* ==========================================================================

@@ -53,6 +53,7 @@ STATUS_NAMES = ['WG_OK', 'WG_ERR_NOMEM', 'WG_ERR_INVALID_ARG', 'WG_ERR_OVERFLOW'
 WG_EMERGENT_MAX_CONTROL = 16
 WG_MEASURE_CURVE_POINTS = 9
 WG_MESH_STATS_FACE_SIZES = 16
+WG_MOLDS_CURVE_MAX = 64
 WG_PANEL_HIST_BINS = 20
 
 class wg_error(ctypes.Structure):
@@ -488,6 +489,30 @@ class wg_panel_result(ctypes.Structure):
         ('jacobian_error', ctypes.c_double),
     ]
 
+class wg_molds_search_options(ctypes.Structure):
+    _fields_ = [
+        ('gap_tol', ctypes.c_double),
+        ('kink_tol_deg', ctypes.c_double),
+        ('percentile', ctypes.c_double),
+        ('probe_iterations', ctypes.c_int),
+        ('panel', wg_panel_options),
+    ]
+
+class wg_molds_search_report(ctypes.Structure):
+    _fields_ = [
+        ('met', ctypes.c_int),
+        ('molds', ctypes.c_int),
+        ('probes', ctypes.c_int),
+        ('full_fits', ctypes.c_int),
+        ('gap', ctypes.c_double),
+        ('kink_deg', ctypes.c_double),
+        ('curve_points', ctypes.c_int),
+        ('curve_molds', ctypes.c_int * (WG_MOLDS_CURVE_MAX)),
+        ('curve_gap', ctypes.c_double * (WG_MOLDS_CURVE_MAX)),
+        ('curve_kink_deg', ctypes.c_double * (WG_MOLDS_CURVE_MAX)),
+        ('seconds', ctypes.c_double),
+    ]
+
 class wg_relation(ctypes.Structure):
     _fields_ = [
         ('kind', ctypes.c_int),
@@ -689,7 +714,7 @@ class wg_png_options(ctypes.Structure):
         ('keep_rgb', ctypes.c_int),
     ]
 
-ABI_STRUCTS = [wg_error, wg_allocator, wg_rng, wg_mesh, wg_mesh_desc, wg_grid_desc, wg_surface_params, wg_mesh_stats, wg_mesh_checks, wg_sparse, wg_cholesky_options, wg_cholesky_info, wg_lm_block, wg_lm_problem, wg_lm_iteration, wg_lm_options, wg_lm_report, wg_curvature_options, wg_curvature, wg_handle, wg_handle_set, wg_isometry_error, wg_gauss_change, wg_bend_options, wg_bend_report, wg_cluster_options, wg_clustering, wg_panel_options, wg_seam_report, wg_panel_result, wg_relation, wg_weingarten_measure, wg_design_options, wg_design_report, wg_snet_options, wg_snet_report, wg_emergent_options, wg_emergent_report, wg_image, wg_plot_options, wg_plot_series, wg_view, wg_render_options, wg_png_options]
+ABI_STRUCTS = [wg_error, wg_allocator, wg_rng, wg_mesh, wg_mesh_desc, wg_grid_desc, wg_surface_params, wg_mesh_stats, wg_mesh_checks, wg_sparse, wg_cholesky_options, wg_cholesky_info, wg_lm_block, wg_lm_problem, wg_lm_iteration, wg_lm_options, wg_lm_report, wg_curvature_options, wg_curvature, wg_handle, wg_handle_set, wg_isometry_error, wg_gauss_change, wg_bend_options, wg_bend_report, wg_cluster_options, wg_clustering, wg_panel_options, wg_seam_report, wg_panel_result, wg_molds_search_options, wg_molds_search_report, wg_relation, wg_weingarten_measure, wg_design_options, wg_design_report, wg_snet_options, wg_snet_report, wg_emergent_options, wg_emergent_report, wg_image, wg_plot_options, wg_plot_series, wg_view, wg_render_options, wg_png_options]
 # ---- ABI mirrors END ----
 
 
@@ -830,6 +855,9 @@ _PROTOTYPES = {
     "wg_panel_solve": (_int, [_P(wg_mesh), _P(wg_panel_options),
                               _P(_P(wg_panel_result)), _err]),
     "wg_panel_result_free": (None, [_P(wg_panel_result)]),
+    "wg_panel_fewest_molds": (_int, [_P(wg_mesh), _P(wg_molds_search_options),
+                                     _P(_P(wg_panel_result)), _P(wg_molds_search_report),
+                                     _err]),
     "wg_panel_point": (None, [_P(wg_panel_result), _int, _dbl, _dbl, _pd]),
     "wg_panel_point_baseline": (None, [_P(wg_panel_result), _int, _dbl, _dbl, _pd]),
     "wg_handles_parse": (_int, [ctypes.c_char_p, _sz, ctypes.c_char_p, _int, _vp,
@@ -1292,6 +1320,27 @@ class Mesh(_Owner):
         _call(library().wg_panel_solve, self._live(), ctypes.byref(o), ctypes.byref(out))
         del keep
         return Paneling(out)
+
+    def fewest_molds(self, gap_tol, kink_tol_deg, percentile=0.0, probe_iterations=0,
+                     shape="default", **options):
+        """The fewest molds whose fit meets a largest gap and kink (at a
+        percentile of the seam samples; 0 = 100: all) (wg_panel_fewest_molds).
+        Keyword options are wg_panel_options members. Returns (Paneling at
+        that count, report dict with met, molds, probes, full_fits, gap,
+        kink_deg, seconds and curve: [(molds, gap, kink_deg), ...])."""
+        o = wg_molds_search_options(gap_tol=gap_tol, kink_tol_deg=kink_tol_deg,
+                                    percentile=percentile, probe_iterations=probe_iterations)
+        o.panel.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
+        _set_options(o.panel, options, "fewest_molds")
+        out = _P(wg_panel_result)()
+        rep = wg_molds_search_report()
+        _call(library().wg_panel_fewest_molds, self._live(), ctypes.byref(o), ctypes.byref(out),
+              ctypes.byref(rep))
+        d = {k: getattr(rep, k) for k in ("met", "molds", "probes", "full_fits", "gap",
+                                          "kink_deg", "seconds")}
+        d["curve"] = [(rep.curve_molds[i], rep.curve_gap[i], rep.curve_kink_deg[i])
+                      for i in range(rep.curve_points)]
+        return Paneling(out), d
 
     # -- bending
     def bend(self, handles, fixed=False, **options):

@@ -155,6 +155,24 @@ for tag, path in meshes:
            lambda e: e.status_name in ("WG_ERR_PARSE", "WG_ERR_INVALID_ARG"))
     mesh.close()
 
+# the fewest molds for a tolerance: the same answer and curve as wg panel
+small = os.path.join(SCRATCH, "py_search.obj")
+with wg.Mesh.grid("catenoid", 9, 9, u=(-1.0, 1.0), v=(0.0, 3.0)) as m9:
+    m9.write(small)
+    rc, out, err = run_wg("panel", small, "--gap-tol", "0.004", "--kink-tol", "0.8",
+                          "--iterations", "20", "--no-baseline", "--json")
+    row = json.loads(out) if out.strip() else {}
+    p9, rep9 = m9.fewest_molds(0.004, 0.8, max_iterations=20, skip_baseline=1)
+    ts = row.get("tolerance_search", {})
+    curve = [list(c) for c in rep9["curve"]]
+    check("fewest_molds_as_wg", ts and rep9["met"] == ts["met"] and rep9["molds"] == ts["molds"] and
+          rep9["gap"] == ts["gap"] and rep9["kink_deg"] == ts["kink_deg"] and
+          curve == row.get("molds_curve") and p9.num_molds == rep9["molds"],
+          "%s vs %s" % ((rep9["met"], rep9["molds"], curve), (ts, row.get("molds_curve"))))
+    p9.close()
+    raises("fewest_molds_bad_tolerance", wg.Error, lambda: m9.fewest_molds(0.0, 1.0),
+           lambda e: e.status_name == "WG_ERR_INVALID_ARG")
+
 # clustering: one-dimensional points with three clear groups
 pts = [0.0, 0.1, 0.2, 5.0, 5.1, 9.0, 9.2, 9.1]
 c = wg.cluster([(x,) for x in pts], k=3)

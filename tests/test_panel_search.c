@@ -1,0 +1,178 @@
+/* wg_panel_fewest_molds (section panel): the fewest molds that meet a gap
+ * and a kink tolerance. A plane needs one mold at any tolerance; a
+ * tolerance nothing meets returns the fit at one mold per panel, not met;
+ * on a surface of revolution the answer's own full fit meets the
+ * tolerances (recomputed here from its seam samples, at the percentile),
+ * the count just below it failed, the curve is increasing and holds every
+ * fit's figures; the percentile is the nearest rank; bad options are
+ * rejected with the place. */
+#include "wgtest.h"
+
+static const double PI = 3.14159265358979323846;
+
+static void plane(double u, double v, void *user, double o[3]) {
+  (void)user;
+  o[0] = u + 0.1 * v;
+  o[1] = v;
+  o[2] = 0.3 * u - 0.2 * v;
+}
+/* rho = 3 + cos v, z = 2 v: bands of congruent panels */
+static void vase(double u, double v, void *user, double o[3]) {
+  double r = 3 + cos(v);
+  (void)user;
+  o[0] = r * cos(u);
+  o[1] = r * sin(u);
+  o[2] = 2 * v;
+}
+
+static int cmp_d(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* The p-th percentile by nearest rank, computed here independently. */
+static double nearest_rank(const double *v, int n, double p, double scale) {
+  double *t = (double *)malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+  double x;
+  int r;
+  if (!t || n == 0) {
+    free(t);
+    return 0;
+  }
+  memcpy(t, v, sizeof(double) * (size_t)n);
+  qsort(t, (size_t)n, sizeof(double), cmp_d);
+  r = (int)ceil(p * n / 100.0) - 1;
+  x = scale * t[r < 0 ? 0 : r];
+  free(t);
+  return x;
+}
+
+static void check_answer(const char *what, const wg_panel_result *r,
+                         const wg_molds_search_report *q,
+                         const wg_molds_search_options *o, int n) {
+  double pct = o->percentile > 0 ? o->percentile : 100, deg = 180 / PI;
+  double gap = nearest_rank(r->seam_gap, r->num_seam_samples, pct, 1);
+  double kink = nearest_rank(r->seam_kink, r->num_seam_samples, pct, deg);
+  int i, sorted = 1, has = 0, below_failed = q->molds == 1;
+  CHECKF(r->num_molds == q->molds && q->gap == gap && q->kink_deg == kink,
+         "%s: %d molds (report %d), gap %g/%g, kink %g/%g", what, r->num_molds,
+         q->molds, q->gap, gap, q->kink_deg, kink);
+  CHECKF(q->met == (gap <= o->gap_tol && kink <= o->kink_tol_deg), "%s: met %d",
+         what, q->met);
+  for (i = 0; i < q->curve_points; i++) {
+    if (i && q->curve_molds[i] <= q->curve_molds[i - 1]) sorted = 0;
+    if (q->curve_molds[i] == q->molds)
+      has = q->curve_gap[i] == gap && q->curve_kink_deg[i] == kink;
+    if (q->curve_molds[i] == q->molds - 1)
+      below_failed = q->curve_gap[i] > o->gap_tol ||
+                     q->curve_kink_deg[i] > o->kink_tol_deg;
+  }
+  CHECKF(sorted && has && q->curve_points >= 1 && q->curve_molds[0] >= 1 &&
+             q->curve_molds[q->curve_points - 1] <= n,
+         "%s: curve of %d points", what, q->curve_points);
+  /* "fewest": the count below the answer was tried and failed */
+  CHECKF(!q->met || below_failed, "%s: %d molds, but %d was not shown to fail",
+         what, q->molds, q->molds - 1);
+  CHECKF(q->probes >= 1 && q->full_fits >= 1 && q->full_fits <= 4 &&
+             q->probes <= 2 * (int)ceil(log((double)n) / log(2.0)) + 2,
+         "%s: %d probes, %d full fits", what, q->probes, q->full_fits);
+}
+
+static void test_plane(void) {
+  wg_mesh *m = wgt_grid(plane, NULL, 6, 5, 0, 5, 0, 4, 0, 0);
+  wg_molds_search_options o;
+  wg_molds_search_report q;
+  wg_panel_result *r = NULL;
+  memset(&o, 0, sizeof o);
+  o.gap_tol = 1e-9;
+  o.kink_tol_deg = 1e-6;
+  CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
+  if (r) {
+    CHECK(q.met == 1 && q.molds == 1);
+    check_answer("plane", r, &q, &o, m->num_faces);
+  }
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
+static void test_vase(void) {
+  wg_mesh *m = wgt_grid(vase, NULL, 12, 6, 0, 2 * PI, 0, 2.5, 1, 0);
+  wg_molds_search_options o;
+  wg_molds_search_report q;
+  wg_panel_result *r = NULL;
+  memset(&o, 0, sizeof o);
+  /* between what one mold and one mold per panel reach (measured: gap
+   * 0.0085 at 1 mold, 0.0029 at 60; kink 3.4 and 1.0 deg) */
+  o.gap_tol = 0.0077;
+  o.kink_tol_deg = 2.95;
+  o.panel.max_iterations = 20;
+  o.probe_iterations = 10;
+  CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
+  if (r) {
+    CHECK(q.met == 1 && q.molds > 1 && q.molds < m->num_faces);
+    check_answer("vase", r, &q, &o, m->num_faces);
+  }
+  wg_panel_result_free(r);
+  r = NULL;
+  /* the median: a looser figure, so no more molds (full run only) */
+  if (!wgt_quick()) {
+    int at_max = q.molds;
+    o.percentile = 50;
+    CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
+    if (r) {
+      CHECK(q.met == 1 && q.molds <= at_max);
+      check_answer("vase median", r, &q, &o, m->num_faces);
+    }
+    wg_panel_result_free(r);
+    r = NULL;
+  } else {
+    wgt_quick_note("the median and the impossible searches run in the full "
+                   "variant only");
+    wg_mesh_free(m);
+    return;
+  }
+  /* nothing meets 1e-9: the fit at one mold per panel, not met */
+  o.percentile = 0;
+  o.gap_tol = 1e-9;
+  CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
+  if (r) {
+    CHECK(q.met == 0 && q.molds == m->num_faces && r->num_molds == m->num_faces);
+    check_answer("vase impossible", r, &q, &o, m->num_faces);
+  }
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
+static void test_invalid(void) {
+  wg_mesh *m = wgt_grid(plane, NULL, 4, 4, 0, 3, 0, 3, 0, 0);
+  wg_molds_search_options o;
+  wg_molds_search_report q;
+  wg_panel_result *r = NULL;
+  wg_error e;
+  memset(&o, 0, sizeof o);
+  CHECK(wg_panel_fewest_molds(m, &o, &r, &q, &e) == WG_ERR_INVALID_ARG &&
+        strstr(e.what, "gap tolerance") && !r);
+  o.gap_tol = 1;
+  o.kink_tol_deg = 90;
+  CHECK(wg_panel_fewest_molds(m, &o, &r, &q, &e) == WG_ERR_INVALID_ARG);
+  o.kink_tol_deg = 1;
+  o.percentile = 101;
+  CHECK(wg_panel_fewest_molds(m, &o, &r, &q, &e) == WG_ERR_INVALID_ARG &&
+        strstr(e.what, "percentile"));
+  o.percentile = 0;
+  o.probe_iterations = -1;
+  CHECK(wg_panel_fewest_molds(m, &o, &r, &q, &e) == WG_ERR_INVALID_ARG);
+  o.probe_iterations = 0;
+  o.panel.shape = (wg_mold_shape)77; /* the fits' own checks apply */
+  CHECK(wg_panel_fewest_molds(m, &o, &r, &q, &e) == WG_ERR_INVALID_ARG && !r);
+  CHECK(wg_panel_fewest_molds(NULL, &o, &r, &q, &e) == WG_ERR_INVALID_ARG);
+  CHECK(wg_panel_fewest_molds(m, &o, NULL, &q, &e) == WG_ERR_INVALID_ARG);
+  wg_mesh_free(m);
+}
+
+int main(void) {
+  test_plane();
+  test_vase();
+  test_invalid();
+  return wgt_summary();
+}
