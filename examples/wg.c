@@ -18,6 +18,12 @@
 #include <errno.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#if defined(__unix__) || defined(__APPLE__)
+#include <unistd.h>
+#define WGC_STDERR_IS_TTY() isatty(2)
+#else
+#define WGC_STDERR_IS_TTY() 0
+#endif
 
 /* the tool's own unused-helper marker (the header's is private) */
 #if defined(__GNUC__) || defined(__clang__)

@@ -128,7 +128,7 @@ static int wg_cmd_demo(int argc, char **argv) {
   wg_mesh *m = NULL;
   wg_panel_options o;
   wg_panel_result *r = NULL;
-  wgpic_costs costs = {NULL, 0, 0};
+  wgpic_costs costs = {NULL, 0, 0, 0, 0, 0};
   wg_curvature *cv = NULL;
   wg_error e;
   wg_status s;
@@ -206,6 +206,8 @@ static int wg_cmd_demo(int argc, char **argv) {
     info.units = "m";
     info.units_given = 1;
     info.cmd = "demo";
+    info.search = NULL;
+    info.search_options = NULL;
     rc = wgp_write_outputs(&info, dir, m, r, &costs);
   }
   if (!rc) {

@@ -13,6 +13,7 @@
 static const char *wgp_usage_text =
     "usage: wg panel MESH [--molds K] [--shape paraboloid|cubic] [--out DIR] "
     "[--units U] [--json]\n"
+    "                [--gap-tol G --kink-tol DEG [--percentile P]]\n"
     "  Clusters the faces of MESH (OBJ, OFF, PLY or STL; every face is a panel)\n"
     "  into K\n"
     "  molds (default ceil(sqrt(N))) by their mean principal curvatures\n"
@@ -36,6 +37,12 @@ static const char *wgp_usage_text =
     "             (mesh units) and kink (degrees) residuals are divided (defaults\n"
     "             1e-3 of the mean edge and 0.115 deg)\n"
     "  --no-baseline  skip the one-mold-per-panel baseline (its row)\n"
+    "  --gap-tol G --kink-tol DEG [--percentile P]  the fewest molds whose fit\n"
+    "             meets both at every seam sample (or at the P-th percentile):\n"
+    "             a search over the count (docs/panel.md); prints the count, its\n"
+    "             Table-1 rows and the curve of molds against gap and kink (JSON\n"
+    "             molds_curve, tolerance_search; --out: molds_curve.svg/.png);\n"
+    "             exit 1 when no count up to one mold per panel meets them\n"
     "  --units mm|cm|m|in|ft  the mesh's length unit: labels the figures in the\n"
     "             text, the JSON (key units), the pictures and report.html; no\n"
     "             figure changes\n"
@@ -108,7 +115,9 @@ static int wgp_warn(const wg_panel_result *r) {
   return 1;
 }
 
-static void wgp_json(FILE *f, const wg_panel_result *r, const char *units) {
+/* The report as JSON without the closing brace (wgp_json closes it; the
+ * tolerance search adds its keys first). */
+static void wgp_json_open(FILE *f, const wg_panel_result *r, const char *units) {
   int i;
   fputs("{", f);
   wgp_json_report(f, &r->report);
@@ -148,9 +157,118 @@ static void wgp_json(FILE *f, const wg_panel_result *r, const char *units) {
   } else {
     fputs("null", f);
   }
-  fputs("}\n", f);
 }
 
+
+/* molds_curve.svg and .png: the probed counts' largest gap and kink at
+ * the percentile over their tolerances, the dashed line at 1 the bar. */
+static int wgp_curve_plot(const char *cmd, const char *dir,
+                          const wg_molds_search_report *q,
+                          const wg_molds_search_options *so) {
+  double x[WG_MOLDS_CURVE_MAX], g[WG_MOLDS_CURVE_MAX], k[WG_MOLDS_CURVE_MAX];
+  char path[WGC_PATH_MAX], title[160], *svg = NULL;
+  wg_plot_series sr[2];
+  wg_plot_options o;
+  wg_image *im = NULL;
+  wg_error e;
+  size_t len = 0;
+  int i;
+  wg_status st;
+  for (i = 0; i < q->curve_points; i++) {
+    x[i] = q->curve_molds[i];
+    g[i] = q->curve_gap[i] / so->gap_tol;
+    k[i] = q->curve_kink_deg[i] / so->kink_tol_deg;
+  }
+  memset(sr, 0, sizeof sr);
+  memset(&o, 0, sizeof o);
+  memset(&e, 0, sizeof e);
+  sr[0].x = sr[1].x = x;
+  sr[0].n = sr[1].n = q->curve_points;
+  sr[0].y = g;
+  sr[1].y = k;
+  sr[0].label = "gap / gap tolerance";
+  sr[1].label = "kink / kink tolerance";
+  snprintf(title, sizeof title, "molds against gap and kink (percentile %g): "
+           "%d molds %s", so->percentile > 0 ? so->percentile : 100.0, q->molds,
+           q->met ? "meet both" : "(none meets)");
+  o.title = title;
+  o.x_label = "molds";
+  o.y_label = "measured / tolerance";
+  o.tolerance = 1.0;
+  o.has_tolerance = 1;
+  st = wg_plot_lines_svg(800, 500, sr, 2, &o, NULL, 0, &len, &e);
+  if (st == WG_OK && !(svg = (char *)malloc(len + 1))) st = WG_ERR_NOMEM;
+  if (st == WG_OK) st = wg_plot_lines_svg(800, 500, sr, 2, &o, svg, len + 1, &len, &e);
+  if (st == WG_OK) {
+    FILE *f = wgf_open(cmd, dir, "molds_curve.svg");
+    int bad;
+    if (!f) {
+      free(svg);
+      return 2;
+    }
+    bad = fwrite(svg, 1, len, f) != len;
+    if (wgf_close(cmd, dir, "molds_curve.svg", f, !bad)) {
+      free(svg);
+      return 2;
+    }
+  }
+  free(svg);
+  if (st == WG_OK) st = wg_image_create(800, 500, NULL, &im, &e);
+  if (st == WG_OK) st = wg_plot_lines(im, sr, 2, &o, &e);
+  snprintf(path, sizeof path, "%s/molds_curve.png", dir);
+  if (st == WG_OK) st = wg_image_write_png(im, NULL, path, &e);
+  wg_image_free(im);
+  return st == WG_OK ? 0 : wgc_fail(cmd, st, &e);
+}
+
+/* The search's JSON keys (after the report's): molds_curve and
+ * tolerance_search. */
+static void wgp_json_search(FILE *f, const wg_molds_search_report *q,
+                            const wg_molds_search_options *so) {
+  int i;
+  fputs(", \"molds_curve\": [", f);
+  for (i = 0; i < q->curve_points; i++) {
+    fprintf(f, "%s[%d, ", i ? ", " : "", q->curve_molds[i]);
+    wgc_json_num(f, q->curve_gap[i]);
+    fputs(", ", f);
+    wgc_json_num(f, q->curve_kink_deg[i]);
+    fputs("]", f);
+  }
+  fprintf(f, "], \"tolerance_search\": {\"met\": %s, \"molds\": %d, "
+          "\"gap_tol\": ", q->met ? "true" : "false", q->molds);
+  wgc_json_num(f, so->gap_tol);
+  fputs(", \"kink_tol_deg\": ", f);
+  wgc_json_num(f, so->kink_tol_deg);
+  fputs(", \"percentile\": ", f);
+  wgc_json_num(f, so->percentile > 0 ? so->percentile : 100.0);
+  fputs(", \"gap\": ", f);
+  wgc_json_num(f, q->gap);
+  fputs(", \"kink_deg\": ", f);
+  wgc_json_num(f, q->kink_deg);
+  fprintf(f, ", \"probes\": %d, \"full_fits\": %d, \"seconds\": ", q->probes,
+          q->full_fits);
+  wgc_json_num(f, q->seconds);
+  fputs("}", f);
+}
+
+static void wgp_print_search(const wg_molds_search_report *q,
+                             const wg_molds_search_options *so, int n) {
+  int i;
+  double pct = so->percentile > 0 ? so->percentile : 100.0;
+  if (q->met)
+    printf("fewest molds: %d meet gap <= %g and kink <= %g deg at the %g-th "
+           "percentile (gap %.4g, kink %.4g deg)\n", q->molds, so->gap_tol,
+           so->kink_tol_deg, pct, q->gap, q->kink_deg);
+  else
+    printf("fewest molds: none up to %d (one per panel) meets gap <= %g and "
+           "kink <= %g deg at the %g-th percentile\n", n, so->gap_tol,
+           so->kink_tol_deg, pct);
+  printf("searched %d probes and %d full fits in %.1f s:\nmolds gap kink_deg\n",
+         q->probes, q->full_fits, q->seconds);
+  for (i = 0; i < q->curve_points; i++)
+    printf("%d %.6g %.6g\n", q->curve_molds[i], q->curve_gap[i],
+           q->curve_kink_deg[i]);
+}
 
 /* panels.ply: every panel with its own corners (so that a viewer shows
  * each in its mold's colour, with no colour bleeding over a seam), a
@@ -205,7 +323,9 @@ static int wgp_write_outputs(const wgh_info *in, const char *dir,
   fclose(f);
   f = wgp_open(dir, "report.json", path, sizeof path);
   if (!f) return wgp_cannot_write(cmd, path);
-  wgp_json(f, r, in->units_given ? in->units : NULL);
+  wgp_json_open(f, r, in->units_given ? in->units : NULL);
+  if (in->search) wgp_json_search(f, in->search, in->search_options);
+  fputs("}\n", f);
   fclose(f);
   if ((i = wgpic_write_all(cmd, dir, m, r, costs, in->units)) != 0) return i;
   if ((i = wgf_write_all(cmd, dir, m, r)) != 0) return i;
@@ -258,14 +378,19 @@ static void wgp_print_rows(const wg_panel_result *r) {
 static int wg_cmd_panel(int argc, char **argv) {
   const char *mesh_path = NULL, *dir = NULL, *units = NULL;
   int json = 0, i, rc = 0;
-  wgpic_costs costs = {NULL, 0, 0};
+  wgpic_costs costs = {NULL, 0, 0, 0, 0, 0};
   wg_panel_options o;
+  wg_molds_search_options so;
+  wg_molds_search_report sq;
+  int search = 0;
   wg_mesh *m = NULL;
   wg_panel_result *r = NULL;
   wg_curvature *cv = NULL;
   wg_error e;
   wg_status s;
   memset(&o, 0, sizeof o);
+  memset(&so, 0, sizeof so);
+  memset(&sq, 0, sizeof sq);
   for (i = 1; i < argc; i++) {
     if (wgc_is_help(argv[i])) {
       fputs(wgp_usage_text, stdout);
@@ -322,6 +447,19 @@ static int wg_cmd_panel(int argc, char **argv) {
       i++;
     } else if (strcmp(argv[i], "--no-baseline") == 0) {
       o.skip_baseline = 1;
+    } else if (strcmp(argv[i], "--gap-tol") == 0 || strcmp(argv[i], "--kink-tol") == 0 ||
+               strcmp(argv[i], "--percentile") == 0) {
+      double v;
+      int which = argv[i][2] == 'g' ? 0 : argv[i][2] == 'k' ? 1 : 2;
+      if (i + 1 >= argc || !wgc_parse_double(argv[i + 1], &v) || !(v > 0.0) ||
+          (which == 1 && v >= 90.0) || (which == 2 && v > 100.0))
+        return wgc_usage("panel", "%s needs a number > 0%s", argv[i],
+                         which == 0 ? " (mesh units)" : which == 1
+                             ? " and < 90 (degrees)" : " and <= 100");
+      if (which == 0) so.gap_tol = v;
+      else if (which == 1) so.kink_tol_deg = v;
+      else so.percentile = v;
+      i++;
     } else if (strcmp(argv[i], "--units") == 0) {
       if (i + 1 >= argc || !wgp_known_units(argv[i + 1]))
         return wgc_usage("panel", "--units needs mm, cm, m, in or ft");
@@ -337,6 +475,14 @@ static int wg_cmd_panel(int argc, char **argv) {
     }
   }
   if (!mesh_path) return wgc_usage("panel", "no mesh given");
+  search = so.gap_tol > 0 || so.kink_tol_deg > 0;
+  if (search && !(so.gap_tol > 0 && so.kink_tol_deg > 0))
+    return wgc_usage("panel", "--gap-tol and --kink-tol go together");
+  if (so.percentile > 0 && !search)
+    return wgc_usage("panel", "--percentile needs --gap-tol and --kink-tol");
+  if (search && o.molds)
+    return wgc_usage("panel", "--molds and --gap-tol/--kink-tol exclude each "
+                     "other (the search finds the count)");
   s = wgc_read_mesh(mesh_path, &m, &e);
   if (s != WG_OK) return wgc_fail("panel", s, &e);
   if (dir && (rc = wgc_prepare_out_dir("panel", dir)) != 0) {
@@ -349,6 +495,12 @@ static int wg_cmd_panel(int argc, char **argv) {
     wg_mesh_free(m);
     return 2;
   }
+  /* progress on a terminal only (never mixed into --json on stdout) */
+  costs.tty = WGC_STDERR_IS_TTY();
+  if (costs.tty)
+    fprintf(stderr, "wg panel: %s: %d panels; curvature, clustering, "
+            "per-cluster fits, then the joint fit%s\n", mesh_path, m->num_faces,
+            search ? "s of the mold-count search" : "");
   /* features: the curvature section's per-face means of k1 and k2 (the
      panel section's own local fits when that fails) */
   if (wg_curvature_faces(m, NULL, &cv, NULL) == WG_OK) {
@@ -357,8 +509,16 @@ static int wg_cmd_panel(int argc, char **argv) {
   }
   o.progress = wgpic_record_cost;
   o.progress_user = &costs;
-  s = wg_panel_solve(m, &o, &r, &e);
+  if (search) {
+    so.panel = o;
+    s = wg_panel_fewest_molds(m, &so, &r, &sq, &e);
+  } else {
+    s = wg_panel_solve(m, &o, &r, &e);
+  }
   wg_curvature_free(cv);
+  if (costs.tty)
+    fprintf(stderr, "\nwg panel: fitted%s\n",
+            o.skip_baseline ? "" : " (and one mold per panel, the baseline)");
   if (s != WG_OK) {
     rc = wgc_fail("panel", s, &e);
     wg_mesh_free(m);
@@ -366,10 +526,13 @@ static int wg_cmd_panel(int argc, char **argv) {
     return rc;
   }
   if (json) {
-    wgp_json(stdout, r, units);
+    wgp_json_open(stdout, r, units);
+    if (search) wgp_json_search(stdout, &sq, &so);
+    fputs("}\n", stdout);
   } else {
     wgp_print_rows(r);
     if (units) printf("gaps and distances in %s, kinks in degrees\n", units);
+    if (search) wgp_print_search(&sq, &so, m->num_faces);
   }
   if (dir) {
     wgh_info info;
@@ -377,13 +540,22 @@ static int wg_cmd_panel(int argc, char **argv) {
     info.units = units ? units : "mesh units";
     info.units_given = units != NULL;
     info.cmd = "panel";
-    rc = wgp_write_outputs(&info, dir, m, r, &costs);
+    info.search = search ? &sq : NULL;
+    info.search_options = &so;
+    if (search) rc = wgp_curve_plot("panel", dir, &sq, &so);
+    if (!rc) rc = wgp_write_outputs(&info, dir, m, r, &costs);
     if (!rc && !json)
       printf("wrote %s/panels.ply labels.csv report.json gaps.svg kinks.svg "
              "panels.obj panels.png zebra.png gaps.png kinks.png lm.png\n"
              "  molds.csv panels.csv footprints.csv seams.csv panels.mtl "
-             "report.html\n",
-             dir);
+             "report.html%s\n",
+             dir, search ? " molds_curve.svg molds_curve.png" : "");
+  }
+  if (!rc && search && !sq.met) {
+    fprintf(stderr, "wg panel: warning: no mold count up to %d (one per panel) "
+            "meets gap <= %g and kink <= %g deg; the fit at %d is reported\n",
+            m->num_faces, so.gap_tol, so.kink_tol_deg, sq.molds);
+    rc = 1;
   }
   if (!rc && !wgp_converged(r)) rc = wgp_warn(r);
   if (!rc && wgc_warn_input("panel", mesh_path, m)) rc = 1;

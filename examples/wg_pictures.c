@@ -225,10 +225,20 @@ static wg_status wgpic_histogram(const char *dir, const char *name,
 typedef struct wgpic_costs {
   double *cost;
   int n, cap;
+  int tty;         /* 1: a progress line on stderr (a terminal) */
+  int fits;        /* joint fits seen (a tolerance search runs several) */
+  int last_iter;   /* the previous iteration number */
 } wgpic_costs;
 
 static int wgpic_record_cost(const wg_lm_iteration *it, void *user) {
   wgpic_costs *c = (wgpic_costs *)user;
+  if (c->tty) { /* one line, rewritten in place */
+    if (it->iteration <= c->last_iter || c->fits == 0) c->fits++;
+    c->last_iter = it->iteration;
+    fprintf(stderr, "\rwg panel: joint fit %d, iteration %d, cost %.6g, "
+            "%.1f s   ", c->fits, it->iteration, it->cost, it->seconds);
+    fflush(stderr);
+  }
   if (c->n == c->cap) {
     int cap = c->cap ? 2 * c->cap : 128;
     double *p = (double *)realloc(c->cost, sizeof(double) * (size_t)cap);

@@ -14,6 +14,8 @@ typedef struct wgh_info {
   const char *units;  /* "mesh units", or the --units label */
   int units_given;    /* 1 when units came from --units (or is known) */
   const char *cmd;    /* "panel" or "demo" */
+  const wg_molds_search_report *search;        /* NULL: no tolerance search */
+  const wg_molds_search_options *search_options;
 } wgh_info;
 
 /* s with &, <, >, " escaped. */
@@ -198,6 +200,29 @@ static void wgh_worst_seams(FILE *f, const wg_panel_result *r, const char *units
   free(order);
 }
 
+/* The tolerance search: its answer, the curve as a table and as the
+ * picture written before the report. */
+static void wgh_search(FILE *f, const char *dir, const wgh_info *in) {
+  const wg_molds_search_report *q = in->search;
+  const wg_molds_search_options *o = in->search_options;
+  int i;
+  fprintf(f, "<h2>Fewest molds</h2>\n<p id=\"search\" class=\"%s\">%s: gap &le; %g "
+          "%s and kink &le; %g deg at the %g-th percentile of the seam samples "
+          "(%d probes, %d full fits, %.1f s).</p>\n", q->met ? "ok" : "warn",
+          q->met ? "These molds are the fewest found that meet" : "No count up to one "
+          "mold per panel meets", o->gap_tol, in->units, o->kink_tol_deg,
+          o->percentile > 0 ? o->percentile : 100.0, q->probes, q->full_fits,
+          q->seconds);
+  fprintf(f, "<table id=\"molds_curve\">\n<tr><th>molds</th><th>gap (%s)</th>"
+          "<th>kink (deg)</th></tr>\n", in->units);
+  for (i = 0; i < q->curve_points; i++)
+    fprintf(f, "<tr><td>%d</td><td>%.4g</td><td>%.4g</td></tr>\n",
+            q->curve_molds[i], q->curve_gap[i], q->curve_kink_deg[i]);
+  fputs("</table>\n", f);
+  wgh_image(f, dir, "molds_curve.svg", "image/svg+xml",
+            "gap and kink over their tolerances against the mold count");
+}
+
 /* DIR/report.html; 0, or exit status 2 with the message printed. The
  * pictures must have been written first. */
 static int wgh_write_html(const char *dir, const wgh_info *in, const wg_mesh *m,
@@ -223,6 +248,7 @@ static int wgh_write_html(const char *dir, const wgh_info *in, const wg_mesh *m,
   wgh_input(f, in, m);
   wgh_options(f, r);
   wgh_table1(f, r, in->units);
+  if (in->search) wgh_search(f, dir, in);
   fputs("<h2>Gaps and kinks</h2>\n<p>Every seam sample; the solid line is the "
         "median, the dashed line the fit's tolerance.</p>\n", f);
   wgh_image(f, dir, "gaps.svg", "image/svg+xml", "gaps at the seams");

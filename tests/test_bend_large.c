@@ -22,7 +22,12 @@ int main(void) {
   CHECKF(d >= 0 && d <= 1e-3 && r.error.diag_rel_max <= 1e-3,
          "large bend: distance %g of the diagonal, diagonals %g", d,
          r.error.diag_rel_max);
-  /* the safeguard matters: the LM's plain defaults fail this bend */
+  /* the safeguard matters: the LM's plain defaults fail this bend (a
+     statement about the LM, checked once: in the full variant) */
+  if (wgt_quick()) {
+    wgt_quick_note("the plain-LM contrast runs in the full variant only");
+    return wgt_summary();
+  }
   d = wgt_catenoid_bend(41, 1, &r);
   CHECKF(d >= 0, "bend with the plain LM defaults: a call failed");
   CHECKF(d > 1e-2 && r.error.diag_rel_max > 1e-2,

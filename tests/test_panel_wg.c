@@ -397,5 +397,60 @@ int main(void) {
   snprintf(args, sizeof args, "panel %s --molds 99999999999", mesh);
   CHECKF(run_wg(args) == 2 && strstr(err_buf, "more than any mesh has panels"), "%s",
          err_buf);
+
+  /* progress lines on stderr only when it is a terminal: the runs above
+     had an empty stderr; under script(1) (a pseudo-terminal) they show */
+  if (system("command -v script > /dev/null 2>&1") == 0) {
+    static char tty[65536];
+    snprintf(args, sizeof args,
+             "script -qec '%s panel %s --iterations 5 --no-baseline' /dev/null "
+             "> build/test_panel_wg_tty.out 2>&1", wgt_wg(), mesh);
+    rc = system(args);
+    wgt_slurp("build/test_panel_wg_tty.out", tty, sizeof tty);
+    CHECKF(strstr(tty, "wg panel: joint fit 1, iteration 5") &&
+               strstr(tty, "wg panel: fitted") && strstr(tty, "molds panels"),
+           "under a terminal (exit %d): %.300s", rc, tty);
+    remove("build/test_panel_wg_tty.out");
+  } else {
+    wgt_skip("script (util-linux) not found: progress lines on a terminal not "
+             "checked");
+  }
+
+  /* the tolerance search: twice what the default count's paraboloids
+     reached (gx, kx above) is met, by the count the JSON names */
+  snprintf(args, sizeof args, "panel %s --shape paraboloid --gap-tol %.9g "
+           "--kink-tol %.9g --json --out %s/search", mesh, 2 * gx, 2 * kx, dir);
+  rc = run_wg(args);
+  {
+    const char *t = strstr(out_buf, "\"tolerance_search\": {");
+    CHECKF(rc <= 1 && t && strstr(t, "\"met\": true") &&
+               json_num(t, "molds") == json_num(out_buf, "molds") &&
+               json_num(t, "gap") <= 2 * gx && json_num(t, "kink_deg") <= 2 * kx &&
+               strstr(out_buf, "\"molds_curve\": [[") != NULL,
+           "search: exit %d %s", rc, out_buf);
+  }
+  snprintf(buf, sizeof buf, "%s/search/molds_curve.svg", dir);
+  CHECK(file_exists(buf));
+  snprintf(buf, sizeof buf, "%s/search/report.html", dir);
+  {
+    static char html[1 << 20];
+    wgt_slurp(buf, html, sizeof html);
+    CHECK(strstr(html, "Fewest molds") && strstr(html, "id=\"molds_curve\""));
+  }
+  snprintf(args, sizeof args, "panel %s --gap-tol 1e-12 --kink-tol 1e-9 "
+           "--iterations 5 --no-baseline", mesh);
+  rc = run_wg(args);
+  CHECKF(rc == 1 && strstr(err_buf, "no mold count up to 30") &&
+             strstr(out_buf, "fewest molds: none up to 30"),
+         "impossible search: exit %d %s", rc, err_buf);
+  snprintf(args, sizeof args, "panel %s --gap-tol 0.1", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "go together"));
+  snprintf(args, sizeof args, "panel %s --molds 3 --gap-tol 0.1 --kink-tol 1", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "exclude"));
+  snprintf(args, sizeof args, "panel %s --percentile 50", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--percentile"));
+  snprintf(args, sizeof args, "panel %s --gap-tol 0.1 --kink-tol 1 --percentile 0",
+           mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--percentile"));
   return wgt_summary();
 }
