@@ -259,12 +259,12 @@ typedef struct wg_mesh {
 } wg_mesh;
 
 /* Options of mesh creation and reading; zero = defaults. */
-typedef struct wg_mesh_desc {
+typedef struct wg_mesh_options {
   wg_allocator allocator; /* zero: WG_MALLOC/WG_REALLOC/WG_FREE */
   double weld_tolerance;  /* STL: corners at most this far apart are one
                              vertex (greedy, in file order); 0: corners
                              with equal coordinates. Must be >= 0 */
-} wg_mesh_desc;
+} wg_mesh_options;
 
 /* ---- creation and queries ------------------------------------------------ */
 
@@ -290,12 +290,12 @@ typedef struct wg_mesh_desc {
 WGDEF wg_status wg_mesh_create(const double *positions, int num_vertices,
                                const int *face_offsets,
                                const int *face_vertices, int num_faces,
-                               const wg_mesh_desc *desc, wg_mesh **out,
+                               const wg_mesh_options *desc, wg_mesh **out,
                                wg_error *err);
 /* Same from quads, 4 corners each. */
 WGDEF wg_status wg_mesh_create_quads(const double *positions,
                                      int num_vertices, const int *quads,
-                                     int num_quads, const wg_mesh_desc *desc,
+                                     int num_quads, const wg_mesh_options *desc,
                                      wg_mesh **out, wg_error *err);
 /* Deep copy with m's allocator. */
 WGDEF wg_status wg_mesh_copy(const wg_mesh *m, wg_mesh **out, wg_error *err);
@@ -330,16 +330,16 @@ WGDEF double wg_mesh_face_normal(const wg_mesh *m, int f, double out[3]);
  * identified (u1 is not sampled). Quads (i,j),(i+1,j),(i+1,j+1),(i,j+1):
  * the normal is along X_u x X_v. */
 typedef void (*wg_surface_fn)(double u, double v, void *user, double out[3]);
-typedef struct wg_grid_desc {
+typedef struct wg_grid_options {
   int nu, nv;                 /* vertices per direction (>= 2; >= 3 periodic) */
   double u0, u1, v0, v1;      /* parameter box */
   int periodic_u, periodic_v; /* 1 = identify the seam */
   wg_allocator allocator;
-} wg_grid_desc;
+} wg_grid_options;
 /* WG_ERR_INVALID_ARG for bad sizes, WG_ERR_OVERFLOW for too many vertices,
  * WG_ERR_NONFINITE when f returns NaN/Inf (err->index = vertex). */
 WGDEF wg_status wg_mesh_grid(wg_surface_fn f, void *user,
-                             const wg_grid_desc *grid, wg_mesh **out,
+                             const wg_grid_options *grid, wg_mesh **out,
                              wg_error *err);
 
 /* ---- built-in surfaces -------------------------------------------------------
@@ -387,7 +387,7 @@ WGDEF void wg_surface_enneper(double u, double v, void *user, double out[3]);
  * corners are valence-3 (irregular) vertices. n >= 1; WG_ERR_OVERFLOW for
  * n beyond 9000. */
 WGDEF wg_status wg_mesh_cube_sphere(int n, double radius,
-                                    const wg_mesh_desc *desc, wg_mesh **out,
+                                    const wg_mesh_options *desc, wg_mesh **out,
                                     wg_error *err);
 
 /* ---- statistics ------------------------------------------------------------
@@ -491,26 +491,26 @@ WGDEF wg_status wg_parse_double(const char *s, size_t n, double *out);
  * reads as one manifold mesh. */
 WGDEF wg_status wg_mesh_read_obj_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err);
 WGDEF wg_status wg_mesh_read_off_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err);
 WGDEF wg_status wg_mesh_read_ply_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err);
 WGDEF wg_status wg_mesh_read_stl_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err);
 /* By the name's extension (.off, .ply, .stl, any case) or the content
  * (an OFF keyword, the line "ply", a binary STL's size or "solid" first),
  * OBJ otherwise. */
 WGDEF wg_status wg_mesh_read_memory(const char *data, size_t size,
                                     const char *name,
-                                    const wg_mesh_desc *desc, wg_mesh **out,
+                                    const wg_mesh_options *desc, wg_mesh **out,
                                     wg_error *err);
 
 /* ---- writing OBJ and PLY to memory -------------------------------------------
@@ -532,13 +532,13 @@ WGDEF wg_status wg_mesh_write_ply_memory(const wg_mesh *m,
 /* Files: the path is the name in error messages; WG_ERR_IO when it cannot
  * be opened, read or written (the message has strerror). */
 WGDEF wg_status wg_mesh_read_obj_file(const char *path,
-                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      const wg_mesh_options *desc, wg_mesh **out,
                                       wg_error *err);
 WGDEF wg_status wg_mesh_read_off_file(const char *path,
-                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      const wg_mesh_options *desc, wg_mesh **out,
                                       wg_error *err);
 /* By extension or content, as wg_mesh_read_memory. */
-WGDEF wg_status wg_mesh_read_file(const char *path, const wg_mesh_desc *desc,
+WGDEF wg_status wg_mesh_read_file(const char *path, const wg_mesh_options *desc,
                                   wg_mesh **out, wg_error *err);
 WGDEF wg_status wg_mesh_write_obj(const wg_mesh *m, FILE *f, wg_error *err);
 WGDEF wg_status wg_mesh_write_obj_file(const wg_mesh *m, const char *path,
@@ -2421,6 +2421,16 @@ WG__PRIV wg_status wg__fail(wg_error *e, wg_status s, const char *file,
   return s;
 }
 
+/* The one message of a partly given allocator (alloc, realloc and free
+ * come together or not at all); who names the operation, file the input
+ * (NULL: none). */
+WG__PRIV wg_status wg__fail_allocator(wg_error *err, const char *file,
+                                      const char *who) {
+  return wg__fail(err, WG_ERR_INVALID_ARG, file, 0, -1,
+                  "%s: the allocator is partial: give alloc, realloc and "
+                  "free, or none", who);
+}
+
 /* Clear *e to "ok". */
 WG__PRIV void wg__clear_error(wg_error *e) {
   if (!e) return;
@@ -2689,14 +2699,16 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_mesh, num_isolated_vertices)
     WG__ABI_F(wg_mesh, num_skipped_statements)
     WG__ABI_F(wg_mesh, first_skipped_line) WG__ABI_F(wg_mesh, allocator)
-    WG__ABI_T(wg_mesh_desc)
-    WG__ABI_F(wg_mesh_desc, allocator) WG__ABI_F(wg_mesh_desc, weld_tolerance)
-    WG__ABI_T(wg_grid_desc)
-    WG__ABI_F(wg_grid_desc, nu) WG__ABI_F(wg_grid_desc, nv)
-    WG__ABI_F(wg_grid_desc, u0) WG__ABI_F(wg_grid_desc, u1)
-    WG__ABI_F(wg_grid_desc, v0) WG__ABI_F(wg_grid_desc, v1)
-    WG__ABI_F(wg_grid_desc, periodic_u) WG__ABI_F(wg_grid_desc, periodic_v)
-    WG__ABI_F(wg_grid_desc, allocator)
+    WG__ABI_T(wg_mesh_options)
+    WG__ABI_F(wg_mesh_options, allocator)
+    WG__ABI_F(wg_mesh_options, weld_tolerance)
+    WG__ABI_T(wg_grid_options)
+    WG__ABI_F(wg_grid_options, nu) WG__ABI_F(wg_grid_options, nv)
+    WG__ABI_F(wg_grid_options, u0) WG__ABI_F(wg_grid_options, u1)
+    WG__ABI_F(wg_grid_options, v0) WG__ABI_F(wg_grid_options, v1)
+    WG__ABI_F(wg_grid_options, periodic_u)
+    WG__ABI_F(wg_grid_options, periodic_v)
+    WG__ABI_F(wg_grid_options, allocator)
     WG__ABI_T(wg_surface_params)
     WG__ABI_F(wg_surface_params, a) WG__ABI_F(wg_surface_params, b)
     WG__ABI_F(wg_surface_params, profile)
@@ -3123,12 +3135,11 @@ WG__PRIV long wg__mesh_vertex_line(const wg__mesh_src *s, int v) {
   return (s && s->vertex_line) ? s->vertex_line[v] : 0;
 }
 
-/* The one place a wg_mesh_desc is resolved. */
-WG__PRIV wg_status wg__mesh_desc_resolve(const wg_mesh_desc *d,
+/* The one place a wg_mesh_options is resolved. */
+WG__PRIV wg_status wg__mesh_options_resolve(const wg_mesh_options *d,
                                          wg_allocator *a, wg_error *err) {
   if (!wg__resolve_allocator(d ? &d->allocator : NULL, a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator: give alloc, realloc and free, or none");
+    return wg__fail_allocator(err, NULL, "mesh");
   if (d && !(d->weld_tolerance >= 0.0 && d->weld_tolerance < 1e300))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "weld tolerance %g: a distance >= 0 (0: equal points)",
@@ -3521,10 +3532,10 @@ WG__PRIV wg_status wg__mesh_build(const double *positions, int nv,
 WGDEF wg_status wg_mesh_create(const double *positions, int num_vertices,
                                const int *face_offsets,
                                const int *face_vertices, int num_faces,
-                               const wg_mesh_desc *desc, wg_mesh **out,
+                               const wg_mesh_options *desc, wg_mesh **out,
                                wg_error *err) {
   wg_allocator a;
-  wg_status s = wg__mesh_desc_resolve(desc, &a, err);
+  wg_status s = wg__mesh_options_resolve(desc, &a, err);
   if (s != WG_OK) return s;
   return wg__mesh_build(positions, num_vertices, face_offsets, face_vertices,
                         num_faces, &a, NULL, out, err);
@@ -3542,10 +3553,10 @@ WG__PRIV int *wg__mesh_quad_offsets(const wg_allocator *a, int n) {
 
 WGDEF wg_status wg_mesh_create_quads(const double *positions,
                                      int num_vertices, const int *quads,
-                                     int num_quads, const wg_mesh_desc *desc,
+                                     int num_quads, const wg_mesh_options *desc,
                                      wg_mesh **out, wg_error *err) {
   wg_allocator a;
-  wg_status s = wg__mesh_desc_resolve(desc, &a, err);
+  wg_status s = wg__mesh_options_resolve(desc, &a, err);
   int *off;
   if (s != WG_OK) return s;
   if (num_quads < 0)
@@ -3691,7 +3702,7 @@ WG__PRIV double wg__grid_param(double a, double b, int i, int n,
 }
 
 WGDEF wg_status wg_mesh_grid(wg_surface_fn f, void *user,
-                             const wg_grid_desc *g, wg_mesh **out,
+                             const wg_grid_options *g, wg_mesh **out,
                              wg_error *err) {
   wg_allocator a;
   double *pos;
@@ -3701,8 +3712,7 @@ WGDEF wg_status wg_mesh_grid(wg_surface_fn f, void *user,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "NULL surface, grid or out");
   if (!wg__resolve_allocator(&g->allocator, &a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator: give alloc, realloc and free, or none");
+    return wg__fail_allocator(err, NULL, "grid");
   nu = g->nu;
   nv = g->nv;
   if (nu < (g->periodic_u ? 3 : 2) || nv < (g->periodic_v ? 3 : 2))
@@ -3736,7 +3746,7 @@ WGDEF wg_status wg_mesh_grid(wg_surface_fn f, void *user,
       quads[q++] = j1 * nu + i;
     }
   {
-    wg_mesh_desc d;
+    wg_mesh_options d;
     memset(&d, 0, sizeof d);
     d.allocator = a;
     s = wg_mesh_create_quads(pos, nu * nv, quads, cu * cv, &d, out, err);
@@ -3846,14 +3856,14 @@ static int wg__cube_key_cmp(const void *pa, const void *pb) {
 }
 
 WGDEF wg_status wg_mesh_cube_sphere(int n, double radius,
-                                    const wg_mesh_desc *desc, wg_mesh **out,
+                                    const wg_mesh_options *desc, wg_mesh **out,
                                     wg_error *err) {
   wg_allocator a;
   wg__cube_key *keys = NULL;
   int *id = NULL, *quads = NULL;
   double *pos = NULL;
   int per, local, f, i, j, nv = 0, q = 0, c[3];
-  wg_status s = wg__mesh_desc_resolve(desc, &a, err);
+  wg_status s = wg__mesh_options_resolve(desc, &a, err);
   if (s != WG_OK) return s;
   if (n < 1 || !out)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -3908,7 +3918,7 @@ WGDEF wg_status wg_mesh_cube_sphere(int n, double radius,
         quads[q++] = id[base + n + 1];
       }
   {
-    wg_mesh_desc d;
+    wg_mesh_options d;
     memset(&d, 0, sizeof d);
     d.allocator = a;
     s = wg_mesh_create_quads(pos, nv, quads, 6 * n * n, &d, out, err);
@@ -4643,7 +4653,7 @@ WG__PRIV wg_status wg__obj_parse(wg__text *t, wg__meshbuf *b,
  * OFF as detected, PLY and STL 0). */
 typedef wg_status (*wg__parse_fn)(wg__text *t, wg__meshbuf *b,
                                   const wg_allocator *a,
-                                  const wg_mesh_desc *desc, int *base,
+                                  const wg_mesh_options *desc, int *base,
                                   wg_error *err);
 
 /* The readers' common frame: the options resolved, the arguments checked,
@@ -4651,13 +4661,13 @@ typedef wg_status (*wg__parse_fn)(wg__text *t, wg__meshbuf *b,
  * statements an OBJ reader skipped are recorded on the mesh. */
 WG__PRIV wg_status wg__read_mesh_with(wg__parse_fn parse, const char *data,
                                       size_t size, const char *name,
-                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      const wg_mesh_options *desc, wg_mesh **out,
                                       wg_error *err) {
   wg_allocator a;
   wg__text t;
   wg__meshbuf b;
   int base = 0;
-  wg_status s = wg__mesh_desc_resolve(desc, &a, err);
+  wg_status s = wg__mesh_options_resolve(desc, &a, err);
   if (s != WG_OK) return s;
   if (!out || (!data && size))
     return wg__fail(err, WG_ERR_INVALID_ARG, name, 0, -1, "NULL data or out");
@@ -4675,7 +4685,7 @@ WG__PRIV wg_status wg__read_mesh_with(wg__parse_fn parse, const char *data,
 
 WG__PRIV wg_status wg__obj_reader(wg__text *t, wg__meshbuf *b,
                                   const wg_allocator *a,
-                                  const wg_mesh_desc *desc, int *base,
+                                  const wg_mesh_options *desc, int *base,
                                   wg_error *err) {
   (void)desc;
   *base = 1;
@@ -4684,7 +4694,7 @@ WG__PRIV wg_status wg__obj_reader(wg__text *t, wg__meshbuf *b,
 
 WGDEF wg_status wg_mesh_read_obj_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err) {
   return wg__read_mesh_with(wg__obj_reader, data, size, name, desc, out, err);
 }
@@ -4797,7 +4807,7 @@ WG__PRIV wg_status wg__off_parse(wg__text *t, wg__meshbuf *b,
 
 WG__PRIV wg_status wg__off_reader(wg__text *t, wg__meshbuf *b,
                                   const wg_allocator *a,
-                                  const wg_mesh_desc *desc, int *base,
+                                  const wg_mesh_options *desc, int *base,
                                   wg_error *err) {
   (void)desc;
   return wg__off_parse(t, b, a, base, err);
@@ -4805,7 +4815,7 @@ WG__PRIV wg_status wg__off_reader(wg__text *t, wg__meshbuf *b,
 
 WGDEF wg_status wg_mesh_read_off_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err) {
   return wg__read_mesh_with(wg__off_reader, data, size, name, desc, out, err);
 }
@@ -5126,7 +5136,7 @@ WG__PRIV wg_status wg__ply_parse(wg__text *t, wg__meshbuf *b,
 
 WG__PRIV wg_status wg__ply_reader(wg__text *t, wg__meshbuf *b,
                                   const wg_allocator *a,
-                                  const wg_mesh_desc *desc, int *base,
+                                  const wg_mesh_options *desc, int *base,
                                   wg_error *err) {
   (void)desc;
   *base = 0;
@@ -5135,7 +5145,7 @@ WG__PRIV wg_status wg__ply_reader(wg__text *t, wg__meshbuf *b,
 
 WGDEF wg_status wg_mesh_read_ply_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err) {
   return wg__read_mesh_with(wg__ply_reader, data, size, name, desc, out, err);
 }
@@ -5145,7 +5155,7 @@ WGDEF wg_status wg_mesh_read_ply_memory(const char *data, size_t size,
  * endfacet ... endsolid. Binary: an 80-byte header, a little-endian
  * uint32 triangle count, 50 bytes per triangle (normal and three corners
  * as float32, a uint16 attribute). Corners are one vertex per position
- * (welded, wg_mesh_desc.weld_tolerance). ---------------------------------- */
+ * (welded, wg_mesh_options.weld_tolerance). ---------------------------------- */
 
 /* Binary when the size is exactly that of its triangle count (ASCII files
  * start with "solid", but so do some binary headers). */
@@ -5379,7 +5389,7 @@ WG__PRIV wg_status wg__meshbuf_weld(wg__meshbuf *b, const wg_allocator *a,
 /* Binary or ASCII (by wg__stl_is_binary), then the corners welded. */
 WG__PRIV wg_status wg__stl_reader(wg__text *t, wg__meshbuf *b,
                                   const wg_allocator *a,
-                                  const wg_mesh_desc *desc, int *base,
+                                  const wg_mesh_options *desc, int *base,
                                   wg_error *err) {
   size_t size = (size_t)(t->end - t->begin);
   wg_status s = wg__stl_is_binary(t->begin, size) ? wg__stl_binary(t, b, a, err)
@@ -5391,7 +5401,7 @@ WG__PRIV wg_status wg__stl_reader(wg__text *t, wg__meshbuf *b,
 
 WGDEF wg_status wg_mesh_read_stl_memory(const char *data, size_t size,
                                         const char *name,
-                                        const wg_mesh_desc *desc,
+                                        const wg_mesh_options *desc,
                                         wg_mesh **out, wg_error *err) {
   return wg__read_mesh_with(wg__stl_reader, data, size, name, desc, out, err);
 }
@@ -5439,7 +5449,7 @@ WG__PRIV int wg__looks_like_stl(const char *data, size_t size,
 
 WGDEF wg_status wg_mesh_read_memory(const char *data, size_t size,
                                     const char *name,
-                                    const wg_mesh_desc *desc, wg_mesh **out,
+                                    const wg_mesh_options *desc, wg_mesh **out,
                                     wg_error *err) {
   if (data && wg__looks_like_off(data, size, name))
     return wg_mesh_read_off_memory(data, size, name, desc, out, err);
@@ -5653,15 +5663,15 @@ WG__PRIV wg_status wg__read_whole_file(const char *path, const wg_allocator *a,
 }
 
 typedef wg_status (*wg__reader_fn)(const char *, size_t, const char *,
-                                   const wg_mesh_desc *, wg_mesh **,
+                                   const wg_mesh_options *, wg_mesh **,
                                    wg_error *);
 
 WG__PRIV wg_status wg__read_file_with(wg__reader_fn reader, const char *path,
-                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      const wg_mesh_options *desc, wg_mesh **out,
                                       wg_error *err) {
   wg_allocator a;
   wg__buf b;
-  wg_status s = wg__mesh_desc_resolve(desc, &a, err);
+  wg_status s = wg__mesh_options_resolve(desc, &a, err);
   if (s != WG_OK) return s;
   s = wg__read_whole_file(path, &a, &b, err);
   if (s != WG_OK) return s;
@@ -5671,16 +5681,16 @@ WG__PRIV wg_status wg__read_file_with(wg__reader_fn reader, const char *path,
 }
 
 WGDEF wg_status wg_mesh_read_obj_file(const char *path,
-                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      const wg_mesh_options *desc, wg_mesh **out,
                                       wg_error *err) {
   return wg__read_file_with(wg_mesh_read_obj_memory, path, desc, out, err);
 }
 WGDEF wg_status wg_mesh_read_off_file(const char *path,
-                                      const wg_mesh_desc *desc, wg_mesh **out,
+                                      const wg_mesh_options *desc, wg_mesh **out,
                                       wg_error *err) {
   return wg__read_file_with(wg_mesh_read_off_memory, path, desc, out, err);
 }
-WGDEF wg_status wg_mesh_read_file(const char *path, const wg_mesh_desc *desc,
+WGDEF wg_status wg_mesh_read_file(const char *path, const wg_mesh_options *desc,
                                   wg_mesh **out, wg_error *err) {
   return wg__read_file_with(wg_mesh_read_memory, path, desc, out, err);
 }
@@ -5998,8 +6008,7 @@ WGDEF wg_status wg_sparse_from_triplets(int nrows, int ncols, int nnz,
   if (!out) return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "out is NULL");
   *out = NULL;
   if (!wg__resolve_allocator(allocator, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator partly filled");
+    return wg__fail_allocator(err, NULL, "sparse");
   st = wg__sparse_check_triplets(nrows, ncols, nnz, rows, cols, values, err);
   if (st != WG_OK) return st;
   rp = WG__CALLOC(&al, int, (size_t)nrows + 1);
@@ -7736,8 +7745,7 @@ WGDEF wg_status wg_cholesky_analyze(const wg_sparse *a,
   st = wg__sparse_check_square(a, err);
   if (st != WG_OK) return st;
   if (!wg__resolve_allocator(options ? &options->allocator : NULL, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator partly filled");
+    return wg__fail_allocator(err, NULL, "cholesky");
   n = a->ncols;
   c = WG__CALLOC(&al, wg_cholesky, 1);
   if (!c) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
@@ -8021,8 +8029,7 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "lm: unknown damping or geodesic option");
   if (!wg__resolve_allocator(&o.allocator, &o.allocator))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "lm: allocator must give all of alloc, realloc, free");
+    return wg__fail_allocator(err, NULL, "lm");
   if (o.max_iterations == 0) o.max_iterations = 100;
   if (o.gradient_tol == 0) o.gradient_tol = 1e-10;
   if (o.step_tol == 0) o.step_tol = 1e-12;
@@ -9186,9 +9193,7 @@ WG__PRIV wg_status wg__curvature_resolve_options(const wg_curvature_options *o,
   cfg->weighting = WG_CURVATURE_WEIGHT_UNIFORM;
   cfg->general_fit = o && o->general_fit ? 1 : 0;
   if (!wg__resolve_allocator(o ? &o->allocator : NULL, a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "curvature: allocator must set all of alloc, realloc, "
-                    "free or none");
+    return wg__fail_allocator(err, NULL, "curvature");
   if (!o) return WG_OK;
   if (o->rings < 0 || o->rings > WG__CURV_MAX_RINGS)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -11263,8 +11268,7 @@ WGDEF wg_status wg_handles_parse(const char *text, size_t length,
     return wg__fail(err, WG_ERR_INVALID_ARG, name, 0, -1,
                     "wg_handles_parse: NULL argument");
   if (!wg__resolve_allocator(allocator, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, name, 0, -1,
-                    "allocator: give all three functions or none");
+    return wg__fail_allocator(err, name, "handles");
   wg__buf_init(&buf, sizeof(wg_handle));
   while (p < end) {
     const char *eol = p, *stop;
@@ -11337,8 +11341,7 @@ WGDEF wg_status wg_handles_read_file(const char *path, int num_vertices,
     return wg__fail(err, WG_ERR_INVALID_ARG, path, 0, -1,
                     "wg_handles_read_file: NULL argument");
   if (!wg__resolve_allocator(allocator, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, path, 0, -1,
-                    "allocator: give all three functions or none");
+    return wg__fail_allocator(err, path, "handles");
   f = fopen(path, "rb");
   if (!f) return wg__fail(err, WG_ERR_IO, path, 0, -1, "cannot open");
   wg__buf_init(&buf, 1);
@@ -12047,8 +12050,7 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
   st = wg__bend_resolve_options(options, &o, err);
   if (st != WG_OK) return st;
   if (!wg__resolve_allocator(&o.allocator, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator: give all three functions or none");
+    return wg__fail_allocator(err, NULL, "bend");
   st = wg__bend_check_mesh(reference, err);
   if (st != WG_OK) return st;
   if (num_handles == 0 && !(o.closeness > 0.0 && !o.project))
@@ -13177,8 +13179,7 @@ WG__PRIV wg_status wg__cluster_resolve(const wg_cluster_options *o, int n,
     o = &z;
   }
   if (!wg__resolve_allocator(&o->allocator, &r->allocator))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator: give all of alloc, realloc, free or none");
+    return wg__fail_allocator(err, NULL, "cluster");
   if (n <= 0)
     return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "no points to cluster");
   if (dim < 1)
@@ -13958,8 +13959,7 @@ WGDEF wg_status wg_cluster_assign(const double *points, int n, int dim,
   wg__clear_error(err);
   memset(&z, 0, sizeof z);
   if (!wg__resolve_allocator(allocator ? allocator : &z, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator: give all of alloc, realloc, free or none");
+    return wg__fail_allocator(err, NULL, "cluster assign");
   if ((!points && n > 0) || !centers || (!labels && n > 0) || n < 0 ||
       k < 1 || dim < 1)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -15630,8 +15630,7 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o,
   int n = m->num_faces, i;
   memset(r, 0, sizeof *r);
   if (!wg__resolve_allocator(&o->allocator, &r->al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "allocator: give all of alloc, realloc, free or none");
+    return wg__fail_allocator(err, NULL, "panel");
   if (o->molds < 0 || o->molds > n)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "molds = %d outside [1, %d] (0 = ceil(sqrt(N)))",
@@ -16323,8 +16322,7 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
   wg_status st = wg__msearch_check(m, o, out, report, err);
   if (st != WG_OK) return st;
   if (!wg__resolve_allocator(&o->panel.allocator, &a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "fewest molds: the allocator is partial");
+    return wg__fail_allocator(err, NULL, "fewest molds");
   *out = NULL;
   memset(report, 0, sizeof *report);
   s.m = m;
@@ -17403,9 +17401,7 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
   memset(&z, 0, sizeof z);
   *o = in ? *in : z;
   if (!wg__resolve_allocator(&o->allocator, a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "design: allocator must set all of alloc, realloc, free "
-                    "or none");
+    return wg__fail_allocator(err, NULL, "design");
   if (o->rings < 0 || o->rings > 3 || (o->degree != 0 && o->degree != 2 &&
                                        o->degree != 3))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -18507,8 +18503,7 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   if (dopt.smoothness == 0) dopt.smoothness = 10;
   c = dopt.closeness > 0 ? dopt.closeness : 0.01;
   if (!wg__resolve_allocator(&dopt.allocator, &a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "emergent: allocator must set all of alloc, realloc, free or none");
+    return wg__fail_allocator(err, NULL, "emergent");
   nv = m->num_vertices;
   k1 = WG__ALLOC(&a, double, (size_t)nv);
   k2 = WG__ALLOC(&a, double, (size_t)nv);
@@ -18584,8 +18579,7 @@ WGDEF wg_status wg_image_create(int width, int height,
                     "image: size %d x %d (each side 1 to %d)", width, height,
                     WG_IMAGE_MAX_SIDE);
   if (!wg__resolve_allocator(allocator, &a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "image: allocator needs all three functions or none");
+    return wg__fail_allocator(err, NULL, "image");
   n = (size_t)width * (size_t)height * 4u;
   img = WG__ALLOC(&a, wg_image, 1);
   if (!img) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "image: out of memory");
@@ -21971,8 +21965,7 @@ WGDEF wg_status wg_zlib_compress(const unsigned char *data, size_t n,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "zlib: level %d (-1 to 9)", level);
   if (!wg__resolve_allocator(a, &al))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "zlib: allocator needs all three functions or none");
+    return wg__fail_allocator(err, NULL, "zlib");
   memset(&o, 0, sizeof o);
   o.a = &al;
   st = wg__zlib_stream(data, n, level == 0 ? 6 : level, &o);
@@ -22181,8 +22174,7 @@ WG__PRIV wg_status wg__png_check(const wg_image *img, const wg_png_options *o,
                     "png: image of %d x %d with %s pixels", img->width,
                     img->height, img->pixels ? "its" : "NULL");
   if (!wg__resolve_allocator(&img->allocator, a))
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "png: the image's allocator is partial");
+    return wg__fail_allocator(err, NULL, "png");
   return WG_OK;
 }
 

@@ -114,7 +114,7 @@ int main(int argc, char **argv) {
       {"mixed", 0.4, 0.3, 0.3},
   };
   wg_surface_params sp;
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_error e;
   char path[512];

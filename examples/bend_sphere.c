@@ -168,7 +168,7 @@ int main(int argc, char **argv) {
       {"spindle_arcs", 0.75, 3},
   };
   wg_surface_params sp;
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_error e;
   char path[512];

@@ -39,7 +39,7 @@ int main(int argc, char **argv) {
     s = wg_mesh_read_file(argv[1], NULL, &m, &e);
     if (s != WG_OK) return fail("reading the mesh", s, &e);
   } else {
-    wg_grid_desc g;
+    wg_grid_options g;
     memset(&g, 0, sizeof g);
     g.nu = 33; /* 32 x 15 = 480 quads around half the catenoid */
     g.nv = 16;

@@ -158,7 +158,7 @@ static int panel(const wg_mesh *m, const char *what, const char *path) {
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : "out";
   char path[1024];
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_relation rel;
   wg_design_report rep;

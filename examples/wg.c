@@ -217,7 +217,7 @@ WGC_UNUSED static wg_status wgc_read_mesh(const char *path, wg_mesh **m,
   char *buf = NULL;
   size_t n = 0, cap = 0;
   wg_status s;
-  wg_mesh_desc desc;
+  wg_mesh_options desc;
   memset(&desc, 0, sizeof desc);
   desc.weld_tolerance = wgc_weld_tolerance;
   if (strcmp(path, "-") != 0) return wg_mesh_read_file(path, &desc, m, e);

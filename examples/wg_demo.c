@@ -60,7 +60,7 @@ static wg_status wgd_panel(const wg_mesh *m, wg_seam_report *row, int *conv,
  * the design to it roughens the mesh at panel scale (the one-mold-per-
  * panel kinks rise 6x, docs/weingarten.md). */
 static int wgd_design_step(const char *dir) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_relation rel;
   wg_design_report dr;
@@ -124,7 +124,7 @@ static int wg_cmd_demo(int argc, char **argv) {
   const char *dir = "out";
   double scale = 7.5, t0, lo[3] = {1e300, 1e300, 1e300},
          hi[3] = {-1e300, -1e300, -1e300};
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_panel_options o;
   wg_panel_result *r = NULL;

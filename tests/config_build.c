@@ -17,7 +17,7 @@ static long config_allocs = 0;
 
 int main(void) {
   wg_mesh *m = NULL;
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_status s;
   memset(&g, 0, sizeof g);
   g.nu = 4;

@@ -9,7 +9,7 @@
 #include "../weingarten.h"
 
 int main(void) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_curvature *c = NULL;
   wg_surface_params p;

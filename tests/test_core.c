@@ -55,7 +55,48 @@ static void test_rng_distribution(void) {
   CHECK(wg_rng_below(&r, 1) == 0);
 }
 
+/* A partly given allocator gets one message wherever it is passed. */
+static void test_partial_allocator_message(void) {
+  static const char msg[] =
+      "the allocator is partial: give alloc, realloc and free, or none";
+  const double pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, pts[4] = {0, 1, 2, 3};
+  const int tri[3] = {0, 1, 2};
+  wg_allocator part;
+  wg_mesh_options mo;
+  wg_grid_options go;
+  wg_cluster_options co;
+  wg_mesh *m = NULL;
+  wg_clustering *c = NULL;
+  wg_image *img = NULL;
+  unsigned char *z = NULL;
+  size_t zn = 0;
+  wg_error e;
+  memset(&part, 0, sizeof part);
+  part.alloc = wgt_count_alloc;
+  memset(&mo, 0, sizeof mo);
+  mo.allocator = part;
+  CHECK(wg_mesh_create_quads(pos, 3, tri, 0, &mo, &m, &e) == WG_ERR_INVALID_ARG &&
+        strstr(e.what, msg) && strncmp(e.what, "mesh: ", 6) == 0);
+  memset(&go, 0, sizeof go);
+  go.nu = go.nv = 3;
+  go.u1 = go.v1 = 1;
+  go.allocator = part;
+  CHECK(wg_mesh_grid(wg_surface_sphere, NULL, &go, &m, &e) == WG_ERR_INVALID_ARG &&
+        strstr(e.what, msg) && strncmp(e.what, "grid: ", 6) == 0);
+  memset(&co, 0, sizeof co);
+  co.k = 2;
+  co.allocator = part;
+  CHECK(wg_cluster(pts, 4, 1, &co, &c, &e) == WG_ERR_INVALID_ARG &&
+        strstr(e.what, msg));
+  CHECK(wg_image_create(4, 4, &part, &img, &e) == WG_ERR_INVALID_ARG &&
+        strstr(e.what, msg));
+  CHECK(wg_zlib_compress((const unsigned char *)"ab", 2, 0, &part, &z, &zn,
+                         &e) == WG_ERR_INVALID_ARG && strstr(e.what, msg));
+  CHECK(!m && !c && !img && !z);
+}
+
 int main(void) {
+  test_partial_allocator_message();
   test_status_strings();
   test_rng_reference();
   test_rng_distribution();

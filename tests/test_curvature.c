@@ -146,7 +146,7 @@ static void grid_cb(double u, double v, void *user, double out[3]) {
 }
 
 static wg_mesh *make_grid(const grid_user *g) {
-  wg_grid_desc d;
+  wg_grid_options d;
   wg_mesh *m = NULL;
   memset(&d, 0, sizeof d);
   d.nu = g->nu;

@@ -61,7 +61,7 @@ static int csv_matches(const char *text, const wg_curvature *c, const char *firs
 
 int main(void) {
   FILE *f = fopen(wgt_wg(), "rb");
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL, *back = NULL;
   wg_curvature *cv = NULL, *cf = NULL;
   int rc;

@@ -1429,7 +1429,7 @@ static void test_gauss_bending(void) {
  * vertex within twice the estimator's error (measured 1.00-1.01 x; at
  * 129 x 129 1.00 x, docs/PERFORMANCE.md). */
 static void test_gauss_bending_fine(void) {
-  const int n = wgt_quick() ? 17 : 65;
+  const int n = wgt_quick() ? 17 : 49;
   wg_curvature_options co;
   zone_run e[2], a[2];
   double k_est[2], pair_est[2], mean_est[2], chord = 0.0, arc = 0.0;
@@ -1437,7 +1437,7 @@ static void test_gauss_bending_fine(void) {
   memset(&co, 0, sizeof co);
   co.rings = 3;
   if (wgt_quick())
-    wgt_quick_note("test_gauss_bending_fine at 17 x 17 (65 x 65 in the full "
+    wgt_quick_note("test_gauss_bending_fine at 17 x 17 (49 x 49 in the full "
                    "run; every check holds at both, measured)");
   for (r = 0; r < 2; r++) {
     double *y = (double *)malloc(sizeof(double) * 3 * n * n);

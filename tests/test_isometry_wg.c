@@ -75,7 +75,7 @@ static void test_output_formats(void) {
 
 int main(void) {
   FILE *f = fopen(wgt_wg(), "rb");
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL, *r = NULL;
   char text[512];
   int rc;

@@ -34,9 +34,9 @@ static void nan_surface(double u, double v, void *user, double out[3]) {
   out[2] = (u > 0.4 && v > 0.4) ? sqrt(-1.0 - u) : 0.0;
 }
 
-static wg_grid_desc grid(int nu, int nv, double u1, double v1, int pu,
+static wg_grid_options grid(int nu, int nv, double u1, double v1, int pu,
                          int pv) {
-  wg_grid_desc g;
+  wg_grid_options g;
   memset(&g, 0, sizeof g);
   g.nu = nu;
   g.nv = nv;
@@ -54,7 +54,7 @@ static const int cube_quads[24] = {0, 3, 2, 1, 4, 5, 6, 7, 0, 1, 5, 4,
                                    1, 2, 6, 5, 2, 3, 7, 6, 3, 0, 4, 7};
 
 static void test_open_grid(void) {
-  wg_grid_desc g = grid(5, 4, 4.0, 3.0, 0, 0);
+  wg_grid_options g = grid(5, 4, 4.0, 3.0, 0, 0);
   wg_mesh *m = NULL;
   wg_error e;
   int ring[8], n, v;
@@ -98,7 +98,7 @@ static void test_open_grid(void) {
 }
 
 static void test_periodic_grids(void) {
-  wg_grid_desc g = grid(12, 8, 2 * 3.14159265358979323846,
+  wg_grid_options g = grid(12, 8, 2 * 3.14159265358979323846,
                         2 * 3.14159265358979323846, 1, 1);
   wg_mesh *m = NULL;
   int v, all4 = 1;
@@ -285,7 +285,7 @@ static void test_rejections(void) {
                  WG_ERR_INVALID_ARG);
   }
   {
-    wg_mesh_desc d;
+    wg_mesh_options d;
     int off[2] = {0, 3}, fv[3] = {0, 1, 2};
     memset(&d, 0, sizeof d);
     d.allocator.alloc = wgt_count_alloc;
@@ -300,7 +300,7 @@ static void test_alloc_failures(void) {
   int ok = 1, done = 0;
   for (k = 1; k < 200 && !done; k++) {
     wgt_counting c;
-    wg_mesh_desc d;
+    wg_mesh_options d;
     wg_mesh *m = NULL, *cp = NULL;
     wg_status s;
     memset(&d, 0, sizeof d);
@@ -326,7 +326,7 @@ static void test_alloc_failures(void) {
   done = 0;
   for (k = 1; k < 200 && !done; k++) {
     wgt_counting c;
-    wg_grid_desc g = grid(6, 5, 1, 1, 1, 0);
+    wg_grid_options g = grid(6, 5, 1, 1, 1, 0);
     wg_mesh *m = NULL;
     wg_status s;
     g.allocator = wgt_counting_allocator(&c, k);
@@ -377,7 +377,7 @@ static void profile_cone(double t, void *user, double out[2]) {
 
 static void test_generators(void) {
   const double pi = 3.14159265358979323846;
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_surface_params sp;
   wg_mesh_stats st;
@@ -669,7 +669,7 @@ static void test_cube_sphere(void) {
     int done = 0;
     for (k = 1; k < 100 && !done; k++) {
       wgt_counting c;
-      wg_mesh_desc d;
+      wg_mesh_options d;
       wg_mesh *m = NULL;
       wg_status s;
       memset(&d, 0, sizeof d);

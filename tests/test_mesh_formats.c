@@ -253,7 +253,7 @@ static void test_stl(void) {
   bytes b;
   wg_mesh *m = NULL;
   wg_error e;
-  wg_mesh_desc d;
+  wg_mesh_options d;
   int form;
   cube_triangles(tri, 0.0f);
   for (form = 0; form < 3; form++) {

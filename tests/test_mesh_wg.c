@@ -41,7 +41,7 @@ static void write_text(const char *path, const char *text) {
 int main(void) {
   const double pi = 3.14159265358979323846;
   FILE *f = fopen(wgt_wg(), "rb");
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   int rc;
   if (!f) {

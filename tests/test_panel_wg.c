@@ -121,7 +121,7 @@ static double rebuild_corners(const char *dir, const wg_mesh *m, int *count) {
 
 int main(void) {
   FILE *f = fopen(wgt_wg(), "rb");
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   const char *mesh = "build/test_panel_wg_mesh.obj";
   const char *dir = "build/test_panel_wg_out";

@@ -91,7 +91,7 @@ static void base_options(wg_render_options *o) {
 }
 
 static void test_pictures(int python) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_curvature *c = NULL;
   wg_render_options o;

@@ -50,7 +50,7 @@ WGT_FN double wgt_bbox_diagonal(const wg_mesh *m) {
  * -1 when a call fails. */
 WGT_FN double wgt_catenoid_bend(int n, int lm_plain, wg_bend_report *r) {
   double t0 = 0, t1 = 0.78539816339744831, dmax = -1;
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL, *img = NULL;
   wg_handle *h = NULL;
   wg_bend *b = NULL;

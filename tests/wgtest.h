@@ -57,7 +57,7 @@ static int wgt_expected_ran[sizeof wgt_expected / sizeof wgt_expected[0]];
 WGT_FN wg_mesh *wgt_grid(wg_surface_fn f, void *user, int nu, int nv,
                          double u0, double u1, double v0, double v1,
                          int periodic_u, int periodic_v) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   memset(&g, 0, sizeof g);
   g.nu = nu;
@@ -289,7 +289,7 @@ WGT_FN wg_allocator wgt_counting_allocator(wgt_counting *c, long fail_at) {
 
 /* A mesh reader (wg_mesh_read_obj_memory, ...). */
 typedef wg_status (*wgt_reader_fn)(const char *, size_t, const char *,
-                                   const wg_mesh_desc *, wg_mesh **,
+                                   const wg_mesh_options *, wg_mesh **,
                                    wg_error *);
 
 /* Fail the k-th allocation of reader(data) for every k until the read
@@ -302,7 +302,7 @@ WGT_FN void wgt_reader_alloc_failures(wgt_reader_fn reader, const char *data,
   int done = 0, bad = 0;
   for (k = 1; k < 10000 && !done && !bad; k++) {
     wgt_counting c;
-    wg_mesh_desc d;
+    wg_mesh_options d;
     wg_mesh *m = NULL;
     wg_error e;
     wg_status s;

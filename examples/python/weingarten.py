@@ -101,13 +101,13 @@ class wg_mesh(ctypes.Structure):
         ('allocator', wg_allocator),
     ]
 
-class wg_mesh_desc(ctypes.Structure):
+class wg_mesh_options(ctypes.Structure):
     _fields_ = [
         ('allocator', wg_allocator),
         ('weld_tolerance', ctypes.c_double),
     ]
 
-class wg_grid_desc(ctypes.Structure):
+class wg_grid_options(ctypes.Structure):
     _fields_ = [
         ('nu', ctypes.c_int),
         ('nv', ctypes.c_int),
@@ -714,7 +714,7 @@ class wg_png_options(ctypes.Structure):
         ('keep_rgb', ctypes.c_int),
     ]
 
-ABI_STRUCTS = [wg_error, wg_allocator, wg_rng, wg_mesh, wg_mesh_desc, wg_grid_desc, wg_surface_params, wg_mesh_stats, wg_mesh_checks, wg_sparse, wg_cholesky_options, wg_cholesky_info, wg_lm_block, wg_lm_problem, wg_lm_iteration, wg_lm_options, wg_lm_report, wg_curvature_options, wg_curvature, wg_handle, wg_handle_set, wg_isometry_error, wg_gauss_change, wg_bend_options, wg_bend_report, wg_cluster_options, wg_clustering, wg_panel_options, wg_seam_report, wg_panel_result, wg_molds_search_options, wg_molds_search_report, wg_relation, wg_weingarten_measure, wg_design_options, wg_design_report, wg_snet_options, wg_snet_report, wg_emergent_options, wg_emergent_report, wg_image, wg_plot_options, wg_plot_series, wg_view, wg_render_options, wg_png_options]
+ABI_STRUCTS = [wg_error, wg_allocator, wg_rng, wg_mesh, wg_mesh_options, wg_grid_options, wg_surface_params, wg_mesh_stats, wg_mesh_checks, wg_sparse, wg_cholesky_options, wg_cholesky_info, wg_lm_block, wg_lm_problem, wg_lm_iteration, wg_lm_options, wg_lm_report, wg_curvature_options, wg_curvature, wg_handle, wg_handle_set, wg_isometry_error, wg_gauss_change, wg_bend_options, wg_bend_report, wg_cluster_options, wg_clustering, wg_panel_options, wg_seam_report, wg_panel_result, wg_molds_search_options, wg_molds_search_report, wg_relation, wg_weingarten_measure, wg_design_options, wg_design_report, wg_snet_options, wg_snet_report, wg_emergent_options, wg_emergent_report, wg_image, wg_plot_options, wg_plot_series, wg_view, wg_render_options, wg_png_options]
 # ---- ABI mirrors END ----
 
 
@@ -840,7 +840,7 @@ _PROTOTYPES = {
                                    _P(_P(wg_mesh)), _err]),
     "wg_mesh_write_obj_file": (_int, [_P(wg_mesh), ctypes.c_char_p, _err]),
     "wg_mesh_write_ply_file": (_int, [_P(wg_mesh), _P(ctypes.c_ubyte), ctypes.c_char_p, _err]),
-    "wg_mesh_grid": (_int, [_vp, _vp, _P(wg_grid_desc), _P(_P(wg_mesh)), _err]),
+    "wg_mesh_grid": (_int, [_vp, _vp, _P(wg_grid_options), _P(_P(wg_mesh)), _err]),
     "wg_mesh_cube_sphere": (_int, [_int, _dbl, _vp, _P(_P(wg_mesh)), _err]),
     "wg_mesh_get_stats": (None, [_P(wg_mesh), _P(wg_mesh_stats)]),
     "wg_mesh_check": (_int, [_P(wg_mesh), _dbl, _P(wg_mesh_checks), _err]),
@@ -1144,7 +1144,7 @@ class Mesh(_Owner):
         """OBJ, OFF, PLY or STL by extension and content
         (wg_mesh_read_file); STL corners at most weld_tolerance apart
         become one vertex (0: equal coordinates)."""
-        d = wg_mesh_desc(weld_tolerance=weld_tolerance)
+        d = wg_mesh_options(weld_tolerance=weld_tolerance)
         return cls._made(library().wg_mesh_read_file, os.fsencode(path), ctypes.byref(d))
 
     @classmethod
@@ -1154,7 +1154,7 @@ class Mesh(_Owner):
         in error messages."""
         if isinstance(data, str):
             data = data.encode()
-        d = wg_mesh_desc(weld_tolerance=weld_tolerance)
+        d = wg_mesh_options(weld_tolerance=weld_tolerance)
         return cls._made(library().wg_mesh_read_memory, data, len(data), name.encode(),
                          ctypes.byref(d))
 
@@ -1183,7 +1183,7 @@ class Mesh(_Owner):
         catenoid, enneper; a, b as wg_surface_params) or of a Python
         function f(u, v) -> (x, y, z)."""
         lib = library()
-        g = wg_grid_desc(nu=nu, nv=nv, u0=u[0], u1=u[1], v0=v[0], v1=v[1],
+        g = wg_grid_options(nu=nu, nv=nv, u0=u[0], u1=u[1], v0=v[0], v1=v[1],
                          periodic_u=int(periodic_u), periodic_v=int(periodic_v))
         fntype = ctypes.CFUNCTYPE(None, _dbl, _dbl, ctypes.c_void_p, _pd)
         params = wg_surface_params(a=a, b=b)

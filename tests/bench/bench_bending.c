@@ -39,7 +39,7 @@ static void turned_sphere(double u, double v, void *user, double out[3]) {
 }
 
 static wg_mesh *zone_mesh(int n, zone_case *zc, double *y) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   int v;
   memset(&g, 0, sizeof g);

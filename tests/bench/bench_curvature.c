@@ -101,7 +101,7 @@ int main(void) {
       {"faces: default", 0, 0, 0, 1, 0},
       {"default, general_fit (reference)", 0, 0, 0, 0, 1},
   };
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_error err;
   size_t s;

@@ -54,7 +54,7 @@ static double peak_rss_mb(void) {
 }
 
 static wg_mesh *iso_mesh(int n) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   memset(&g, 0, sizeof g);
   g.nu = g.nv = n;
@@ -143,7 +143,7 @@ static void zone_point(double c, int n, int v, double *p) {
 
 static int run_interactive(int n, int rounds, int moves, int frozen,
                            double tol, int mode) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_handle *h;
   wg_bend *b = NULL;
@@ -247,7 +247,7 @@ static int run_interactive(int n, int rounds, int moves, int frozen,
  * back, re-solved warm after each step with wg_bend_resolve_frozen. */
 static int run_drag(int n, int rounds, int moves, double tol, double dstep,
                     int lm, int mode) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_handle h[7];
   wg_bend *b = NULL;

@@ -18,7 +18,7 @@ static double now(void) {
 
 int main(int argc, char **argv) {
   int n = argc > 1 ? atoi(argv[1]) : 1000;
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL, *back = NULL;
   wg_error e;
   size_t len = 0;

@@ -188,7 +188,7 @@ static void mesh_row(const char *name, wg_mesh *m) {
 
 static void table_row(const char *name, wg_surface_fn f, void *user, int nu,
                       int nv, double u0, double u1, double v0, double v1) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   memset(&g, 0, sizeof g);
   g.nu = nu;
@@ -206,7 +206,7 @@ static void table_row(const char *name, wg_surface_fn f, void *user, int nu,
 static void lm_study(void) {
   static const int caps[] = {-1, 10, 20, 30, 50, 100, 200};
   double s = 7.5;
-  wg_grid_desc g;
+  wg_grid_options g;
   int q;
   memset(&g, 0, sizeof g);
   g.nu = 33;

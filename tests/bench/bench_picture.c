@@ -167,7 +167,7 @@ static void png_row(const char *name, const wg_image *im, double t_render,
 int main(int argc, char **argv) {
   int faces = argc > 1 ? atoi(argv[1]) : 100000, side, f, pass;
   const char *convert = find_convert();
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL;
   wg_curvature *c = NULL;
   wg_image *im = NULL;

@@ -111,7 +111,7 @@ static void run_snet(int n) {
 }
 
 static void run_emergent(int id, int n, double budget) {
-  wg_grid_desc g;
+  wg_grid_options g;
   wg_mesh *m = NULL, *d = NULL;
   wg_emergent_options o;
   wg_emergent_report rep;

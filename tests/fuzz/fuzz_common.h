@@ -86,7 +86,7 @@ WG_FUZZ_FN int wg_fuzz_round_trip(const wg_mesh *m) {
 }
 
 typedef wg_status (*wg_fuzz_reader)(const char *, size_t, const char *,
-                                    const wg_mesh_desc *, wg_mesh **,
+                                    const wg_mesh_options *, wg_mesh **,
                                     wg_error *);
 
 WG_FUZZ_FN int wg_fuzz_read(wg_fuzz_reader reader, const uint8_t *data,
