@@ -1,4 +1,4 @@
-/* weingarten.h - v0.1.0 - public domain / MIT-0 - single-header paneling library
+/* weingarten.h - v0.1.0 - MIT No Attribution (MIT-0) - single-header paneling library
  *
  * Architectural freeform surfaces paneled with few molds (Weingarten surfaces,
  * isometric bending), in one C99 header with libc and libm only.
