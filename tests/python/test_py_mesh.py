@@ -4,6 +4,7 @@ import array
 import gc
 import math
 import os
+import sys
 
 import wgpy
 from wgpy import check, close, raises, skip, SCRATCH
@@ -141,6 +142,26 @@ else:
     gc.collect()
     grew = rss_kb() - before
     check("no_leak_1000_cycles", grew < 4096, "resident size grew by %d kB" % grew)
+
+# the rest of the surface: cube sphere, checks, a rendered picture
+with wg.Mesh.cube_sphere(3, 2.0) as cs:
+    st, ck = cs.stats(), cs.check()
+    v = list(cs.vertices.ravel()) if wg.has_numpy() else list(cs.vertices)
+    radius = max(abs(math.sqrt(v[i] ** 2 + v[i + 1] ** 2 + v[i + 2] ** 2) - 2.0)
+                 for i in range(0, len(v), 3))
+    check("cube_sphere", st["faces"] == 54 and st["euler_characteristic"] == 2 and
+          radius < 1e-14 and ck["folded_faces"] == 0 and ck["components"] == 1,
+          "%s, radius error %.3g, %s" % (st["faces"], radius, ck))
+    png = os.path.join(SCRATCH, "py_cube_sphere.png")
+    cs.render_png(png, 120, 90, face_labels=[f % 5 for f in range(54)], supersample=1)
+    sys.path.insert(0, os.path.join(wgpy.ROOT, "tests"))
+    import png_decode  # noqa: E402
+    pix, info = png_decode.decode(open(png, "rb").read())
+    colours = {pix[i:i + 3] for i in range(0, len(pix), 4)}
+    check("render_png", "w=120 h=90" in info and len(colours) > 5, "%s, %d colours" % (
+        info, len(colours)))
+    raises("render_png_labels", ValueError, lambda: cs.render_png(png, 10, 10, face_labels=[0]))
+    raises("render_png_option", ValueError, lambda: cs.render_png(png, 10, 10, bogus=1))
 
 # numpy: arrays in and out when importable
 if wg.has_numpy():

@@ -116,6 +116,13 @@ for tag, path in meshes:
         p0 = flat(b2.positions)[:3]
         check("bend_drag", abs(p0[0] - (v[0] + 0.35)) < 0.02, "handle 0 at x %.4f, target %.4f (%s)"
               % (p0[0], v[0] + 0.35, r2["stop"]))
+        # frozen Gauss-Newton re-solve while dragging further: isometric again
+        b2.move(0, (v[0] + 0.4, v[1], v[2] + 0.1))
+        r3 = b2.resolve(frozen_iterations=5)
+        iso3 = mesh.isometry_error(b2.positions)
+        check("bend_drag_frozen", r3["iterations"] >= 1 and iso3["diag_rel_max"] < 0.01 and
+              abs(flat(b2.positions)[0] - (v[0] + 0.4)) < 0.03,
+              "diag %.3g, x %.4f (%s)" % (iso3["diag_rel_max"], flat(b2.positions)[0], r3["stop"]))
     raises("bend_bad_handle", wg.Error, lambda: mesh.bend([(10 ** 6, (0, 0, 0))]),
            lambda e: e.status_name in ("WG_ERR_INDEX_RANGE", "WG_ERR_INVALID_ARG"))
     raises("bend_bad_option", ValueError, lambda: mesh.bend(targets, fairnes=0.1))
