@@ -1258,6 +1258,13 @@ class Mesh(_Owner):
             raise ValueError("vertices: NaN or infinite coordinate")
         ctypes.memmove(m.positions, buf, 8 * n)
 
+    def vertex(self, i):
+        """Position (x, y, z) of vertex i, with or without numpy."""
+        m = self._live()[0]
+        if not 0 <= i < m.num_vertices:
+            raise IndexError("vertex %d of %d" % (i, m.num_vertices))
+        return (m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2])
+
     @property
     def faces(self):
         """The faces as a list of tuples of vertex indices."""

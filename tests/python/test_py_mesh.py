@@ -20,6 +20,8 @@ with wg.Mesh.from_arrays(V, Q) as m:
     check("from_arrays_sizes", (m.num_vertices, m.num_faces, m.num_edges) == (12, 6, 17),
           str((m.num_vertices, m.num_faces, m.num_edges)))
     check("from_arrays_faces", m.faces == Q, str(m.faces[:2]))
+    check("vertex", m.vertex(5) == V[5] and m.vertex(11) == V[11], str(m.vertex(5)))
+    raises("vertex_range", IndexError, lambda: m.vertex(12))
     flat = list(m.vertices.ravel()) if wg.has_numpy() else list(m.vertices)
     check("from_arrays_vertices", flat == [x for p in V for x in p], str(flat[:6]))
     st = m.stats()
