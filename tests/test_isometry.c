@@ -1770,7 +1770,7 @@ static void drag_two_corners(wg_bend *b, const wg_mesh *m, int n, int moves,
 }
 
 static void test_gauss_drag(void) {
-  int n = 33, mode;
+  int n = wgt_quick() ? 25 : 33, mode;
   wg_mesh *m = grid(surf_sphere, n, n, -0.5, 0.5, -0.5, 0.5, 0, 0);
   wg_curvature_options co;
   wg_gauss_change dk[2];
@@ -1778,6 +1778,9 @@ static void test_gauss_drag(void) {
   memset(&co, 0, sizeof co);
   co.rings = 3;
   if (!m) return;
+  if (wgt_quick())
+    wgt_quick_note("test_gauss_drag at 25 x 25 (33 x 33 in the full run; "
+                   "every check holds at both, measured)");
   for (mode = 0; mode < 2; mode++) {
     wg_bend *b = corner_drag(n, mode, 0.0, 0.0, NULL);
     CHECK(b != NULL);

@@ -26,11 +26,11 @@ mesh = os.path.join(SCRATCH, "py_report_cat.obj")
 with wg.Mesh.grid("catenoid", 9, 9, u=(-1.0, 1.0), v=(0.0, 3.0)) as m:
     m.write(mesh)
 dirs = {}
-for units in ("mm", None):
+for units in ("mm", None):  # the run without units writes no files
     d = os.path.join(SCRATCH, "py_report_" + (units or "none"))
     shutil.rmtree(d, ignore_errors=True)
-    args = ["panel", mesh, "--out", d, "--json", "--iterations", "20"] + (
-        ["--units", units] if units else [])
+    args = ["panel", mesh, "--json", "--iterations", "20"] + (
+        ["--units", units, "--out", d] if units else [])
     rc, out, err = run_wg(*args)
     dirs[units] = (d, rc, json.loads(out) if out.strip() else {})
 d, rc, js = dirs["mm"]
@@ -113,7 +113,7 @@ else:
     shot = os.path.join(SCRATCH, "py_report_shot.png")
     if os.path.exists(shot):
         os.remove(shot)
-    w, h = 1000, 3000
+    w, h = 1000, 3600
     p = subprocess.run(["timeout", "120", browser, "--headless", "--no-sandbox", "--disable-gpu",
                         "--hide-scrollbars", "--force-device-scale-factor=1",
                         "--window-size=%d,%d" % (w, h), "--screenshot=" + shot,
