@@ -6891,15 +6891,25 @@ struct wg_cholesky {
   double flops;
 };
 
-WG__PRIV void wg__cholesky_resolve_options(const wg_cholesky_options *in,
-                                           wg_ordering *ordering,
-                                           int *block_size) {
+/* The options as the analysis uses them. An unknown ordering or a
+ * negative block size is WG_ERR_INVALID_ARG (not coerced to a default:
+ * a caller's typo must not pass silently); block size 0 and 1 are scalar. */
+WG__PRIV wg_status wg__cholesky_resolve_options(const wg_cholesky_options *in,
+                                                wg_ordering *ordering,
+                                                int *block_size,
+                                                wg_error *err) {
   *ordering = in ? in->ordering : WG_ORDERING_DEFAULT;
-  if (*ordering != WG_ORDERING_NATURAL && *ordering != WG_ORDERING_AMD &&
-      *ordering != WG_ORDERING_NESTED_DISSECTION)
-    *ordering = WG_ORDERING_DEFAULT;
   *block_size = in ? in->block_size : 0;
+  if ((int)*ordering < (int)WG_ORDERING_DEFAULT ||
+      (int)*ordering > (int)WG_ORDERING_NESTED_DISSECTION)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "cholesky: unknown ordering %d", (int)*ordering);
+  if (*block_size < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "cholesky: block size %d (0 or 1: scalar, >= 2: blocks)",
+                    *block_size);
   if (*block_size < 1) *block_size = 1;
+  return WG_OK;
 }
 
 WGDEF void wg_cholesky_free(wg_cholesky *c) {
@@ -7738,7 +7748,8 @@ WGDEF wg_status wg_cholesky_analyze(const wg_sparse *a,
   wg_allocator al;
   wg_cholesky *c;
   wg_status st;
-  int n, r, *parent, *count, *w1, *w2, *w3;
+  wg_ordering ordering;
+  int n, r, *parent, *count, *w1, *w2, *w3, block_size;
   wg__clear_error(err);
   if (!out) return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "out is NULL");
   *out = NULL;
@@ -7746,12 +7757,15 @@ WGDEF wg_status wg_cholesky_analyze(const wg_sparse *a,
   if (st != WG_OK) return st;
   if (!wg__resolve_allocator(options ? &options->allocator : NULL, &al))
     return wg__fail_allocator(err, NULL, "cholesky");
+  st = wg__cholesky_resolve_options(options, &ordering, &block_size, err);
+  if (st != WG_OK) return st;
   n = a->ncols;
   c = WG__CALLOC(&al, wg_cholesky, 1);
   if (!c) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
   c->allocator = al;
   c->n = n;
-  wg__cholesky_resolve_options(options, &c->ordering, &c->block_size);
+  c->ordering = ordering;
+  c->block_size = block_size;
   c->simd = options && options->portable_kernels ? 0 : wg__sp_simd_level();
   c->perm = WG__ALLOC(&al, int, n);
   c->iperm = WG__ALLOC(&al, int, n);

@@ -462,6 +462,24 @@ static void test_invalid_arguments(void) {
   CHECK_STATUS(wg_cholesky_analyze(A, NULL, &C, &e), WG_ERR_INDEX_RANGE);
   CHECK(e.index == 0);
   A->rowind[1] = 1;
+  {
+    /* options out of range are refused, not coerced to a default */
+    wg_cholesky_options o;
+    memset(&o, 0, sizeof o);
+    o.ordering = (wg_ordering)99;
+    CHECK(wg_cholesky_analyze(A, &o, &C, &e) == WG_ERR_INVALID_ARG && !C &&
+          strstr(e.what, "unknown ordering 99"));
+    o.ordering = (wg_ordering)-1;
+    CHECK(wg_cholesky_analyze(A, &o, &C, &e) == WG_ERR_INVALID_ARG && !C);
+    o.ordering = WG_ORDERING_AMD;
+    o.block_size = -3;
+    CHECK(wg_cholesky_analyze(A, &o, &C, &e) == WG_ERR_INVALID_ARG && !C &&
+          strstr(e.what, "block size -3"));
+    o.block_size = 0; /* scalar, as 1 */
+    CHECK_STATUS(wg_cholesky_analyze(A, &o, &C, &e), WG_OK);
+    wg_cholesky_free(C);
+    C = NULL;
+  }
   CHECK_STATUS(wg_cholesky_analyze(A, NULL, &C, &e), WG_OK);
   CHECK_STATUS(wg_cholesky_factor(NULL, A, &e), WG_ERR_INVALID_ARG);
   CHECK_STATUS(wg_cholesky_factor(C, NULL, &e), WG_ERR_INVALID_ARG);
