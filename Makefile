@@ -2,7 +2,8 @@
 #   make            build/wg and the examples
 #                   needs: a C99 compiler (CC, default gcc) and make
 #   make test       every test program in every build variant, one summary
-#                   (built in parallel, -j$(JOBS) unless -j is given)
+#                   (built in parallel, -j$(JOBS) unless -j is given; run
+#                   two programs at a time, TEST_JOBS=1 for one by one)
 #                   needs: CC (gcc) and CXX (g++); clang and clang++ for the
 #                   clang variants, which are skipped, saying so, when
 #                   missing (apt-get install clang adds them); ../shared

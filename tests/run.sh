@@ -29,13 +29,44 @@ add_once() {
   arr+=("$2")
 }
 mkdir -p build # the programs' scratch files (tests/wgtest.h)
-# run_one VARIANT NAME COMMAND...: one test program, its summary added up
-run_one() {
+# The programs run TEST_JOBS at a time (default 2: the machines have two
+# cores; 1 runs them one by one). enqueue VARIANT NAME COMMAND... adds one;
+# run_queue runs them all, each writing its output, exit status and times
+# to $qdir/INDEX.*; collect INDEX then adds the summaries up in queue
+# order, so the report reads as a serial run's. Programs of one variant
+# use scratch files named after themselves (tests/wgtest.h, per variant
+# under build/pytest for Python), so neighbours in the queue never share
+# one.
+TEST_JOBS=${TEST_JOBS:-2}
+qdir=$(mktemp -d "${TMPDIR:-/tmp}/wg_run.XXXXXX")
+trap 'rm -rf "$qdir"' EXIT
+q_v=(); q_t=(); q_quick=(); q_cmd=()
+enqueue() {
   local v=$1 t=$2; shift 2
+  q_v+=("$v"); q_t+=("$t"); q_quick+=("$quick"); q_cmd+=("$(printf '%q ' "$@")")
+}
+run_job() {
+  local i=$1
+  echo "$(now)" > "$qdir/$i.t0"
+  eval "WGT_VARIANT=${q_v[$i]} WGT_QUICK=${q_quick[$i]} WGT_WG=\"$B/wg\" ${q_cmd[$i]}" \
+    > "$qdir/$i.out" 2>&1
+  echo $? > "$qdir/$i.rc"
+  echo "$(now)" > "$qdir/$i.t1"
+}
+run_queue() {
+  local i running=0
+  for ((i = 0; i < ${#q_v[@]}; i++)); do
+    if [ "$running" -ge "$TEST_JOBS" ]; then wait -n; running=$((running - 1)); fi
+    run_job "$i" &
+    running=$((running + 1))
+  done
+  wait
+}
+collect() {
+  local i=$1 v=${q_v[$1]} t=${q_t[$1]}
   local t0 t1 out rc secs last p f k line name
-  t0=$(now)
-  out=$(WGT_VARIANT=$v WGT_QUICK=$quick WGT_WG="$B/wg" "$@" 2>&1); rc=$?
-  t1=$(now)
+  t0=$(cat "$qdir/$i.t0"); t1=$(cat "$qdir/$i.t1"); rc=$(cat "$qdir/$i.rc")
+  out=$(cat "$qdir/$i.out")
   secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }')
   times+=("$secs $v/$t")
   vtime[$v]=$(awk -v a="${vtime[$v]}" -v b="$secs" 'BEGIN { printf "%.2f", a + b }')
@@ -81,7 +112,7 @@ for v in $VARIANTS; do
   vtime[$v]=0
   quick=1; [ "$v" = "$FULL_VARIANT" ] && quick=
   for t in $TESTS; do
-    run_one "$v" "$t" "$B/$v/$t"
+    enqueue "$v" "$t" "$B/$v/$t"
   done
 done
 # The Python module's tests (tests/python/test_*.py), once per Python
@@ -114,10 +145,12 @@ for py in "${pys[@]}"; do
       add_once quicklines "$(basename "$t" .py): the same with every Python (no numpy path): run with the first one only"
       continue
     fi
-    run_one "$v" "$(basename "$t" .py)" env B="$B" WG_SHARED="${WG_SHARED-}" "$py" "$t"
+    enqueue "$v" "$(basename "$t" .py)" env B="$B" WG_SHARED="${WG_SHARED-}" "$py" "$t"
   done
   first=
 done
+run_queue
+for ((qi = 0; qi < ${#q_v[@]}; qi++)); do collect "$qi"; done
 echo "---"
 if [ -n "$MISSING_VARIANTS" ]; then
   printf '%s\n' "$MISSING_VARIANTS" | tr ';' '\n' | sed 's/^ *//; /^$/d; s/^/variant not built: /'

@@ -15,8 +15,10 @@ B = os.environ.get("B", os.path.join(ROOT, "build"))
 os.environ.setdefault("WEINGARTEN_LIB", os.path.join(B, "libweingarten.so"))
 SHARED = os.environ.get("WG_SHARED", os.path.join(ROOT, "..", "shared"))
 WG = os.environ.get("WGT_WG", os.path.join(B, "wg"))
-SCRATCH = os.path.join(B, "pytest")
-os.makedirs(SCRATCH, exist_ok=True)
+# one scratch folder per Python variant: tests/run.sh runs programs side
+# by side, and two variants' runs of one test must not share files
+SCRATCH = os.path.join(B, "pytest", os.environ.get("WGT_VARIANT") or "default")
+os.makedirs(SCRATCH, exist_ok=True)  # (Python 3.2+)
 
 _counts = {"passed": 0, "failed": 0, "skipped": 0}
 EXPECTED = set()
