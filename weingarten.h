@@ -5191,11 +5191,6 @@ WG__PRIV wg_status wg__stl_binary(wg__text *t, wg__meshbuf *b,
   return s;
 }
 
-/* Next ASCII STL keyword; 0 at the end of input. */
-WG__PRIV size_t wg__stl_word(wg__text *t, const char **tok) {
-  return wg__text_token_any(t, tok);
-}
-
 WG__PRIV wg_status wg__stl_ascii(wg__text *t, wg__meshbuf *b,
                                  const wg_allocator *a, wg_error *err) {
   const char *tok;
@@ -5204,12 +5199,12 @@ WG__PRIV wg_status wg__stl_ascii(wg__text *t, wg__meshbuf *b,
   int corners = 0, in_facet = 0, k;
   long facet_line = 0;
   wg_status s = WG_OK;
-  n = wg__stl_word(t, &tok);
+  n = wg__text_token_any(t, &tok);
   if (!wg__token_is_ci(tok, n, "solid", 0))
     return wg__fail(err, WG_ERR_PARSE, t->name, t->line, -1,
                     "an ASCII STL file starts with 'solid'");
   wg__text_end_line(t, 0); /* the solid's name */
-  while (s == WG_OK && (n = wg__stl_word(t, &tok)) > 0) {
+  while (s == WG_OK && (n = wg__text_token_any(t, &tok)) > 0) {
     long line = t->line;
     if (wg__token_is_ci(tok, n, "facet", 0)) {
       if (in_facet)
@@ -5406,26 +5401,24 @@ WGDEF wg_status wg_mesh_read_stl_memory(const char *data, size_t size,
   return wg__read_mesh_with(wg__stl_reader, data, size, name, desc, out, err);
 }
 
-/* .off at the end of the name, or an OFF keyword as the first token. */
-WG__PRIV int wg__looks_like_off(const char *data, size_t size,
-                                const char *name) {
-  wg__text t;
-  const char *tok;
-  size_t n, len = name ? strlen(name) : 0;
-  if (len >= 4 && name[len - 4] == '.' &&
-      wg__token_is_ci(name + len - 3, 3, "off", 0))
-    return 1;
-  wg__text_init(&t, data, size, name);
-  n = wg__text_token_any(&t, &tok);
-  return wg__token_is(tok, n, "OFF") || wg__token_is(tok, n, "COFF") ||
-         wg__token_is(tok, n, "NOFF") || wg__token_is(tok, n, "CNOFF");
-}
-
 /* Does the name end in ".ext" (ext lower case, compared without case)? */
 WG__PRIV int wg__name_has_ext(const char *name, const char *ext) {
   size_t len = name ? strlen(name) : 0, k = strlen(ext);
   return len > k && name[len - k - 1] == '.' &&
          wg__token_is_ci(name + len - k, k, ext, 0);
+}
+
+/* .off at the end of the name, or an OFF keyword as the first token. */
+WG__PRIV int wg__looks_like_off(const char *data, size_t size,
+                                const char *name) {
+  wg__text t;
+  const char *tok;
+  size_t n;
+  if (wg__name_has_ext(name, "off")) return 1;
+  wg__text_init(&t, data, size, name);
+  n = wg__text_token_any(&t, &tok);
+  return wg__token_is(tok, n, "OFF") || wg__token_is(tok, n, "COFF") ||
+         wg__token_is(tok, n, "NOFF") || wg__token_is(tok, n, "CNOFF");
 }
 
 /* PLY: .ply, or the line "ply" first. STL: .stl, a binary STL's exact

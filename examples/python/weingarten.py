@@ -982,12 +982,10 @@ def _out(ptr, n, dim=1, kind="d"):
     return a
 
 
-def _struct_dict(s, skip=()):
+def _struct_dict(s):
     """A ctypes struct as a dict of its scalar members (arrays as lists)."""
     out = {}
-    for name, t in s._fields_:
-        if name in skip:
-            continue
+    for name, _ in s._fields_:
         v = getattr(s, name)
         if isinstance(v, ctypes.Structure):
             out[name] = _struct_dict(v)
@@ -1477,11 +1475,6 @@ class Curvature(object):
         self.mean_k2 = _out(c.mean_k2, n) if faces else None
 
 
-def _seam_dict(s):
-    d = _struct_dict(s)
-    return d
-
-
 class Paneling(_Owner):
     """The result of Mesh.panel (wg_panel_result): report (the Table-1
     row after the joint fit), initial (after the per-cluster fit),
@@ -1492,9 +1485,9 @@ class Paneling(_Owner):
         self._ptr = ptr
         r = ptr[0]
         self.num_panels, self.num_molds, self.num_coeffs = r.num_panels, r.num_molds, r.num_coeffs
-        self.report = self._row(r.report)
-        self.initial = self._row(r.initial)
-        self.baseline = self._row(r.baseline) if r.have_baseline else None
+        self.report = _struct_dict(r.report)
+        self.initial = _struct_dict(r.initial)
+        self.baseline = _struct_dict(r.baseline) if r.have_baseline else None
         self.labels = _out(r.labels, r.num_panels, 1, "i")
         self.coeffs = _out(r.coeffs, r.num_molds, r.num_coeffs)
         self.rotation = _out(r.rotation, r.num_panels, 9)
@@ -1507,12 +1500,6 @@ class Paneling(_Owner):
         self.lm_stop = _stop_name(r.lm_stop)
         self.seconds = (r.seconds_setup + r.seconds_cluster + r.seconds_initial +
                         r.seconds_joint + r.seconds_baseline)
-
-    @staticmethod
-    def _row(s):
-        d = _struct_dict(s)
-        d["gap_hist"], d["kink_hist"] = list(s.gap_hist), list(s.kink_hist)
-        return d
 
     def close(self):
         if self._ptr:

@@ -7,7 +7,6 @@ there. Errors of the pipeline come back as exceptions."""
 import csv
 import io
 import json
-import math
 import os
 
 import wgpy
@@ -61,7 +60,8 @@ for tag, path in meshes:
               "exit %d, %d rows for %d, worst relative difference %.3g" % (rc, len(rows), c.count, worst))
 
     # paneling: the Table-1 row of wg panel --json
-    rc, out, err = run_wg("panel", path, "--json")
+    outdir = os.path.join(SCRATCH, "py_panel_" + tag)
+    rc, out, err = run_wg("panel", path, "--json", "--out", outdir)
     row = json.loads(out) if out.strip() else {}
     with mesh.panel() as p:
         keys = ("gap_median", "gap_max", "kink_median_deg", "kink_max_deg", "ref_rms", "cost")
@@ -72,17 +72,24 @@ for tag, path in meshes:
               p.report["seam_samples"] == row["seam_samples"] and
               p.lm_iterations == row["lm_iterations"] and worst <= 1e-9,
               "molds %s/%s, worst relative difference %.3g" % (p.report["molds"], row.get("molds"), worst))
+        # the labels as wg wrote them (labels.csv)
+        with open(os.path.join(outdir, "labels.csv")) as f:
+            wg_labels = [int(line.split(",")[1]) for line in f.read().split("\n")[1:] if line]
         labels = flat(p.labels)
-        check("%s_panel_labels" % tag, len(labels) == mesh.num_faces and
-              set(labels) <= set(range(p.num_molds)) and len(set(labels)) == p.num_molds,
-              "%d labels, %d distinct of %d molds" % (len(labels), len(set(labels)), p.num_molds))
-        # a placed panel's centre lies near its face (the fit is close)
-        cx = [sum(x) / len(x) for x in zip(*[flat(mesh.vertices)[3 * v:3 * v + 3]
-                                              for v in mesh.faces[0]])]
-        q = p.point(0, 0.5, 0.5)
-        d = math.sqrt(sum((a - b) ** 2 for a, b in zip(q, cx)))
-        check("%s_panel_point" % tag, d < 0.05 * mesh.stats()["edge_mean"] * 10,
-              "centre of panel 0 is %.3g from the face's centroid" % d)
+        check("%s_panel_labels_as_wg" % tag, labels == wg_labels and
+              len(set(labels)) == p.num_molds,
+              "%d labels, %d from wg" % (len(labels), len(wg_labels)))
+        # placed panels as wg wrote them: panels.obj holds a 5 x 5 grid of
+        # wg_panel_point per panel (%.9g), row by row in v; its centre is
+        # (u, v) = (0.5, 0.5)
+        grid = obj_vertices(os.path.join(outdir, "panels.obj"))
+        worst = 0.0
+        for panel in (0, mesh.num_faces // 2, mesh.num_faces - 1):
+            q = p.point(panel, 0.5, 0.5)
+            w = grid[3 * (25 * panel + 12):3 * (25 * panel + 12) + 3]
+            worst = max([worst] + [abs(a - b) / max(1.0, abs(b)) for a, b in zip(q, w)])
+        check("%s_panel_point_as_wg" % tag, len(grid) == 75 * mesh.num_faces and worst <= 1e-8,
+              "%d grid points, worst difference %.3g" % (len(grid) // 3, worst))
     if tag != "catenoid":
         mesh.close()
         continue
