@@ -1604,6 +1604,117 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
                                       wg_panel_result **out,
                                       wg_molds_search_report *report,
                                       wg_error *err);
+/* ---- bendable panels: the intrinsic pipeline and constant-K molds --------
+ * Panels of bendable material (thin metal, cold-bent glass, plywood) are
+ * cut from a mold and bent onto the building (PAPER.md 2.2 and 4.2; its
+ * open problem in 5: mold repetition along curves of constant Gaussian
+ * curvature, which bending keeps). Every panel here is a bicubic
+ * tensor-product Bezier patch X(x, y) over its footprint (x, y: the mold
+ * panel's own coordinates), found by small per-panel least-squares fits:
+ *  - the mold panel: intrinsic, the rigid fit's shared cubic over the
+ *    footprint of the panel on the reference W; bendable, the panel of S
+ *    bent onto its cluster's constant-K mold (a plane for K = 0, a sphere
+ *    of radius 1/sqrt(K), Beltrami's pseudosphere of a = 1/sqrt(-K)), as
+ *    the least-strain image of S's panel that lies on the mold;
+ *  - its needed strain: the least strain that puts the mold panel onto S
+ *    exactly (a fit that lies on S and matches the mold panel's metric
+ *    as well as it can): per panel the largest |lambda - 1| over its
+ *    samples, lambda^2 the eigenvalues of I0^-1 I (principal stretches,
+ *    I0 and I the first fundamental forms), and the largest change of
+ *    normal curvature, the largest |eigenvalue| of I0^-1 (II - II0);
+ *  - the placed panel: the mold panel bent onto S keeping its metric
+ *    (isometric to about 1e-6), near S (point to tangent plane) and, in
+ *    seam rounds, towards its neighbours (gaps and kinks at the seams,
+ *    each round fitting every panel against the others' last state).
+ * The Table-1 row of the placed panels is measured on S at seam samples
+ * as wg_panel_solve measures rigid panels: at each sample the two panels'
+ * boundary points, the mean of their first-order distances to the other
+ * panel, the angle between their normals. For comparison the same mold
+ * panels are also placed rigidly (least-squares rigid motion of their
+ * samples onto S's, Horn 1987), and that row is reported as well. */
+typedef enum wg_bent_mold_kind {
+  WG_BENT_MOLD_CUBIC = 0,   /* the rigid fit's shared cubic (intrinsic) */
+  WG_BENT_MOLD_PLANE,       /* K = 0: a flat sheet */
+  WG_BENT_MOLD_SPHERE,      /* K > 0: a sphere of radius 1/sqrt(K) */
+  WG_BENT_MOLD_PSEUDOSPHERE /* K < 0: Beltrami's pseudosphere, a = 1/sqrt(-K) */
+} wg_bent_mold_kind;
+
+#define WG_BENT_CONTROL 48 /* 16 control points x, y, z per panel */
+
+typedef struct wg_bent_options {
+  wg_panel_options panel; /* intrinsic: the rigid fit on the reference;
+                             bendable: molds (0 -> ceil(sqrt(N))), labels,
+                             face_k1/face_k2 (K = k1 k2), seed, tol_ref,
+                             tol_gap, tol_kink, seam_spacing, allocator,
+                             as in wg_panel_solve */
+  double strain_tol;      /* the material's largest strain; 0 -> 1e-3;
+                             panels that need more are counted */
+  int samples;            /* samples per quad side; 0 -> 5, at least 4 */
+  int seam_rounds;        /* seam-coupled refits; 0 -> 2, -1 = none */
+  int max_iterations;     /* each per-panel solve; 0 -> 30 */
+  double flat_tol;        /* bendable: |K| h^2 at or below it gets a plane
+                             mold (h the mean edge); 0 -> 1e-6 */
+} wg_bent_options;
+
+typedef struct wg_bent_result {
+  int num_panels, num_molds;
+  int *labels;                  /* num_panels: mold of each panel */
+  wg_bent_mold_kind *mold_kind; /* num_molds */
+  double *mold_gauss;           /* num_molds: K of each mold (intrinsic:
+                                   the mean over its panels' samples) */
+  int *face_offsets;            /* num_panels + 1, as the mesh's */
+  double *footprint;            /* 3 per corner: (x, y, 0), the corners in
+                                   the panel's footprint coordinates */
+  double *domain;               /* 4 per panel: x0, y0, wx, wy, the patch
+                                   domain [x0, x0 + wx] x [y0, y0 + wy] */
+  double *control;              /* WG_BENT_CONTROL per panel: the placed
+                                   panel's control points P[j][i] (i along
+                                   x), xyz, row-major */
+  double *strain;               /* per panel: needed strain */
+  double *curvature_change;     /* per panel: largest change of normal
+                                   curvature, 1/length */
+  double *placed_strain;        /* per panel: strain of the placed panel
+                                   against its mold panel */
+  double strain_max, strain_median, curvature_change_max, placed_strain_max;
+  double strain_tol;            /* resolved */
+  int over_strain;              /* panels whose strain > strain_tol */
+  int num_seam_samples;
+  int *seam_panels;             /* 2 per sample */
+  double *seam_points;          /* 3 per sample, on S */
+  double *seam_gap, *seam_kink; /* per sample, placed panels (radians) */
+  wg_seam_report report;        /* the placed (bent) panels on S */
+  wg_seam_report rigid;         /* the same mold panels placed rigidly */
+  wg_seam_report reference;     /* intrinsic: the rigid fit on W */
+  int have_reference;
+  int fits, fits_converged;     /* per-panel solves, and those that
+                                   stopped on a convergence test */
+  double seconds_reference, seconds_bend;
+  wg_allocator allocator;
+} wg_bent_result;
+
+/* Intrinsic pipeline: S, the surface to clad, and W, a reference with the
+ * same connectivity that S is (nearly) isometric to (wg_bend, or the
+ * caller's). Clusters and fits molds on W (wg_panel_solve with
+ * options->panel), then bends each mold panel onto S. Errors:
+ * WG_ERR_INVALID_ARG (NULL arguments, bad options as wg_panel_solve's,
+ * S and W with different vertex or face counts or corners: err->index =
+ * the first face that differs), WG_ERR_EMPTY, WG_ERR_NONFINITE,
+ * WG_ERR_NOMEM, and wg_panel_solve's. *out: wg_bent_result_free. */
+WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
+                                   const wg_bent_options *options,
+                                   wg_bent_result **out, wg_error *err);
+/* Bendable paneling of any surface: panels clustered by Gaussian
+ * curvature (1-D, wg_cluster), one constant-K mold per cluster (K its
+ * mean), each panel bent from its mold onto S. Errors as
+ * wg_panel_intrinsic. */
+WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
+                                  const wg_bent_options *options,
+                                  wg_bent_result **out, wg_error *err);
+WGDEF void wg_bent_result_free(wg_bent_result *r);
+/* Point of placed panel `panel` at footprint parameter (u, v), as
+ * wg_panel_point; (0, 0, 0) for a bad panel. */
+WGDEF void wg_bent_panel_point(const wg_bent_result *r, int panel, double u,
+                               double v, double out[3]);
 /* WG-SECTION panel declarations END */
 
 /* ==========================================================================
@@ -2953,6 +3064,37 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_molds_search_report, curve_gap)
     WG__ABI_F(wg_molds_search_report, curve_kink_deg)
     WG__ABI_F(wg_molds_search_report, seconds)
+    WG__ABI_T(wg_bent_options)
+    WG__ABI_F(wg_bent_options, panel) WG__ABI_F(wg_bent_options, strain_tol)
+    WG__ABI_F(wg_bent_options, samples)
+    WG__ABI_F(wg_bent_options, seam_rounds)
+    WG__ABI_F(wg_bent_options, max_iterations)
+    WG__ABI_F(wg_bent_options, flat_tol)
+    WG__ABI_T(wg_bent_result)
+    WG__ABI_F(wg_bent_result, num_panels) WG__ABI_F(wg_bent_result, num_molds)
+    WG__ABI_F(wg_bent_result, labels) WG__ABI_F(wg_bent_result, mold_kind)
+    WG__ABI_F(wg_bent_result, mold_gauss)
+    WG__ABI_F(wg_bent_result, face_offsets)
+    WG__ABI_F(wg_bent_result, footprint) WG__ABI_F(wg_bent_result, domain)
+    WG__ABI_F(wg_bent_result, control) WG__ABI_F(wg_bent_result, strain)
+    WG__ABI_F(wg_bent_result, curvature_change)
+    WG__ABI_F(wg_bent_result, placed_strain)
+    WG__ABI_F(wg_bent_result, strain_max)
+    WG__ABI_F(wg_bent_result, strain_median)
+    WG__ABI_F(wg_bent_result, curvature_change_max)
+    WG__ABI_F(wg_bent_result, placed_strain_max)
+    WG__ABI_F(wg_bent_result, strain_tol)
+    WG__ABI_F(wg_bent_result, over_strain)
+    WG__ABI_F(wg_bent_result, num_seam_samples)
+    WG__ABI_F(wg_bent_result, seam_panels)
+    WG__ABI_F(wg_bent_result, seam_points) WG__ABI_F(wg_bent_result, seam_gap)
+    WG__ABI_F(wg_bent_result, seam_kink) WG__ABI_F(wg_bent_result, report)
+    WG__ABI_F(wg_bent_result, rigid) WG__ABI_F(wg_bent_result, reference)
+    WG__ABI_F(wg_bent_result, have_reference) WG__ABI_F(wg_bent_result, fits)
+    WG__ABI_F(wg_bent_result, fits_converged)
+    WG__ABI_F(wg_bent_result, seconds_reference)
+    WG__ABI_F(wg_bent_result, seconds_bend)
+    WG__ABI_F(wg_bent_result, allocator)
     WG__ABI_T(wg_relation)
     WG__ABI_F(wg_relation, kind) WG__ABI_F(wg_relation, a)
     WG__ABI_F(wg_relation, b) WG__ABI_F(wg_relation, c)
@@ -7984,6 +8126,7 @@ struct wg_lm_solver {
   double *g, *v, *a, *step, *D, *jd, *rhs;  /* unknown space */
   double *xt, *xo, *xe, *re;                /* trial points */
   double *xb, *fp, *fm;                     /* one block */
+  double *tri, *tri_g; /* one block's J^T J (packed lower) and J^T r */
   double t_eval;
 };
 
@@ -8208,7 +8351,7 @@ WG__PRIV double wg__lm_cost(const double *r, size_t n) {
 /* J^T J into A's values through the scatter map (lower triangle), the
  * gradient g = J^T r, and the undamped diagonal jd. */
 WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
-  double *val = s->A->values;
+  double *val = s->A->values, *T = s->tri, *gl = s->tri_g;
   size_t nnz = (size_t)s->A->colptr[s->nu];
   int b, j;
   memset(val, 0, nnz * sizeof(double));
@@ -8217,18 +8360,28 @@ WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
     const int *vars = s->vars + s->voff[b], *mp = s->map + s->moff[b];
     const double *Jb = s->J + s->joff[b], *rb = s->r + s->roff[b];
     int nr = s->bnres[b], nv = s->bnvar[b], a, c, i;
+    /* the block's J^T J (lower, packed by rows) and J^T r, row by row so
+       that a tall block is read in order; each sum still runs over the
+       rows in ascending order */
+    memset(T, 0, sizeof(double) * (size_t)nv * (nv + 1) / 2);
+    memset(gl, 0, sizeof(double) * (size_t)nv);
+    for (i = 0; i < nr; i++) {
+      const double *Ji = Jb + (size_t)i * nv;
+      double *t = T;
+      for (a = 0; a < nv; a++) {
+        double x = Ji[a];
+        gl[a] += x * rb[i];
+        for (c = 0; c <= a; c++) t[c] += x * Ji[c];
+        t += a + 1;
+      }
+    }
     for (a = 0; a < nv; a++) {
       int ua = s->unk[vars[a]];
-      double ga = 0;
+      const double *t = T + (size_t)a * (a + 1) / 2;
       if (ua < 0) continue;
-      for (i = 0; i < nr; i++) ga += Jb[i * nv + a] * rb[i];
-      s->g[ua] += ga;
-      for (c = 0; c <= a; c++) {
-        double sum = 0;
-        if (s->unk[vars[c]] < 0) continue;
-        for (i = 0; i < nr; i++) sum += Jb[i * nv + a] * Jb[i * nv + c];
-        val[*mp++] += sum;
-      }
+      s->g[ua] += gl[a];
+      for (c = 0; c <= a; c++)
+        if (s->unk[vars[c]] >= 0) val[*mp++] += t[c];
     }
   }
   for (j = 0; j < s->nu; j++) s->jd[j] = val[s->diag[j]];
@@ -8478,9 +8631,11 @@ WG__PRIV wg_status wg__lm_alloc_work(wg_lm_solver *s, wg_error *err) {
   s->xb = WG__ALLOC(al, double, s->maxvar);
   s->fp = WG__ALLOC(al, double, s->maxres);
   s->fm = WG__ALLOC(al, double, s->maxres);
+  s->tri = WG__ALLOC(al, double, (size_t)s->maxvar * (s->maxvar + 1) / 2 + 1);
+  s->tri_g = WG__ALLOC(al, double, (size_t)s->maxvar + 1);
   if (!s->r || !s->rt || !s->rg || !s->jv || !s->J || !s->g || !s->v ||
       !s->a || !s->step || !s->D || !s->jd || !s->rhs || !s->xt || !s->xo || !s->xe || !s->re ||
-      !s->xb || !s->fp || !s->fm)
+      !s->xb || !s->fp || !s->fm || !s->tri || !s->tri_g)
     return wg__lm_nomem(err);
   return WG_OK;
 }
@@ -8563,6 +8718,8 @@ WGDEF void wg_lm_solver_free(wg_lm_solver *s) {
   wg__free(&al, s->step);
   wg__free(&al, s->D);
   wg__free(&al, s->jd);
+  wg__free(&al, s->tri);
+  wg__free(&al, s->tri_g);
   wg__free(&al, s->rhs);
   wg__free(&al, s->xt);
   wg__free(&al, s->xo);
@@ -15088,13 +15245,50 @@ WG__PRIV double wg__median_sorted(const double *v, int n) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/* The seam figures of a report from per-sample gaps and kinks (radians):
+ * medians, largest, means, histograms over [0, largest]. tmp: n doubles. */
+WG__PRIV void wg__seam_stats(wg_seam_report *rep, const double *gap,
+                            const double *kink, int n, double *tmp) {
+  double sg = 0, sk = 0, deg = 45.0 / atan(1.0);
+  int s;
+  rep->seam_samples = n;
+  rep->gap_median = rep->gap_max = rep->gap_mean = 0;
+  rep->kink_median_deg = rep->kink_max_deg = rep->kink_mean_deg = 0;
+  memset(rep->gap_hist, 0, sizeof rep->gap_hist);
+  memset(rep->kink_hist, 0, sizeof rep->kink_hist);
+  for (s = 0; s < n; s++) {
+    sg += gap[s];
+    sk += kink[s];
+  }
+  if (n > 0) {
+    memcpy(tmp, gap, sizeof(double) * (size_t)n);
+    qsort(tmp, (size_t)n, sizeof(double), wg__dcmp);
+    rep->gap_median = wg__median_sorted(tmp, n);
+    rep->gap_max = tmp[n - 1];
+    memcpy(tmp, kink, sizeof(double) * (size_t)n);
+    qsort(tmp, (size_t)n, sizeof(double), wg__dcmp);
+    rep->kink_median_deg = deg * wg__median_sorted(tmp, n);
+    rep->kink_max_deg = deg * tmp[n - 1];
+    rep->gap_mean = sg / n;
+    rep->kink_mean_deg = deg * sk / n;
+  }
+  rep->gap_bin_width = rep->gap_max > 0 ? rep->gap_max / WG_PANEL_HIST_BINS : 1;
+  rep->kink_bin_width_deg =
+      rep->kink_max_deg > 0 ? rep->kink_max_deg / WG_PANEL_HIST_BINS : 1;
+  for (s = 0; s < n; s++) {
+    int bg = (int)(gap[s] / rep->gap_bin_width);
+    int bk = (int)(deg * kink[s] / rep->kink_bin_width_deg);
+    rep->gap_hist[bg < WG_PANEL_HIST_BINS ? bg : WG_PANEL_HIST_BINS - 1]++;
+    rep->kink_hist[bk < WG_PANEL_HIST_BINS ? bk : WG_PANEL_HIST_BINS - 1]++;
+  }
+}
+
 /* Report of the current state (R0, t0, coef); gap/kink per sample into
  * gap and kink (kink in radians), tmp: nseam doubles. */
 WG__PRIV void wg__report(const wg__pctx *c, wg_seam_report *rep, double *gap,
                         double *kink, double *tmp) {
   int s, p, i, nc = c->nc;
   double zero[6] = {0, 0, 0, 0, 0, 0}, r[5], cost = 0, rs = 0, rmax = 0;
-  double sg = 0, sk = 0, deg = 45.0 / atan(1.0);
   long nref = 0;
   memset(rep, 0, sizeof *rep);
   rep->panels = c->n;
@@ -15112,8 +15306,6 @@ WG__PRIV void wg__report(const wg__pctx *c, wg_seam_report *rep, double *gap,
     kink[s] = wg__angle(na, nb);
     wg__seam_resid(c, s, zero, zero, ca, cb, r);
     for (i = 0; i < 5; i++) cost += 0.5 * r[i] * r[i];
-    sg += gap[s];
-    sk += kink[s];
   }
   for (p = 0; p < c->n; p++) {
     const double *cf = c->coef + (size_t)nc * c->lab[p];
@@ -15131,27 +15323,7 @@ WG__PRIV void wg__report(const wg__pctx *c, wg_seam_report *rep, double *gap,
   rep->cost = cost;
   rep->ref_rms = nref ? sqrt(rs / nref) : 0;
   rep->ref_max = rmax;
-  if (c->nseam > 0) {
-    memcpy(tmp, gap, sizeof(double) * (size_t)c->nseam);
-    qsort(tmp, (size_t)c->nseam, sizeof(double), wg__dcmp);
-    rep->gap_median = wg__median_sorted(tmp, c->nseam);
-    rep->gap_max = tmp[c->nseam - 1];
-    memcpy(tmp, kink, sizeof(double) * (size_t)c->nseam);
-    qsort(tmp, (size_t)c->nseam, sizeof(double), wg__dcmp);
-    rep->kink_median_deg = deg * wg__median_sorted(tmp, c->nseam);
-    rep->kink_max_deg = deg * tmp[c->nseam - 1];
-    rep->gap_mean = sg / c->nseam;
-    rep->kink_mean_deg = deg * sk / c->nseam;
-  }
-  rep->gap_bin_width = rep->gap_max > 0 ? rep->gap_max / WG_PANEL_HIST_BINS : 1;
-  rep->kink_bin_width_deg =
-      rep->kink_max_deg > 0 ? rep->kink_max_deg / WG_PANEL_HIST_BINS : 1;
-  for (s = 0; s < c->nseam; s++) {
-    int bg = (int)(gap[s] / rep->gap_bin_width);
-    int bk = (int)(deg * kink[s] / rep->kink_bin_width_deg);
-    rep->gap_hist[bg < WG_PANEL_HIST_BINS ? bg : WG_PANEL_HIST_BINS - 1]++;
-    rep->kink_hist[bk < WG_PANEL_HIST_BINS ? bk : WG_PANEL_HIST_BINS - 1]++;
-  }
+  wg__seam_stats(rep, gap, kink, c->nseam, tmp);
 }
 
 /* ---- analytic Jacobians of the joint fit's blocks --------------------------
@@ -16358,6 +16530,1742 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
   return WG_OK;
 }
 
+/* ---- bendable panels ---------------------------------------------------------
+ * Patches: bicubic tensor-product Bezier X(x, y) = sum_ij B_i(s) B_j(t)
+ * P_ij over a box [x0, x0 + wx] x [y0, y0 + wy] of footprint coordinates,
+ * s = (x - x0) / wx, t = (y - y0) / wy (Farin 2002, "Curves and surfaces
+ * for CAGD", ch. 15). A cubic height field (x, y, m(x, y)) is exactly such
+ * a patch, and rigid motions act on the control points, so a mold panel,
+ * its rigid placement and its bent placement are all patches. */
+
+#define WG__BP_CP 16
+#define WG__BP_NV 48
+#define WG__BP_ROWS 4  /* per sample: 3 metric, 1 distance */
+#define WG__BP_PROWS 9 /* per panel: the anchor's three moments */
+#define WG__BP_SROWS 3 /* per seam sample: 1 gap, 2 kink */
+#define WG__BP_NP_MAX 5
+
+/* Cubic Bernstein polynomials and their first and second derivatives. */
+WG__PRIV void wg__bez3(double t, double *b, double *d, double *dd) {
+  double u = 1 - t;
+  b[0] = u * u * u;
+  b[1] = 3 * t * u * u;
+  b[2] = 3 * t * t * u;
+  b[3] = t * t * t;
+  d[0] = -3 * u * u;
+  d[1] = 3 * u * u - 6 * t * u;
+  d[2] = 6 * t * u - 3 * t * t;
+  d[3] = 3 * t * t;
+  dd[0] = 6 * u;
+  dd[1] = 18 * t - 12;
+  dd[2] = 6 - 18 * t;
+  dd[3] = 6 * t;
+}
+
+/* Tensor basis at (x, y): w (value), wx, wy, and the second derivatives
+ * wxx, wxy, wyy (each 16, index 4 j + i), in footprint units. */
+typedef struct wg__bp_basis {
+  double w[WG__BP_CP], wx[WG__BP_CP], wy[WG__BP_CP];
+  double wxx[WG__BP_CP], wxy[WG__BP_CP], wyy[WG__BP_CP];
+} wg__bp_basis;
+
+WG__PRIV void wg__bp_basis_at(const double *dom, double x, double y,
+                             wg__bp_basis *B) {
+  double bs[4], ds[4], es[4], bt[4], dt[4], et[4];
+  double sx = 1 / dom[2], sy = 1 / dom[3];
+  int i, j;
+  wg__bez3((x - dom[0]) * sx, bs, ds, es);
+  wg__bez3((y - dom[1]) * sy, bt, dt, et);
+  for (j = 0; j < 4; j++)
+    for (i = 0; i < 4; i++) {
+      int k = 4 * j + i;
+      B->w[k] = bs[i] * bt[j];
+      B->wx[k] = ds[i] * bt[j] * sx;
+      B->wy[k] = bs[i] * dt[j] * sy;
+      B->wxx[k] = es[i] * bt[j] * sx * sx;
+      B->wxy[k] = ds[i] * dt[j] * sx * sy;
+      B->wyy[k] = bs[i] * et[j] * sy * sy;
+    }
+}
+
+/* X and its derivatives from control points P (16 x 3): out[0..17] =
+ * X, Xx, Xy, Xxx, Xxy, Xyy. */
+WG__PRIV void wg__bp_eval(const double *P, const wg__bp_basis *B,
+                         double *out) {
+  int k, d;
+  for (d = 0; d < 18; d++) out[d] = 0;
+  for (k = 0; k < WG__BP_CP; k++)
+    for (d = 0; d < 3; d++) {
+      double p = P[3 * k + d];
+      out[d] += B->w[k] * p;
+      out[3 + d] += B->wx[k] * p;
+      out[6 + d] += B->wy[k] * p;
+      out[9 + d] += B->wxx[k] * p;
+      out[12 + d] += B->wxy[k] * p;
+      out[15 + d] += B->wyy[k] * p;
+    }
+}
+
+/* First and second fundamental forms of a patch from its derivatives
+ * (do Carmo 1976, Sec. 2-5 and 3-3): I = (E, F, G), II = (L, M, N) with
+ * the unit normal n = Xx x Xy / |Xx x Xy|. */
+WG__PRIV void wg__bp_forms(const double *o, double *I, double *II,
+                          double *n) {
+  double nn[3];
+  wg__cross3(nn, o + 3, o + 6);
+  if (wg__normalize3(nn) == 0) nn[2] = 1;
+  I[0] = wg__dot3(o + 3, o + 3);
+  I[1] = wg__dot3(o + 3, o + 6);
+  I[2] = wg__dot3(o + 6, o + 6);
+  if (II) {
+    II[0] = wg__dot3(o + 9, nn);
+    II[1] = wg__dot3(o + 12, nn);
+    II[2] = wg__dot3(o + 15, nn);
+  }
+  if (n) memcpy(n, nn, sizeof nn);
+}
+
+/* Eigenvalues of the 2 x 2 pencil A^-1 B (A SPD, both symmetric, stored
+ * (a11, a12, a22)): the roots of det(B - lambda A) = 0. */
+WG__PRIV void wg__pencil2(const double *A, const double *B, double *l1,
+                         double *l2) {
+  double a = A[0] * A[2] - A[1] * A[1];
+  double b = -(A[0] * B[2] + A[2] * B[0] - 2 * A[1] * B[1]);
+  double c = B[0] * B[2] - B[1] * B[1], q, disc;
+  if (!(a > 0)) {
+    *l1 = *l2 = 0;
+    return;
+  }
+  disc = b * b - 4 * a * c;
+  disc = disc > 0 ? sqrt(disc) : 0;
+  q = -0.5 * (b + (b < 0 ? -disc : disc));
+  *l1 = q / a;
+  *l2 = q != 0 ? c / q : *l1;
+}
+
+/* Strain of metric I against I0: the largest |lambda - 1| over the
+ * principal stretches, lambda^2 the eigenvalues of I0^-1 I. */
+WG__PRIV double wg__bp_strain(const double *I0, const double *I) {
+  double l1, l2, s1, s2;
+  wg__pencil2(I0, I, &l1, &l2);
+  s1 = fabs(sqrt(l1 > 0 ? l1 : 0) - 1);
+  s2 = fabs(sqrt(l2 > 0 ? l2 : 0) - 1);
+  return s1 > s2 ? s1 : s2;
+}
+
+/* Largest change of normal curvature: the largest |eigenvalue| of
+ * I0^-1 (II - II0). */
+WG__PRIV double wg__bp_bending(const double *I0, const double *II0,
+                              const double *II) {
+  double D[3], l1, l2;
+  D[0] = II[0] - II0[0];
+  D[1] = II[1] - II0[1];
+  D[2] = II[2] - II0[2];
+  wg__pencil2(I0, D, &l1, &l2);
+  return fabs(l1) > fabs(l2) ? fabs(l1) : fabs(l2);
+}
+
+/* Least-squares patch through points T at footprint coordinates xy
+ * (n >= 16 well spread): (B^T B) P = B^T T, a 16 x 16 SPD solve per
+ * coordinate; a small ridge keeps it solvable. 0 when it is not. */
+WG__PRIV int wg__bp_fit_points(const double *dom, const double *xy,
+                              const double *T, int n, double *P) {
+  double A[WG__BP_CP * WG__BP_CP], M[WG__BP_CP * WG__BP_CP];
+  double rhs[3][WG__BP_CP];
+  int s, i, j, d;
+  memset(A, 0, sizeof A);
+  memset(rhs, 0, sizeof rhs);
+  for (s = 0; s < n; s++) {
+    wg__bp_basis B;
+    wg__bp_basis_at(dom, xy[2 * s], xy[2 * s + 1], &B);
+    for (i = 0; i < WG__BP_CP; i++) {
+      for (d = 0; d < 3; d++) rhs[d][i] += B.w[i] * T[3 * s + d];
+      for (j = 0; j < WG__BP_CP; j++) A[i * WG__BP_CP + j] += B.w[i] * B.w[j];
+    }
+  }
+  for (i = 0; i < WG__BP_CP; i++) A[i * WG__BP_CP + i] += 1e-12;
+  for (d = 0; d < 3; d++) {
+    memcpy(M, A, sizeof A);
+    if (!wg__chol_solve(M, rhs[d], WG__BP_CP)) return 0;
+    for (i = 0; i < WG__BP_CP; i++) P[3 * i + d] = rhs[d][i];
+  }
+  return 1;
+}
+
+/* Eigenvector of the largest eigenvalue of a symmetric 4 x 4 matrix by
+ * cyclic Jacobi rotations (Golub & Van Loan 2013, Sec. 8.5.3). */
+WG__PRIV void wg__sym4_top(double *A, double *v) {
+  double V[16];
+  int sweep, p, q, k, best = 0;
+  for (k = 0; k < 16; k++) V[k] = (k % 5) == 0;
+  for (sweep = 0; sweep < 30; sweep++) {
+    double off = 0;
+    for (p = 0; p < 4; p++)
+      for (q = p + 1; q < 4; q++) off += A[4 * p + q] * A[4 * p + q];
+    if (off < 1e-30) break;
+    for (p = 0; p < 4; p++)
+      for (q = p + 1; q < 4; q++) {
+        double apq = A[4 * p + q], th, t, c, s;
+        if (fabs(apq) < 1e-300) continue;
+        th = (A[4 * q + q] - A[4 * p + p]) / (2 * apq);
+        t = (th >= 0 ? 1 : -1) / (fabs(th) + sqrt(th * th + 1));
+        c = 1 / sqrt(t * t + 1);
+        s = t * c;
+        for (k = 0; k < 4; k++) {
+          double akp = A[4 * k + p], akq = A[4 * k + q];
+          A[4 * k + p] = c * akp - s * akq;
+          A[4 * k + q] = s * akp + c * akq;
+        }
+        for (k = 0; k < 4; k++) {
+          double apk = A[4 * p + k], aqk = A[4 * q + k];
+          A[4 * p + k] = c * apk - s * aqk;
+          A[4 * q + k] = s * apk + c * aqk;
+        }
+        for (k = 0; k < 4; k++) {
+          double vkp = V[4 * k + p], vkq = V[4 * k + q];
+          V[4 * k + p] = c * vkp - s * vkq;
+          V[4 * k + q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  for (k = 1; k < 4; k++)
+    if (A[5 * k] > A[5 * best]) best = k;
+  for (k = 0; k < 4; k++) v[k] = V[4 * k + best];
+}
+
+/* Rigid motion (R row-major, t) minimising sum |R a_i + t - b_i|^2: Horn
+ * 1987, "Closed-form solution of absolute orientation using unit
+ * quaternions", JOSA A 4(4): the quaternion is the top eigenvector of a
+ * 4 x 4 matrix built from the cross-covariance of the centred points. */
+WG__PRIV void wg__rigid_fit(const double *a, const double *b, int n,
+                           double *R, double *t) {
+  double ca[3] = {0, 0, 0}, cb[3] = {0, 0, 0}, S[9], N[16], q[4];
+  int i, j, k;
+  for (i = 0; i < n; i++)
+    for (k = 0; k < 3; k++) {
+      ca[k] += a[3 * i + k] / n;
+      cb[k] += b[3 * i + k] / n;
+    }
+  memset(S, 0, sizeof S);
+  for (i = 0; i < n; i++)
+    for (j = 0; j < 3; j++)
+      for (k = 0; k < 3; k++)
+        S[3 * j + k] += (a[3 * i + j] - ca[j]) * (b[3 * i + k] - cb[k]);
+  N[0] = S[0] + S[4] + S[8];
+  N[1] = N[4] = S[5] - S[7];
+  N[2] = N[8] = S[6] - S[2];
+  N[3] = N[12] = S[1] - S[3];
+  N[5] = S[0] - S[4] - S[8];
+  N[6] = N[9] = S[1] + S[3];
+  N[7] = N[13] = S[6] + S[2];
+  N[10] = -S[0] + S[4] - S[8];
+  N[11] = N[14] = S[5] + S[7];
+  N[15] = -S[0] - S[4] + S[8];
+  wg__sym4_top(N, q);
+  R[0] = q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3];
+  R[1] = 2 * (q[1] * q[2] - q[0] * q[3]);
+  R[2] = 2 * (q[1] * q[3] + q[0] * q[2]);
+  R[3] = 2 * (q[1] * q[2] + q[0] * q[3]);
+  R[4] = q[0] * q[0] - q[1] * q[1] + q[2] * q[2] - q[3] * q[3];
+  R[5] = 2 * (q[2] * q[3] - q[0] * q[1]);
+  R[6] = 2 * (q[1] * q[3] - q[0] * q[2]);
+  R[7] = 2 * (q[2] * q[3] + q[0] * q[1]);
+  R[8] = q[0] * q[0] - q[1] * q[1] - q[2] * q[2] + q[3] * q[3];
+  for (k = 0; k < 3; k++)
+    t[k] = cb[k] - (R[3 * k] * ca[0] + R[3 * k + 1] * ca[1] +
+                    R[3 * k + 2] * ca[2]);
+}
+
+/* The bending context: S (the surface to clad) with its panels' local
+ * fits, the samples of every panel, the seam samples, the patches. */
+typedef struct wg__bp {
+  wg_allocator al;
+  const wg_mesh *m;
+  wg__pctx fit;          /* S's face frames and local height fits */
+  int n, ns_max, seam_max, nseam;
+  double h, tau, tau_gap, tau_kink;
+  int *s_off;            /* n + 1 */
+  double *sxy;           /* 2 per sample: footprint coordinates */
+  double *st;            /* 3 per sample: the point of S */
+  double *sI;            /* 3 per sample: metric of S's fit (bendable) */
+  double *mI, *mII;      /* 3 per sample: the mold panel's I and II */
+  double *fc;            /* 3 per corner: footprint (x, y, 0) */
+  double *dom;           /* 4 per panel */
+  double *P;             /* WG__BP_NV per panel: the patch being fitted */
+  double *Pm;            /* WG__BP_NV per panel: the mold panel */
+  double *pst;           /* 3 per panel: needed strain, change of normal
+                            curvature, strain of the placed panel */
+  int *seam_pan;         /* 2 per seam sample */
+  double *seam_xy;       /* 4 per seam sample: footprint coords on a, b */
+  double *seam_pt;       /* 3 per seam sample: on S */
+  double *seam_mid;      /* 6 per seam sample: round target, mean normal */
+  int *ps_off, *ps;      /* seam samples of each panel */
+  /* bendable molds */
+  int *lab;
+  wg_bent_mold_kind *kind; /* per panel: its mold's kind */
+  double *mold_r;          /* per panel: radius R or a */
+  double *mbase;           /* 16 per panel: placement base of its mold */
+  double *mq;              /* WG__BP_NP_MAX per panel: placement increment */
+} wg__bp;
+
+/* One per-panel solve: which panel, which terms at which weights. */
+typedef struct wg__bp_run {
+  wg__bp *b;
+  int p, onmold, seams;
+  double w_iso, w_near, w_pin;
+  double floor;     /* the solve stops once the cost is at or below it */
+  const double *I0; /* 3 per sample of the panel: the metric to keep */
+} wg__bp_run;
+
+/* First-order signed distance of X from S's local fit of panel p (as
+ * wg__mold_dist: the height difference over |grad|), and its gradient. */
+WG__PRIV double wg__bp_dist_s(const wg__bp *b, int p, const double *X,
+                             double *grad) {
+  const double *fr = b->fit.frame + (size_t)p * 12;
+  double x, y, z, o[6], W;
+  int i;
+  wg__face_point(&b->fit, p, X, &x, &y, &z);
+  wg__hfit_eval(&b->fit, p, x, y, o);
+  W = sqrt(1 + o[1] * o[1] + o[2] * o[2]);
+  for (i = 0; i < 3; i++)
+    grad[i] = (fr[9 + i] - o[1] * fr[3 + i] - o[2] * fr[6 + i]) / W;
+  return (z - o[0]) / W;
+}
+
+/* Signed distance of X from a placed constant-K mold: base = centre (0-2),
+ * axis or normal (3-5), two directions across it (6-8, 9-11), offset
+ * (12); q = increments (plane: tilt 2, offset 1; sphere: centre 3;
+ * pseudosphere: centre 3, tilt 2). The pseudosphere is the tractrix
+ * z = a acosh(a / r) - sqrt(a^2 - r^2), 0 < r <= a, turned about the
+ * axis; its distance to first order is (z - z(r)) r / a. 0 when X is
+ * off the mold's domain (returns 0 in *ok). */
+WG__PRIV double wg__bp_dist_mold(wg_bent_mold_kind kind, double R,
+                                const double *base, const double *q,
+                                const double *X, int *ok) {
+  double c[3], d[3], v[3], z, r2, r;
+  int i;
+  *ok = 1;
+  if (kind == WG_BENT_MOLD_PLANE) {
+    for (i = 0; i < 3; i++)
+      d[i] = base[3 + i] + q[0] * base[6 + i] + q[1] * base[9 + i];
+    wg__normalize3(d);
+    return wg__dot3(d, X) - (base[12] + q[2]);
+  }
+  for (i = 0; i < 3; i++) c[i] = base[i] + q[i];
+  wg__sub3(v, X, c);
+  if (kind == WG_BENT_MOLD_SPHERE) return wg__norm3(v) - R;
+  for (i = 0; i < 3; i++)
+    d[i] = base[3 + i] + q[3] * base[6 + i] + q[4] * base[9 + i];
+  wg__normalize3(d);
+  z = wg__dot3(v, d);
+  r2 = wg__dot3(v, v) - z * z;
+  r = sqrt(r2 > 0 ? r2 : 0);
+  if (!(r > 1e-9 * R) || r >= R) {
+    *ok = 0;
+    return 0;
+  }
+  return (z - (R * acosh(R / r) - sqrt(R * R - r * r))) * r / R;
+}
+
+WG__PRIV int wg__bp_mold_np(wg_bent_mold_kind kind) {
+  return kind == WG_BENT_MOLD_PLANE ? 3 : kind == WG_BENT_MOLD_SPHERE ? 3 : 5;
+}
+
+/* Step of the central differences of a mold's distance: lengths move by
+ * 1e-6 of the mean edge, tilts by 1e-6 rad. */
+WG__PRIV double wg__bp_mold_step(const wg__bp *b, wg_bent_mold_kind kind,
+                                int j) {
+  int tilt = kind == WG_BENT_MOLD_PLANE ? j < 2
+                                        : kind == WG_BENT_MOLD_PSEUDOSPHERE
+                                              ? j >= 3
+                                              : 0;
+  return tilt ? 1e-6 : 1e-6 * b->h;
+}
+
+/* The distance row of a sample on its mold: value, gradient in X, and
+ * derivatives in the placement increments (central differences). */
+WG__PRIV int wg__bp_mold_row(const wg__bp *b, int p, const double *q,
+                            const double *X, double *f, double *gX,
+                            double *gq) {
+  wg_bent_mold_kind kind = b->kind[p];
+  const double *base = b->mbase + 16 * (size_t)p;
+  double R = b->mold_r[p], Y[3], qq[WG__BP_NP_MAX], hX = 1e-6 * b->h;
+  int ok, okp, okm, j, np = wg__bp_mold_np(kind);
+  *f = wg__bp_dist_mold(kind, R, base, q, X, &ok);
+  if (!ok) return 0;
+  for (j = 0; j < 3; j++) {
+    double fp, fm;
+    memcpy(Y, X, sizeof Y);
+    Y[j] = X[j] + hX;
+    fp = wg__bp_dist_mold(kind, R, base, q, Y, &okp);
+    Y[j] = X[j] - hX;
+    fm = wg__bp_dist_mold(kind, R, base, q, Y, &okm);
+    if (!okp || !okm) return 0;
+    gX[j] = (fp - fm) / (2 * hX);
+  }
+  for (j = 0; j < np; j++) {
+    double s = wg__bp_mold_step(b, kind, j), fp, fm;
+    memcpy(qq, q, sizeof(double) * (size_t)np);
+    qq[j] = q[j] + s;
+    fp = wg__bp_dist_mold(kind, R, base, qq, X, &okp);
+    qq[j] = q[j] - s;
+    fm = wg__bp_dist_mold(kind, R, base, qq, X, &okm);
+    if (!okp || !okm) return 0;
+    gq[j] = (fp - fm) / (2 * s);
+  }
+  return 1;
+}
+
+/* Jacobian row of a function of X(x, y): g . dX / dP_k = g w_k. */
+WG__PRIV void wg__bp_jrow(double *J, const double *wk, const double *g,
+                         double scale) {
+  int k, d;
+  for (k = 0; k < WG__BP_CP; k++)
+    for (d = 0; d < 3; d++) J[3 * k + d] = scale * wk[k] * g[d];
+}
+
+/* Metric rows: w (E - E0), w sqrt(2) (F - F0), w (G - G0) (the Frobenius
+ * norm of I - I0), with dE = 2 Xx . dXx, dF = Xx . dXy + Xy . dXx,
+ * dG = 2 Xy . dXy. */
+WG__PRIV void wg__bp_metric_rows(const double *o, const wg__bp_basis *B,
+                                const double *I0, double w, int nv, double *r,
+                                double *J) {
+  double I[3], s2 = sqrt(2.0);
+  int k, d;
+  wg__bp_forms(o, I, NULL, NULL);
+  r[0] = w * (I[0] - I0[0]);
+  r[1] = w * s2 * (I[1] - I0[1]);
+  r[2] = w * (I[2] - I0[2]);
+  if (!J) return;
+  for (k = 0; k < WG__BP_CP; k++)
+    for (d = 0; d < 3; d++) {
+      J[3 * k + d] = w * 2 * B->wx[k] * o[3 + d];
+      J[nv + 3 * k + d] =
+          w * s2 * (B->wx[k] * o[6 + d] + B->wy[k] * o[3 + d]);
+      J[2 * nv + 3 * k + d] = w * 2 * B->wy[k] * o[6 + d];
+    }
+}
+
+/* Rows of sample s of the run's panel (WG__BP_ROWS of them); adds the
+ * sample's share of the anchor's moments to r9 and J9 (WG__BP_PROWS). */
+WG__PRIV int wg__bp_sample_rows(const wg__bp_run *u, const double *xb, int s,
+                               int nv, double *r, double *J, double *r9,
+                               double *J9) {
+  const wg__bp *b = u->b;
+  int p = u->p, i = b->s_off[p] + s, ns = b->s_off[p + 1] - b->s_off[p], d, m;
+  const double *dom = b->dom + 4 * (size_t)p;
+  wg__bp_basis B;
+  double o[18], g[3], gq[WG__BP_NP_MAX], dist, mw[3], wp;
+  wg__bp_basis_at(dom, b->sxy[2 * i], b->sxy[2 * i + 1], &B);
+  wg__bp_eval(xb, &B, o);
+  wg__bp_metric_rows(o, &B, u->I0 + 3 * (size_t)s, u->w_iso, nv, r, J);
+  if (u->onmold) {
+    int np = wg__bp_mold_np(b->kind[p]), j;
+    if (!wg__bp_mold_row(b, p, xb + WG__BP_NV, o, &dist, g, gq)) return 0;
+    if (J)
+      for (j = 0; j < np; j++)
+        J[3 * nv + WG__BP_NV + j] = u->w_near / b->tau * gq[j];
+  } else {
+    dist = wg__bp_dist_s(b, p, o, g);
+  }
+  r[3] = u->w_near * dist / b->tau;
+  if (J) wg__bp_jrow(J + 3 * nv, B.w, g, u->w_near / b->tau);
+  /* the anchor: moments 1, s - 1/2, t - 1/2 of the displacement from the
+     samples' points of S, so that the panel cannot slide along S (a
+     gauge that neither the metric nor the distance sees) while the
+     displacement's finer shape stays free */
+  mw[0] = 1;
+  mw[1] = (b->sxy[2 * i] - dom[0]) / dom[2] - 0.5;
+  mw[2] = (b->sxy[2 * i + 1] - dom[1]) / dom[3] - 0.5;
+  wp = u->w_pin / (b->tau * ns);
+  for (m = 0; m < 3; m++)
+    for (d = 0; d < 3; d++) {
+      double e[3] = {0, 0, 0};
+      e[d] = 1;
+      r9[3 * m + d] += wp * mw[m] * (o[d] - b->st[3 * (size_t)i + d]);
+      if (J9) {
+        double row[WG__BP_NV];
+        int k;
+        wg__bp_jrow(row, B.w, e, wp * mw[m]);
+        for (k = 0; k < WG__BP_NV; k++) J9[(3 * m + d) * (size_t)nv + k] += row[k];
+      }
+    }
+  return 1;
+}
+
+/* Rows of seam sample k towards this round's target (mid point M and
+ * mean normal N): N . (X - M) / tau_gap, and N . Xx / |Xx|, N . Xy / |Xy|
+ * over tau_kink (the panel's tangents orthogonal to the mean normal). */
+WG__PRIV void wg__bp_seam_rows(const wg__bp_run *u, const double *xb, int k,
+                              int nv, double *r, double *J) {
+  const wg__bp *b = u->b;
+  int p = u->p, side = b->seam_pan[2 * k] == p ? 0 : 1, t;
+  const double *M = b->seam_mid + 6 * (size_t)k, *N = M + 3;
+  wg__bp_basis B;
+  double o[18];
+  wg__bp_basis_at(b->dom + 4 * (size_t)p, b->seam_xy[4 * k + 2 * side],
+                  b->seam_xy[4 * k + 2 * side + 1], &B);
+  wg__bp_eval(xb, &B, o);
+  {
+    double e[3];
+    wg__sub3(e, o, M);
+    r[0] = wg__dot3(N, e) / b->tau_gap;
+    if (J) wg__bp_jrow(J, B.w, N, 1 / b->tau_gap);
+  }
+  for (t = 0; t < 2; t++) {
+    const double *T = o + 3 + 3 * t;
+    double len = wg__norm3(T), uu[3], g[3], nu;
+    int d;
+    if (!(len > 0)) len = 1;
+    for (d = 0; d < 3; d++) uu[d] = T[d] / len;
+    nu = wg__dot3(N, uu);
+    r[1 + t] = nu / b->tau_kink;
+    for (d = 0; d < 3; d++) g[d] = (N[d] - nu * uu[d]) / len;
+    if (J)
+      wg__bp_jrow(J + (1 + t) * (size_t)nv, t ? B.wy : B.wx, g,
+                  1 / b->tau_kink);
+  }
+}
+
+/* The single residual block of a per-panel solve: every sample, the
+ * anchor, then the panel's seam samples (with u->seams), zero rows up to
+ * the padding. */
+WG__PRIV int wg__bp_block(const double *xb, double *r, double *J,
+                         void *user) {
+  const wg__bp_run *u = (const wg__bp_run *)user;
+  const wg__bp *b = u->b;
+  int p = u->p, ns = b->s_off[p + 1] - b->s_off[p], s, j;
+  int nv = WG__BP_NV + (u->onmold ? wg__bp_mold_np(b->kind[p]) : 0);
+  size_t pr = (size_t)WG__BP_ROWS * b->ns_max, sr = pr + WG__BP_PROWS;
+  size_t rows = sr + (u->seams ? WG__BP_SROWS * (size_t)b->seam_max : 0);
+  memset(r, 0, sizeof(double) * rows);
+  if (J) memset(J, 0, sizeof(double) * rows * nv);
+  for (s = 0; s < ns; s++)
+    if (!wg__bp_sample_rows(u, xb, s, nv, r + WG__BP_ROWS * s,
+                            J ? J + (size_t)WG__BP_ROWS * s * nv : NULL,
+                            r + pr, J ? J + pr * nv : NULL))
+      return 1;
+  if (u->seams)
+    for (j = b->ps_off[p]; j < b->ps_off[p + 1]; j++) {
+      size_t row = sr + (size_t)WG__BP_SROWS * (j - b->ps_off[p]);
+      wg__bp_seam_rows(u, xb, b->ps[j], nv, r + row,
+                       J ? J + row * nv : NULL);
+    }
+  return 0;
+}
+
+WG__PRIV int wg__bp_nsamples(const wg_mesh *m, int f, int g) {
+  int k = m->face_offsets[f + 1] - m->face_offsets[f];
+  return k == 4 ? g * g : 1 + (g - 1) * 2 * k;
+}
+
+/* Footprint parameter (u, v) of sample i of face f (wg_panel_point's
+ * parametrisation): a g x g grid on a quad; else the centroid and g - 1
+ * rings of 2k points. */
+WG__PRIV void wg__bp_sample_uv(const wg_mesh *m, int f, int g, int i,
+                              double *u, double *v) {
+  int k = m->face_offsets[f + 1] - m->face_offsets[f];
+  if (k == 4) {
+    *u = (double)(i % g) / (g - 1);
+    *v = (double)(i / g) / (g - 1);
+  } else if (i == 0) {
+    *u = *v = 0;
+  } else {
+    *u = (double)((i - 1) % (2 * k)) / (2 * k);
+    *v = (double)(1 + (i - 1) / (2 * k)) / (g - 1);
+  }
+}
+
+WG__PRIV void wg__bp_free(wg__bp *b) {
+  wg__pctx_free(&b->fit);
+  wg__free(&b->al, b->s_off);
+  wg__free(&b->al, b->sxy);
+  wg__free(&b->al, b->st);
+  wg__free(&b->al, b->sI);
+  wg__free(&b->al, b->mI);
+  wg__free(&b->al, b->mII);
+  wg__free(&b->al, b->fc);
+  wg__free(&b->al, b->dom);
+  wg__free(&b->al, b->P);
+  wg__free(&b->al, b->Pm);
+  wg__free(&b->al, b->pst);
+  wg__free(&b->al, b->seam_pan);
+  wg__free(&b->al, b->seam_xy);
+  wg__free(&b->al, b->seam_pt);
+  wg__free(&b->al, b->seam_mid);
+  wg__free(&b->al, b->ps_off);
+  wg__free(&b->al, b->ps);
+  wg__free(&b->al, b->lab);
+  wg__free(&b->al, b->kind);
+  wg__free(&b->al, b->mold_r);
+  wg__free(&b->al, b->mbase);
+  wg__free(&b->al, b->mq);
+}
+
+/* S's face frames and local fits (the panel section's reference surface). */
+WG__PRIV int wg__bp_fits(wg__bp *b) {
+  const wg_mesh *m = b->m;
+  int nv = m->num_vertices, nc = m->face_offsets[b->n], i, p, ok = 0;
+  int *vf_off = WG__CALLOC(&b->al, int, (size_t)nv + 1);
+  int *vf = WG__ALLOC(&b->al, int, nc);
+  int *stamp = WG__ALLOC(&b->al, int, nv);
+  b->fit.m = m;
+  b->fit.al = b->al;
+  b->fit.n = b->n;
+  b->fit.frame = WG__ALLOC(&b->al, double, (size_t)b->n * 12);
+  b->fit.hfit = WG__ALLOC(&b->al, double, (size_t)b->n * WG__REF_NB);
+  b->fit.fscale = WG__ALLOC(&b->al, double, b->n);
+  if (vf_off && vf && stamp && b->fit.frame && b->fit.hfit && b->fit.fscale) {
+    for (i = 0; i < nc; i++) vf_off[m->face_vertices[i] + 1]++;
+    for (i = 0; i < nv; i++) vf_off[i + 1] += vf_off[i];
+    for (i = 0; i < nv; i++) stamp[i] = vf_off[i];
+    for (p = 0; p < b->n; p++)
+      for (i = m->face_offsets[p]; i < m->face_offsets[p + 1]; i++)
+        vf[stamp[m->face_vertices[i]]++] = p;
+    for (i = 0; i < nv; i++) stamp[i] = -1;
+    wg__face_frames(&b->fit);
+    wg__face_fits(&b->fit, vf_off, vf, stamp);
+    ok = 1;
+  }
+  wg__free(&b->al, vf_off);
+  wg__free(&b->al, vf);
+  wg__free(&b->al, stamp);
+  return ok;
+}
+
+/* Samples of every panel: their (u, v) in sxy for now, and the points of
+ * S there (the bilinear or radial footprint point lifted onto the fit). */
+WG__PRIV int wg__bp_samples(wg__bp *b, int g, double *cornerpos) {
+  const wg_mesh *m = b->m;
+  int p, i, total;
+  b->s_off = WG__ALLOC(&b->al, int, (size_t)b->n + 1);
+  if (!b->s_off) return 0;
+  b->s_off[0] = 0;
+  b->ns_max = 0;
+  for (p = 0; p < b->n; p++) {
+    int k = wg__bp_nsamples(m, p, g);
+    if (k > b->ns_max) b->ns_max = k;
+    b->s_off[p + 1] = b->s_off[p] + k;
+  }
+  total = b->s_off[b->n];
+  b->sxy = WG__ALLOC(&b->al, double, 2 * (size_t)total);
+  b->st = WG__ALLOC(&b->al, double, 3 * (size_t)total);
+  b->mI = WG__ALLOC(&b->al, double, 3 * (size_t)total);
+  b->mII = WG__ALLOC(&b->al, double, 3 * (size_t)total);
+  if (!b->sxy || !b->st || !b->mI || !b->mII) return 0;
+  for (p = 0; p < b->n; p++)
+    for (i = b->s_off[p]; i < b->s_off[p + 1]; i++) {
+      double u, v, X[3], x, y, z;
+      wg__bp_sample_uv(m, p, g, i - b->s_off[p], &u, &v);
+      b->sxy[2 * i] = u;
+      b->sxy[2 * i + 1] = v;
+      wg__footprint_point(m, cornerpos, p, u, v, X);
+      wg__face_point(&b->fit, p, X, &x, &y, &z);
+      wg__face_lift(&b->fit, p, x, y, b->st + 3 * (size_t)i);
+    }
+  return 1;
+}
+
+/* Seam samples: every interior edge at the spacing, as wg__seam_samples
+ * (the point on S the mean of the two faces' lifts); each keeps its two
+ * panels and, until the footprints are known, the edge's local corners
+ * and parameter in seam_xy. Then every panel's list of its samples. */
+WG__PRIV int wg__bp_seams(wg__bp *b, double spacing) {
+  const wg_mesh *m = b->m;
+  int pass, h, p, i;
+  for (pass = 0; pass < 2; pass++) {
+    int cnt = 0;
+    for (h = 0; h < m->num_halfedges; h++) {
+      int t = m->he_twin[h], ne, fa, fb;
+      const double *p0, *p1;
+      double e[3];
+      if (t <= h) continue;
+      fa = m->he_face[h];
+      fb = m->he_face[t];
+      p0 = m->positions + 3 * (size_t)m->face_vertices[h];
+      p1 = m->positions + 3 * (size_t)m->face_vertices[m->he_next[h]];
+      wg__sub3(e, p1, p0);
+      ne = (int)floor(wg__norm3(e) / spacing + 0.5);
+      ne = ne < 1 ? 1 : ne > 1000 ? 1000 : ne;
+      for (i = 0; pass && i < ne; i++) {
+        double s = (i + 0.5) / ne, X[3], A[3], B[3], x, y, z;
+        int d, k = cnt + i;
+        for (d = 0; d < 3; d++) X[d] = p0[d] + s * e[d];
+        wg__face_point(&b->fit, fa, X, &x, &y, &z);
+        wg__face_lift(&b->fit, fa, x, y, A);
+        wg__face_point(&b->fit, fb, X, &x, &y, &z);
+        wg__face_lift(&b->fit, fb, x, y, B);
+        for (d = 0; d < 3; d++) b->seam_pt[3 * k + d] = 0.5 * (A[d] + B[d]);
+        b->seam_pan[2 * k] = fa;
+        b->seam_pan[2 * k + 1] = fb;
+        b->seam_xy[4 * k] = h - m->face_offsets[fa];
+        b->seam_xy[4 * k + 1] = s;
+        b->seam_xy[4 * k + 2] = t - m->face_offsets[fb];
+        b->seam_xy[4 * k + 3] = 1 - s;
+      }
+      cnt += ne;
+    }
+    if (pass) break;
+    b->nseam = cnt;
+    b->seam_pan = WG__ALLOC(&b->al, int, 2 * (size_t)cnt + 1);
+    b->seam_xy = WG__ALLOC(&b->al, double, 4 * (size_t)cnt + 1);
+    b->seam_pt = WG__ALLOC(&b->al, double, 3 * (size_t)cnt + 1);
+    b->seam_mid = WG__ALLOC(&b->al, double, 6 * (size_t)cnt + 1);
+    b->ps = WG__ALLOC(&b->al, int, 2 * (size_t)cnt + 1);
+    b->ps_off = WG__CALLOC(&b->al, int, (size_t)b->n + 1);
+    if (!b->seam_pan || !b->seam_xy || !b->seam_pt || !b->seam_mid ||
+        !b->ps || !b->ps_off)
+      return 0;
+  }
+  for (i = 0; i < 2 * b->nseam; i++) b->ps_off[b->seam_pan[i] + 1]++;
+  b->seam_max = 0;
+  for (p = 0; p < b->n; p++) {
+    int c = b->ps_off[p + 1];
+    if (c > b->seam_max) b->seam_max = c;
+    b->ps_off[p + 1] += b->ps_off[p];
+  }
+  {
+    int *fill = WG__ALLOC(&b->al, int, (size_t)b->n + 1);
+    if (!fill) return 0;
+    memcpy(fill, b->ps_off, sizeof(int) * (size_t)b->n);
+    for (i = 0; i < b->nseam; i++) {
+      b->ps[fill[b->seam_pan[2 * i]]++] = i;
+      b->ps[fill[b->seam_pan[2 * i + 1]]++] = i;
+    }
+    wg__free(&b->al, fill);
+  }
+  return 1;
+}
+
+/* With the footprint corners fc known: every sample's and seam sample's
+ * footprint coordinates, and each panel's patch domain (their box, 2 %
+ * wider each way). */
+WG__PRIV void wg__bp_footprints(wg__bp *b) {
+  const wg_mesh *m = b->m;
+  wg_mesh fake;
+  int p, i, k;
+  memset(&fake, 0, sizeof fake);
+  fake.face_offsets = m->face_offsets;
+  for (p = 0; p < b->n; p++)
+    for (i = b->s_off[p]; i < b->s_off[p + 1]; i++) {
+      double X[3];
+      wg__footprint_point(&fake, b->fc, p, b->sxy[2 * i], b->sxy[2 * i + 1],
+                          X);
+      b->sxy[2 * i] = X[0];
+      b->sxy[2 * i + 1] = X[1];
+    }
+  for (k = 0; k < b->nseam; k++) {
+    int side;
+    for (side = 0; side < 2; side++) {
+      int f = b->seam_pan[2 * k + side], a = m->face_offsets[f];
+      int nk = m->face_offsets[f + 1] - a;
+      int lc = (int)b->seam_xy[4 * k + 2 * side];
+      double s = b->seam_xy[4 * k + 2 * side + 1];
+      const double *c0 = b->fc + 3 * (size_t)(a + lc);
+      const double *c1 = b->fc + 3 * (size_t)(a + (lc + 1) % nk);
+      b->seam_xy[4 * k + 2 * side] = (1 - s) * c0[0] + s * c1[0];
+      b->seam_xy[4 * k + 2 * side + 1] = (1 - s) * c0[1] + s * c1[1];
+    }
+  }
+  for (p = 0; p < b->n; p++) {
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, *d;
+    for (i = m->face_offsets[p]; i < m->face_offsets[p + 1]; i++)
+      for (k = 0; k < 2; k++) {
+        double x = b->fc[3 * (size_t)i + k];
+        if (x < lo[k]) lo[k] = x;
+        if (x > hi[k]) hi[k] = x;
+      }
+    d = b->dom + 4 * (size_t)p;
+    for (k = 0; k < 2; k++) {
+      double w = hi[k] - lo[k];
+      if (!(w > 0)) w = b->h;
+      d[k] = lo[k] - 0.02 * w;
+      d[2 + k] = 1.04 * w;
+    }
+  }
+}
+
+/* One reusable LM solver per kind of solve (48 patch unknowns, plus 3 or
+ * 5 for a mold's placement; with or without seam rows): one block holds
+ * all of a panel's rows, padded to the widest panel, and its user data
+ * says which panel. */
+typedef struct wg__bp_solvers {
+  int vars[WG__BP_NV + WG__BP_NP_MAX];
+  wg_lm_block block[4];
+  wg_lm_problem problem[4];
+  wg_lm_solver *solver[4];
+  wg__bp_run run[4];
+  wg_lm_options lm;
+  int fits, converged;
+} wg__bp_solvers;
+
+WG__PRIV void wg__bp_solvers_free(wg__bp_solvers *S) {
+  int i;
+  for (i = 0; i < 4; i++) wg_lm_solver_free(S->solver[i]);
+}
+
+/* The rows a solve of panel u->p really has (the rest is padding). */
+WG__PRIV double wg__bp_rows_used(const wg__bp *b, const wg__bp_run *u) {
+  int p = u->p;
+  return WG__BP_ROWS * (b->s_off[p + 1] - b->s_off[p]) + WG__BP_PROWS +
+         (u->seams ? WG__BP_SROWS * (b->ps_off[p + 1] - b->ps_off[p]) : 0);
+}
+
+/* The absolute stop of a per-panel solve (through the lm section's
+ * progress callback): every row at rms 1e-5 or less in its units (a
+ * metric error of 1e-5, a distance of 1e-5 tol). Measured: bending onto
+ * a sphere or pseudosphere otherwise creeps on at a few per cent a step
+ * from there for 50-80 steps, gaining nothing at the figures' precision. */
+WG__PRIV int wg__bp_progress(const wg_lm_iteration *it, void *user) {
+  return it->cost <= ((const wg__bp_run *)user)->floor;
+}
+
+/* Solve the run's panel from x in place; a failed solve (a start the
+ * mold cannot evaluate) keeps x. Only WG_ERR_NOMEM is returned. A solve
+ * counts as converged when it stopped on a convergence test or at the
+ * absolute stop. */
+WG__PRIV wg_status wg__bp_solve(wg__bp *b, wg__bp_solvers *S,
+                               const wg__bp_run *u, double *x,
+                               wg_error *err) {
+  int np = u->onmold ? wg__bp_mold_np(b->kind[u->p]) : 0;
+  int slot = u->seams ? 3 : np == 0 ? 0 : np == 3 ? 1 : 2, i;
+  wg_lm_report rep;
+  wg_status st;
+  if (!S->solver[slot]) {
+    for (i = 0; i < WG__BP_NV + WG__BP_NP_MAX; i++) S->vars[i] = i;
+    S->block[slot].num_residuals = WG__BP_ROWS * b->ns_max + WG__BP_PROWS +
+                                   (u->seams ? WG__BP_SROWS * b->seam_max : 0);
+    S->block[slot].num_vars = WG__BP_NV + np;
+    S->block[slot].vars = S->vars;
+    S->block[slot].eval = wg__bp_block;
+    S->block[slot].user = &S->run[slot];
+    S->block[slot].has_jacobian = 1;
+    S->problem[slot].num_vars = WG__BP_NV + np;
+    S->problem[slot].num_blocks = 1;
+    S->problem[slot].blocks = &S->block[slot];
+    S->problem[slot].var_block_size = 3;
+    S->lm.progress = wg__bp_progress;
+    S->lm.progress_user = &S->run[slot];
+    st = wg_lm_solver_create(&S->problem[slot], &S->lm, &S->solver[slot],
+                             err);
+    if (st != WG_OK) return st;
+  }
+  S->run[slot] = *u;
+  S->run[slot].floor = 0.5 * 1e-10 * wg__bp_rows_used(b, u);
+  st = wg_lm_solver_run(S->solver[slot], x, &rep, err);
+  S->fits++;
+  if (st == WG_ERR_NOMEM) return st;
+  if (st == WG_OK && (wg_lm_stop_converged(rep.stop) ||
+                      rep.final_cost <= S->run[slot].floor))
+    S->converged++;
+  wg__clear_error(err);
+  return WG_OK;
+}
+
+/* The patch of panel p and its fundamental forms at sample i. */
+WG__PRIV void wg__bp_forms_at(const wg__bp *b, const double *P, int p, int i,
+                             double *X, double *I, double *II, double *n) {
+  wg__bp_basis B;
+  double o[18];
+  wg__bp_basis_at(b->dom + 4 * (size_t)p, b->sxy[2 * i], b->sxy[2 * i + 1],
+                  &B);
+  wg__bp_eval(P, &B, o);
+  if (X) memcpy(X, o, sizeof(double) * 3);
+  wg__bp_forms(o, I, II, n);
+}
+
+/* Per panel: the largest strain of patch P against metric I0 over the
+ * samples and, with II0, the largest change of normal curvature. */
+WG__PRIV void wg__bp_measure_strain(const wg__bp *b, const double *P, int p,
+                                   const double *I0, const double *II0,
+                                   double *strain, double *bend) {
+  int i;
+  *strain = 0;
+  if (bend) *bend = 0;
+  for (i = b->s_off[p]; i < b->s_off[p + 1]; i++) {
+    double I[3], II[3], s;
+    wg__bp_forms_at(b, P, p, i, NULL, I, II, NULL);
+    s = wg__bp_strain(I0 + 3 * (size_t)i, I);
+    if (s > *strain) *strain = s;
+    if (bend) {
+      double c = wg__bp_bending(I0 + 3 * (size_t)i, II0 + 3 * (size_t)i, II);
+      if (c > *bend) *bend = c;
+    }
+  }
+}
+
+/* A panel's boundary point at seam sample k (side 0: panel a) with its
+ * unit normal. */
+WG__PRIV void wg__bp_seam_point(const wg__bp *b, const double *P, int k,
+                               int side, double *X, double *n) {
+  int p = b->seam_pan[2 * k + side];
+  wg__bp_basis B;
+  double o[18], I[3];
+  wg__bp_basis_at(b->dom + 4 * (size_t)p, b->seam_xy[4 * k + 2 * side],
+                  b->seam_xy[4 * k + 2 * side + 1], &B);
+  wg__bp_eval(P + WG__BP_NV * (size_t)p, &B, o);
+  memcpy(X, o, sizeof(double) * 3);
+  wg__bp_forms(o, I, NULL, n);
+}
+
+/* This round's seam targets: the two boundary points' mid point and the
+ * mean of their normals. */
+WG__PRIV void wg__bp_seam_targets(wg__bp *b) {
+  int k, d;
+  for (k = 0; k < b->nseam; k++) {
+    double Xa[3], Xb[3], na[3], nb[3], *M = b->seam_mid + 6 * (size_t)k;
+    wg__bp_seam_point(b, b->P, k, 0, Xa, na);
+    wg__bp_seam_point(b, b->P, k, 1, Xb, nb);
+    for (d = 0; d < 3; d++) {
+      M[d] = 0.5 * (Xa[d] + Xb[d]);
+      M[3 + d] = na[d] + nb[d];
+    }
+    if (wg__normalize3(M + 3) == 0) memcpy(M + 3, na, sizeof na);
+  }
+}
+
+/* Gap and kink of placed patches P at every seam sample (as
+ * wg_mold_seam_measure: the mean of the two points' first-order distances
+ * to the other panel, the angle between the normals), and the Table-1
+ * row; ref: distance of the patches to S at the samples. */
+WG__PRIV void wg__bp_report(const wg__bp *b, const double *P, int nmolds,
+                           wg_seam_report *rep, double *gap, double *kink,
+                           double *tmp) {
+  int k, p, i;
+  double rs = 0, rmax = 0, cost = 0;
+  long nref = 0;
+  for (k = 0; k < b->nseam; k++) {
+    double Xa[3], Xb[3], na[3], nb[3], e[3];
+    wg__bp_seam_point(b, P, k, 0, Xa, na);
+    wg__bp_seam_point(b, P, k, 1, Xb, nb);
+    wg__sub3(e, Xa, Xb);
+    gap[k] = 0.5 * (fabs(wg__dot3(nb, e)) + fabs(wg__dot3(na, e)));
+    kink[k] = wg__angle(na, nb);
+    cost += 0.5 * (gap[k] / b->tau_gap) * (gap[k] / b->tau_gap) +
+            0.5 * (kink[k] / b->tau_kink) * (kink[k] / b->tau_kink);
+  }
+  for (p = 0; p < b->n; p++)
+    for (i = b->s_off[p]; i < b->s_off[p + 1]; i++) {
+      double X[3], I[3], g[3], d;
+      wg__bp_forms_at(b, P + WG__BP_NV * (size_t)p, p, i, X, I, NULL, NULL);
+      d = fabs(wg__bp_dist_s(b, p, X, g));
+      rs += d * d;
+      if (d > rmax) rmax = d;
+      cost += 0.5 * (d / b->tau) * (d / b->tau);
+      nref++;
+    }
+  wg__seam_stats(rep, gap, kink, b->nseam, tmp);
+  rep->panels = b->n;
+  rep->molds = nmolds;
+  rep->ref_rms = nref ? sqrt(rs / nref) : 0;
+  rep->ref_max = rmax;
+  rep->cost = cost;
+}
+
+/* The mold panels Pm placed rigidly onto S: per panel the least-squares
+ * rigid motion of its samples onto S's (Horn), applied to the control
+ * points (Bezier patches are affine invariant), into out. */
+WG__PRIV int wg__bp_rigid(const wg__bp *b, double *out) {
+  int p, i, k;
+  double *a = WG__ALLOC(&b->al, double, 3 * (size_t)b->ns_max);
+  if (!a) return 0;
+  for (p = 0; p < b->n; p++) {
+    const double *Pm = b->Pm + WG__BP_NV * (size_t)p;
+    double R[9], t[3], I[3];
+    int s0 = b->s_off[p], ns = b->s_off[p + 1] - s0;
+    for (i = 0; i < ns; i++)
+      wg__bp_forms_at(b, Pm, p, s0 + i, a + 3 * i, I, NULL, NULL);
+    wg__rigid_fit(a, b->st + 3 * (size_t)s0, ns, R, t);
+    for (k = 0; k < WG__BP_CP; k++)
+      wg__to_world(R, t, Pm + 3 * k, out + WG__BP_NV * (size_t)p + 3 * k);
+  }
+  wg__free(&b->al, a);
+  return 1;
+}
+
+/* Fit every panel: run u from x = the panel's patch in P (and, on a
+ * mold, its placement increment in b->mq), metric I0 (3 per sample). */
+WG__PRIV wg_status wg__bp_stage(wg__bp *b, wg__bp_solvers *S, wg__bp_run u,
+                               const double *I0, double *P, wg_error *err) {
+  int p;
+  for (p = 0; p < b->n; p++) {
+    double x[WG__BP_NV + WG__BP_NP_MAX];
+    int np = u.onmold ? wg__bp_mold_np(b->kind[p]) : 0;
+    wg_status st;
+    u.p = p;
+    u.I0 = I0 + 3 * (size_t)b->s_off[p];
+    memcpy(x, P + WG__BP_NV * (size_t)p, sizeof(double) * WG__BP_NV);
+    if (np)
+      memcpy(x + WG__BP_NV, b->mq + WG__BP_NP_MAX * (size_t)p,
+             sizeof(double) * (size_t)np);
+    st = wg__bp_solve(b, S, &u, x, err);
+    if (st != WG_OK) return st;
+    memcpy(P + WG__BP_NV * (size_t)p, x, sizeof(double) * WG__BP_NV);
+    if (np)
+      memcpy(b->mq + WG__BP_NP_MAX * (size_t)p, x + WG__BP_NV,
+             sizeof(double) * (size_t)np);
+  }
+  return WG_OK;
+}
+
+/* Weights of the three kinds of solve (dimensionless: metric rows in
+ * units of the metric, distances over the tolerances). Conforming: on
+ * the surface (a distance of 1e-3 tol weighs as a metric error of 1e-3;
+ * measured: a stronger weight leaves the metric rows unconverged, and
+ * the reported strain then grows with the weight), the metric as close
+ * as it can be; placing: the metric kept (1e4, isometric to about 1e-6
+ * where it can be), near S. The anchor (mean displacement from S's
+ * sample points and its two first moments) fixes the slide along S that
+ * neither sees; weaker anchors (1e-6 / 1e-3) left 55 % of the solves
+ * creeping along that valley to the iteration cap, these (1e-2 / 1)
+ * converge all of them on the catenoid bend, with the same seams. */
+#define WG__BP_W_CONFORM 1.0
+#define WG__BP_W_ISO 1e4
+#define WG__BP_PIN_CONFORM 1e-2
+#define WG__BP_PIN_PLACE 1.0
+
+WG__PRIV wg_status wg__bp_conform(wg__bp *b, wg__bp_solvers *S, int onmold,
+                                 const double *I0, double *P, wg_error *err) {
+  wg__bp_run u;
+  memset(&u, 0, sizeof u);
+  u.b = b;
+  u.onmold = onmold;
+  u.w_iso = 1;
+  u.w_near = WG__BP_W_CONFORM;
+  u.w_pin = WG__BP_PIN_CONFORM;
+  return wg__bp_stage(b, S, u, I0, P, err);
+}
+
+/* Place the mold panels (metric b->mI) onto S from b->P: alone, then
+ * `rounds` seam-coupled rounds, each against the last round's seams. */
+WG__PRIV wg_status wg__bp_place(wg__bp *b, wg__bp_solvers *S, int rounds,
+                               wg_error *err) {
+  wg__bp_run u;
+  wg_status st;
+  int r;
+  memset(&u, 0, sizeof u);
+  u.b = b;
+  u.w_iso = WG__BP_W_ISO;
+  u.w_near = 1;
+  u.w_pin = WG__BP_PIN_PLACE;
+  st = wg__bp_stage(b, S, u, b->mI, b->P, err);
+  for (r = 0; st == WG_OK && r < rounds; r++) {
+    wg__bp_seam_targets(b);
+    u.seams = 1;
+    st = wg__bp_stage(b, S, u, b->mI, b->P, err);
+  }
+  return st;
+}
+
+/* Every panel's starting patch: the least-squares patch through its
+ * samples' points of S (exact for S's cubic fit over a quad). */
+WG__PRIV void wg__bp_start(wg__bp *b, double *P, const double *pts) {
+  int p;
+  for (p = 0; p < b->n; p++) {
+    int s0 = b->s_off[p];
+    if (!wg__bp_fit_points(b->dom + 4 * (size_t)p, b->sxy + 2 * (size_t)s0,
+                           pts + 3 * (size_t)s0, b->s_off[p + 1] - s0,
+                           P + WG__BP_NV * (size_t)p))
+      memset(P + WG__BP_NV * (size_t)p, 0, sizeof(double) * WG__BP_NV);
+  }
+}
+
+typedef struct wg__bent_opts {
+  double strain_tol, flat_tol;
+  int g, rounds, max_it;
+} wg__bent_opts;
+
+WG__PRIV wg_status wg__bent_resolve(const wg_bent_options *o,
+                                   wg__bent_opts *r, wg_error *err) {
+  if (!(o->strain_tol >= 0) || !wg__isfinite(o->strain_tol) ||
+      !(o->flat_tol >= 0) || !wg__isfinite(o->flat_tol))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "bent panels: strain_tol and flat_tol must be finite and "
+                    ">= 0");
+  if (o->samples != 0 && (o->samples < 4 || o->samples > 16))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "bent panels: samples = %d outside [4, 16] (0 = 5)",
+                    o->samples);
+  if (o->seam_rounds < -1 || o->seam_rounds > 100)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "bent panels: seam_rounds = %d outside [-1, 100] "
+                    "(0 = 2)",
+                    o->seam_rounds);
+  if (o->max_iterations < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "bent panels: max_iterations = %d is negative",
+                    o->max_iterations);
+  r->strain_tol = o->strain_tol > 0 ? o->strain_tol : 1e-3;
+  r->flat_tol = o->flat_tol > 0 ? o->flat_tol : 1e-6;
+  r->g = o->samples ? o->samples : 5;
+  r->rounds = o->seam_rounds == 0 ? 2 : o->seam_rounds < 0 ? 0 : o->seam_rounds;
+  r->max_it = o->max_iterations ? o->max_iterations : 30;
+  return WG_OK;
+}
+
+/* The common setup on S: fits, samples, seams; tolerances as the rigid
+ * fit resolves them (over S's mean edge). */
+WG__PRIV wg_status wg__bp_setup(wg__bp *b, const wg_mesh *S,
+                               const wg_panel_options *po, int g,
+                               wg_error *err) {
+  int nint;
+  double L, spacing;
+  b->m = S;
+  b->n = S->num_faces;
+  b->h = wg__panel_mean_edge(S);
+  b->tau = po->tol_ref > 0 ? po->tol_ref : 1e-3 * b->h;
+  b->tau_gap = po->tol_gap > 0 ? po->tol_gap : 1e-3 * b->h;
+  b->tau_kink = po->tol_kink > 0 ? po->tol_kink : 2e-3;
+  L = wg__seam_length(S, &nint);
+  spacing = po->seam_spacing > 0 ? po->seam_spacing
+                                 : (L > 0 ? L / (10.0 * b->n) : 1);
+  b->fc = WG__ALLOC(&b->al, double, 3 * (size_t)S->face_offsets[b->n]);
+  b->dom = WG__ALLOC(&b->al, double, 4 * (size_t)b->n);
+  b->P = WG__ALLOC(&b->al, double, WG__BP_NV * (size_t)b->n);
+  b->Pm = WG__ALLOC(&b->al, double, WG__BP_NV * (size_t)b->n);
+  b->pst = WG__CALLOC(&b->al, double, 3 * (size_t)b->n);
+  b->lab = WG__CALLOC(&b->al, int, b->n);
+  if (!b->fc || !b->dom || !b->P || !b->Pm || !b->pst || !b->lab ||
+      !wg__bp_fits(b))
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
+  {
+    double *cp = WG__ALLOC(&b->al, double, 3 * (size_t)S->face_offsets[b->n]);
+    int i, ok;
+    if (!cp)
+      return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                      "bent panels: out of memory");
+    for (i = 0; i < S->face_offsets[b->n]; i++)
+      memcpy(cp + 3 * (size_t)i, S->positions + 3 * (size_t)S->face_vertices[i],
+             sizeof(double) * 3);
+    ok = wg__bp_samples(b, g, cp);
+    wg__free(&b->al, cp);
+    if (!ok || !wg__bp_seams(b, spacing))
+      return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                      "bent panels: out of memory");
+  }
+  return WG_OK;
+}
+
+WGDEF void wg_bent_result_free(wg_bent_result *r) {
+  wg_allocator a;
+  if (!r) return;
+  a = r->allocator;
+  wg__free(&a, r->labels);
+  wg__free(&a, r->mold_kind);
+  wg__free(&a, r->mold_gauss);
+  wg__free(&a, r->face_offsets);
+  wg__free(&a, r->footprint);
+  wg__free(&a, r->domain);
+  wg__free(&a, r->control);
+  wg__free(&a, r->strain);
+  wg__free(&a, r->curvature_change);
+  wg__free(&a, r->placed_strain);
+  wg__free(&a, r->seam_panels);
+  wg__free(&a, r->seam_points);
+  wg__free(&a, r->seam_gap);
+  wg__free(&a, r->seam_kink);
+  wg__free(&a, r);
+}
+
+WGDEF void wg_bent_panel_point(const wg_bent_result *r, int panel, double u,
+                               double v, double out[3]) {
+  wg_mesh fake;
+  wg__bp_basis B;
+  double X[3], o[18];
+  if (!r || panel < 0 || panel >= r->num_panels) {
+    out[0] = out[1] = out[2] = 0;
+    return;
+  }
+  memset(&fake, 0, sizeof fake);
+  fake.face_offsets = r->face_offsets;
+  wg__footprint_point(&fake, r->footprint, panel, u, v, X);
+  wg__bp_basis_at(r->domain + 4 * (size_t)panel, X[0], X[1], &B);
+  wg__bp_eval(r->control + WG__BP_NV * (size_t)panel, &B, o);
+  memcpy(out, o, sizeof(double) * 3);
+}
+
+/* Median and largest of the per-panel strains, and the count over the
+ * tolerance. */
+WG__PRIV void wg__bent_strain_stats(wg_bent_result *r, double *tmp) {
+  int p, n = r->num_panels;
+  r->over_strain = 0;
+  r->strain_max = r->curvature_change_max = r->placed_strain_max = 0;
+  for (p = 0; p < n; p++) {
+    if (r->strain[p] > r->strain_tol) r->over_strain++;
+    if (r->strain[p] > r->strain_max) r->strain_max = r->strain[p];
+    if (r->curvature_change[p] > r->curvature_change_max)
+      r->curvature_change_max = r->curvature_change[p];
+    if (r->placed_strain[p] > r->placed_strain_max)
+      r->placed_strain_max = r->placed_strain[p];
+  }
+  memcpy(tmp, r->strain, sizeof(double) * (size_t)n);
+  qsort(tmp, (size_t)n, sizeof(double), wg__dcmp);
+  r->strain_median = wg__median_sorted(tmp, n);
+}
+
+/* The result from the context: arrays, the bent and rigid rows. */
+WG__PRIV wg_status wg__bent_finish(wg__bp *b, wg__bp_solvers *S,
+                                  int nmolds, double strain_tol,
+                                  wg_bent_result **out, wg_error *err) {
+  wg_bent_result *r = WG__CALLOC(&b->al, wg_bent_result, 1);
+  int n = b->n, nc = b->m->face_offsets[n], ns = b->nseam;
+  double *rig = NULL, *tmp = NULL, *kk = NULL;
+  size_t big = (size_t)(ns > n ? ns : n) + 1;
+  if (!r) goto nomem;
+  r->allocator = b->al;
+  r->num_panels = n;
+  r->num_molds = nmolds;
+  r->strain_tol = strain_tol;
+  r->num_seam_samples = ns;
+  r->labels = WG__ALLOC(&b->al, int, n);
+  r->mold_kind = WG__CALLOC(&b->al, wg_bent_mold_kind, nmolds);
+  r->mold_gauss = WG__CALLOC(&b->al, double, nmolds);
+  r->face_offsets = WG__ALLOC(&b->al, int, (size_t)n + 1);
+  r->footprint = WG__ALLOC(&b->al, double, 3 * (size_t)nc);
+  r->domain = WG__ALLOC(&b->al, double, 4 * (size_t)n);
+  r->control = WG__ALLOC(&b->al, double, WG__BP_NV * (size_t)n);
+  r->strain = WG__CALLOC(&b->al, double, n);
+  r->curvature_change = WG__CALLOC(&b->al, double, n);
+  r->placed_strain = WG__CALLOC(&b->al, double, n);
+  r->seam_panels = WG__ALLOC(&b->al, int, 2 * (size_t)ns + 1);
+  r->seam_points = WG__ALLOC(&b->al, double, 3 * (size_t)ns + 1);
+  r->seam_gap = WG__ALLOC(&b->al, double, (size_t)ns + 1);
+  r->seam_kink = WG__ALLOC(&b->al, double, (size_t)ns + 1);
+  rig = WG__ALLOC(&b->al, double, WG__BP_NV * (size_t)n);
+  tmp = WG__ALLOC(&b->al, double, big);
+  kk = WG__ALLOC(&b->al, double, 2 * big);
+  if (!r->labels || !r->mold_kind || !r->mold_gauss || !r->face_offsets ||
+      !r->footprint || !r->domain || !r->control || !r->strain ||
+      !r->curvature_change || !r->placed_strain || !r->seam_panels ||
+      !r->seam_points || !r->seam_gap || !r->seam_kink || !rig || !tmp ||
+      !kk || !wg__bp_rigid(b, rig))
+    goto nomem;
+  memcpy(r->labels, b->lab, sizeof(int) * (size_t)n);
+  memcpy(r->face_offsets, b->m->face_offsets, sizeof(int) * ((size_t)n + 1));
+  memcpy(r->footprint, b->fc, sizeof(double) * 3 * (size_t)nc);
+  memcpy(r->domain, b->dom, sizeof(double) * 4 * (size_t)n);
+  memcpy(r->control, b->P, sizeof(double) * WG__BP_NV * (size_t)n);
+  memcpy(r->seam_panels, b->seam_pan, sizeof(int) * 2 * (size_t)ns);
+  memcpy(r->seam_points, b->seam_pt, sizeof(double) * 3 * (size_t)ns);
+  wg__bp_report(b, b->P, nmolds, &r->report, r->seam_gap, r->seam_kink, tmp);
+  wg__bp_report(b, rig, nmolds, &r->rigid, kk, kk + big, tmp);
+  {
+    int p;
+    for (p = 0; p < n; p++) {
+      r->strain[p] = b->pst[3 * (size_t)p];
+      r->curvature_change[p] = b->pst[3 * (size_t)p + 1];
+      r->placed_strain[p] = b->pst[3 * (size_t)p + 2];
+    }
+  }
+  wg__bent_strain_stats(r, tmp);
+  r->fits = S->fits;
+  r->fits_converged = S->converged;
+  wg__free(&b->al, rig);
+  wg__free(&b->al, tmp);
+  wg__free(&b->al, kk);
+  *out = r;
+  return WG_OK;
+nomem:
+  wg__free(&b->al, rig);
+  wg__free(&b->al, tmp);
+  wg__free(&b->al, kk);
+  wg_bent_result_free(r);
+  return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
+}
+
+/* Second derivatives of a mold: m_xx, m_xy, m_yy at (x, y). */
+WG__PRIV void wg__mold_hess(int nc, const double *c, double x, double y,
+                           double *H) {
+  H[0] = 2 * c[0];
+  H[1] = c[1];
+  H[2] = 2 * c[2];
+  if (nc > 3) {
+    H[0] += 6 * c[3] * x + 2 * c[4] * y;
+    H[1] += 2 * c[4] * x + 2 * c[5] * y;
+    H[2] += 2 * c[5] * x + 6 * c[6] * y;
+  }
+}
+
+/* Forms of a height field z = h(x, y) with gradient (hx, hy) and Hessian
+ * H: I = (1 + hx^2, hx hy, 1 + hy^2), II = H / sqrt(1 + hx^2 + hy^2). */
+WG__PRIV void wg__height_forms(double hx, double hy, const double *H,
+                              double *I, double *II) {
+  double W = sqrt(1 + hx * hx + hy * hy);
+  I[0] = 1 + hx * hx;
+  I[1] = hx * hy;
+  I[2] = 1 + hy * hy;
+  II[0] = H[0] / W;
+  II[1] = H[1] / W;
+  II[2] = H[2] / W;
+}
+
+WG__PRIV double wg__forms_gauss(const double *I, const double *II) {
+  double d = I[0] * I[2] - I[1] * I[1];
+  return d > 0 ? (II[0] * II[2] - II[1] * II[1]) / d : 0;
+}
+
+/* Needed strain and change of normal curvature of patch P (the panel
+ * made to lie on a surface) against forms I0, II0, per panel. */
+WG__PRIV void wg__bp_needed(wg__bp *b, const double *P, const double *I0,
+                           const double *II0) {
+  int p;
+  for (p = 0; p < b->n; p++)
+    wg__bp_measure_strain(b, P + WG__BP_NV * (size_t)p, p, I0, II0,
+                          &b->pst[3 * (size_t)p], &b->pst[3 * (size_t)p + 1]);
+}
+
+WG__PRIV void wg__bp_placed_strain(wg__bp *b) {
+  int p;
+  for (p = 0; p < b->n; p++)
+    wg__bp_measure_strain(b, b->P + WG__BP_NV * (size_t)p, p, b->mI, NULL,
+                          &b->pst[3 * (size_t)p + 2], NULL);
+}
+
+/* S and W must share connectivity: counts and every face's corners. */
+WG__PRIV wg_status wg__bent_same_mesh(const wg_mesh *S, const wg_mesh *W,
+                                     wg_error *err) {
+  int f, i;
+  if (S->num_vertices != W->num_vertices || S->num_faces != W->num_faces)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "intrinsic: the mesh has %d vertices and %d faces, the "
+                    "reference %d and %d (same connectivity needed)",
+                    S->num_vertices, S->num_faces, W->num_vertices,
+                    W->num_faces);
+  for (f = 0; f < S->num_faces; f++) {
+    int ok = S->face_offsets[f + 1] == W->face_offsets[f + 1];
+    for (i = S->face_offsets[f]; ok && i < S->face_offsets[f + 1]; i++)
+      ok = S->face_vertices[i] == W->face_vertices[i];
+    if (!ok)
+      return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, f,
+                      "intrinsic: face %d has other corners in the "
+                      "reference (same connectivity needed)",
+                      f);
+  }
+  return WG_OK;
+}
+
+/* Intrinsic: footprints in each panel's mold frame on W, the mold
+ * panel's forms at the samples and its patch (placed as on W). 0 when
+ * out of memory. */
+WG__PRIV int wg__bp_from_rigid(wg__bp *b, const wg_panel_result *rr) {
+  int p, i, nc = rr->num_coeffs;
+  double *mp = WG__ALLOC(&b->al, double, 3 * (size_t)b->ns_max);
+  if (!mp) return 0;
+  for (p = 0; p < b->n; p++) {
+    const double *R = rr->rotation + 9 * (size_t)p;
+    const double *t = rr->translation + 3 * (size_t)p;
+    for (i = rr->face_offsets[p]; i < rr->face_offsets[p + 1]; i++) {
+      double q[3];
+      wg__to_local(R, t, rr->corners + 3 * (size_t)i, q);
+      b->fc[3 * (size_t)i] = q[0];
+      b->fc[3 * (size_t)i + 1] = q[1];
+      b->fc[3 * (size_t)i + 2] = 0;
+    }
+    b->lab[p] = rr->labels[p];
+  }
+  wg__bp_footprints(b);
+  for (p = 0; p < b->n; p++) {
+    const double *c = rr->coeffs + (size_t)nc * rr->labels[p];
+    const double *R = rr->rotation + 9 * (size_t)p;
+    const double *t = rr->translation + 3 * (size_t)p;
+    int s0 = b->s_off[p], ns = b->s_off[p + 1] - s0;
+    for (i = s0; i < s0 + ns; i++) {
+      double x = b->sxy[2 * i], y = b->sxy[2 * i + 1], gx, gy, H[3], q[3];
+      q[0] = x;
+      q[1] = y;
+      q[2] = wg__mold_val(nc, c, x, y, &gx, &gy);
+      wg__mold_hess(nc, c, x, y, H);
+      wg__height_forms(gx, gy, H, b->mI + 3 * (size_t)i,
+                       b->mII + 3 * (size_t)i);
+      wg__to_world(R, t, q, mp + 3 * (size_t)(i - s0));
+    }
+    if (!wg__bp_fit_points(b->dom + 4 * (size_t)p, b->sxy + 2 * (size_t)s0,
+                           mp, ns, b->Pm + WG__BP_NV * (size_t)p))
+      memset(b->Pm + WG__BP_NV * (size_t)p, 0, sizeof(double) * WG__BP_NV);
+  }
+  wg__free(&b->al, mp);
+  return 1;
+}
+
+/* Each mold's K: the mean over its panels' samples of the mold panel's
+ * K = det II / det I. 0 when out of memory. */
+WG__PRIV int wg__bp_mold_gauss(const wg__bp *b, wg_bent_result *r) {
+  double *cnt = WG__CALLOC(&b->al, double, r->num_molds);
+  int p, i, j;
+  if (!cnt) return 0;
+  for (p = 0; p < b->n; p++)
+    for (i = b->s_off[p]; i < b->s_off[p + 1]; i++) {
+      r->mold_gauss[b->lab[p]] +=
+          wg__forms_gauss(b->mI + 3 * (size_t)i, b->mII + 3 * (size_t)i);
+      cnt[b->lab[p]] += 1;
+    }
+  for (j = 0; j < r->num_molds; j++) {
+    r->mold_kind[j] = WG_BENT_MOLD_CUBIC;
+    r->mold_gauss[j] = cnt[j] > 0 ? r->mold_gauss[j] / cnt[j] : 0;
+  }
+  wg__free(&b->al, cnt);
+  return 1;
+}
+
+WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
+                                   const wg_bent_options *options,
+                                   wg_bent_result **out, wg_error *err) {
+  wg_bent_options zero;
+  wg__bent_opts o;
+  wg__bp b;
+  wg__bp_solvers sv;
+  wg_panel_result *rr = NULL;
+  wg_status st;
+  double t0 = wg__seconds(), t1;
+  wg__clear_error(err);
+  memset(&b, 0, sizeof b);
+  memset(&sv, 0, sizeof sv);
+  if (out) *out = NULL;
+  if (!S || !W || !out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "wg_panel_intrinsic: NULL mesh or out");
+  if (!options) {
+    memset(&zero, 0, sizeof zero);
+    options = &zero;
+  }
+  st = wg__bent_resolve(options, &o, err);
+  if (st != WG_OK) return st;
+  st = wg__bend_check_mesh(S, err);
+  if (st != WG_OK) return st;
+  st = wg__bent_same_mesh(S, W, err);
+  if (st != WG_OK) return st;
+  st = wg_panel_solve(W, &options->panel, &rr, err);
+  if (st != WG_OK) return st;
+  t1 = wg__seconds();
+  b.al = rr->allocator;
+  st = wg__bp_setup(&b, S, &options->panel, o.g, err);
+  if (st == WG_OK && !wg__bp_from_rigid(&b, rr))
+    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
+  if (st == WG_OK) {
+    wg__bp_start(&b, b.P, b.st);
+    sv.lm.max_iterations = o.max_it;
+    sv.lm.cost_tol = 1e-10;
+    sv.lm.allocator = b.al;
+    st = wg__bp_conform(&b, &sv, 0, b.mI, b.P, err);
+  }
+  if (st == WG_OK) {
+    wg__bp_needed(&b, b.P, b.mI, b.mII);
+    st = wg__bp_place(&b, &sv, o.rounds, err);
+  }
+  if (st == WG_OK) {
+    wg__bp_placed_strain(&b);
+    st = wg__bent_finish(&b, &sv, rr->num_molds, o.strain_tol, out, err);
+  }
+  if (st == WG_OK && !wg__bp_mold_gauss(&b, *out)) {
+    wg_bent_result_free(*out);
+    *out = NULL;
+    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
+  }
+  if (st == WG_OK) {
+    wg_bent_result *r = *out;
+    r->reference = rr->report;
+    r->have_reference = 1;
+    r->seconds_reference = t1 - t0;
+    r->seconds_bend = wg__seconds() - t1;
+  }
+  wg__bp_solvers_free(&sv);
+  wg__bp_free(&b);
+  wg_panel_result_free(rr);
+  return st;
+}
+
+/* Bendable: footprints in each face's own frame, and S's forms there. */
+WG__PRIV void wg__bp_from_surface(wg__bp *b) {
+  const wg_mesh *m = b->m;
+  int p, i;
+  for (p = 0; p < b->n; p++)
+    for (i = m->face_offsets[p]; i < m->face_offsets[p + 1]; i++) {
+      double z;
+      wg__face_point(&b->fit, p, m->positions + 3 * (size_t)m->face_vertices[i],
+                     &b->fc[3 * (size_t)i], &b->fc[3 * (size_t)i + 1], &z);
+      b->fc[3 * (size_t)i + 2] = 0;
+    }
+  wg__bp_footprints(b);
+  for (p = 0; p < b->n; p++)
+    for (i = b->s_off[p]; i < b->s_off[p + 1]; i++) {
+      double o[6];
+      wg__hfit_eval(&b->fit, p, b->sxy[2 * i], b->sxy[2 * i + 1], o);
+      wg__height_forms(o[1], o[2], o + 3, b->sI + 3 * (size_t)i,
+                       b->mII + 3 * (size_t)i);
+    }
+}
+
+/* Per-face K: the caller's k1 k2, else the curvature section's per-face
+ * means (as wg_panel_solve's WG_FEATURE_GAUSS), else the local fit's K at
+ * the face centre. */
+WG__PRIV wg_status wg__bp_gauss_features(const wg__bp *b,
+                                        const wg_panel_options *po,
+                                        double *K, wg_error *err) {
+  wg_curvature_options cvo;
+  wg_curvature *cv = NULL;
+  wg_status st;
+  int p;
+  if (po->face_k1 && po->face_k2) {
+    for (p = 0; p < b->n; p++) {
+      if (!wg__isfinite(po->face_k1[p]) || !wg__isfinite(po->face_k2[p]))
+        return wg__fail(err, WG_ERR_NONFINITE, NULL, 0, p,
+                        "face_k1/face_k2 of face %d is not finite", p);
+      K[p] = po->face_k1[p] * po->face_k2[p];
+    }
+    return WG_OK;
+  }
+  memset(&cvo, 0, sizeof cvo);
+  cvo.allocator = b->al;
+  st = wg_curvature_faces(b->m, &cvo, &cv, NULL);
+  if (st == WG_ERR_NOMEM)
+    return wg__fail(err, st, NULL, 0, -1, "bent panels: out of memory");
+  for (p = 0; p < b->n; p++) {
+    if (st == WG_OK) {
+      K[p] = cv->mean_k1[p] * cv->mean_k2[p];
+    } else {
+      double o[6], k1, k2;
+      wg__hfit_eval(&b->fit, p, 0, 0, o);
+      wg__height_curv(o, &k1, &k2);
+      K[p] = k1 * k2;
+    }
+  }
+  wg_curvature_free(cv);
+  return WG_OK;
+}
+
+/* Labels: the caller's, else 1-D clusters of K; each mold's K the mean of
+ * its panels'. */
+WG__PRIV wg_status wg__bp_gauss_clusters(wg__bp *b, const wg_panel_options *po,
+                                        const double *K, int k, double *mk,
+                                        wg_error *err) {
+  int p, j;
+  double *cnt;
+  if (po->labels) {
+    for (p = 0; p < b->n; p++) {
+      if (po->labels[p] < 0 || po->labels[p] >= k)
+        return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, p,
+                        "label %d of panel %d outside [0, %d)",
+                        po->labels[p], p, k);
+      b->lab[p] = po->labels[p];
+    }
+  } else {
+    wg_cluster_options co;
+    wg_clustering *cl = NULL;
+    wg_status st;
+    memset(&co, 0, sizeof co);
+    co.k = k;
+    co.method = po->cluster_method;
+    co.seed = po->seed;
+    co.allocator = b->al;
+    st = wg_cluster(K, b->n, 1, &co, &cl, err);
+    if (st != WG_OK) return st;
+    memcpy(b->lab, cl->labels, sizeof(int) * (size_t)b->n);
+    wg_clustering_free(cl);
+  }
+  cnt = WG__CALLOC(&b->al, double, k);
+  if (!cnt)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
+  for (j = 0; j < k; j++) mk[j] = 0;
+  for (p = 0; p < b->n; p++) {
+    mk[b->lab[p]] += K[p];
+    cnt[b->lab[p]] += 1;
+  }
+  for (j = 0; j < k; j++) mk[j] = cnt[j] > 0 ? mk[j] / cnt[j] : 0;
+  wg__free(&b->al, cnt);
+  return WG_OK;
+}
+
+/* Principal curvatures k1 >= k2 of S's fit at panel p's frame origin and
+ * their directions (world), normal n. */
+WG__PRIV void wg__bp_centre_curv(const wg__bp *b, int p, double *k,
+                                double *d1, double *d2, double *n,
+                                double *X) {
+  const double *fr = b->fit.frame + (size_t)p * 12;
+  double o[6], a, c, e, l1, l2, th, cs, sn;
+  int i;
+  wg__hfit_eval(&b->fit, p, 0, 0, o);
+  wg__face_lift(&b->fit, p, 0, 0, X);
+  for (i = 0; i < 3; i++) n[i] = fr[9 + i] - o[1] * fr[3 + i] - o[2] * fr[6 + i];
+  wg__normalize3(n);
+  /* eigen-pairs of the Hessian [a c; c e]: k = -eigenvalue (normal +z) */
+  a = o[3];
+  c = o[4];
+  e = o[5];
+  th = 0.5 * atan2(2 * c, a - e);
+  cs = cos(th);
+  sn = sin(th);
+  l1 = a * cs * cs + 2 * c * cs * sn + e * sn * sn;
+  l2 = a * sn * sn - 2 * c * cs * sn + e * cs * cs;
+  /* k1 = -min eigenvalue */
+  if (l1 <= l2) {
+    k[0] = -l1;
+    k[1] = -l2;
+    for (i = 0; i < 3; i++) {
+      d1[i] = cs * fr[3 + i] + sn * fr[6 + i];
+      d2[i] = -sn * fr[3 + i] + cs * fr[6 + i];
+    }
+  } else {
+    k[0] = -l2;
+    k[1] = -l1;
+    for (i = 0; i < 3; i++) {
+      d1[i] = -sn * fr[3 + i] + cs * fr[6 + i];
+      d2[i] = cs * fr[3 + i] + sn * fr[6 + i];
+    }
+  }
+}
+
+/* A mold of kind `kind` and radius R placed to touch panel p at its
+ * centre: the plane and sphere tangent there; the pseudosphere at the
+ * parallel radius r = a / sqrt(1 + rho) whose principal curvatures
+ * sqrt(a^2 - r^2) / (a r) and -r / (a sqrt(a^2 - r^2)) have the panel's
+ * ratio rho = k1 / -k2, the parallel along k1's direction. */
+WG__PRIV void wg__bp_mold_base(wg__bp *b, int p) {
+  double k[2], d1[3], d2[3], n[3], X[3], *base = b->mbase + 16 * (size_t)p;
+  double R = b->mold_r[p];
+  int i;
+  wg__bp_centre_curv(b, p, k, d1, d2, n, X);
+  memset(base, 0, sizeof(double) * 16);
+  memset(b->mq + WG__BP_NP_MAX * (size_t)p, 0, sizeof(double) * WG__BP_NP_MAX);
+  if (b->kind[p] == WG_BENT_MOLD_PLANE) {
+    memcpy(base + 3, n, sizeof n);
+    memcpy(base + 6, d1, sizeof d1);
+    memcpy(base + 9, d2, sizeof d2);
+    base[12] = wg__dot3(n, X);
+  } else if (b->kind[p] == WG_BENT_MOLD_SPHERE) {
+    double sg = k[0] + k[1] >= 0 ? 1 : -1;
+    for (i = 0; i < 3; i++) base[i] = X[i] - sg * R * n[i];
+  } else {
+    double rho, r, t, sech, tanh_, z, ez[3], er[3];
+    if (k[0] + k[1] < 0) { /* look from the other side: k1 > 0 > k2 */
+      double tk = k[0];
+      k[0] = -k[1];
+      k[1] = -tk;
+      for (i = 0; i < 3; i++) {
+        double td = d1[i];
+        n[i] = -n[i];
+        d1[i] = d2[i];
+        d2[i] = td;
+      }
+    }
+    rho = k[1] < 0 && k[0] > 0 ? k[0] / -k[1] : 1;
+    rho = rho < 0.05 ? 0.05 : rho > 20 ? 20 : rho;
+    r = R / sqrt(1 + rho);
+    t = acosh(R / r);
+    sech = r / R;
+    tanh_ = sqrt(1 - sech * sech);
+    z = R * (t - tanh_);
+    for (i = 0; i < 3; i++) {
+      ez[i] = sech * n[i] + tanh_ * d2[i];
+      er[i] = tanh_ * n[i] - sech * d2[i];
+      base[i] = X[i] - r * er[i] - z * ez[i];
+    }
+    memcpy(base + 3, ez, sizeof ez);
+    memcpy(base + 6, er, sizeof er);
+    wg__cross3(base + 9, ez, er);
+  }
+}
+
+WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
+                                  const wg_bent_options *options,
+                                  wg_bent_result **out, wg_error *err) {
+  wg_bent_options zero;
+  wg__bent_opts o;
+  wg__bp b;
+  wg__bp_solvers sv;
+  wg_status st;
+  double t0 = wg__seconds(), *K = NULL, *mk = NULL;
+  int k = 0, p;
+  wg__clear_error(err);
+  memset(&b, 0, sizeof b);
+  memset(&sv, 0, sizeof sv);
+  if (out) *out = NULL;
+  if (!S || !out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "wg_panel_bendable: NULL mesh or out");
+  if (!options) {
+    memset(&zero, 0, sizeof zero);
+    options = &zero;
+  }
+  st = wg__bent_resolve(options, &o, err);
+  if (st != WG_OK) return st;
+  st = wg__bend_check_mesh(S, err);
+  if (st != WG_OK) return st;
+  if (!wg__resolve_allocator(&options->panel.allocator, &b.al))
+    return wg__fail_allocator(err, NULL, "bent panels");
+  k = options->panel.molds;
+  if (k < 0 || k > S->num_faces)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "molds = %d outside [1, %d] (0 = ceil(sqrt(N)))", k,
+                    S->num_faces);
+  if (k == 0) k = (int)ceil(sqrt((double)S->num_faces));
+  st = wg__bp_setup(&b, S, &options->panel, o.g, err);
+  K = WG__ALLOC(&b.al, double, b.n);
+  mk = WG__ALLOC(&b.al, double, k);
+  b.sI = WG__ALLOC(&b.al, double, 3 * (size_t)(b.s_off ? b.s_off[b.n] : 0) + 1);
+  b.kind = WG__ALLOC(&b.al, wg_bent_mold_kind, b.n);
+  b.mold_r = WG__ALLOC(&b.al, double, b.n);
+  b.mbase = WG__ALLOC(&b.al, double, 16 * (size_t)b.n);
+  b.mq = WG__ALLOC(&b.al, double, WG__BP_NP_MAX * (size_t)b.n);
+  if (st == WG_OK && (!K || !mk || !b.sI || !b.kind || !b.mold_r ||
+                      !b.mbase || !b.mq))
+    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
+  if (st == WG_OK) st = wg__bp_gauss_features(&b, &options->panel, K, err);
+  if (st == WG_OK) st = wg__bp_gauss_clusters(&b, &options->panel, K, k, mk, err);
+  if (st == WG_OK) {
+    wg__bp_from_surface(&b);
+    for (p = 0; p < b.n; p++) {
+      double Kc = mk[b.lab[p]];
+      b.kind[p] = fabs(Kc) * b.h * b.h <= o.flat_tol ? WG_BENT_MOLD_PLANE
+                  : Kc > 0                           ? WG_BENT_MOLD_SPHERE
+                                                     : WG_BENT_MOLD_PSEUDOSPHERE;
+      b.mold_r[p] = b.kind[p] == WG_BENT_MOLD_PLANE ? 0 : 1 / sqrt(fabs(Kc));
+      wg__bp_mold_base(&b, p);
+    }
+    /* the mold panel: S's panel bent onto its mold */
+    wg__bp_start(&b, b.Pm, b.st);
+    sv.lm.max_iterations = 3 * o.max_it; /* the slide along the mold */
+    sv.lm.cost_tol = 1e-10;
+    sv.lm.allocator = b.al;
+    st = wg__bp_conform(&b, &sv, 1, b.sI, b.Pm, err);
+    wg__bp_solvers_free(&sv);
+    memset(sv.solver, 0, sizeof sv.solver);
+    sv.lm.max_iterations = o.max_it;
+  }
+  if (st == WG_OK) {
+    /* needed strain: mold panel against S's; then its forms are kept */
+    double *IIs = b.mII;
+    wg__bp_needed(&b, b.Pm, b.sI, IIs);
+    for (p = 0; p < b.n; p++) {
+      int i;
+      for (i = b.s_off[p]; i < b.s_off[p + 1]; i++)
+        wg__bp_forms_at(&b, b.Pm + WG__BP_NV * (size_t)p, p, i, NULL,
+                        b.mI + 3 * (size_t)i, b.mII + 3 * (size_t)i, NULL);
+    }
+    wg__bp_start(&b, b.P, b.st);
+    st = wg__bp_place(&b, &sv, o.rounds, err);
+  }
+  if (st == WG_OK) {
+    wg__bp_placed_strain(&b);
+    st = wg__bent_finish(&b, &sv, k, o.strain_tol, out, err);
+  }
+  if (st == WG_OK) {
+    wg_bent_result *r = *out;
+    int j;
+    for (j = 0; j < k; j++) {
+      r->mold_gauss[j] = mk[j];
+      r->mold_kind[j] = fabs(mk[j]) * b.h * b.h <= o.flat_tol
+                            ? WG_BENT_MOLD_PLANE
+                        : mk[j] > 0 ? WG_BENT_MOLD_SPHERE
+                                    : WG_BENT_MOLD_PSEUDOSPHERE;
+    }
+    r->seconds_bend = wg__seconds() - t0;
+  }
+  wg__free(&b.al, K);
+  wg__free(&b.al, mk);
+  wg__bp_solvers_free(&sv);
+  wg__bp_free(&b);
+  return st;
+}
 /* WG-SECTION panel implementation END */
 
 /* ==========================================================================

@@ -302,6 +302,7 @@ WGC_UNUSED static wg_status wgc_write_mesh(const wg_mesh *m, const char *path,
 #include "wg_fabrication.c"
 #include "wg_report.c"
 #include "wg_panel.c"
+#include "wg_bent.c"
 #include "wg_deform.c"
 #include "wg_weingarten.c"
 #include "wg_render.c"

@@ -14,6 +14,7 @@ static const char *wgp_usage_text =
     "usage: wg panel MESH [--molds K] [--shape paraboloid|cubic] [--out DIR] "
     "[--units U] [--json]\n"
     "                [--gap-tol G --kink-tol DEG [--percentile P]]\n"
+    "                [--intrinsic REF | --bendable] [--strain-tol E]\n"
     "  Clusters the faces of MESH (OBJ, OFF, PLY or STL; every face is a panel)\n"
     "  into K\n"
     "  molds (default ceil(sqrt(N))) by their mean principal curvatures\n"
@@ -43,6 +44,16 @@ static const char *wgp_usage_text =
     "             Table-1 rows and the curve of molds against gap and kink (JSON\n"
     "             molds_curve, tolerance_search; --out: molds_curve.svg/.png);\n"
     "             exit 1 when no count up to one mold per panel meets them\n"
+    "  --intrinsic REF  bendable panels, the paper's intrinsic pipeline: cluster\n"
+    "             and fit molds on REF (same connectivity as MESH, which is REF\n"
+    "             bent), bend each mold panel onto MESH; rows: the bent panels,\n"
+    "             the same mold panels placed rigidly, the rigid fit on REF\n"
+    "  --bendable  bendable panels of any MESH: molds of constant Gaussian\n"
+    "             curvature (plane, sphere, pseudosphere), clustered by K, each\n"
+    "             panel bent from its mold onto MESH; rows as --intrinsic\n"
+    "  --strain-tol E  the largest strain the material takes (default 1e-3):\n"
+    "             panels that need more are counted and warned about\n"
+    "             (JSON strain_max, strain_median, over_strain; --out: strains.csv)\n"
     "  --units mm|cm|m|in|ft  the mesh's length unit: labels the figures in the\n"
     "             text, the JSON (key units), the pictures and report.html; no\n"
     "             figure changes\n"
@@ -53,6 +64,11 @@ static const char *wgp_usage_text =
     "  Exit status 1 with a warning when the joint fit did not converge (the\n"
     "  result is still printed and written), 2 for a bad argument or file.\n";
 
+
+/* --intrinsic and --bendable: in wg_bent.c. */
+static int wgbp_run(const char *mesh_path, const char *ref_path,
+                   const wg_panel_options *po, double strain_tol,
+                   const char *dir, int json, const char *units);
 
 /* One line on stderr: the file and why; exit status 2. */
 static int wgp_cannot_write(const char *cmd, const char *path) {
@@ -376,8 +392,9 @@ static void wgp_print_rows(const wg_panel_result *r) {
 }
 
 static int wg_cmd_panel(int argc, char **argv) {
-  const char *mesh_path = NULL, *dir = NULL, *units = NULL;
-  int json = 0, i, rc = 0;
+  const char *mesh_path = NULL, *dir = NULL, *units = NULL, *ref = NULL;
+  int json = 0, i, rc = 0, bendable = 0;
+  double strain_tol = 0;
   wgpic_costs costs = {NULL, 0, 0, 0, 0, 0};
   wg_panel_options o;
   wg_molds_search_options so;
@@ -460,6 +477,18 @@ static int wg_cmd_panel(int argc, char **argv) {
       else if (which == 1) so.kink_tol_deg = v;
       else so.percentile = v;
       i++;
+    } else if (strcmp(argv[i], "--intrinsic") == 0) {
+      if (i + 1 >= argc || !argv[i + 1][0])
+        return wgc_usage("panel", "--intrinsic needs the reference mesh");
+      ref = argv[++i];
+    } else if (strcmp(argv[i], "--bendable") == 0) {
+      bendable = 1;
+    } else if (strcmp(argv[i], "--strain-tol") == 0) {
+      if (i + 1 >= argc || !wgc_parse_double(argv[i + 1], &strain_tol) ||
+          !(strain_tol > 0.0) || !(strain_tol < 1.0))
+        return wgc_usage("panel", "--strain-tol needs a number > 0 and < 1 "
+                         "(a relative change of length)");
+      i++;
     } else if (strcmp(argv[i], "--units") == 0) {
       if (i + 1 >= argc || !wgp_known_units(argv[i + 1]))
         return wgc_usage("panel", "--units needs mm, cm, m, in or ft");
@@ -483,6 +512,15 @@ static int wg_cmd_panel(int argc, char **argv) {
   if (search && o.molds)
     return wgc_usage("panel", "--molds and --gap-tol/--kink-tol exclude each "
                      "other (the search finds the count)");
+  if (ref && bendable)
+    return wgc_usage("panel", "--intrinsic and --bendable exclude each other");
+  if ((ref || bendable) && search)
+    return wgc_usage("panel", "--gap-tol/--kink-tol work with rigid panels "
+                     "only (not with --intrinsic or --bendable)");
+  if (strain_tol > 0 && !ref && !bendable)
+    return wgc_usage("panel", "--strain-tol needs --intrinsic or --bendable");
+  if (ref || bendable)
+    return wgbp_run(mesh_path, ref, &o, strain_tol, dir, json, units);
   s = wgc_read_mesh(mesh_path, &m, &e);
   if (s != WG_OK) return wgc_fail("panel", s, &e);
   if (dir && (rc = wgc_prepare_out_dir("panel", dir)) != 0) {

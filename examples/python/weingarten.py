@@ -513,6 +513,52 @@ class wg_molds_search_report(ctypes.Structure):
         ('seconds', ctypes.c_double),
     ]
 
+class wg_bent_options(ctypes.Structure):
+    _fields_ = [
+        ('panel', wg_panel_options),
+        ('strain_tol', ctypes.c_double),
+        ('samples', ctypes.c_int),
+        ('seam_rounds', ctypes.c_int),
+        ('max_iterations', ctypes.c_int),
+        ('flat_tol', ctypes.c_double),
+    ]
+
+class wg_bent_result(ctypes.Structure):
+    _fields_ = [
+        ('num_panels', ctypes.c_int),
+        ('num_molds', ctypes.c_int),
+        ('labels', ctypes.POINTER(ctypes.c_int)),
+        ('mold_kind', ctypes.c_void_p),
+        ('mold_gauss', ctypes.POINTER(ctypes.c_double)),
+        ('face_offsets', ctypes.POINTER(ctypes.c_int)),
+        ('footprint', ctypes.POINTER(ctypes.c_double)),
+        ('domain', ctypes.POINTER(ctypes.c_double)),
+        ('control', ctypes.POINTER(ctypes.c_double)),
+        ('strain', ctypes.POINTER(ctypes.c_double)),
+        ('curvature_change', ctypes.POINTER(ctypes.c_double)),
+        ('placed_strain', ctypes.POINTER(ctypes.c_double)),
+        ('strain_max', ctypes.c_double),
+        ('strain_median', ctypes.c_double),
+        ('curvature_change_max', ctypes.c_double),
+        ('placed_strain_max', ctypes.c_double),
+        ('strain_tol', ctypes.c_double),
+        ('over_strain', ctypes.c_int),
+        ('num_seam_samples', ctypes.c_int),
+        ('seam_panels', ctypes.POINTER(ctypes.c_int)),
+        ('seam_points', ctypes.POINTER(ctypes.c_double)),
+        ('seam_gap', ctypes.POINTER(ctypes.c_double)),
+        ('seam_kink', ctypes.POINTER(ctypes.c_double)),
+        ('report', wg_seam_report),
+        ('rigid', wg_seam_report),
+        ('reference', wg_seam_report),
+        ('have_reference', ctypes.c_int),
+        ('fits', ctypes.c_int),
+        ('fits_converged', ctypes.c_int),
+        ('seconds_reference', ctypes.c_double),
+        ('seconds_bend', ctypes.c_double),
+        ('allocator', wg_allocator),
+    ]
+
 class wg_relation(ctypes.Structure):
     _fields_ = [
         ('kind', ctypes.c_int),
@@ -714,7 +760,7 @@ class wg_png_options(ctypes.Structure):
         ('keep_rgb', ctypes.c_int),
     ]
 
-ABI_STRUCTS = [wg_error, wg_allocator, wg_rng, wg_mesh, wg_mesh_options, wg_grid_options, wg_surface_params, wg_mesh_stats, wg_mesh_checks, wg_sparse, wg_cholesky_options, wg_cholesky_info, wg_lm_block, wg_lm_problem, wg_lm_iteration, wg_lm_options, wg_lm_report, wg_curvature_options, wg_curvature, wg_handle, wg_handle_set, wg_isometry_error, wg_gauss_change, wg_bend_options, wg_bend_report, wg_cluster_options, wg_clustering, wg_panel_options, wg_seam_report, wg_panel_result, wg_molds_search_options, wg_molds_search_report, wg_relation, wg_weingarten_measure, wg_design_options, wg_design_report, wg_snet_options, wg_snet_report, wg_emergent_options, wg_emergent_report, wg_image, wg_plot_options, wg_plot_series, wg_view, wg_render_options, wg_png_options]
+ABI_STRUCTS = [wg_error, wg_allocator, wg_rng, wg_mesh, wg_mesh_options, wg_grid_options, wg_surface_params, wg_mesh_stats, wg_mesh_checks, wg_sparse, wg_cholesky_options, wg_cholesky_info, wg_lm_block, wg_lm_problem, wg_lm_iteration, wg_lm_options, wg_lm_report, wg_curvature_options, wg_curvature, wg_handle, wg_handle_set, wg_isometry_error, wg_gauss_change, wg_bend_options, wg_bend_report, wg_cluster_options, wg_clustering, wg_panel_options, wg_seam_report, wg_panel_result, wg_molds_search_options, wg_molds_search_report, wg_bent_options, wg_bent_result, wg_relation, wg_weingarten_measure, wg_design_options, wg_design_report, wg_snet_options, wg_snet_report, wg_emergent_options, wg_emergent_report, wg_image, wg_plot_options, wg_plot_series, wg_view, wg_render_options, wg_png_options]
 # ---- ABI mirrors END ----
 
 
