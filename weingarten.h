@@ -302,6 +302,22 @@ WGDEF wg_status wg_mesh_copy(const wg_mesh *m, wg_mesh **out, wg_error *err);
 /* Frees the mesh and its arrays; accepts NULL. */
 WGDEF void wg_mesh_free(wg_mesh *m);
 
+/* Panels of several faces (PAPER.md Fig. 9: hexagonal panels over a
+ * triangle or quad mesh): the mesh whose faces are the groups of m's
+ * faces given by face_group (num_faces labels in [0, num_groups)), each
+ * group's face its boundary loop in m's winding; vertices are m's (the
+ * groups' inner vertices stay, isolated), so every panel pipeline runs
+ * on the result. Each group must be one piece of faces joined by edges
+ * with a single boundary loop that passes each vertex once (a disk).
+ * Errors: WG_ERR_INVALID_ARG (NULL, num_groups < 1, a label out of range:
+ * err->index = the face; an empty group, a group in two pieces, with a
+ * hole, with a handle, or pinched at a vertex: err->index = the group),
+ * and wg_mesh_create's on the result (groups that meet along two
+ * separate runs of edges make a non-manifold grouping). *out uses m's
+ * allocator. */
+WGDEF wg_status wg_mesh_group_faces(const wg_mesh *m, const int *face_group,
+                                    int num_groups, wg_mesh **out,
+                                    wg_error *err);
 /* Corners of face f (0 if f is out of range). */
 WGDEF int wg_mesh_face_size(const wg_mesh *m, int f);
 /* 1 if v lies on the boundary (isolated vertices: 0; bad v: 0). */
@@ -3834,6 +3850,201 @@ WGDEF int wg_mesh_vertex_ring(const wg_mesh *m, int v, int *ring,
 
 WGDEF int wg_mesh_vertex_valence(const wg_mesh *m, int v) {
   return wg_mesh_vertex_ring(m, v, NULL, 0);
+}
+
+
+/* ---- grouping faces into panels --------------------------------------------- */
+
+/* Root of face f in the union-find forest (path halving). */
+WG__PRIV int wg__uf_find(int *par, int f) {
+  while (par[f] != f) {
+    par[f] = par[par[f]];
+    f = par[f];
+  }
+  return f;
+}
+
+/* The boundary half-edge after h within group g: turn about h's end
+ * through the group's own faces (Botsch et al. 2010, "Polygon mesh
+ * processing", Sec. 2.2: one-ring traversal by next and twin). */
+WG__PRIV int wg__group_next(const wg_mesh *m, const int *grp, int h) {
+  int g = grp[m->he_face[h]], n = m->he_next[h];
+  while (m->he_twin[n] >= 0 && grp[m->he_face[m->he_twin[n]]] == g)
+    n = m->he_next[m->he_twin[n]];
+  return n;
+}
+
+WG__PRIV int wg__group_boundary(const wg_mesh *m, const int *grp, int h) {
+  int t = m->he_twin[h];
+  return t < 0 || grp[m->he_face[t]] != grp[m->he_face[h]];
+}
+
+/* Check the groups (one piece; one boundary loop through distinct
+ * vertices) and write each group's loop into cv, in the order the groups
+ * are met: start[g], len[g]. par: num_faces, seen: num_halfedges, vmark:
+ * num_vertices set to -1. Returns the corners written, or -1 (err set). */
+WG__PRIV int wg__group_loops(const wg_mesh *m, const int *grp, int G,
+                            int *par, int *seen, int *start, int *len,
+                            int *cv, int *vmark, wg_error *err) {
+  int nh = m->num_halfedges, h, f, g, pos = 0;
+  for (f = 0; f < m->num_faces; f++) par[f] = f;
+  for (h = 0; h < nh; h++)
+    if (!wg__group_boundary(m, grp, h)) {
+      int a = wg__uf_find(par, m->he_face[h]);
+      int b = wg__uf_find(par, m->he_face[m->he_twin[h]]);
+      if (a != b) par[a] = b;
+    }
+  for (g = 0; g < G; g++) start[g] = -1;
+  for (f = 0; f < m->num_faces; f++) {
+    int r = wg__uf_find(par, f);
+    if (start[grp[f]] == -1) {
+      start[grp[f]] = r;
+    } else if (start[grp[f]] != r) {
+      wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, grp[f],
+               "group %d is in two or more pieces (face %d is not joined to "
+               "the others by edges)", grp[f], f);
+      return -1;
+    }
+  }
+  for (g = 0; g < G; g++) {
+    if (start[g] == -1) {
+      wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, g, "group %d has no faces",
+               g);
+      return -1;
+    }
+    start[g] = -1;
+    len[g] = 0;
+  }
+  for (h = 0; h < nh; h++) seen[h] = 0;
+  for (h = 0; h < nh; h++) {
+    int k = h;
+    g = grp[m->he_face[h]];
+    if (seen[h] || !wg__group_boundary(m, grp, h)) continue;
+    if (start[g] >= 0) {
+      wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, g,
+               "group %d has a hole (two or more boundary loops)", g);
+      return -1;
+    }
+    start[g] = pos;
+    do {
+      int v = m->face_vertices[k];
+      if (vmark[v] == g) {
+        wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, g,
+                 "group %d is pinched at vertex %d (its boundary passes the "
+                 "vertex twice)", g, v);
+        return -1;
+      }
+      vmark[v] = g;
+      seen[k] = 1;
+      cv[pos++] = v;
+      k = wg__group_next(m, grp, k);
+    } while (k != h && pos < nh);
+    len[g] = pos - start[g];
+  }
+  for (g = 0; g < G; g++)
+    if (start[g] < 0) {
+      wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, g,
+               "group %d has no boundary (it covers a closed surface)", g);
+      return -1;
+    }
+  return pos;
+}
+
+/* Euler characteristic V - E + F of every group, 1 for a disk (one
+ * boundary loop and no handle): faces in group order (gf, goff), each
+ * group's vertices counted once by stamping them with the group. */
+WG__PRIV wg_status wg__group_euler(const wg_mesh *m, const int *grp, int G,
+                                  const int *goff, const int *gf, int *vmark,
+                                  wg_error *err) {
+  int g, i, h;
+  for (i = 0; i < m->num_vertices; i++) vmark[i] = -1;
+  for (g = 0; g < G; g++) {
+    long chi = goff[g + 1] - goff[g];
+    for (i = goff[g]; i < goff[g + 1]; i++) {
+      int f = gf[i];
+      for (h = m->face_offsets[f]; h < m->face_offsets[f + 1]; h++) {
+        int v = m->face_vertices[h];
+        if (vmark[v] != g) {
+          vmark[v] = g;
+          chi++;
+        }
+        /* an edge inside the group counts once, from its lower half */
+        if (wg__group_boundary(m, grp, h) || m->he_twin[h] > h) chi--;
+      }
+    }
+    if (chi != 1)
+      return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, g,
+                      "group %d is not a disk (Euler characteristic %ld: a "
+                      "handle)", g, chi);
+  }
+  return WG_OK;
+}
+
+WGDEF wg_status wg_mesh_group_faces(const wg_mesh *m, const int *face_group,
+                                    int num_groups, wg_mesh **out,
+                                    wg_error *err) {
+  const wg_allocator *al;
+  int *par, *seen, *start, *len, *cv, *vmark, *goff, *gf, *noff, *ncv;
+  int f, g, n, G = num_groups, total;
+  size_t nh, need;
+  wg_mesh_options mo;
+  wg_status st = WG_OK;
+  wg__clear_error(err);
+  if (out) *out = NULL;
+  if (!m || !face_group || !out || num_groups < 1 || !m->he_twin)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "wg_mesh_group_faces: NULL argument, num_groups < 1 or "
+                    "a mesh without connectivity");
+  n = m->num_faces;
+  for (f = 0; f < n; f++)
+    if (face_group[f] < 0 || face_group[f] >= G)
+      return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, f,
+                      "face %d: group %d outside [0, %d)", f, face_group[f],
+                      G);
+  al = &m->allocator;
+  nh = (size_t)m->num_halfedges;
+  /* one block: par n, seen nh, start G, len G, cv nh, vmark nv, goff
+     G + 1, gf n, noff G + 1, ncv nh */
+  need = 2 * (size_t)n + 3 * nh + 4 * (size_t)G + 2 +
+         (size_t)m->num_vertices;
+  par = WG__ALLOC(al, int, need);
+  if (!par)
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "group faces: out of memory");
+  seen = par + n;
+  start = seen + nh;
+  len = start + G;
+  cv = len + G;
+  vmark = cv + nh;
+  goff = vmark + m->num_vertices;
+  gf = goff + G + 1;
+  noff = gf + n;
+  ncv = noff + G + 1;
+  for (g = 0; g < m->num_vertices; g++) vmark[g] = -1;
+  total = wg__group_loops(m, face_group, G, par, seen, start, len, cv, vmark,
+                          err);
+  if (total < 0) st = WG_ERR_INVALID_ARG;
+  if (st == WG_OK) {
+    for (g = 0; g <= G; g++) goff[g] = 0;
+    for (f = 0; f < n; f++) goff[face_group[f] + 1]++;
+    for (g = 0; g < G; g++) goff[g + 1] += goff[g];
+    for (g = 0; g < G; g++) noff[g] = goff[g]; /* fill pointers */
+    for (f = 0; f < n; f++) gf[noff[face_group[f]]++] = f;
+    st = wg__group_euler(m, face_group, G, goff, gf, vmark, err);
+  }
+  if (st == WG_OK) {
+    noff[0] = 0;
+    for (g = 0; g < G; g++) {
+      memcpy(ncv + noff[g], cv + start[g], sizeof(int) * (size_t)len[g]);
+      noff[g + 1] = noff[g] + len[g];
+    }
+    memset(&mo, 0, sizeof mo);
+    mo.allocator = m->allocator;
+    st = wg_mesh_create(m->positions, m->num_vertices, noff, ncv, G, &mo, out,
+                        err);
+  }
+  wg__free(al, par);
+  return st;
 }
 
 /* ---- grids ---------------------------------------------------------------- */
@@ -14819,9 +15030,47 @@ WG__PRIV void wg__face_frames(wg__pctx *c) {
   }
 }
 
+/* Degree of a face's fit: the largest of cubic (10 terms), quadratic (6)
+ * and plane (3) up to nb_max whose normal matrix (the leading block of A,
+ * stride WG__REF_NB) is well conditioned: its Jacobi-scaled (unit
+ * diagonal) Cholesky factor keeps every pivot above 1e-3. Points on too
+ * few rows (a polygon panel on the mesh border: three rows of vertices
+ * cannot fix a cubic) fall back to a lower degree instead of a wild fit.
+ * Measured: the cubic fits of a regular quad roof have pivots of 0.16 or
+ * more; border panels of two quads, 1e-8 to 2e-5. */
+WG__PRIV int wg__fit_degree(const double *A, int nb_max) {
+  int nb = nb_max;
+  while (nb > 3) {
+    double M[WG__REF_NB * WG__REF_NB], d[WG__REF_NB];
+    int i, j, l, ok = 1;
+    for (i = 0; i < nb; i++) d[i] = 1 / sqrt(A[i * WG__REF_NB + i] + 1e-300);
+    for (i = 0; i < nb; i++)
+      for (j = 0; j < nb; j++) M[i * nb + j] = A[i * WG__REF_NB + j] * d[i] * d[j];
+    for (j = 0; j < nb && ok; j++) {
+      double piv = M[j * nb + j];
+      for (l = 0; l < j; l++) piv -= M[j * nb + l] * M[j * nb + l];
+      if (!(piv > 1e-3)) {
+        ok = 0;
+        break;
+      }
+      piv = sqrt(piv);
+      M[j * nb + j] = piv;
+      for (i = j + 1; i < nb; i++) {
+        double t = M[i * nb + j];
+        for (l = 0; l < j; l++) t -= M[i * nb + l] * M[j * nb + l];
+        M[i * nb + j] = t / piv;
+      }
+    }
+    if (ok) return nb;
+    nb = nb == 10 ? 6 : 3;
+  }
+  return 3;
+}
+
 /* Local height field of each face: weighted least squares over the
  * vertices of the faces around it (its own corners weighted 4), cubic
- * when there are 16 or more points, quadratic from 6, else a plane. The
+ * when there are 16 or more points, quadratic from 6, else a plane, each
+ * as far as the points determine it (wg__fit_degree). The
  * panel's reference surface is this fit over the panel (a local
  * polynomial fit as in Cazals & Pouget 2005, "Estimating differential
  * quantities using polynomial fitting of osculating jets"). */
@@ -14830,7 +15079,7 @@ WG__PRIV void wg__face_fits(wg__pctx *c, const int *vf_off, const int *vf,
   const wg_mesh *m = c->m;
   int f, i, j, l, q;
   for (f = 0; f < c->n; f++) {
-    int a = m->face_offsets[f], b = m->face_offsets[f + 1], cnt = 0, nb;
+    int a = m->face_offsets[f], b = m->face_offsets[f + 1], cnt = 0, nb, nbm;
     double A[WG__REF_NB * WG__REF_NB], rhs[WG__REF_NB];
     double s = c->fscale[f];
     memset(A, 0, sizeof A);
@@ -14849,7 +15098,7 @@ WG__PRIV void wg__face_fits(wg__pctx *c, const int *vf_off, const int *vf,
     }
     /* a cubic needs four rows of points both ways: the full 4 x 4 stencil
        of an interior quad (16); boundary faces get a quadratic */
-    nb = cnt >= 16 ? 10 : cnt >= 6 ? 6 : 3;
+    nbm = cnt >= 16 ? 10 : cnt >= 6 ? 6 : 3;
     for (i = a; i < b; i++) {
       int v = m->face_vertices[i];
       for (j = vf_off[v]; j < vf_off[v + 1]; j++) {
@@ -14868,19 +15117,24 @@ WG__PRIV void wg__face_fits(wg__pctx *c, const int *vf_off, const int *vf,
           phi[3] = u * u; phi[4] = u * vv; phi[5] = vv * vv;
           phi[6] = u * u * u; phi[7] = u * u * vv;
           phi[8] = u * vv * vv; phi[9] = vv * vv * vv;
-          for (q = 0; q < nb; q++) {
+          for (q = 0; q < nbm; q++) {
             int r;
             rhs[q] += wt * phi[q] * z;
-            for (r = 0; r < nb; r++) A[q * nb + r] += wt * phi[q] * phi[r];
+            for (r = 0; r < nbm; r++)
+              A[q * WG__REF_NB + r] += wt * phi[q] * phi[r];
           }
         }
       }
     }
-    for (q = 0; q < nb; q++) A[q * nb + q] += 1e-10 * (1 + A[q * nb + q]);
+    nb = wg__fit_degree(A, nbm);
     {
+      double M[WG__REF_NB * WG__REF_NB];
       double *h = c->hfit + (size_t)f * WG__REF_NB;
+      for (q = 0; q < nb; q++)
+        for (l = 0; l < nb; l++) M[q * nb + l] = A[q * WG__REF_NB + l];
+      for (q = 0; q < nb; q++) M[q * nb + q] += 1e-10 * (1 + M[q * nb + q]);
       for (q = 0; q < WG__REF_NB; q++) h[q] = 0;
-      if (wg__chol_solve(A, rhs, nb))
+      if (wg__chol_solve(M, rhs, nb))
         for (q = 0; q < nb; q++) h[q] = rhs[q];
     }
   }
@@ -17946,6 +18200,7 @@ WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
     sv.lm.max_iterations = o.max_it;
     sv.lm.cost_tol = 1e-10;
     sv.lm.allocator = b.al;
+    sv.lm.scaling = WG_LM_SCALING_RUNNING_MAX; /* unit-free: the unknowns mix lengths and tilts */
     st = wg__bp_conform(&b, &sv, 0, b.mI, b.P, err);
   }
   if (st == WG_OK) {
@@ -18226,6 +18481,7 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
     sv.lm.max_iterations = 3 * o.max_it; /* the slide along the mold */
     sv.lm.cost_tol = 1e-10;
     sv.lm.allocator = b.al;
+    sv.lm.scaling = WG_LM_SCALING_RUNNING_MAX; /* unit-free: the unknowns mix lengths and tilts */
     st = wg__bp_conform(&b, &sv, 1, b.sI, b.Pm, err);
     wg__bp_solvers_free(&sv);
     memset(sv.solver, 0, sizeof sv.solver);
