@@ -902,9 +902,13 @@ typedef enum wg_curvature_weighting {
 
 typedef struct wg_curvature_options {
   int rings;     /* neighbourhood rings, 1..8; 0 -> 2 */
-  int degree;    /* polynomial fit degree 2 or 3; 0 -> 3. Degree 3 on 2
-                    rings gives O(h^2) curvature on irregular sampling;
-                    degree 2 only O(h) there (O(h^2) on symmetric grids) */
+  int degree;    /* polynomial fit degree 2, 3 or 4; 0 -> 3. Degree 3 on
+                    2 rings gives O(h^2) curvature on irregular sampling;
+                    degree 2 only O(h) there (O(h^2) on symmetric grids);
+                    degree 4 O(h^3) (O(h^4) on symmetric grids), 50 to
+                    1000 times smaller errors at 129 x 129 on the
+                    stretched grids of docs/curvature.md, at about half
+                    the speed (the general fitting code) */
   int weighting; /* a wg_curvature_weighting; 0 -> uniform */
   wg_allocator allocator; /* of the result and the workspace; zero: default */
   int general_fit; /* nonzero: every fit by the general least-squares code,
@@ -9171,7 +9175,7 @@ done:
 
 #define WG__CURV_MAX_RINGS 8  /* largest rings option */
 #define WG__CURV_GROW 4       /* extra rings allowed to condition a fit */
-#define WG__CURV_MAX_P 10     /* unknowns of a cubic jet with constant */
+#define WG__CURV_MAX_P 15     /* unknowns of a quartic jet with constant */
 #define WG__CURV_CHUNK 32     /* samples per block of the fit's sums */
 #define WG__CURV_PIVOT 1e-7   /* smallest pivot of the unit-diagonal normal
                                  matrix accepted as well conditioned */
@@ -9206,9 +9210,9 @@ WG__PRIV wg_status wg__curvature_resolve_options(const wg_curvature_options *o,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "curvature: rings %d out of range 0..%d", o->rings,
                     WG__CURV_MAX_RINGS);
-  if (o->degree != 0 && o->degree != 2 && o->degree != 3)
+  if (o->degree != 0 && (o->degree < 2 || o->degree > 4))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "curvature: degree %d is not 2 or 3", o->degree);
+                    "curvature: degree %d is not 2, 3 or 4", o->degree);
   if (o->weighting < 0 || o->weighting > WG_CURVATURE_WEIGHT_INVERSE)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "curvature: unknown weighting %d", o->weighting);
@@ -9628,27 +9632,34 @@ typedef struct wg__curv_jet {
   double f, fx, fy, fxx, fxy, fyy;
 } wg__curv_jet;
 
-/* Monomials in unknown order [1,] X, Y, X2, XY, Y2, X3, X2Y, XY2, Y3; the
+/* Monomials in unknown order [1,] X, Y, X2, XY, Y2, X3, X2Y, XY2, Y3, X4,
+ * X3Y, X2Y2, XY3, Y4; the
  * moment index of X^a Y^b is (a+b)(a+b+1)/2 + b, so monomial u is moment
  * u. wg__curv_mom_of[u][v]: the moment of the product of monomials u and
  * v, the entry (u, v) of the normal matrix. */
-static const unsigned char wg__curv_mom_of[10][10] = {
-    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9},
-    {1, 3, 4, 6, 7, 8, 10, 11, 12, 13},
-    {2, 4, 5, 7, 8, 9, 11, 12, 13, 14},
-    {3, 6, 7, 10, 11, 12, 15, 16, 17, 18},
-    {4, 7, 8, 11, 12, 13, 16, 17, 18, 19},
-    {5, 8, 9, 12, 13, 14, 17, 18, 19, 20},
-    {6, 10, 11, 15, 16, 17, 21, 22, 23, 24},
-    {7, 11, 12, 16, 17, 18, 22, 23, 24, 25},
-    {8, 12, 13, 17, 18, 19, 23, 24, 25, 26},
-    {9, 13, 14, 18, 19, 20, 24, 25, 26, 27}};
+static const unsigned char wg__curv_mom_of[15][15] = {
+    {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14},
+    {1, 3, 4, 6, 7, 8, 10, 11, 12, 13, 15, 16, 17, 18, 19},
+    {2, 4, 5, 7, 8, 9, 11, 12, 13, 14, 16, 17, 18, 19, 20},
+    {3, 6, 7, 10, 11, 12, 15, 16, 17, 18, 21, 22, 23, 24, 25},
+    {4, 7, 8, 11, 12, 13, 16, 17, 18, 19, 22, 23, 24, 25, 26},
+    {5, 8, 9, 12, 13, 14, 17, 18, 19, 20, 23, 24, 25, 26, 27},
+    {6, 10, 11, 15, 16, 17, 21, 22, 23, 24, 28, 29, 30, 31, 32},
+    {7, 11, 12, 16, 17, 18, 22, 23, 24, 25, 29, 30, 31, 32, 33},
+    {8, 12, 13, 17, 18, 19, 23, 24, 25, 26, 30, 31, 32, 33, 34},
+    {9, 13, 14, 18, 19, 20, 24, 25, 26, 27, 31, 32, 33, 34, 35},
+    {10, 15, 16, 21, 22, 23, 28, 29, 30, 31, 36, 37, 38, 39, 40},
+    {11, 16, 17, 22, 23, 24, 29, 30, 31, 32, 37, 38, 39, 40, 41},
+    {12, 17, 18, 23, 24, 25, 30, 31, 32, 33, 38, 39, 40, 41, 42},
+    {13, 18, 19, 24, 25, 26, 31, 32, 33, 34, 39, 40, 41, 42, 43},
+    {14, 19, 20, 25, 26, 27, 32, 33, 34, 35, 40, 41, 42, 43, 44}};
 
 /* The normal matrix of a polynomial basis only holds the weighted moments
  * sum w X^a Y^b, a+b <= 2 degree (28 numbers for a cubic instead of 55
- * products), and the right-hand side sum w z X^a Y^b: both are summed
- * over the samples in chunks of WG__CURV_CHUNK stored by columns, with
- * loops of four independent lanes (chunks padded with zero-weight rows),
+ * products; 45 for a quartic), and the right-hand side sum w z X^a Y^b:
+ * both are summed over the samples in chunks of WG__CURV_CHUNK stored by
+ * columns, with loops of four independent lanes (chunks padded with
+ * zero-weight rows),
  * so the per-vertex work is small, fixed-size and allocation-free.
  * Here the moments mom[0..nmom) and right-hand sides rhs[0..p) of the
  * fit below (unknown 0 is monomial off: 1 without a constant); s =
@@ -9659,20 +9670,21 @@ WG__PRIV void wg__curv_fit_moments(const wg__curv_ws *w, const double *o,
                                    double *rhs) {
   /* wg__curv_src[q], wg__curv_by_y[q]: column q of the moments is column
    * src times X (X^a Y^b from X^(a-1) Y^b) or, for a = 0, times Y. */
-  static const unsigned char wg__curv_src[28] = {
-      0, 0, 0, 1, 2, 2, 3, 4, 5, 5, 6, 7, 8, 9,
-      9, 10, 11, 12, 13, 14, 14, 15, 16, 17, 18, 19, 20, 20};
-  static const unsigned char wg__curv_by_y[28] = {
-      0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0,
-      1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
+  static const unsigned char wg__curv_src[45] = {
+      0,  0,  0,  1,  2,  2,  3,  4,  5,  5,  6,  7,  8,  9,  9,
+      10, 11, 12, 13, 14, 14, 15, 16, 17, 18, 19, 20, 20, 21, 22,
+      23, 24, 25, 26, 27, 27, 28, 29, 30, 31, 32, 33, 34, 35, 35};
+  static const unsigned char wg__curv_by_y[45] = {
+      0, 0, 1, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0,
+      0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1};
   const double *P = w->m->positions;
-  /* column blocks: 28 moment columns, X, Y, Z; on the stack (so the
-   * compiler knows they alias nothing else) but 64-byte aligned by hand,
-   * not as the caller's frame happens to fall */
-  double raw[31 * WG__CURV_CHUNK + 8];
+  /* column blocks: 45 moment columns (a quartic's; a cubic uses 28), X,
+   * Y, Z; on the stack (so the compiler knows they alias nothing else) but
+   * 64-byte aligned by hand, not as the caller's frame happens to fall */
+  double raw[48 * WG__CURV_CHUNK + 8];
   double *buf = raw + ((64 - ((uintptr_t)raw & 63)) & 63) / sizeof(double);
   /* moment column q at buf + q WG__CURV_CHUNK, then X, Y, Z */
-  double *M0 = buf, *Xc = buf + 28 * WG__CURV_CHUNK;
+  double *M0 = buf, *Xc = buf + 45 * WG__CURV_CHUNK;
   /* the offsets q - o borrow moment columns 1-3 (made later from them) */
   double *Dx = buf + WG__CURV_CHUNK, *Dy = Dx + WG__CURV_CHUNK;
   double *Dz = Dy + WG__CURV_CHUNK;
@@ -9711,6 +9723,11 @@ WG__PRIV void wg__curv_fit_moments(const wg__curv_ws *w, const double *o,
   }
 }
 
+/* Monomials of degree 1..degree (2, 3 or 4): the unknowns of a vertex jet. */
+WG__PRIV int wg__curv_terms(int degree) {
+  return (degree + 1) * (degree + 2) / 2 - 1;
+}
+
 /* Least-squares jet of the samples list[first..count) around the point o
  * in the frame fr; r2 = their mean squared distance to o (> 0), which
  * scales x and y. basic = 0: returns 1 if the fit is well conditioned
@@ -9721,12 +9738,12 @@ WG__PRIV int wg__curv_fit(const wg__curv_ws *w, const double *o,
                           const double *fr, double r2, int first, int degree,
                           int constant, int basic, wg__curv_jet *jet) {
   double A[WG__CURV_MAX_P + 1][WG__CURV_MAX_P + 1];
-  double mom[28], rhs[WG__CURV_MAX_P];
+  double mom[45], rhs[WG__CURV_MAX_P];
   double y[WG__CURV_MAX_P];
   double s = 1.0 / sqrt(r2), dmin;
   unsigned char drop[WG__CURV_MAX_P];
-  int p = (constant ? 1 : 0) + (degree >= 3 ? 9 : 5), c0 = constant ? 1 : 0;
-  int top = 2 * (degree >= 3 ? 3 : 2), nmom = (top + 1) * (top + 2) / 2;
+  int p = (constant ? 1 : 0) + wg__curv_terms(degree), c0 = constant ? 1 : 0;
+  int top = 2 * degree, nmom = (top + 1) * (top + 2) / 2;
   int off = 1 - c0; /* monomial of unknown 0: X, or 1 with a constant */
   int i, j, k;
   wg__curv_fit_moments(w, o, fr, r2, first, nmom, p, off, mom, rhs);
@@ -10271,7 +10288,7 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
   /* the requested degree, then degree 2, each from the base neighbourhood
    * grown ring by ring until the fit is well conditioned */
   for (deg = w->cfg.degree; deg >= 2 && !done; deg--) {
-    int p = (constant ? 1 : 0) + (deg >= 3 ? 9 : 5), grew = 0;
+    int p = (constant ? 1 : 0) + wg__curv_terms(deg), grew = 0;
     if (deg < w->cfg.degree) {
       flags |= WG_CURVATURE_DEGENERATE;
       wg__curv_truncate(w, base);
@@ -10315,6 +10332,16 @@ WG__PRIV unsigned char wg__curv_estimate(wg__curv_ws *w, const double *o,
   return flags;
 }
 
+/* The ring (0 = the seed) of the first boundary vertex gathered, or -1. */
+WG__PRIV int wg__curv_boundary_level(const wg__curv_ws *w) {
+  int k, r = 0;
+  for (k = 0; k < w->count; k++) {
+    while (r < w->nlev && k >= w->lev_count[r]) r++;
+    if (w->bnd[w->list[k]]) return r;
+  }
+  return -1;
+}
+
 /* Gathers the neighbourhood of v: the vertex, its rings (one more at a
  * boundary), the corner normal into n0; *levels = rings gathered.
  * Returns the flags so far. */
@@ -10327,11 +10354,20 @@ WG__PRIV unsigned char wg__curv_gather_vertex(wg__curv_ws *w, int v, double *n0,
   wg__curv_add(w, v);
   if (wg__curv_grow_n(w, n0) > 0) lv++; /* and the corner normal */
   while (lv > 0 && lv < w->cfg.rings && wg__curv_grow(w) > 0) lv++;
-  /* a one-sided neighbourhood needs one ring more to hold as many rows of
-   * samples across the boundary as the fit has degree + 1 */
-  if (w->bnd[v] && lv == w->cfg.rings && wg__curv_grow(w) > 0) {
-    lv++;
-    flags |= WG_CURVATURE_GREW;
+  /* a one-sided neighbourhood needs rings more to hold as many rows of
+   * samples across the boundary as the fit has degree + 1: rings + L + 1
+   * rows when the boundary is met at ring L. Degree 2 and 3: one ring more
+   * at a boundary vertex (L = 0); degree 4: degree - rings - L more */
+  if (lv == w->cfg.rings) {
+    int extra = w->bnd[v] ? 1 : 0;
+    if (w->cfg.degree > 3) {
+      int L = wg__curv_boundary_level(w);
+      extra = L >= 0 ? w->cfg.degree - w->cfg.rings - L : 0;
+    }
+    while (extra-- > 0 && wg__curv_grow(w) > 0) {
+      lv++;
+      flags |= WG_CURVATURE_GREW;
+    }
   }
   *levels = lv;
   return flags;
@@ -10391,9 +10427,12 @@ WG__PRIV unsigned char wg__curv_face(wg__curv_ws *w, int f, wg__curv_pt *r) {
    * to hold degree + 1 rows of samples across the boundary (without it a
    * boundary face's cubic was fitted to 3 rows: k1 0.61 for 0.18 on a
    * hyperbolic paraboloid) */
-  if ((flags & WG_CURVATURE_BOUNDARY) && levels == rings && wg__curv_grow(w) > 0) {
-    levels++;
-    flags |= WG_CURVATURE_GREW;
+  if ((flags & WG_CURVATURE_BOUNDARY) && levels == rings) {
+    int extra = w->cfg.degree > 3 ? 2 : 1;
+    while (extra-- > 0 && wg__curv_grow(w) > 0) {
+      levels++;
+      flags |= WG_CURVATURE_GREW;
+    }
   }
   return (unsigned char)(flags | wg__curv_estimate(w, o, an, 0, 1, levels, r));
 }
@@ -10557,7 +10596,7 @@ WG__PRIV void wg__curv_flush(wg__curv_ws *w, wg__curv_batch *b,
 WG__PRIV void wg__curv_vertices_pass(wg__curv_ws *w, wg__curv_sink *out) {
   wg__curv_batch b;
   wg__curv_pt r;
-  int v, fast = !w->cfg.general_fit;
+  int v, fast = !w->cfg.general_fit && w->cfg.degree <= 3;
   b.n = 0;
   for (v = 0; v < w->m->num_vertices; v++) {
     double n0[3];

@@ -477,6 +477,16 @@ static void test_options(void) {
   cc.rings = 2;
   e = run_convergence(&cc);
   (void)e;
+  /* degree 4: O(h^3) on jittered sampling (the quartic terms fitted, the
+   * quintic ones left), at least that at the boundary too (two rings
+   * more there, docs/curvature.md) */
+  cc.degree = 4;
+  cc.rings = 0;
+  cc.min_order_int = 2.7;
+  cc.min_order_bnd = 2.0;
+  run_convergence(&cc);
+  cc.jitter = 0;
+  run_convergence(&cc);
 }
 
 /* The target of issue 4: on the 65 x 65 jittered ellipsoid patch
@@ -496,7 +506,7 @@ static void test_cgal_target(void) {
   m = make_grid(&g);
   CHECK(m != NULL);
   if (!m) return;
-  for (deg = 2; deg <= 3; deg++) {
+  for (deg = 2; deg <= 4; deg++) {
     wg_curvature *c = NULL;
     double scale = 0, s2 = 0;
     int i, j;
@@ -515,7 +525,8 @@ static void test_cgal_target(void) {
       }
     s2 = sqrt(s2 / (65.0 * 65.0)) / scale;
     printf("info: cgal-target ellipsoid 65x65 jittered degree %d: rms k1 error "
-           "/ max|k| = %.3e (CGAL %s)\n", deg, s2, deg == 3 ? "2.9e-3" : "4.8e-3");
+           "/ max|k| = %.3e (CGAL %s)\n", deg, s2,
+           deg == 4 ? "not run" : deg == 3 ? "2.9e-3" : "4.8e-3");
     if (deg == 3)
       CHECKF(s2 <= 1.45e-3, "ellipsoid k1 rms %.3g > 1.45e-3", s2);
     wg_curvature_free(c);
@@ -1090,7 +1101,7 @@ static void test_errors(void) {
   CHECK_STATUS(wg_curvature_vertices(m, NULL, NULL, &err), WG_ERR_INVALID_ARG);
   CHECK_STATUS(wg_curvature_faces(NULL, NULL, &c, &err), WG_ERR_INVALID_ARG);
   memset(&o, 0, sizeof o);
-  o.degree = 4;
+  o.degree = 5;
   c = sentinel;
   CHECK_STATUS(wg_curvature_vertices(m, &o, &c, &err), WG_ERR_INVALID_ARG);
   CHECK(c == sentinel);

@@ -418,7 +418,7 @@ static void test_into_errors(const wg_mesh *m, const wg_mesh *other) {
   o.rings = 9;
   CHECK_STATUS(wg_curvature_vertices_into(m, &o, cv, NULL), WG_ERR_INVALID_ARG);
   o.rings = 0;
-  o.degree = 4;
+  o.degree = 5;
   CHECK_STATUS(wg_curvature_faces_into(m, &o, cf, NULL), WG_ERR_INVALID_ARG);
   /* a NaN coordinate: the vertex named, nothing written */
   if (wg_mesh_create(m->positions, m->num_vertices, m->face_offsets,
