@@ -16,7 +16,11 @@
 #                   needs: CC
 #   make bench      benchmarks (figures go to docs/PERFORMANCE.md by hand)
 #                   needs: CC (with -march=native), ../shared for the NIST
-#                   and mesh benchmarks. Installs nothing.
+#                   and mesh benchmarks; for the CGAL curvature comparison
+#                   (tests/bench/bench_curvature_cgal.cpp) CXX and Debian's
+#                   libcgal-dev and libeigen3-dev, which it installs with
+#                   apt-get when missing (and skips, saying so, when it
+#                   cannot). Nothing else is installed; no test uses CGAL.
 #   make figures    docs/figures/*.png (the demo's panels, zebra and
 #                   histograms, isolines, the bent shapes); needs: CC
 #   make lib        build/libweingarten.so (soname libweingarten.so.MAJOR)
@@ -258,6 +262,30 @@ bench: $(B)/wg $(BENCHES) $(B)/libweingarten.so
 	$(B)/wg bench iso
 	@if command -v python3 > /dev/null; then echo "== tests/bench/bench_hosts.py"; B=$(B) python3 tests/bench/bench_hosts.py; \
 	else echo "skip: python3 not found: bench_hosts (the Python module and Blender) not run"; fi
+	@$(MAKE) --no-print-directory bench-cgal
+
+# The curvature estimator beside CGAL's Monge_via_jet_fitting (accuracy on
+# stretched grids, docs/curvature.md): C++, CGAL is header-only (Debian
+# libcgal-dev) and needs Eigen for its SVD (libeigen3-dev). Only make bench
+# builds it; the packages are installed with apt-get when missing; without
+# them (no apt-get, not root, offline) it is skipped, saying so.
+CGAL_HDR := /usr/include/CGAL/Monge_via_jet_fitting.h
+EIGEN_DIR := /usr/include/eigen3
+.PHONY: bench-cgal
+bench-cgal:
+	@if [ ! -f $(CGAL_HDR) ] || [ ! -d $(EIGEN_DIR) ]; then \
+	  echo "bench: installing libcgal-dev libeigen3-dev (apt-get) for bench_curvature_cgal"; \
+	  (apt-get install -y -qq libcgal-dev libeigen3-dev || \
+	   (apt-get update -qq && apt-get install -y -qq libcgal-dev libeigen3-dev)) > /dev/null 2>&1; fi; \
+	if [ -f $(CGAL_HDR) ] && [ -d $(EIGEN_DIR) ]; then \
+	  $(MAKE) --no-print-directory $(B)/bench/bench_curvature_cgal && \
+	  echo "== $(B)/bench/bench_curvature_cgal" && $(B)/bench/bench_curvature_cgal; \
+	else echo "skip: bench_curvature_cgal: libcgal-dev and libeigen3-dev are not installed and apt-get could not install them"; fi
+
+$(B)/bench/bench_curvature_cgal: tests/bench/bench_curvature_cgal.cpp tests/wgt_stretched.h weingarten.h
+	$(call need_cc,$(CXX))
+	@mkdir -p $(B)/bench
+	$(CXX) -std=c++14 -O2 -DCGAL_EIGEN3_ENABLED -isystem $(EIGEN_DIR) $(POSIX) $(WARN) -o $@ $< -lm
 
 $(B)/bench/%: tests/bench/%.c $(TEST_HDRS) tests/test_lm_nist.c
 	$(call need_cc,$(CC))

@@ -100,6 +100,7 @@ int main(void) {
       {"degree 3, 2 rings, inverse", 2, 3, WG_CURVATURE_WEIGHT_INVERSE, 0, 0},
       {"faces: default", 0, 0, 0, 1, 0},
       {"default, general_fit (reference)", 0, 0, 0, 0, 1},
+      {"degree 4, 2 rings (general code)", 0, 4, 0, 0, 0},
   };
   wg_grid_options g;
   wg_mesh *m = NULL;
