@@ -905,10 +905,10 @@ typedef struct wg_curvature_options {
   int degree;    /* polynomial fit degree 2, 3 or 4; 0 -> 3. Degree 3 on
                     2 rings gives O(h^2) curvature on irregular sampling;
                     degree 2 only O(h) there (O(h^2) on symmetric grids);
-                    degree 4 O(h^3) (O(h^4) on symmetric grids), 50 to
-                    1000 times smaller errors at 129 x 129 on the
-                    stretched grids of docs/curvature.md, at about half
-                    the speed (the general fitting code) */
+                    degree 4 O(h^3) (O(h^4) on symmetric grids): 18 to
+                    16000 times smaller errors at 129 x 129 on the
+                    stretched grids of docs/curvature.md, at 3.2 times
+                    the cost (the general fitting code) */
   int weighting; /* a wg_curvature_weighting; 0 -> uniform */
   wg_allocator allocator; /* of the result and the workspace; zero: default */
   int general_fit; /* nonzero: every fit by the general least-squares code,
