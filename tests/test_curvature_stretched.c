@@ -9,6 +9,8 @@
  *  - the default estimator (degree 3, 2 rings): interior order >= 1.8
  *    between n = 65 and 129 on every case, interior rms at n = 129 within
  *    1.1 x the measured figure;
+ *  - degree 4 on small grids (every vertex near the boundary): finite,
+ *    ordered;
  *  - degree 4: order >= 2.5, rms within 1.1 x measured, and at or below
  *    CGAL's best jet configuration on the same mesh (figures measured by
  *    tests/bench/bench_curvature_cgal.cpp, `make bench`; CGAL is not used
@@ -166,11 +168,50 @@ static int test_degree(int degree, const int *cases, int ncases) {
   return all_below;
 }
 
+/* Degree 4 on small grids (3 x 3 to 12 x 12: every vertex near the
+ * boundary, neighbourhoods that cannot hold a quartic), 1 to 3 rings,
+ * vertices and faces: every value finite, k1 >= k2. */
+static void test_degree4_small(void) {
+  int ci, n, rings, i;
+  for (ci = 0; ci < SG_NCASES; ci++)
+    for (n = 3; n <= 12; n += 3) {
+      double *P = NULL;
+      int *Q = NULL, ok = 1, faces;
+      wg_mesh *m = NULL;
+      if (!sg_build(&SG_CASES[ci], n, &P, &Q)) continue;
+      if (wg_mesh_create_quads(P, n * n, Q, (n - 1) * (n - 1), NULL, &m,
+                               NULL) != WG_OK)
+        ok = 0;
+      for (rings = 1; rings <= 3 && ok; rings++)
+        for (faces = 0; faces <= 1 && ok; faces++) {
+          wg_curvature_options o;
+          wg_curvature *c = NULL;
+          memset(&o, 0, sizeof o);
+          o.degree = 4;
+          o.rings = rings;
+          if ((faces ? wg_curvature_faces(m, &o, &c, NULL)
+                     : wg_curvature_vertices(m, &o, &c, NULL)) != WG_OK)
+            ok = 0;
+          for (i = 0; ok && i < c->count; i++)
+            if (!(c->k1[i] - c->k1[i] == 0 && c->k2[i] - c->k2[i] == 0 &&
+                  c->k1[i] >= c->k2[i]))
+              ok = 0;
+          wg_curvature_free(c);
+        }
+      CHECKF(ok, "%s %d x %d degree 4: failed or non-finite", SG_CASES[ci].name,
+             n, n);
+      wg_mesh_free(m);
+      free(P);
+      free(Q);
+    }
+}
+
 int main(void) {
   static const int all[SG_NCASES] = {0, 1, 2, 3, 4, 5, 6, 7, 8};
   static const int few[3] = {0, 5, 8};
   int quick = wgt_quick(), below;
   test_closed_forms();
+  test_degree4_small();
   if (quick)
     wgt_quick_note("stretched grids: 3 of the %d cases (ellipsoid-latlong, "
                    "torus-graded, pseudosphere)", SG_NCASES);
