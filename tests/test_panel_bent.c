@@ -595,6 +595,104 @@ static void test_alloc_failures(void) {
   wg_mesh_free(S);
 }
 
+
+/* wg panel --intrinsic / --bendable: the rows, JSON keys, files, errors. */
+static char out_buf[1 << 16], err_buf[1 << 14];
+
+static double json_key(const char *json, const char *key) {
+  char pat[128];
+  const char *p;
+  snprintf(pat, sizeof pat, "\"%s\": ", key);
+  p = strstr(json, pat);
+  return p ? atof(p + strlen(pat)) : -1e300;
+}
+
+static void test_cli(void) {
+  wg_mesh *W = sheet_mesh(4, 0, 1), *S = sheet_mesh(4, 1, 1), *T = sheet_mesh(3, 1, 1);
+  wg_bent_options o;
+  wg_bent_result *r = NULL;
+  static char csv[1 << 18];
+  int rc, lines = 0;
+  const char *c;
+  if (wgt_wg_quick("panel")) goto done;
+  if (!wgt_wg_built()) {
+    wgt_skip("test_panel_bent: %s is not built", wgt_wg());
+    goto done;
+  }
+  CHECK(W && S && T);
+  if (!W || !S || !T) goto done;
+  CHECK_STATUS(wg_mesh_write_obj_file(W, "build/test_panel_bent_W.obj", NULL), WG_OK);
+  CHECK_STATUS(wg_mesh_write_obj_file(S, "build/test_panel_bent_S.obj", NULL), WG_OK);
+  CHECK_STATUS(wg_mesh_write_obj_file(T, "build/test_panel_bent_T.obj", NULL), WG_OK);
+  memset(&o, 0, sizeof o);
+  o.panel.molds = 1;
+  CHECK_STATUS(wg_panel_intrinsic(S, W, &o, &r, NULL), WG_OK);
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --intrinsic "
+                  "build/test_panel_bent_W.obj --molds 1 --json", out_buf,
+                  sizeof out_buf, err_buf, sizeof err_buf);
+  CHECKF(rc == 0, "intrinsic --json: exit %d (%s)", rc, err_buf);
+  if (r) {
+    /* the tool reads back the %.17g file: the library's own figures */
+    CHECK_NEAR(json_key(out_buf, "strain_max"), r->strain_max, 1e-9 * r->strain_max);
+    CHECK_NEAR(json_key(out_buf, "strain_median"), r->strain_median,
+               1e-9 * r->strain_median);
+    CHECK_NEAR(json_key(out_buf, "gap_max"), r->report.gap_max, 1e-9 * r->report.gap_max);
+    CHECK(json_key(out_buf, "panels") == 16 && json_key(out_buf, "molds") == 1);
+    CHECK(strstr(out_buf, "\"mode\": \"intrinsic\"") && strstr(out_buf, "\"rigid\": {") &&
+          strstr(out_buf, "\"reference\": {") && strstr(out_buf, "\"converged\": true"));
+  }
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --intrinsic "
+                  "build/test_panel_bent_W.obj --molds 1 --out build/test_panel_bent_out",
+                  out_buf, sizeof out_buf, err_buf, sizeof err_buf);
+  CHECKF(rc == 0, "intrinsic --out: exit %d (%s)", rc, err_buf);
+  for (c = out_buf; (c = strchr(c, '\n')) != NULL; c++) lines++;
+  CHECKF(lines == 7 && strstr(out_buf, "strain_max "), "intrinsic text: %s", out_buf);
+  wgt_slurp("build/test_panel_bent_out/strains.csv", csv, sizeof csv);
+  for (lines = 0, c = csv; (c = strchr(c, '\n')) != NULL; c++) lines++;
+  CHECK(lines == 17 && strncmp(csv, "panel,mold,strain,", 18) == 0);
+  wgt_slurp("build/test_panel_bent_out/panels.obj", csv, sizeof csv);
+  CHECK(strstr(csv, "g panel15\n") != NULL);
+  wgt_slurp("build/test_panel_bent_out/molds.csv", csv, sizeof csv);
+  CHECK(strncmp(csv, "mold,kind,K\n0,cubic,", 20) == 0);
+  /* bendable with a strain tolerance nothing meets: counted, warned */
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --bendable "
+                  "--strain-tol 1e-12 --json", out_buf, sizeof out_buf, err_buf,
+                  sizeof err_buf);
+  CHECKF(rc == 0 && strstr(err_buf, "need more strain") &&
+             json_key(out_buf, "over_strain") == 16,
+         "bendable --strain-tol: exit %d, %s", rc, err_buf);
+  /* bad arguments and files: exit 2, one line naming the problem */
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --intrinsic "
+                  "build/test_panel_bent_T.obj", out_buf, sizeof out_buf, err_buf,
+                  sizeof err_buf);
+  CHECKF(rc == 2 && strstr(err_buf, "test_panel_bent_T.obj") &&
+             strstr(err_buf, "same connectivity"),
+         "mismatched meshes: exit %d, %s", rc, err_buf);
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --intrinsic "
+                  "build/test_panel_bent_W.obj --bendable", out_buf, sizeof out_buf,
+                  err_buf, sizeof err_buf);
+  CHECK(rc == 2 && strstr(err_buf, "exclude"));
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --strain-tol 1e-3",
+                  out_buf, sizeof out_buf, err_buf, sizeof err_buf);
+  CHECK(rc == 2 && strstr(err_buf, "--strain-tol needs --intrinsic or --bendable"));
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --bendable "
+                  "--strain-tol 0", out_buf, sizeof out_buf, err_buf, sizeof err_buf);
+  CHECK(rc == 2);
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --intrinsic "
+                  "build/test_panel_bent_none.obj", out_buf, sizeof out_buf, err_buf,
+                  sizeof err_buf);
+  CHECK(rc == 2 && strstr(err_buf, "test_panel_bent_none.obj"));
+  rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --bendable "
+                  "--gap-tol 1 --kink-tol 1", out_buf, sizeof out_buf, err_buf,
+                  sizeof err_buf);
+  CHECK(rc == 2 && strstr(err_buf, "rigid panels only"));
+done:
+  wg_bent_result_free(r);
+  wg_mesh_free(W);
+  wg_mesh_free(S);
+  wg_mesh_free(T);
+}
+
 int main(void) {
   test_roll();
   test_catenoid();
@@ -604,5 +702,6 @@ int main(void) {
   test_units();
   test_bad_input();
   test_alloc_failures();
+  test_cli();
   return wgt_summary();
 }
