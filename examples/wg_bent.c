@@ -136,8 +136,9 @@ static int wgbp_write(const char *dir, const wg_bent_result *r,
 
 /* Run the bent pipeline on MESH (and REF for intrinsic); exit status. */
 static int wgbp_run(const char *mesh_path, const char *ref_path,
-                   const wg_panel_options *po, double strain_tol,
-                   const char *dir, int json, const char *units) {
+                   const char *layout, const wg_panel_options *po,
+                   double strain_tol, const char *dir, int json,
+                   const char *units) {
   const char *mode = ref_path ? "intrinsic" : "bendable";
   wg_mesh *m = NULL, *w = NULL;
   wg_bent_options o;
@@ -154,6 +155,9 @@ static int wgbp_run(const char *mesh_path, const char *ref_path,
     wg_mesh_free(m);
     return wgc_fail("panel", s, &e);
   }
+  if (layout && ((rc = wgp_apply_layout(layout, &m)) != 0 ||
+                 (w && (rc = wgp_apply_layout(layout, &w)) != 0)))
+    goto done;
   if (dir && (rc = wgc_prepare_out_dir("panel", dir)) != 0) goto done;
   if (po->molds > m->num_faces) {
     fprintf(stderr, "wg panel: %s: --molds %d exceeds the %d panels\n",

@@ -14,7 +14,7 @@ static const char *wgp_usage_text =
     "usage: wg panel MESH [--molds K] [--shape paraboloid|cubic] [--out DIR] "
     "[--units U] [--json]\n"
     "                [--gap-tol G --kink-tol DEG [--percentile P]]\n"
-    "                [--intrinsic REF | --bendable] [--strain-tol E]\n"
+    "                [--intrinsic REF | --bendable] [--strain-tol E] [--layout FILE]\n"
     "  Clusters the faces of MESH (OBJ, OFF, PLY or STL; every face is a panel)\n"
     "  into K\n"
     "  molds (default ceil(sqrt(N))) by their mean principal curvatures\n"
@@ -51,6 +51,10 @@ static const char *wgp_usage_text =
     "  --bendable  bendable panels of any MESH: molds of constant Gaussian\n"
     "             curvature (plane, sphere, pseudosphere), clustered by K, each\n"
     "             panel bent from its mold onto MESH; rows as --intrinsic\n"
+    "  --layout FILE  panels of several faces: FILE gives each face's panel, a\n"
+    "             line \"PANEL\" per face in order or \"FACE,PANEL\"; each panel\n"
+    "             must be a disk of faces (wg_mesh_group_faces); works with\n"
+    "             every mode (with --intrinsic both meshes are grouped)\n"
     "  --strain-tol E  the largest strain the material takes (default 1e-3):\n"
     "             panels that need more are counted and warned about\n"
     "             (JSON strain_max, strain_median, over_strain; --out: strains.csv)\n"
@@ -67,8 +71,89 @@ static const char *wgp_usage_text =
 
 /* --intrinsic and --bendable: in wg_bent.c. */
 static int wgbp_run(const char *mesh_path, const char *ref_path,
-                   const wg_panel_options *po, double strain_tol,
-                   const char *dir, int json, const char *units);
+                   const char *layout, const wg_panel_options *po,
+                   double strain_tol, const char *dir, int json,
+                   const char *units);
+
+/* --layout FILE: the panel of every face, one line each, "PANEL" (the
+ * lines in face order) or "FACE,PANEL" (or separated by spaces); '#'
+ * comments and a header line that is not a number are skipped. The mesh
+ * is replaced by its grouped mesh (wg_mesh_group_faces). Exit status 0,
+ * or 2 with one line naming the file, the line and the problem. */
+static int wgp_apply_layout(const char *path, wg_mesh **m) {
+  FILE *f = fopen(path, "r");
+  char line[256];
+  long ln = 0;
+  int n = (*m)->num_faces, next = 0, G = 0, k, *lab;
+  wg_mesh *g = NULL;
+  wg_error e;
+  wg_status s;
+  if (!f) {
+    fprintf(stderr, "wg panel: %s: cannot read: %s\n", path, strerror(errno));
+    return 2;
+  }
+  lab = (int *)malloc(sizeof(int) * (size_t)(n > 0 ? n : 1));
+  for (k = 0; lab && k < n; k++) lab[k] = -1;
+  while (lab && fgets(line, sizeof line, f)) {
+    char *p = line, *q;
+    long a, b = -1;
+    ln++;
+    while (*p == ' ' || *p == '\t') p++;
+    if (*p == '#' || *p == '\n' || *p == '\r' || !*p) continue;
+    a = strtol(p, &q, 10);
+    if (q == p) {
+      if (ln == 1) continue; /* a header */
+      fprintf(stderr, "wg panel: %s:%ld: expected a panel number\n", path, ln);
+      goto bad;
+    }
+    p = q;
+    while (*p == ' ' || *p == '\t' || *p == ',') p++;
+    if (*p && *p != '\n' && *p != '\r' && *p != '#') {
+      b = strtol(p, &q, 10);
+      if (q == p) {
+        fprintf(stderr, "wg panel: %s:%ld: expected FACE,PANEL\n", path, ln);
+        goto bad;
+      }
+    }
+    if (b < 0) { /* one number: the next face's panel */
+      b = a;
+      a = next;
+    }
+    if (a < 0 || a >= n || b < 0 || b >= n) {
+      fprintf(stderr, "wg panel: %s:%ld: face %ld or panel %ld outside [0, %d)\n",
+              path, ln, a, b, n);
+      goto bad;
+    }
+    lab[a] = (int)b;
+    next = (int)a + 1;
+    if (b + 1 > G) G = (int)b + 1;
+  }
+  fclose(f);
+  f = NULL;
+  if (!lab) {
+    fprintf(stderr, "wg panel: %s: out of memory\n", path);
+    return 2;
+  }
+  for (k = 0; k < n; k++)
+    if (lab[k] < 0) {
+      fprintf(stderr, "wg panel: %s: face %d has no panel (%d faces)\n", path, k,
+              n);
+      goto bad;
+    }
+  s = wg_mesh_group_faces(*m, lab, G, &g, &e);
+  if (s != WG_OK) {
+    fprintf(stderr, "wg panel: %s: %s\n", path, e.what);
+    goto bad;
+  }
+  free(lab);
+  wg_mesh_free(*m);
+  *m = g;
+  return 0;
+bad:
+  if (f) fclose(f);
+  free(lab);
+  return 2;
+}
 
 /* One line on stderr: the file and why; exit status 2. */
 static int wgp_cannot_write(const char *cmd, const char *path) {
@@ -393,6 +478,7 @@ static void wgp_print_rows(const wg_panel_result *r) {
 
 static int wg_cmd_panel(int argc, char **argv) {
   const char *mesh_path = NULL, *dir = NULL, *units = NULL, *ref = NULL;
+  const char *layout = NULL;
   int json = 0, i, rc = 0, bendable = 0;
   double strain_tol = 0;
   wgpic_costs costs = {NULL, 0, 0, 0, 0, 0};
@@ -481,6 +567,10 @@ static int wg_cmd_panel(int argc, char **argv) {
       if (i + 1 >= argc || !argv[i + 1][0])
         return wgc_usage("panel", "--intrinsic needs the reference mesh");
       ref = argv[++i];
+    } else if (strcmp(argv[i], "--layout") == 0) {
+      if (i + 1 >= argc || !argv[i + 1][0])
+        return wgc_usage("panel", "--layout needs a file (a panel per face)");
+      layout = argv[++i];
     } else if (strcmp(argv[i], "--bendable") == 0) {
       bendable = 1;
     } else if (strcmp(argv[i], "--strain-tol") == 0) {
@@ -520,9 +610,13 @@ static int wg_cmd_panel(int argc, char **argv) {
   if (strain_tol > 0 && !ref && !bendable)
     return wgc_usage("panel", "--strain-tol needs --intrinsic or --bendable");
   if (ref || bendable)
-    return wgbp_run(mesh_path, ref, &o, strain_tol, dir, json, units);
+    return wgbp_run(mesh_path, ref, layout, &o, strain_tol, dir, json, units);
   s = wgc_read_mesh(mesh_path, &m, &e);
   if (s != WG_OK) return wgc_fail("panel", s, &e);
+  if (layout && (rc = wgp_apply_layout(layout, &m)) != 0) {
+    wg_mesh_free(m);
+    return rc;
+  }
   if (dir && (rc = wgc_prepare_out_dir("panel", dir)) != 0) {
     wg_mesh_free(m);
     return rc;

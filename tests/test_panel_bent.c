@@ -661,6 +661,36 @@ static void test_cli(void) {
   CHECKF(rc == 0 && strstr(err_buf, "need more strain") &&
              json_key(out_buf, "over_strain") == 16,
          "bendable --strain-tol: exit %d, %s", rc, err_buf);
+  /* --layout: panels of two faces (pairs along x), 8 of them */
+  {
+    FILE *f = fopen("build/test_panel_bent_layout.csv", "w");
+    int q;
+    if (f) {
+      fputs("face,panel\n", f);
+      for (q = 0; q < 16; q++) fprintf(f, "%d,%d\n", q, q / 2);
+      fclose(f);
+    }
+    rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --layout "
+                    "build/test_panel_bent_layout.csv --json --no-baseline",
+                    out_buf, sizeof out_buf, err_buf, sizeof err_buf);
+    CHECKF(rc <= 1 && json_key(out_buf, "panels") == 8, "--layout: exit %d, %s", rc,
+           err_buf);
+    rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --layout "
+                    "build/test_panel_bent_layout.csv --bendable --json", out_buf,
+                    sizeof out_buf, err_buf, sizeof err_buf);
+    CHECKF(rc <= 1 && json_key(out_buf, "panels") == 8, "--layout --bendable: exit %d, %s",
+           rc, err_buf);
+    f = fopen("build/test_panel_bent_layout.csv", "w");
+    if (f) {
+      for (q = 0; q < 15; q++) fprintf(f, "%d\n", q / 2);
+      fclose(f);
+    }
+    rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --layout "
+                    "build/test_panel_bent_layout.csv", out_buf, sizeof out_buf,
+                    err_buf, sizeof err_buf);
+    CHECKF(rc == 2 && strstr(err_buf, "test_panel_bent_layout.csv: face 15 has no panel"),
+           "--layout missing a face: exit %d, %s", rc, err_buf);
+  }
   /* bad arguments and files: exit 2, one line naming the problem */
   rc = wgt_run_wg("test_panel_bent", "panel build/test_panel_bent_S.obj --intrinsic "
                   "build/test_panel_bent_T.obj", out_buf, sizeof out_buf, err_buf,
