@@ -434,6 +434,84 @@ static void test_layouts(void) {
   wg_mesh_free(F);
 }
 
+/* Hexagonal panels over a triangle mesh (PAPER.md Fig. 9): a roof on a
+ * 13 x 13 grid, every quad split along (i, j)-(i+1, j+1); each triangle
+ * has exactly one corner with (i + j) mod 3 = 0, and the triangles of one
+ * such corner make a panel: hexagons inside, fans on the border. */
+static void test_hexagons(void) {
+  int n = 12, i, j, t = 0, nv = (n + 1) * (n + 1), *tri, *grp, *gid, G = 0, k;
+  int isolated = 0;
+  double *P;
+  wg_mesh *T = NULL, *H = NULL;
+  wg_panel_result *pr = NULL;
+  wg_panel_options po;
+  tri = (int *)malloc(sizeof(int) * 6 * n * n);
+  grp = (int *)malloc(sizeof(int) * 2 * n * n);
+  gid = (int *)malloc(sizeof(int) * nv);
+  P = (double *)malloc(sizeof(double) * 3 * nv);
+  CHECK(tri && grp && gid && P);
+  if (!tri || !grp || !gid || !P) goto done;
+  for (j = 0; j <= n; j++)
+    for (i = 0; i <= n; i++) {
+      double u = 2.0 * i / n - 1, v = 2.0 * j / n - 1;
+      roof(u, v, NULL, P + 3 * (j * (n + 1) + i));
+      gid[j * (n + 1) + i] = (i + j) % 3 == 0 ? G++ : -1;
+    }
+  for (j = 0; j < n; j++)
+    for (i = 0; i < n; i++) {
+      int a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1, q;
+      int tv[2][3] = {{a, b, c}, {a, c, d}};
+      for (q = 0; q < 2; q++, t++) {
+        memcpy(tri + 3 * t, tv[q], sizeof tv[q]);
+        grp[t] = gid[tv[q][0]] >= 0 ? gid[tv[q][0]]
+                 : gid[tv[q][1]] >= 0 ? gid[tv[q][1]] : gid[tv[q][2]];
+      }
+    }
+  {
+    int *off = (int *)malloc(sizeof(int) * (t + 1));
+    for (k = 0; off && k <= t; k++) off[k] = 3 * k;
+    CHECK(off && wg_mesh_create(P, nv, off, tri, t, NULL, &T, NULL) == WG_OK);
+    free(off);
+  }
+  /* a centre on the grid's corner touches one triangle or none: groups
+     without triangles are not panels, so number the used ones */
+  {
+    int *used = (int *)calloc((size_t)G + 1, sizeof(int)), U = 0;
+    for (k = 0; used && k < t; k++) used[grp[k]] = 1;
+    for (k = 0; used && k < G; k++) used[k] = used[k] ? U++ : -1;
+    for (k = 0; used && k < t; k++) grp[k] = used[grp[k]];
+    G = U;
+    free(used);
+  }
+  if (T) CHECK_STATUS(wg_mesh_group_faces(T, grp, G, &H, NULL), WG_OK);
+  if (!H) goto done;
+  {
+    int six = 0;
+    for (k = 0; k < H->num_faces; k++)
+      six += H->face_offsets[k + 1] - H->face_offsets[k] == 6;
+    for (k = 0; k < nv; k++) isolated += H->vertex_halfedge[k] < 0;
+    /* the hexagons' centres inside the grid are the isolated vertices */
+    CHECKF(six > G / 2 && isolated == six, "hexagons: %d of %d panels, %d isolated",
+           six, G, isolated);
+  }
+  memset(&po, 0, sizeof po);
+  po.skip_baseline = 1;
+  CHECK_STATUS(wg_panel_solve(H, &po, &pr, NULL), WG_OK);
+  if (pr)
+    /* measured 0.92 deg (the cubic fits taken whatever their pivots: the
+       wild border fits of test_layouts, planted, give more) */
+    CHECKF(pr->report.kink_max_deg < 1.4 && pr->num_seam_samples > 0,
+           "hexagons: rigid kink max %g deg", pr->report.kink_max_deg);
+done:
+  wg_panel_result_free(pr);
+  wg_mesh_free(T);
+  wg_mesh_free(H);
+  free(tri);
+  free(grp);
+  free(gid);
+  free(P);
+}
+
 /* Scale 1e-3 and 1e3: the same labels, gaps over the scale and kinks. */
 static void test_units(void) {
   wg_mesh *W = sheet_mesh(6, 0, 1), *S = sheet_mesh(6, 1, 1);
@@ -729,6 +807,7 @@ int main(void) {
   test_barrel();
   test_roof();
   test_layouts();
+  test_hexagons();
   test_units();
   test_bad_input();
   test_alloc_failures();
