@@ -18200,6 +18200,33 @@ WG__PRIV int wg__bp_mold_gauss(const wg__bp *b, wg_bent_result *r) {
   return 1;
 }
 
+/* The common start of both pipelines: the defaults for NULL options,
+ * the options resolved, S checked. */
+WG__PRIV wg_status wg__bent_begin(const wg_mesh *S,
+                                 const wg_bent_options **options,
+                                 wg_bent_options *zero, wg__bent_opts *o,
+                                 wg_error *err) {
+  wg_status st;
+  if (!*options) {
+    memset(zero, 0, sizeof *zero);
+    *options = zero;
+  }
+  st = wg__bent_resolve(*options, o, err);
+  return st != WG_OK ? st : wg__bend_check_mesh(S, err);
+}
+
+/* The per-panel solves' options: the cap, a tight relative cost test,
+ * Moré's scaling (the unknowns mix lengths and tilts, and a unit change
+ * must not change the iterates). */
+WG__PRIV void wg__bp_solvers_init(wg__bp_solvers *sv, int max_it,
+                                 const wg_allocator *al) {
+  memset(sv, 0, sizeof *sv);
+  sv->lm.max_iterations = max_it;
+  sv->lm.cost_tol = 1e-10;
+  sv->lm.allocator = *al;
+  sv->lm.scaling = WG_LM_SCALING_RUNNING_MAX;
+}
+
 WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
                                    const wg_bent_options *options,
                                    wg_bent_result **out, wg_error *err) {
@@ -18217,13 +18244,7 @@ WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
   if (!S || !W || !out)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_panel_intrinsic: NULL mesh or out");
-  if (!options) {
-    memset(&zero, 0, sizeof zero);
-    options = &zero;
-  }
-  st = wg__bent_resolve(options, &o, err);
-  if (st != WG_OK) return st;
-  st = wg__bend_check_mesh(S, err);
+  st = wg__bent_begin(S, &options, &zero, &o, err);
   if (st != WG_OK) return st;
   st = wg__bent_same_mesh(S, W, err);
   if (st != WG_OK) return st;
@@ -18236,10 +18257,7 @@ WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
     st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
   if (st == WG_OK) {
     wg__bp_start(&b, b.P, b.st);
-    sv.lm.max_iterations = o.max_it;
-    sv.lm.cost_tol = 1e-10;
-    sv.lm.allocator = b.al;
-    sv.lm.scaling = WG_LM_SCALING_RUNNING_MAX; /* unit-free: the unknowns mix lengths and tilts */
+    wg__bp_solvers_init(&sv, o.max_it, &b.al);
     st = wg__bp_conform(&b, &sv, 0, b.mI, b.P, err);
   }
   if (st == WG_OK) {
@@ -18476,13 +18494,7 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
   if (!S || !out)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_panel_bendable: NULL mesh or out");
-  if (!options) {
-    memset(&zero, 0, sizeof zero);
-    options = &zero;
-  }
-  st = wg__bent_resolve(options, &o, err);
-  if (st != WG_OK) return st;
-  st = wg__bend_check_mesh(S, err);
+  st = wg__bent_begin(S, &options, &zero, &o, err);
   if (st != WG_OK) return st;
   if (!wg__resolve_allocator(&options->panel.allocator, &b.al))
     return wg__fail_allocator(err, NULL, "bent panels");
@@ -18517,14 +18529,15 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
     }
     /* the mold panel: S's panel bent onto its mold */
     wg__bp_start(&b, b.Pm, b.st);
-    sv.lm.max_iterations = 3 * o.max_it; /* the slide along the mold */
-    sv.lm.cost_tol = 1e-10;
-    sv.lm.allocator = b.al;
-    sv.lm.scaling = WG_LM_SCALING_RUNNING_MAX; /* unit-free: the unknowns mix lengths and tilts */
+    wg__bp_solvers_init(&sv, 3 * o.max_it, &b.al); /* the slide on the mold */
     st = wg__bp_conform(&b, &sv, 1, b.sI, b.Pm, err);
     wg__bp_solvers_free(&sv);
-    memset(sv.solver, 0, sizeof sv.solver);
-    sv.lm.max_iterations = o.max_it;
+    {
+      int fits = sv.fits, conv = sv.converged;
+      wg__bp_solvers_init(&sv, o.max_it, &b.al);
+      sv.fits = fits;
+      sv.converged = conv;
+    }
   }
   if (st == WG_OK) {
     /* needed strain: mold panel against S's; then its forms are kept */
