@@ -1146,9 +1146,10 @@ typedef struct wg_bend_options {
   void *project_user;
   wg_lm_options lm;       /* the LM solver's options (zero: defaults;
                              lm.allocator unused: see allocator;
-                             lm.initial_lambda 0 -> 1e-5 and
-                             lm.backtrack 0 -> 4 (-1: none), so that large
-                             bends converge (docs/isometry.md);
+                             lm.initial_lambda 0 -> 1e-5,
+                             lm.backtrack 0 -> 4 (-1: none) and
+                             lm.cost_tol 0 -> 1e-5, so that large bends
+                             converge and stop (docs/isometry.md);
                              lm.fd_typical 0 -> the length scale, for the
                              blocks differentiated by finite differences,
                              also in wg_bend_resolve_frozen) */
@@ -12440,9 +12441,16 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
  * along its direction before the damping is raised) keeps a long
  * Gauss-Newton step from throwing a large rigid turn into a fold (the
  * torus turned by 2 rad of test_isometry; measured in docs/isometry.md).
- * lm.backtrack -1 switches backtracking off. */
+ * lm.backtrack -1 switches backtracking off. The cost test is 1e-5: a
+ * strong bend's last round ends in a linear tail of about 1e-7 relative
+ * decrease a step, where the LM's 1e-12 ran every large bend to its cap
+ * (so `wg deform` called them unconverged); at 1e-5 the catenoid's
+ * associate bend stops on the test at 33, 65 and 129 with the same or
+ * smaller errors (129: diagonals 9.8e-6, distance to the image 1.4e-5 of
+ * the diagonal, 3.6 s instead of 18 s on the cap; bench_bend_large). */
 WG__PRIV void wg__bend_lm_defaults(wg_lm_options *lm) {
   if (lm->initial_lambda == 0.0) lm->initial_lambda = 1e-5;
+  if (lm->cost_tol == 0.0) lm->cost_tol = 1e-5;
   if (lm->backtrack == 0)
     lm->backtrack = 4;
   else if (lm->backtrack == -1)
