@@ -906,6 +906,13 @@ _PROTOTYPES = {
                                      _err]),
     "wg_panel_point": (None, [_P(wg_panel_result), _int, _dbl, _dbl, _pd]),
     "wg_panel_point_baseline": (None, [_P(wg_panel_result), _int, _dbl, _dbl, _pd]),
+    "wg_panel_intrinsic": (_int, [_P(wg_mesh), _P(wg_mesh), _P(wg_bent_options),
+                                  _P(_P(wg_bent_result)), _err]),
+    "wg_panel_bendable": (_int, [_P(wg_mesh), _P(wg_bent_options),
+                                 _P(_P(wg_bent_result)), _err]),
+    "wg_bent_result_free": (None, [_P(wg_bent_result)]),
+    "wg_bent_panel_point": (None, [_P(wg_bent_result), _int, _dbl, _dbl, _pd]),
+    "wg_mesh_group_faces": (_int, [_P(wg_mesh), _pi, _int, _P(_P(wg_mesh)), _err]),
     "wg_handles_parse": (_int, [ctypes.c_char_p, _sz, ctypes.c_char_p, _int, _vp,
                                 _P(_P(wg_handle_set)), _err]),
     "wg_handle_set_free": (None, [_P(wg_handle_set)]),
@@ -1393,6 +1400,54 @@ class Mesh(_Owner):
                       for i in range(rep.curve_points)]
         return Paneling(out), d
 
+    # -- bendable panels
+    def _bent_options(self, options, what):
+        o = wg_bent_options()
+        panel = options.pop("panel", None) or {}
+        for k in ("labels", "face_k1", "face_k2", "progress", "progress_user"):
+            if k in panel:
+                raise ValueError("%s: panel.%s is not supported here" % (what, k))
+        _set_options(o, options, what)
+        _set_options(o.panel, panel, what + " panel")
+        return o
+
+    def intrinsic(self, reference, **options):
+        """Bendable panels, the intrinsic pipeline (wg_panel_intrinsic):
+        molds clustered and fitted on `reference` (a Mesh with this mesh's
+        connectivity that this mesh is bent from), each mold panel bent
+        onto this mesh. Keyword options are wg_bent_options members
+        (strain_tol, samples, seam_rounds, max_iterations) and panel=dict
+        of wg_panel_options members (molds, seed, ...). Returns a
+        BentPaneling."""
+        o = self._bent_options(options, "intrinsic")
+        out = _P(wg_bent_result)()
+        _call(library().wg_panel_intrinsic, self._live(), reference._live(),
+              ctypes.byref(o), ctypes.byref(out))
+        return BentPaneling(out)
+
+    def bendable(self, **options):
+        """Bendable panels of any surface (wg_panel_bendable): clusters by
+        Gaussian curvature, one constant-K mold each (plane, sphere,
+        pseudosphere), every panel bent from its mold onto this mesh.
+        Options as intrinsic. Returns a BentPaneling."""
+        o = self._bent_options(options, "bendable")
+        out = _P(wg_bent_result)()
+        _call(library().wg_panel_bendable, self._live(), ctypes.byref(o), ctypes.byref(out))
+        return BentPaneling(out)
+
+    def group_faces(self, face_group):
+        """Panels of several faces (wg_mesh_group_faces): face_group gives
+        each face's panel (0 .. G-1, each panel a disk of faces); returns
+        the Mesh whose faces are the panels."""
+        lab, n = _flat(face_group, "i", "face_group")
+        if n != self.num_faces:
+            raise ValueError("face_group: %d labels for %d faces" % (n, self.num_faces))
+        G = max(lab) + 1 if n else 0
+        out = _P(wg_mesh)()
+        _call(library().wg_mesh_group_faces, self._live(), ctypes.cast(lab, _pi), G,
+              ctypes.byref(out))
+        return Mesh(out)
+
     # -- bending
     def bend(self, handles, fixed=False, **options):
         """An isometric bending problem (wg_bend_create) with handles:
@@ -1564,6 +1619,54 @@ class Paneling(_Owner):
             lib.wg_panel_point_baseline(self._live(), panel, u, v, out)
         else:
             lib.wg_panel_point(self._live(), panel, u, v, out)
+        return tuple(out)
+
+
+class BentPaneling(_Owner):
+    """The result of Mesh.intrinsic or Mesh.bendable (wg_bent_result):
+    report (the bent panels' Table-1 row), rigid (the same mold panels
+    placed rigidly), reference (intrinsic: the rigid fit on the reference,
+    else None), labels, mold_kinds, mold_gauss, strain,
+    curvature_change, placed_strain per panel, strain_max,
+    strain_median, over_strain, seams; point(panel, u, v)."""
+
+    _KINDS = ["cubic", "plane", "sphere", "pseudosphere"]
+
+    def __init__(self, ptr):
+        self._ptr = ptr
+        r = ptr[0]
+        self.num_panels, self.num_molds = r.num_panels, r.num_molds
+        self.report = _struct_dict(r.report)
+        self.rigid = _struct_dict(r.rigid)
+        self.reference = _struct_dict(r.reference) if r.have_reference else None
+        self.labels = _out(r.labels, r.num_panels, 1, "i")
+        kinds = ctypes.cast(r.mold_kind, _pi)  # an enum array (int-sized, as the ABI check holds)
+        self.mold_kinds = [self._KINDS[kinds[j]] for j in range(r.num_molds)]
+        self.mold_gauss = [r.mold_gauss[j] for j in range(r.num_molds)]
+        self.strain = _out(r.strain, r.num_panels)
+        self.curvature_change = _out(r.curvature_change, r.num_panels)
+        self.placed_strain = _out(r.placed_strain, r.num_panels)
+        for k in ("strain_max", "strain_median", "curvature_change_max",
+                  "placed_strain_max", "strain_tol", "over_strain", "fits",
+                  "fits_converged"):
+            setattr(self, k, getattr(r, k))
+        self.seam_points = _out(r.seam_points, r.num_seam_samples, 3)
+        self.seam_gap = _out(r.seam_gap, r.num_seam_samples)
+        self.seam_kink = _out(r.seam_kink, r.num_seam_samples)
+        self.seam_panels = _out(r.seam_panels, r.num_seam_samples, 2, "i")
+        self.seconds = r.seconds_reference + r.seconds_bend
+
+    def close(self):
+        if self._ptr:
+            library().wg_bent_result_free(self._ptr)
+            self._ptr = None
+
+    def point(self, panel, u, v):
+        """Point (x, y, z) of bent panel `panel` at (u, v) in [0, 1]^2."""
+        if not 0 <= panel < self.num_panels:
+            raise IndexError("panel %d of %d" % (panel, self.num_panels))
+        out = (ctypes.c_double * 3)()
+        library().wg_bent_panel_point(self._live(), panel, u, v, out)
         return tuple(out)
 
 

@@ -187,6 +187,66 @@ with wg.Mesh.grid("catenoid", 9, 9, u=(-1.0, 1.0), v=(0.0, 3.0)) as m9:
     raises("fewest_molds_bad_tolerance", wg.Error, lambda: m9.fewest_molds(0.0, 1.0),
            lambda e: e.status_name == "WG_ERR_INVALID_ARG")
 
+# bendable panels: the catenoid bent onto its associate surface at pi/4
+# (an exact isometric image), as wg panel --intrinsic / --bendable gives
+ref_path = os.path.join(SCRATCH, "py_bent_W.obj")
+img_path = os.path.join(SCRATCH, "py_bent_S.obj")
+with wg.Mesh.grid("catenoid", 7, 7, u=(-1.0, 1.0), v=(-1.0, 1.0)) as W7:
+    W7.write(ref_path)
+    import math
+    t = math.pi / 4
+    pos = []
+    for i in range(W7.num_vertices):
+        x, y, z = W7.vertex(i)
+        v_ = z
+        u_ = math.atan2(y, x)
+        pos += [math.cos(t) * math.cosh(v_) * math.cos(u_) + math.sin(t) * math.sinh(v_) * math.sin(u_),
+                math.cos(t) * math.cosh(v_) * math.sin(u_) - math.sin(t) * math.sinh(v_) * math.cos(u_),
+                math.cos(t) * v_ + math.sin(t) * u_]
+with open(ref_path) as f:
+    lines = f.read().splitlines()
+k = 0
+with open(img_path, "w") as f:
+    for line in lines:
+        if line.startswith("v "):
+            f.write("v %.17g %.17g %.17g\n" % tuple(pos[3 * k:3 * k + 3]))
+            k += 1
+        else:
+            f.write(line + "\n")
+with wg.Mesh.read(ref_path) as Wm, wg.Mesh.read(img_path) as Sm:
+    rc, out, err = run_wg("panel", img_path, "--intrinsic", ref_path, "--molds", "3", "--json")
+    row = json.loads(out) if out.strip() else {}
+    b = Sm.intrinsic(Wm, panel={"molds": 3})
+    check("intrinsic_as_wg", row and b.report["gap_max"] == row["gap_max"] and
+          b.strain_max == row["strain_max"] and b.strain_median == row["strain_median"] and
+          b.rigid["kink_median_deg"] == row["rigid"]["kink_median_deg"] and
+          b.reference["gap_median"] == row["reference"]["gap_median"],
+          "%s vs %s" % ((b.report["gap_max"], b.strain_max), (row.get("gap_max"), row.get("strain_max"))))
+    check("intrinsic_kinds", b.mold_kinds == ["cubic"] * 3 and b.num_panels == 36 and
+          len(flat(b.strain)) == 36 and b.over_strain == sum(1 for x in flat(b.strain) if x > b.strain_tol))
+    p = b.point(0, 0.5, 0.5)
+    check("intrinsic_point", len(p) == 3 and all(math.isfinite(x) for x in p))
+    b.close()
+    rc, out, err = run_wg("panel", img_path, "--bendable", "--json")
+    row = json.loads(out) if out.strip() else {}
+    b = Sm.bendable(strain_tol=1e-3)
+    check("bendable_as_wg", row and b.report["kink_max_deg"] == row["kink_max_deg"] and
+          b.strain_max == row["strain_max"] and
+          [m["kind"] for m in row["mold_list"]] == b.mold_kinds,
+          "%s vs %s" % (b.mold_kinds, row.get("mold_list")))
+    b.close()
+    raises("intrinsic_mismatch", wg.Error,
+           lambda: Sm.intrinsic(wg.Mesh.grid("catenoid", 5, 5)),
+           lambda e: e.status_name == "WG_ERR_INVALID_ARG")
+    raises("bendable_bad_option", wg.Error, lambda: Sm.bendable(samples=2),
+           lambda e: e.status_name == "WG_ERR_INVALID_ARG")
+    g = Sm.group_faces([f // 2 for f in range(Sm.num_faces)])
+    check("group_faces", g.num_faces == Sm.num_faces // 2 and g.num_vertices == Sm.num_vertices)
+    g.close()
+    raises("group_faces_hole", wg.Error,
+           lambda: Sm.group_faces([1 if f == 14 else 0 for f in range(Sm.num_faces)]),
+           lambda e: e.status_name == "WG_ERR_INVALID_ARG" and "hole" in str(e))
+
 # clustering: one-dimensional points with three clear groups
 pts = [0.0, 0.1, 0.2, 5.0, 5.1, 9.0, 9.2, 9.1]
 c = wg.cluster([(x,) for x in pts], k=3)
