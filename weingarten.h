@@ -14563,6 +14563,10 @@ typedef struct wg__pctx {
   double *alone_coef;           /* nc per panel: each panel fitted alone */
   double *alone_R, *alone_t;
   double *ws;                   /* small-LM workspace */
+  double *jc;                   /* joint fit: 14 per panel, its contact
+                                   point (a, b) on the mold, the world
+                                   point tc and the tangent frame Rc0
+                                   there (wg__jplace) */
 } wg__pctx;
 
 /* Height field value and derivatives of face f's local fit at frame
@@ -14878,12 +14882,11 @@ WG__PRIV double wg__seam_length(const wg_mesh *m, int *nint) {
  * increment wt = (w, tau) from (R0, t0), plus the weak prior on the
  * increment that removes the near-gauge freedoms (sliding a panel along a
  * symmetric mold). */
-WG__PRIV void wg__ref_resid(const wg__pctx *c, int p, const double *wt,
-                           const double *coef, double *r) {
-  double R[9], t[3];
+WG__PRIV void wg__ref_resid_at(const wg__pctx *c, int p, const double *R,
+                              const double *t, const double *wt,
+                              const double *coef, double *r) {
   int a = c->ref_off[p], b = c->ref_off[p + 1], i;
   double w = 1.0 / c->tol_ref;
-  wg__placement(c->R0 + 9 * (size_t)p, c->t0 + 3 * (size_t)p, wt, R, t);
   for (i = a; i < b; i++)
     r[i - a] = w * wg__mold_dist(c->nc, coef, R, t, c->ref + 3 * (size_t)i);
   for (i = 0; i < 3; i++) {
@@ -14891,16 +14894,20 @@ WG__PRIV void wg__ref_resid(const wg__pctx *c, int p, const double *wt,
     r[b - a + 3 + i] = c->w_prior * wt[3 + i] / c->h;
   }
 }
+WG__PRIV void wg__ref_resid(const wg__pctx *c, int p, const double *wt,
+                           const double *coef, double *r) {
+  double R[9], t[3];
+  wg__placement(c->R0 + 9 * (size_t)p, c->t0 + 3 * (size_t)p, wt, R, t);
+  wg__ref_resid_at(c, p, R, t, wt, coef, r);
+}
 
 /* Seam residuals at sample s: gaps over tol_gap, normal difference over
  * tol_kink (|n_a - n_b| = 2 sin(kink/2)). */
-WG__PRIV void wg__seam_resid(const wg__pctx *c, int s, const double *wta,
-                            const double *wtb, const double *ca,
-                            const double *cb, double *r) {
-  double Ra[9], ta[3], Rb[9], tb[3], dab, dba, na[3], nb[3];
-  int pa = c->seam_f[2 * s], pb = c->seam_f[2 * s + 1];
-  wg__placement(c->R0 + 9 * (size_t)pa, c->t0 + 3 * (size_t)pa, wta, Ra, ta);
-  wg__placement(c->R0 + 9 * (size_t)pb, c->t0 + 3 * (size_t)pb, wtb, Rb, tb);
+WG__PRIV void wg__seam_resid_at(const wg__pctx *c, int s, const double *Ra,
+                               const double *ta, const double *Rb,
+                               const double *tb, const double *ca,
+                               const double *cb, double *r) {
+  double dab, dba, na[3], nb[3];
   wg__seam_eval(c->nc, ca, Ra, ta, cb, Rb, tb, c->seam_p + 3 * (size_t)s,
                 &dab, &dba, na, nb);
   r[0] = dab / c->tol_gap;
@@ -14908,6 +14915,15 @@ WG__PRIV void wg__seam_resid(const wg__pctx *c, int s, const double *wta,
   r[2] = (na[0] - nb[0]) / c->tol_kink;
   r[3] = (na[1] - nb[1]) / c->tol_kink;
   r[4] = (na[2] - nb[2]) / c->tol_kink;
+}
+WG__PRIV void wg__seam_resid(const wg__pctx *c, int s, const double *wta,
+                            const double *wtb, const double *ca,
+                            const double *cb, double *r) {
+  double Ra[9], ta[3], Rb[9], tb[3];
+  int pa = c->seam_f[2 * s], pb = c->seam_f[2 * s + 1];
+  wg__placement(c->R0 + 9 * (size_t)pa, c->t0 + 3 * (size_t)pa, wta, Ra, ta);
+  wg__placement(c->R0 + 9 * (size_t)pb, c->t0 + 3 * (size_t)pb, wtb, Rb, tb);
+  wg__seam_resid_at(c, s, Ra, ta, Rb, tb, ca, cb, r);
 }
 
 /* ---- per-panel fits (small LM) ---- */
@@ -15367,20 +15383,207 @@ WG__PRIV void wg__foot_jac(int nc, const double *c, const wg__pose *P,
   }
 }
 
+/* ---- the joint fit's placement: contact point and slide ----------------- */
+/* Tangent frame of a height field with gradient g: columns e1 (the x axis
+ * projected on the tangent plane), e2 = n x e1, n = (-g_x, -g_y, 1) / W;
+ * row-major, F[3 i + j] = component i of column j. */
+WG__PRIV void wg__tangent_frame(const double *g, double *F) {
+  double n[3], e1[3], e2[3], d;
+  int i;
+  n[0] = -g[0];
+  n[1] = -g[1];
+  n[2] = 1;
+  wg__normalize3(n);
+  d = n[0];
+  for (i = 0; i < 3; i++) e1[i] = (i == 0) - d * n[i];
+  wg__normalize3(e1);
+  wg__cross3(e2, n, e1);
+  for (i = 0; i < 3; i++) {
+    F[3 * i] = e1[i];
+    F[3 * i + 1] = e2[i];
+    F[3 * i + 2] = n[i];
+  }
+}
+
+/* Angular velocity Om of the tangent frame F (wg__tangent_frame) per unit
+ * change of g_k: de_i = Om x e_i, so Om = 1/2 sum_i e_i x de_i, with
+ * dn = (dv - n (n . dv)) / |v| for v = (-g_x, -g_y, 1), de1 likewise from
+ * u = x - n_x n, de2 = dn x e1 + n x de1. */
+WG__PRIV void wg__tangent_rate(const double *g, const double *F, int k,
+                              double *Om) {
+  double n[3], e1[3], e2[3], v[3], dv[3], dn[3], u[3], du[3], de1[3];
+  double de2[3], a[3], b[3], vn, un, d;
+  int i;
+  for (i = 0; i < 3; i++) {
+    e1[i] = F[3 * i];
+    e2[i] = F[3 * i + 1];
+    n[i] = F[3 * i + 2];
+  }
+  v[0] = -g[0];
+  v[1] = -g[1];
+  v[2] = 1;
+  vn = wg__norm3(v);
+  dv[0] = k == 0 ? -1 : 0;
+  dv[1] = k == 1 ? -1 : 0;
+  dv[2] = 0;
+  d = wg__dot3(n, dv);
+  for (i = 0; i < 3; i++) dn[i] = (dv[i] - n[i] * d) / vn;
+  for (i = 0; i < 3; i++) {
+    u[i] = (i == 0) - n[0] * n[i];
+    du[i] = -dn[0] * n[i] - n[0] * dn[i];
+  }
+  un = wg__norm3(u);
+  d = wg__dot3(e1, du);
+  for (i = 0; i < 3; i++) de1[i] = (du[i] - e1[i] * d) / un;
+  wg__cross3(a, dn, e1);
+  wg__cross3(b, n, de1);
+  for (i = 0; i < 3; i++) de2[i] = a[i] + b[i];
+  wg__cross3(a, e1, de1);
+  wg__cross3(b, e2, de2);
+  wg__cross3(v, n, dn);
+  for (i = 0; i < 3; i++) Om[i] = 0.5 * (a[i] + b[i] + v[i]);
+}
+
+/* In the joint fit a panel is placed through its contact point o = (a, b,
+ * m(a, b)) on its mold, the mold point under the panel's centre, and the
+ * mold's tangent frame F there: x = (w, s, tau_z), (a, b) = (a0, b0) + s,
+ * the contact frame Rc = Rc0 exp([w]x) at the world point tc + tau_z n0
+ * (n0 = Rc0 e_z, the start normal), so R = Rc F^T, t = tc + tau_z n0 -
+ * R o. Sliding a panel over its mold is then the straight line s (the
+ * mold keeps touching the same tangent plane at the same point), rotations
+ * turn about the contact point, and new coefficients leave the panel
+ * touching there. With the former increments (translations in the mold
+ * frame, rotations about its origin) the slide follows a curve (tau_z =
+ * m(s), the tilt atan(m_x)), and a shared cubic mold's panels, which find
+ * their curvature by sliding, crept along that curved valley by a few per
+ * cent of cost per iteration (docs/panel.md, "Joint fit").
+ * G (6 x (6 + nc), row-major, NULL: not wanted) is the twist (dw, dtau) of
+ * the placement (R exp([dw]x), t + R dtau) per unit change of x and of the
+ * coefficients: for w, dw = F J_r(w) e_j, dtau = o x dw; for tau_z,
+ * dtau = R^T n0; for a, b, c_i, which move o by do and turn F by Om
+ * (wg__tangent_rate through the gradient), dw = -Om, dtau = o x dw - do. */
+WG__PRIV void wg__jplace(const wg__pctx *c, int p, const double *x,
+                        const double *coef, double *R, double *t,
+                        double *G) {
+  const double *jc = c->jc + 14 * (size_t)p, *Rc0 = jc + 5;
+  double E[9], Rc[9], F[9], Ft[9], o[3], Ro[3], d2[6], a = jc[0] + x[3];
+  double b = jc[1] + x[4];
+  int i, j, nc = c->nc, nv = 6 + c->nc;
+  wg__rot_exp(x, E);
+  wg__mat3_mul(Rc0, E, Rc);
+  wg__mold_d2(nc, coef, a, b, d2);
+  wg__tangent_frame(d2 + 1, F);
+  for (i = 0; i < 3; i++)
+    for (j = 0; j < 3; j++) Ft[3 * i + j] = F[3 * j + i];
+  wg__mat3_mul(Rc, Ft, R);
+  o[0] = a;
+  o[1] = b;
+  o[2] = d2[0];
+  wg__mat3_vec(R, o, Ro);
+  for (i = 0; i < 3; i++) t[i] = jc[2 + i] + Rc0[3 * i + 2] * x[5] - Ro[i];
+  if (!G) return;
+  memset(G, 0, sizeof(double) * 6 * (size_t)nv);
+  {
+    double Jr[9], FJ[9], Om[2][3], phi[7], px[7], py[7], dg[2], dw[3];
+    double dtau[3], n0[3], q[3];
+    int k;
+    wg__right_jac(x, Jr);
+    wg__mat3_mul(F, Jr, FJ);
+    for (j = 0; j < 3; j++) {
+      for (i = 0; i < 3; i++) dw[i] = FJ[3 * i + j];
+      wg__cross3(dtau, o, dw);
+      for (i = 0; i < 3; i++) {
+        G[i * nv + j] = dw[i];
+        G[(3 + i) * nv + j] = dtau[i];
+      }
+    }
+    for (i = 0; i < 3; i++) n0[i] = Rc0[3 * i + 2];
+    wg__mat3_tvec(R, n0, q);
+    for (i = 0; i < 3; i++) G[(3 + i) * nv + 5] = q[i];
+    wg__tangent_rate(d2 + 1, F, 0, Om[0]);
+    wg__tangent_rate(d2 + 1, F, 1, Om[1]);
+    wg__mold_basis(nc, a, b, phi, px, py);
+    for (k = 0; k < 2 + nc; k++) {
+      double dO[3];
+      int col = k < 2 ? 3 + k : 6 + k - 2;
+      if (k < 2) { /* a or b */
+        dg[0] = k == 0 ? d2[3] : d2[4];
+        dg[1] = k == 0 ? d2[4] : d2[5];
+        dO[0] = k == 0;
+        dO[1] = k == 1;
+        dO[2] = d2[1 + k];
+      } else {
+        dg[0] = px[k - 2];
+        dg[1] = py[k - 2];
+        dO[0] = dO[1] = 0;
+        dO[2] = phi[k - 2];
+      }
+      for (i = 0; i < 3; i++) dw[i] = -(Om[0][i] * dg[0] + Om[1][i] * dg[1]);
+      wg__cross3(dtau, o, dw);
+      for (i = 0; i < 3; i++) {
+        G[i * nv + col] = dw[i];
+        G[(3 + i) * nv + col] = dtau[i] - dO[i];
+      }
+    }
+  }
+}
+
+/* Chain rule through the placement: tw = d r / d(twist) (6) of one panel,
+ * Jm = tw G[:, 0..6) (its motion columns, set), Jc += tw G[:, 6..6+nc)
+ * (its mold's coefficient columns). */
+WG__PRIV void wg__jchain(const double *tw, const double *G, int nc,
+                        double *Jm, double *Jc) {
+  int k, l, nv = 6 + nc;
+  for (k = 0; k < nv; k++) {
+    double v = 0;
+    for (l = 0; l < 6; l++) v += tw[l] * G[l * nv + k];
+    if (k < 6)
+      Jm[k] = v;
+    else
+      Jc[k - 6] += v;
+  }
+}
+
+/* The contact points of the joint fit from the current state (14 per
+ * panel): (a, b) = the panel's centre in its mold frame, tc = its mold's
+ * point there in the world, Rc0 = R0 F (the tangent frame there). */
+WG__PRIV void wg__jcontact(wg__pctx *c) {
+  int p;
+  for (p = 0; p < c->n; p++) {
+    const double *R0 = c->R0 + 9 * (size_t)p, *t0 = c->t0 + 3 * (size_t)p;
+    const double *coef = c->coef + (size_t)c->nc * c->lab[p];
+    double q[3], o[3], d2[6], F[9], *jc = c->jc + 14 * (size_t)p;
+    wg__to_local(R0, t0, c->frame + 12 * (size_t)p, q);
+    wg__mold_d2(c->nc, coef, q[0], q[1], d2);
+    o[0] = q[0];
+    o[1] = q[1];
+    o[2] = d2[0];
+    jc[0] = o[0];
+    jc[1] = o[1];
+    wg__to_world(R0, t0, o, jc + 2);
+    wg__tangent_frame(d2 + 1, F);
+    wg__mat3_mul(R0, F, jc + 5);
+  }
+}
+
 WG__PRIV void wg__jref_jac(const wg__pctx *c, int p, const double *xb,
                           double *r, double *J) {
+  enum { M = 6 * (6 + WG_MOLD_MAX_COEFFS) };
   wg__pose P;
   int a = c->ref_off[p], b = c->ref_off[p + 1], i, j, nc = c->nc;
   int nv = 6 + nc, ns = b - a;
-  double w = 1.0 / c->tol_ref, gv[6], gc[WG_MOLD_MAX_COEFFS];
-  wg__pose_init(&P, c->R0 + 9 * (size_t)p, c->t0 + 3 * (size_t)p, xb);
+  double w = 1.0 / c->tol_ref, gv[6], gc[WG_MOLD_MAX_COEFFS], G[M], R[9];
+  double t[3], zero[6] = {0, 0, 0, 0, 0, 0};
+  wg__jplace(c, p, xb, xb + 6, R, t, G);
+  wg__pose_init(&P, R, t, zero);
   memset(J, 0, sizeof(double) * (size_t)(ns + 6) * (size_t)nv);
   for (i = 0; i < ns; i++) {
     double d = wg__dist_jac(nc, xb + 6, &P, c->ref + 3 * (size_t)(a + i),
                             NULL, gv, gc);
     r[i] = w * d;
-    for (j = 0; j < 6; j++) J[i * nv + j] = w * gv[j];
+    for (j = 0; j < 6; j++) gv[j] *= w;
     for (j = 0; j < nc; j++) J[i * nv + 6 + j] = w * gc[j];
+    wg__jchain(gv, G, nc, J + i * nv, J + i * nv + 6);
   }
   for (j = 0; j < 3; j++) {
     r[ns + j] = c->w_prior * xb[j];
@@ -15402,8 +15605,11 @@ WG__PRIV void wg__jseam_jac(const wg__pctx *c, int s, int same,
       dnb[3 * M];
   double gX[3], gv[6], gc[WG_MOLD_MAX_COEFFS], d, ig = 1 / c->tol_gap,
       ik = 1 / c->tol_kink;
-  wg__pose_init(&A, c->R0 + 9 * (size_t)pa, c->t0 + 3 * (size_t)pa, xb);
-  wg__pose_init(&B, c->R0 + 9 * (size_t)pb, c->t0 + 3 * (size_t)pb, xb + 6);
+  double Ga[6 * M], Gb[6 * M], R[9], tr[3], zero[6] = {0, 0, 0, 0, 0, 0};
+  wg__jplace(c, pa, xb, ca, R, tr, Ga);
+  wg__pose_init(&A, R, tr, zero);
+  wg__jplace(c, pb, xb + 6, cb, R, tr, Gb);
+  wg__pose_init(&B, R, tr, zero);
   wg__foot_jac(nc, ca, &A, p, Fa, na, dFa, dna);
   wg__foot_jac(nc, cb, &B, p, Fb, nb, dFb, dnb);
   memset(J, 0, sizeof(double) * 5 * (size_t)nv);
@@ -15434,6 +15640,14 @@ WG__PRIV void wg__jseam_jac(const wg__pctx *c, int s, int same,
       row[j < 6 ? 6 + j : kb + j - 6] -= ik * dnb[i * M + j];
     }
   }
+  /* the twists of a and b through their placements (wg__jplace) */
+  for (i = 0; i < 5; i++) {
+    double *row = J + i * nv, twa[6], twb[6];
+    memcpy(twa, row, sizeof twa);
+    memcpy(twb, row + 6, sizeof twb);
+    wg__jchain(twa, Ga, nc, row, row + ka);
+    wg__jchain(twb, Gb, nc, row + 6, row + kb);
+  }
 }
 
 /* ---- joint Levenberg-Marquardt over molds and motions ---------------------- */
@@ -15446,21 +15660,29 @@ typedef struct wg__jblk {
 WG__PRIV int wg__jref_eval(const double *xb, double *r, double *J,
                           void *user) {
   const wg__jblk *b = (const wg__jblk *)user;
-  if (J)
+  double R[9], t[3];
+  if (J) {
     wg__jref_jac(b->c, b->index, xb, r, J);
-  else
-    wg__ref_resid(b->c, b->index, xb, xb + 6, r);
+  } else {
+    wg__jplace(b->c, b->index, xb, xb + 6, R, t, NULL);
+    wg__ref_resid_at(b->c, b->index, R, t, xb, xb + 6, r);
+  }
   return 0;
 }
 WG__PRIV int wg__jseam_eval(const double *xb, double *r, double *J,
                            void *user) {
   const wg__jblk *b = (const wg__jblk *)user;
   int nc = b->c->nc;
-  if (J)
+  const double *ca = xb + 12, *cb = b->same_mold ? xb + 12 : xb + 12 + nc;
+  double Ra[9], ta[3], Rb[9], tb[3];
+  if (J) {
     wg__jseam_jac(b->c, b->index, b->same_mold, xb, r, J);
-  else
-    wg__seam_resid(b->c, b->index, xb, xb + 6, xb + 12,
-                   b->same_mold ? xb + 12 : xb + 12 + nc, r);
+  } else {
+    wg__jplace(b->c, b->c->seam_f[2 * b->index], xb, ca, Ra, ta, NULL);
+    wg__jplace(b->c, b->c->seam_f[2 * b->index + 1], xb + 6, cb, Rb, tb,
+               NULL);
+    wg__seam_resid_at(b->c, b->index, Ra, ta, Rb, tb, ca, cb, r);
+  }
   return 0;
 }
 
@@ -15503,6 +15725,34 @@ WG__PRIV double wg__jac_check(const wg__pctx *c, const wg_lm_block *blocks,
   return worst;
 }
 
+/* The joint fit's plateau test, on the LM's progress (chained before the
+ * caller's callback): the run stops, as a cost test, when the cost fell
+ * by less than WG__JOINT_PLATEAU_TOL relative over the last
+ * WG__JOINT_PLATEAU_WINDOW iterations. The LM's own cost test looks at one
+ * step (1e-12); the joint fit's valley of slides (panels finding their
+ * curvature on a shared cubic mold) keeps yielding a few parts in 10^4
+ * per iteration for hundreds of iterations, measured in docs/panel.md. */
+#define WG__JOINT_PLATEAU_WINDOW 10
+#define WG__JOINT_PLATEAU_TOL 3e-3
+typedef struct wg__jprog {
+  wg_lm_progress_fn fn; /* the caller's, or NULL */
+  void *user;
+  double cost[WG__JOINT_PLATEAU_WINDOW];
+  int count, plateau;
+} wg__jprog;
+
+WG__PRIV int wg__joint_progress(const wg_lm_iteration *it, void *user) {
+  wg__jprog *g = (wg__jprog *)user;
+  double *old = g->cost + g->count % WG__JOINT_PLATEAU_WINDOW;
+  if (g->fn && g->fn(it, g->user)) return 1;
+  if (g->count >= WG__JOINT_PLATEAU_WINDOW &&
+      *old - it->cost <= WG__JOINT_PLATEAU_TOL * *old)
+    g->plateau = 1;
+  *old = it->cost;
+  g->count++;
+  return g->plateau;
+}
+
 /* One solve over all coefficients and motions from the current state;
  * the state is updated (motions re-based) on success. */
 WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
@@ -15516,6 +15766,7 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   wg_lm_problem prob;
   wg_lm_options lo;
   wg_lm_report rep;
+  wg__jprog prog;
   wg_status st = WG_OK;
   size_t nvars_total;
   pvar = WG__ALLOC(&c->al, int, n);
@@ -15527,7 +15778,8 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   x = WG__ALLOC(&c->al, double, (size_t)n * 6 + (size_t)nm * nc);
   blocks = WG__ALLOC(&c->al, wg_lm_block, (size_t)n + (size_t)c->nseam);
   ub = WG__ALLOC(&c->al, wg__jblk, (size_t)n + (size_t)c->nseam);
-  if (!pvar || !mvar || !cnt || !vars || !x || !blocks || !ub) {
+  c->jc = WG__ALLOC(&c->al, double, 14 * (size_t)n);
+  if (!pvar || !mvar || !cnt || !vars || !x || !blocks || !ub || !c->jc) {
     st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
     goto done;
   }
@@ -15599,17 +15851,28 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   memset(&lo, 0, sizeof lo);
   lo.max_iterations = max_it;
   lo.allocator = c->al;
-  lo.progress = c->progress;
-  lo.progress_user = c->progress_user;
+  memset(&prog, 0, sizeof prog);
+  prog.fn = c->progress;
+  prog.user = c->progress_user;
+  lo.progress = wg__joint_progress;
+  lo.progress_user = &prog;
   memset(&rep, 0, sizeof rep);
+  wg__jcontact(c);
   if (jac_error) *jac_error = wg__jac_check(c, blocks, n + c->nseam, x);
   st = wg_lm_solve(&prob, x, &lo, &rep, err);
   if (st == WG_OK) {
-    for (p = 0; p < n; p++) wg__rebase(c, p, x + pvar[p]);
+    for (p = 0; p < n; p++) {
+      double R[9], t[3];
+      wg__jplace(c, p, x + pvar[p], x + mvar[c->lab[p]], R, t, NULL);
+      memcpy(c->R0 + 9 * (size_t)p, R, sizeof R);
+      memcpy(c->t0 + 3 * (size_t)p, t, sizeof t);
+    }
     for (j = 0; j < nm; j++)
       memcpy(c->coef + (size_t)nc * j, x + mvar[j],
              sizeof(double) * (size_t)nc);
     *iters = rep.iterations;
+    if (rep.stop == WG_LM_STOP_CALLBACK && prog.plateau)
+      rep.stop = WG_LM_STOP_COST;
     if (stop) *stop = rep.stop;
   }
 done:
@@ -15620,6 +15883,8 @@ done:
   wg__free(&c->al, x);
   wg__free(&c->al, blocks);
   wg__free(&c->al, ub);
+  wg__free(&c->al, c->jc);
+  c->jc = NULL;
   return st;
 }
 

@@ -165,20 +165,28 @@ int main(void) {
   snprintf(args, sizeof args, "panel %s --shape paraboloid --json", mesh);
   CHECK(run_wg(args) == 0 &&
         strstr(out_buf, "\"converged\": true, \"stop_reason\": ") != NULL);
-
-  /* JSON with the contract's keys, and the output files */
-  snprintf(args, sizeof args, "panel %s --molds 4 --json --out %s", mesh,
-           dir);
+  /* a joint fit cut by its cap (3 iterations): exit 1, one warning line,
+     the result printed all the same */
+  snprintf(args, sizeof args, "panel %s --iterations 3 --json", mesh);
   rc = run_wg(args);
-  /* 4 cubic molds: the joint fit is still gaining when it reaches its
-     100-iteration cap (it stops on its cost test after ~310): exit 1, one
-     warning line, the result printed and written all the same */
   CHECKF(rc == 1, "exit %d", rc);
   CHECK(count_lines(err_buf) == 1 && strstr(err_buf, "warning") &&
         strstr(err_buf, "did not converge") &&
         strstr(err_buf, "max_iterations"));
   CHECK(strstr(out_buf, "\"converged\": false, \"stop_reason\": "
                         "\"max_iterations\"") != NULL);
+  CHECK(out_buf[0] == '{' && count_lines(out_buf) == 1);
+
+  /* JSON with the contract's keys, and the output files */
+  snprintf(args, sizeof args, "panel %s --molds 4 --json --out %s", mesh,
+           dir);
+  rc = run_wg(args);
+  /* 4 cubic molds: the joint fit stops on its plateau test (a cost test)
+     before its 100-iteration cap (it used to reach the cap) */
+  CHECKF(rc == 0, "exit %d: %s", rc, err_buf);
+  CHECK(err_buf[0] == '\0');
+  CHECK(strstr(out_buf, "\"converged\": true, \"stop_reason\": "
+                        "\"cost\"") != NULL);
   CHECK(out_buf[0] == '{' && count_lines(out_buf) == 1);
   CHECK(json_num(out_buf, "panels") == 30 && json_num(out_buf, "molds") == 4);
   CHECK(json_num(out_buf, "gap_median") >= 0);
