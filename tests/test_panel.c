@@ -397,6 +397,41 @@ static void test_joint_improves(void) {
   wg_mesh_free(m);
 }
 
+/* The joint fit stops on a convergence test, well before its cap, at the
+ * cost that the former increments (translations in the mold frame,
+ * rotations about its origin: weingarten.h of 2026-12-20, commit 2832885)
+ * reached only after 283 iterations, where their LM's own cost test
+ * (1e-12) ended the run: 6470.89611 on this 42-panel Enneper patch with 7
+ * cubic molds (their 100-iteration cap left 6471.01268). Measured now: 36
+ * iterations, 6471.12299 (3.5e-5 above), stop "cost" (the plateau test).
+ * Checked able to fail: the slide's dtau with the wrong sign of do (the
+ * Jacobian check catches it too), or the plateau test off (the LM's own
+ * 1e-12 test runs past 50 iterations). */
+static void test_joint_converges(void) {
+  double s = 2.0;
+  wg_mesh *m = grid(enneper, &s, 8, 7, -0.6, 0.6, -0.6, 0.6, 0);
+  wg_panel_options o;
+  wg_panel_result *r = NULL;
+  if (!m) {
+    CHECK(m != NULL);
+    return;
+  }
+  memset(&o, 0, sizeof o);
+  o.skip_baseline = 1;
+  CHECK_STATUS(wg_panel_solve(m, &o, &r, NULL), WG_OK);
+  if (r) {
+    CHECK(r->num_panels == 42 && r->num_molds == 7);
+    CHECKF(wg_lm_stop_converged(r->lm_stop) && r->lm_iterations <= 50,
+           "joint fit: stop %s after %d iterations",
+           wg_lm_stop_string(r->lm_stop), r->lm_iterations);
+    CHECKF(r->report.cost <= 6470.89611 * (1 + 1e-4),
+           "joint fit cost %.9g against the former converged 6470.89611",
+           r->report.cost);
+  }
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
 /* Histograms count every sample; user spacing sets the sample count. */
 static void test_report_fields(void) {
   double s = 2.0;
@@ -585,6 +620,7 @@ int main(void) {
   test_features_from_curvature();
   test_revolution_bands();
   test_joint_improves();
+  test_joint_converges();
   test_report_fields();
   test_invalid();
   test_nomem();
