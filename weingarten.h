@@ -1504,7 +1504,9 @@ typedef struct wg_panel_result {
   double *baseline_translation; /* have_baseline: 3 per panel */
   int lm_iterations;
   wg_lm_stop lm_stop;      /* why the joint solve stopped (WG_LM_STOP_NONE
-                              when it did not run or failed) */
+                              when it did not run or failed; _COST also
+                              for its plateau test: cost down by < 0.3 %
+                              over 10 iterations, docs/panel.md) */
   wg_status lm_status;     /* status of the joint solve (WG_OK, or why the
                               per-cluster fit was kept) */
   double tol_ref, tol_gap, tol_kink, seam_spacing; /* resolved */
@@ -14878,10 +14880,10 @@ WG__PRIV double wg__seam_length(const wg_mesh *m, int *nint) {
   return L;
 }
 
-/* Residuals of panel p against its reference samples, placed by the
- * increment wt = (w, tau) from (R0, t0), plus the weak prior on the
- * increment that removes the near-gauge freedoms (sliding a panel along a
- * symmetric mold). */
+/* Residuals of panel p against its reference samples, placed by (R, t),
+ * plus the weak prior on its increments wt (w, tau) or, in the joint fit,
+ * (w, s, tau_z) (wg__jplace) that removes the near-gauge freedoms
+ * (sliding a panel along a symmetric mold). */
 WG__PRIV void wg__ref_resid_at(const wg__pctx *c, int p, const double *R,
                               const double *t, const double *wt,
                               const double *coef, double *r) {
@@ -14894,6 +14896,7 @@ WG__PRIV void wg__ref_resid_at(const wg__pctx *c, int p, const double *R,
     r[b - a + 3 + i] = c->w_prior * wt[3 + i] / c->h;
   }
 }
+/* The same, placed by the increment wt = (w, tau) from (R0, t0). */
 WG__PRIV void wg__ref_resid(const wg__pctx *c, int p, const double *wt,
                            const double *coef, double *r) {
   double R[9], t[3];
@@ -14916,6 +14919,7 @@ WG__PRIV void wg__seam_resid_at(const wg__pctx *c, int s, const double *Ra,
   r[3] = (na[1] - nb[1]) / c->tol_kink;
   r[4] = (na[2] - nb[2]) / c->tol_kink;
 }
+/* The same, the panels placed by increments from (R0, t0). */
 WG__PRIV void wg__seam_resid(const wg__pctx *c, int s, const double *wta,
                             const double *wtb, const double *ca,
                             const double *cb, double *r) {
@@ -15953,9 +15957,9 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o,
   r->shape = o->shape == WG_MOLD_PARABOLOID ? WG_MOLD_PARABOLOID : WG_MOLD_CUBIC;
   r->gauss = o->feature == WG_FEATURE_GAUSS;
   r->g = o->ref_grid ? o->ref_grid : 5;
-  /* defaults measured on the demo surface (docs/panel.md): the shared
-     molds keep gaining to 100 iterations and beyond, one mold per panel
-     is settled after 10-20 */
+  /* caps measured on the demo surface (docs/panel.md): the shared molds
+     stop on the joint fit's plateau test after about 65 iterations, one
+     mold per panel is settled after 10-20 */
   r->max_it = o->max_iterations == 0 ? WG_PANEL_JOINT_ITERATIONS
                                      : o->max_iterations;
   r->base_it = o->max_iterations == 0 ? WG_PANEL_BASELINE_ITERATIONS

@@ -9,6 +9,11 @@
  *    constant radius around a curve) at 960 and 480 panels, against a
  *    non-Weingarten freeform height field of the same size and panel
  *    count with the same number of molds.
+ * 3. Scale (issue 15): the freeform roof, 30 m across, at 960, 3840 and
+ *    15360 panels (`--scale N...`: the given counts, e.g. 99856 for
+ *    10^5), the whole wg_panel_solve with its baseline: iterations, stop,
+ *    seconds per stage, peak RSS (getrusage; sizes ascending, so the peak
+ *    so far is the row's own).
  * Not a test: prints figures, asserts nothing. Timings are wall-clock on a
  * shared machine. */
 #define WEINGARTEN_IMPLEMENTATION
@@ -17,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 
 static const double PI = 3.14159265358979323846;
 
@@ -264,12 +270,65 @@ static void shared_row(const char *name, const char *file) {
   mesh_row(name, m);
 }
 
+/* One row of the scale study: the freeform roof with about n panels, nu x
+ * nv with nu : nv = 16 : 15 (960 = 32 x 30, 3840, 15360 exactly) over
+ * 30 x 30 m. */
+static void scale_row(int n) {
+  int nu = (int)floor(sqrt(n * 16.0 / 15.0) + 0.5), nv = n / nu;
+  wg_grid_options g;
+  wg_mesh *m = NULL;
+  wg_panel_options o;
+  wg_panel_result *r = NULL;
+  struct rusage ru;
+  double t0;
+  memset(&g, 0, sizeof g);
+  g.nu = nu + 1;
+  g.nv = nv + 1;
+  g.u0 = g.v0 = -15;
+  g.u1 = g.v1 = 15;
+  if (wg_mesh_grid(freeform, NULL, &g, &m, NULL) != WG_OK) return;
+  memset(&o, 0, sizeof o);
+  t0 = wg__seconds();
+  if (wg_panel_solve(m, &o, &r, NULL) == WG_OK) {
+    getrusage(RUSAGE_SELF, &ru);
+    printf("  %7d %4d  it %3d %-14s cost %10.6g  gap %.4f (%.4f) mm  kink "
+           "%.4f (%.4f) deg | setup+cluster %5.1f s  per-cluster %5.1f s  "
+           "joint %6.1f s  baseline %6.1f s  total %6.1f s  peak %5ld MB\n",
+           r->num_panels, r->num_molds, r->lm_iterations,
+           wg_lm_stop_string(r->lm_stop), r->report.cost,
+           1e3 * r->report.gap_median, 1e3 * r->report.gap_max,
+           r->report.kink_median_deg, r->report.kink_max_deg,
+           r->seconds_setup + r->seconds_cluster, r->seconds_initial,
+           r->seconds_joint, r->seconds_baseline, wg__seconds() - t0,
+           ru.ru_maxrss / 1024);
+    fflush(stdout);
+  }
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
+static void scale_study(int argc, char **argv) {
+  static const int sizes[] = {960, 3840, 15360};
+  int k;
+  printf("\n== scale: freeform roof 30 m, defaults (ceil(sqrt(N)) cubic "
+         "molds, baseline included): panels molds iterations stop cost, "
+         "Table-1 row, seconds per stage, peak RSS\n");
+  if (argc > 0)
+    for (k = 0; k < argc; k++) scale_row(atoi(argv[k]));
+  else
+    for (k = 0; k < 3; k++) scale_row(sizes[k]);
+}
+
 int main(int argc, char **argv) {
   double s = 7.5;
   int quick = argc > 1 && strcmp(argv[1], "--quick") == 0;
   int only = argc > 1 && strcmp(argv[1], "--cluster") == 0;
   if (argc > 1 && strcmp(argv[1], "--lm") == 0) {
     lm_study();
+    return 0;
+  }
+  if (argc > 1 && strcmp(argv[1], "--scale") == 0) {
+    scale_study(argc - 2, argv + 2);
     return 0;
   }
   printf("== clustering (seconds are wall-clock)\n");
@@ -295,5 +354,6 @@ int main(int argc, char **argv) {
   table_row("freeform (not W.)", freeform, NULL, 25, 21, -15, 15, -15, 15);
   shared_row("enneper2.obj (shared)", "enneper2.obj");
   shared_row("YasIsland.off (not W.)", "YasIsland.off");
+  if (!quick) scale_study(0, NULL);
   return 0;
 }
