@@ -14569,6 +14569,8 @@ typedef struct wg__pctx {
                                    point (a, b) on the mold, the world
                                    point tc and the tangent frame Rc0
                                    there (wg__jplace) */
+  double *jcache;               /* joint fit: WG__JCACHE per panel, its
+                                   last placement (wg__jplace_cached) */
 } wg__pctx;
 
 /* Height field value and derivatives of face f's local fit at frame
@@ -15532,6 +15534,35 @@ WG__PRIV void wg__jplace(const wg__pctx *c, int p, const double *x,
   }
 }
 
+/* wg__jplace through a per-panel cache of the last call: a panel is in
+ * its reference block and in about 20 seam blocks, which one pass of the
+ * LM evaluates at the same x. Entry: state (0 empty, 1 R and t, 2 also
+ * G), x (6), the coefficients, R, t, G; a hit needs the same bits. */
+#define WG__JCACHE (1 + 6 + WG_MOLD_MAX_COEFFS + 12 + \
+                    6 * (6 + WG_MOLD_MAX_COEFFS))
+WG__PRIV void wg__jplace_cached(const wg__pctx *c, int p, const double *x,
+                               const double *coef, double *R, double *t,
+                               double *G) {
+  double *e = c->jcache + WG__JCACHE * (size_t)p, *ex = e + 1;
+  double *ec = ex + 6, *eR = ec + WG_MOLD_MAX_COEFFS, *eG = eR + 12;
+  int nc = c->nc;
+  size_t ng = sizeof(double) * 6 * (size_t)(6 + nc);
+  if (e[0] >= (G ? 2 : 1) && memcmp(ex, x, 6 * sizeof(double)) == 0 &&
+      memcmp(ec, coef, (size_t)nc * sizeof(double)) == 0) {
+    memcpy(R, eR, 9 * sizeof(double));
+    memcpy(t, eR + 9, 3 * sizeof(double));
+    if (G) memcpy(G, eG, ng);
+    return;
+  }
+  wg__jplace(c, p, x, coef, R, t, G);
+  e[0] = G ? 2 : 1;
+  memcpy(ex, x, 6 * sizeof(double));
+  memcpy(ec, coef, (size_t)nc * sizeof(double));
+  memcpy(eR, R, 9 * sizeof(double));
+  memcpy(eR + 9, t, 3 * sizeof(double));
+  if (G) memcpy(eG, G, ng);
+}
+
 /* Chain rule through the placement: tw = d r / d(twist) (6) of one panel,
  * Jm = tw G[:, 0..6) (its motion columns, set), Jc += tw G[:, 6..6+nc)
  * (its mold's coefficient columns). */
@@ -15578,7 +15609,7 @@ WG__PRIV void wg__jref_jac(const wg__pctx *c, int p, const double *xb,
   int nv = 6 + nc, ns = b - a;
   double w = 1.0 / c->tol_ref, gv[6], gc[WG_MOLD_MAX_COEFFS], G[M], R[9];
   double t[3], zero[6] = {0, 0, 0, 0, 0, 0};
-  wg__jplace(c, p, xb, xb + 6, R, t, G);
+  wg__jplace_cached(c, p, xb, xb + 6, R, t, G);
   wg__pose_init(&P, R, t, zero);
   memset(J, 0, sizeof(double) * (size_t)(ns + 6) * (size_t)nv);
   for (i = 0; i < ns; i++) {
@@ -15610,9 +15641,9 @@ WG__PRIV void wg__jseam_jac(const wg__pctx *c, int s, int same,
   double gX[3], gv[6], gc[WG_MOLD_MAX_COEFFS], d, ig = 1 / c->tol_gap,
       ik = 1 / c->tol_kink;
   double Ga[6 * M], Gb[6 * M], R[9], tr[3], zero[6] = {0, 0, 0, 0, 0, 0};
-  wg__jplace(c, pa, xb, ca, R, tr, Ga);
+  wg__jplace_cached(c, pa, xb, ca, R, tr, Ga);
   wg__pose_init(&A, R, tr, zero);
-  wg__jplace(c, pb, xb + 6, cb, R, tr, Gb);
+  wg__jplace_cached(c, pb, xb + 6, cb, R, tr, Gb);
   wg__pose_init(&B, R, tr, zero);
   wg__foot_jac(nc, ca, &A, p, Fa, na, dFa, dna);
   wg__foot_jac(nc, cb, &B, p, Fb, nb, dFb, dnb);
@@ -15668,7 +15699,7 @@ WG__PRIV int wg__jref_eval(const double *xb, double *r, double *J,
   if (J) {
     wg__jref_jac(b->c, b->index, xb, r, J);
   } else {
-    wg__jplace(b->c, b->index, xb, xb + 6, R, t, NULL);
+    wg__jplace_cached(b->c, b->index, xb, xb + 6, R, t, NULL);
     wg__ref_resid_at(b->c, b->index, R, t, xb, xb + 6, r);
   }
   return 0;
@@ -15682,9 +15713,10 @@ WG__PRIV int wg__jseam_eval(const double *xb, double *r, double *J,
   if (J) {
     wg__jseam_jac(b->c, b->index, b->same_mold, xb, r, J);
   } else {
-    wg__jplace(b->c, b->c->seam_f[2 * b->index], xb, ca, Ra, ta, NULL);
-    wg__jplace(b->c, b->c->seam_f[2 * b->index + 1], xb + 6, cb, Rb, tb,
-               NULL);
+    wg__jplace_cached(b->c, b->c->seam_f[2 * b->index], xb, ca, Ra, ta,
+                      NULL);
+    wg__jplace_cached(b->c, b->c->seam_f[2 * b->index + 1], xb + 6, cb, Rb,
+                      tb, NULL);
     wg__seam_resid_at(b->c, b->index, Ra, ta, Rb, tb, ca, cb, r);
   }
   return 0;
@@ -15783,7 +15815,9 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   blocks = WG__ALLOC(&c->al, wg_lm_block, (size_t)n + (size_t)c->nseam);
   ub = WG__ALLOC(&c->al, wg__jblk, (size_t)n + (size_t)c->nseam);
   c->jc = WG__ALLOC(&c->al, double, 14 * (size_t)n);
-  if (!pvar || !mvar || !cnt || !vars || !x || !blocks || !ub || !c->jc) {
+  c->jcache = WG__CALLOC(&c->al, double, WG__JCACHE * (size_t)n);
+  if (!pvar || !mvar || !cnt || !vars || !x || !blocks || !ub || !c->jc ||
+      !c->jcache) {
     st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
     goto done;
   }
@@ -15888,7 +15922,9 @@ done:
   wg__free(&c->al, blocks);
   wg__free(&c->al, ub);
   wg__free(&c->al, c->jc);
+  wg__free(&c->al, c->jcache);
   c->jc = NULL;
+  c->jcache = NULL;
   return st;
 }
 
