@@ -15450,6 +15450,56 @@ WG__PRIV void wg__tangent_rate(const double *g, const double *F, int k,
   for (i = 0; i < 3; i++) Om[i] = 0.5 * (a[i] + b[i] + v[i]);
 }
 
+/* The twist Jacobian G of wg__jplace at the placement R with contact o
+ * (o[0], o[1] = a, b), mold derivatives d2 = (m, m_x, m_y, m_xx, m_xy,
+ * m_yy) there, tangent frame F and start normal n0. */
+WG__PRIV void wg__jplace_twist(int nc, const double *x, const double *F,
+                              const double *R, const double *n0,
+                              const double *o, const double *d2,
+                              double *G) {
+  double Jr[9], FJ[9], Om[2][3], phi[7], px[7], py[7], dg[2], dw[3];
+  double dtau[3], q[3];
+  int i, j, k, nv = 6 + nc;
+  memset(G, 0, sizeof(double) * 6 * (size_t)nv);
+  wg__right_jac(x, Jr);
+  wg__mat3_mul(F, Jr, FJ);
+  for (j = 0; j < 3; j++) { /* w */
+    for (i = 0; i < 3; i++) dw[i] = FJ[3 * i + j];
+    wg__cross3(dtau, o, dw);
+    for (i = 0; i < 3; i++) {
+      G[i * nv + j] = dw[i];
+      G[(3 + i) * nv + j] = dtau[i];
+    }
+  }
+  wg__mat3_tvec(R, n0, q); /* tau_z */
+  for (i = 0; i < 3; i++) G[(3 + i) * nv + 5] = q[i];
+  wg__tangent_rate(d2 + 1, F, 0, Om[0]);
+  wg__tangent_rate(d2 + 1, F, 1, Om[1]);
+  wg__mold_basis(nc, o[0], o[1], phi, px, py);
+  for (k = 0; k < 2 + nc; k++) { /* a, b, then the coefficients */
+    double dO[3];
+    int col = k < 2 ? 3 + k : 6 + k - 2;
+    if (k < 2) {
+      dg[0] = k == 0 ? d2[3] : d2[4];
+      dg[1] = k == 0 ? d2[4] : d2[5];
+      dO[0] = k == 0;
+      dO[1] = k == 1;
+      dO[2] = d2[1 + k];
+    } else {
+      dg[0] = px[k - 2];
+      dg[1] = py[k - 2];
+      dO[0] = dO[1] = 0;
+      dO[2] = phi[k - 2];
+    }
+    for (i = 0; i < 3; i++) dw[i] = -(Om[0][i] * dg[0] + Om[1][i] * dg[1]);
+    wg__cross3(dtau, o, dw);
+    for (i = 0; i < 3; i++) {
+      G[i * nv + col] = dw[i];
+      G[(3 + i) * nv + col] = dtau[i] - dO[i];
+    }
+  }
+}
+
 /* In the joint fit a panel is placed through its contact point o = (a, b,
  * m(a, b)) on its mold, the mold point under the panel's centre, and the
  * mold's tangent frame F there: x = (w, s, tau_z), (a, b) = (a0, b0) + s,
@@ -15472,12 +15522,12 @@ WG__PRIV void wg__jplace(const wg__pctx *c, int p, const double *x,
                         const double *coef, double *R, double *t,
                         double *G) {
   const double *jc = c->jc + 14 * (size_t)p, *Rc0 = jc + 5;
-  double E[9], Rc[9], F[9], Ft[9], o[3], Ro[3], d2[6], a = jc[0] + x[3];
-  double b = jc[1] + x[4];
-  int i, j, nc = c->nc, nv = 6 + c->nc;
+  double E[9], Rc[9], F[9], Ft[9], o[3], Ro[3], d2[6], n0[3];
+  double a = jc[0] + x[3], b = jc[1] + x[4];
+  int i, j;
   wg__rot_exp(x, E);
   wg__mat3_mul(Rc0, E, Rc);
-  wg__mold_d2(nc, coef, a, b, d2);
+  wg__mold_d2(c->nc, coef, a, b, d2);
   wg__tangent_frame(d2 + 1, F);
   for (i = 0; i < 3; i++)
     for (j = 0; j < 3; j++) Ft[3 * i + j] = F[3 * j + i];
@@ -15486,52 +15536,11 @@ WG__PRIV void wg__jplace(const wg__pctx *c, int p, const double *x,
   o[1] = b;
   o[2] = d2[0];
   wg__mat3_vec(R, o, Ro);
-  for (i = 0; i < 3; i++) t[i] = jc[2 + i] + Rc0[3 * i + 2] * x[5] - Ro[i];
-  if (!G) return;
-  memset(G, 0, sizeof(double) * 6 * (size_t)nv);
-  {
-    double Jr[9], FJ[9], Om[2][3], phi[7], px[7], py[7], dg[2], dw[3];
-    double dtau[3], n0[3], q[3];
-    int k;
-    wg__right_jac(x, Jr);
-    wg__mat3_mul(F, Jr, FJ);
-    for (j = 0; j < 3; j++) {
-      for (i = 0; i < 3; i++) dw[i] = FJ[3 * i + j];
-      wg__cross3(dtau, o, dw);
-      for (i = 0; i < 3; i++) {
-        G[i * nv + j] = dw[i];
-        G[(3 + i) * nv + j] = dtau[i];
-      }
-    }
-    for (i = 0; i < 3; i++) n0[i] = Rc0[3 * i + 2];
-    wg__mat3_tvec(R, n0, q);
-    for (i = 0; i < 3; i++) G[(3 + i) * nv + 5] = q[i];
-    wg__tangent_rate(d2 + 1, F, 0, Om[0]);
-    wg__tangent_rate(d2 + 1, F, 1, Om[1]);
-    wg__mold_basis(nc, a, b, phi, px, py);
-    for (k = 0; k < 2 + nc; k++) {
-      double dO[3];
-      int col = k < 2 ? 3 + k : 6 + k - 2;
-      if (k < 2) { /* a or b */
-        dg[0] = k == 0 ? d2[3] : d2[4];
-        dg[1] = k == 0 ? d2[4] : d2[5];
-        dO[0] = k == 0;
-        dO[1] = k == 1;
-        dO[2] = d2[1 + k];
-      } else {
-        dg[0] = px[k - 2];
-        dg[1] = py[k - 2];
-        dO[0] = dO[1] = 0;
-        dO[2] = phi[k - 2];
-      }
-      for (i = 0; i < 3; i++) dw[i] = -(Om[0][i] * dg[0] + Om[1][i] * dg[1]);
-      wg__cross3(dtau, o, dw);
-      for (i = 0; i < 3; i++) {
-        G[i * nv + col] = dw[i];
-        G[(3 + i) * nv + col] = dtau[i] - dO[i];
-      }
-    }
+  for (i = 0; i < 3; i++) {
+    n0[i] = Rc0[3 * i + 2];
+    t[i] = jc[2 + i] + n0[i] * x[5] - Ro[i];
   }
+  if (G) wg__jplace_twist(c->nc, x, F, R, n0, o, d2, G);
 }
 
 /* wg__jplace through a per-panel cache of the last call: a panel is in
