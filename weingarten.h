@@ -14969,6 +14969,21 @@ WG__PRIV void wg__rebase(wg__pctx *c, int p, const double *wt) {
   memcpy(c->t0 + 3 * (size_t)p, t, sizeof t);
 }
 
+/* Rotation F (row-major) with columns e1 = the axis projected on the plane
+ * normal to the unit n (normalised), e2 = n x e1, n. */
+WG__PRIV void wg__frame_of(const double *axis, const double *n, double *F) {
+  double e1[3], e2[3], d = wg__dot3(axis, n);
+  int i;
+  for (i = 0; i < 3; i++) e1[i] = axis[i] - d * n[i];
+  wg__normalize3(e1);
+  wg__cross3(e2, n, e1);
+  for (i = 0; i < 3; i++) {
+    F[3 * i] = e1[i];
+    F[3 * i + 1] = e2[i];
+    F[3 * i + 2] = n[i];
+  }
+}
+
 /* Each panel alone: start at the local fit's tangent plane over the
  * centroid (its Hessian as the paraboloid), then LM over motion and
  * coefficients against the reference samples. */
@@ -14977,7 +14992,6 @@ WG__PRIV void wg__fit_alone(wg__pctx *c) {
   for (p = 0; p < c->n; p++) {
     const double *fr = c->frame + 12 * (size_t)p;
     double o[6], nl[3], x[6 + WG_MOLD_MAX_COEFFS], *R = c->R0 + 9 * (size_t)p;
-    double e1[3], e2[3], d;
     wg__alone_user u;
     int ns = c->ref_off[p + 1] - c->ref_off[p];
     wg__hfit_eval(c, p, 0, 0, o);
@@ -14986,15 +15000,7 @@ WG__PRIV void wg__fit_alone(wg__pctx *c) {
       nl[i] = -o[1] * fr[3 + i] - o[2] * fr[6 + i] + fr[9 + i];
     }
     wg__normalize3(nl);
-    d = wg__dot3(fr + 3, nl);
-    for (i = 0; i < 3; i++) e1[i] = fr[3 + i] - d * nl[i];
-    wg__normalize3(e1);
-    wg__cross3(e2, nl, e1);
-    for (i = 0; i < 3; i++) {
-      R[3 * i] = e1[i];
-      R[3 * i + 1] = e2[i];
-      R[3 * i + 2] = nl[i];
-    }
+    wg__frame_of(fr + 3, nl, R);
     memset(x, 0, sizeof x);
     x[3] = 0.5 * o[3];
     x[4] = o[4];
@@ -15394,21 +15400,12 @@ WG__PRIV void wg__foot_jac(int nc, const double *c, const wg__pose *P,
  * projected on the tangent plane), e2 = n x e1, n = (-g_x, -g_y, 1) / W;
  * row-major, F[3 i + j] = component i of column j. */
 WG__PRIV void wg__tangent_frame(const double *g, double *F) {
-  double n[3], e1[3], e2[3], d;
-  int i;
+  double n[3], x[3] = {1, 0, 0};
   n[0] = -g[0];
   n[1] = -g[1];
   n[2] = 1;
   wg__normalize3(n);
-  d = n[0];
-  for (i = 0; i < 3; i++) e1[i] = (i == 0) - d * n[i];
-  wg__normalize3(e1);
-  wg__cross3(e2, n, e1);
-  for (i = 0; i < 3; i++) {
-    F[3 * i] = e1[i];
-    F[3 * i + 1] = e2[i];
-    F[3 * i + 2] = n[i];
-  }
+  wg__frame_of(x, n, F);
 }
 
 /* Angular velocity Om of the tangent frame F (wg__tangent_frame) per unit
