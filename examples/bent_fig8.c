@@ -73,8 +73,8 @@ int main(int argc, char **argv) {
   bo.fairness_rounds = 2;
   /* the arc-length solve (docs/isometry.md): the default bend leaves the
      surface rough at the panels' scale, and the bent panels then show it
-     (measured at 16 x 16: kink median 0.30 deg, against 0.019 after the
-     arc-length solve and 0.048 for the rigid fit on the catenoid) */
+     (measured at 16 x 16: kink median 0.30 deg, against 0.016 after the
+     arc-length solve and 0.017 for the rigid fit on the catenoid) */
   bo.arc_length = 1;
   if (wg_bend_create(W, h, nh, &bo, &b, &e) != WG_OK ||
       wg_bend_solve(b, &br, &e) != WG_OK || wg_mesh_copy(W, &S, &e) != WG_OK)
