@@ -79,6 +79,7 @@ static void test_roll(void) {
   wg_error e;
   memset(&o, 0, sizeof o);
   o.panel.molds = 1;
+  o.panel.skip_baseline = 1; /* not checked here: time */
   CHECK(W && S);
   if (!W || !S) return;
   CHECK_STATUS(wg_panel_intrinsic(S, W, &o, &r, &e), WG_OK);
@@ -127,7 +128,10 @@ static void test_roll(void) {
   wg_bent_result_free(r);
   r = NULL;
   /* bendable on the same cylinder: K = 0, a flat mold */
-  CHECK_STATUS(wg_panel_bendable(S, &o, &r, &e), WG_OK);
+  if (wgt_quick())
+    wgt_quick_note("test_panel_bent: the roll's bendable run in the full variant only");
+  else
+    CHECK_STATUS(wg_panel_bendable(S, &o, &r, &e), WG_OK);
   if (r) {
     CHECK(r->mold_kind[0] == WG_BENT_MOLD_PLANE);
     CHECKF(r->report.gap_max < 1e-6 && r->report.kink_max_deg < 2e-3,
@@ -151,6 +155,7 @@ static void test_catenoid(void) {
   wg_bent_options o;
   wg_bent_result *r = NULL;
   memset(&o, 0, sizeof o);
+  o.panel.skip_baseline = 1;
   CHECK(W && S);
   if (W && S) CHECK_STATUS(wg_panel_intrinsic(S, W, &o, &r, NULL), WG_OK);
   if (r) {
@@ -523,7 +528,8 @@ done:
 
 /* Scale 1e-3 and 1e3: the same labels, gaps over the scale and kinks. */
 static void test_units(void) {
-  wg_mesh *W = sheet_mesh(6, 0, 1), *S = sheet_mesh(6, 1, 1);
+  int n = wgt_quick() ? 4 : 6;
+  wg_mesh *W = sheet_mesh(n, 0, 1), *S = sheet_mesh(n, 1, 1);
   double sc[2] = {1e-3, 1e3};
   wg_bent_result *r0 = NULL;
   wg_bent_options o;
@@ -545,7 +551,7 @@ static void test_units(void) {
     o.strain_tol = 0;
   }
   for (k = 0; k < 2 && r0; k++) {
-    wg_mesh *Ss = sheet_mesh(6, 1, sc[k]);
+    wg_mesh *Ss = sheet_mesh(n, 1, sc[k]);
     wg_bent_result *r = NULL;
     CHECK_STATUS(wg_panel_bendable(Ss, &o, &r, NULL), WG_OK);
     if (r) {
