@@ -556,8 +556,12 @@ static void test_units(void) {
     CHECK_STATUS(wg_panel_bendable(Ss, &o, &r, NULL), WG_OK);
     if (r) {
       CHECK(memcmp(r->labels, r0->labels, sizeof(int) * (size_t)r->num_panels) == 0);
+      /* gaps to 1e-6 of the larger of the largest gap and the gap
+         tolerance (1e-3 of the mean edge, 1 here): the solves stop once
+         every row is at rms 1e-5 of its tolerance, so gaps far below it
+         are known to about 1e-8 of it, not relatively */
       CHECKF(fabs(r->report.gap_median / sc[k] - r0->report.gap_median) <=
-                 1e-6 * r0->report.gap_max + 1e-15,
+                 1e-6 * (r0->report.gap_max > 1e-3 ? r0->report.gap_max : 1e-3),
              "units %g: gap median %g vs %g", sc[k], r->report.gap_median / sc[k],
              r0->report.gap_median);
       CHECKF(fabs(r->report.kink_max_deg - r0->report.kink_max_deg) <=
