@@ -17606,8 +17606,14 @@ WG__PRIV int wg__bp_sample_rows(const wg__bp_run *u, const double *xb, int s,
 }
 
 /* Rows of seam sample k towards this round's target (mid point M and
- * mean normal N): N . (X - M) / tau_gap, and N . Xx / |Xx|, N . Xy / |Xy|
- * over tau_kink (the panel's tangents orthogonal to the mean normal). */
+ * mean normal N): 3 N . (X - M) / tau_gap, and N . Xx / |Xx|, N . Xy / |Xy|
+ * over tau_kink (the panel's tangents orthogonal to the mean normal).
+ * The gap weighs 3: at 1 the bent panels kept to S and to their own
+ * shapes, and their gaps stayed 2.7x a joint rigid fit's on a 256-panel
+ * catenoid bend; at 3 they are 1.0x (largest 0.57x) with kinks 1.2x and
+ * 0.58x, and 0.11x the rigid panels' on the bendable roof; at 10 the
+ * kinks grow (1.45x). */
+#define WG__BP_W_GAP 3.0
 WG__PRIV void wg__bp_seam_rows(const wg__bp_run *u, const double *xb, int k,
                               int nv, double *r, double *J) {
   const wg__bp *b = u->b;
@@ -17621,8 +17627,8 @@ WG__PRIV void wg__bp_seam_rows(const wg__bp_run *u, const double *xb, int k,
   {
     double e[3];
     wg__sub3(e, o, M);
-    r[0] = wg__dot3(N, e) / b->tau_gap;
-    if (J) wg__bp_jrow(J, B.w, N, 1 / b->tau_gap);
+    r[0] = WG__BP_W_GAP * wg__dot3(N, e) / b->tau_gap;
+    if (J) wg__bp_jrow(J, B.w, N, WG__BP_W_GAP / b->tau_gap);
   }
   for (t = 0; t < 2; t++) {
     const double *T = o + 3 + 3 * t;

@@ -73,7 +73,7 @@ int main(int argc, char **argv) {
   bo.fairness_rounds = 2;
   /* the arc-length solve (docs/isometry.md): the default bend leaves the
      surface rough at the panels' scale, and the bent panels then show it
-     (measured at 16 x 16: kink median 0.30 deg, against 0.016 after the
+     (measured at 16 x 16: kink median 0.30 deg, against 0.018 after the
      arc-length solve and 0.017 for the rigid fit on the catenoid) */
   bo.arc_length = 1;
   if (wg_bend_create(W, h, nh, &bo, &b, &e) != WG_OK ||

@@ -12,12 +12,9 @@
  *  - layouts: panels of two quads (bricks), every face its own group
  *    (bit-identical to no grouping), and rejected groupings;
  *  - units, bad input, allocation failure at every call. */
-/* The intrinsic bar (the bent row on S within 1.5x of the rigid row on
- * W) holds at 32 x 32 panels (bench_bent) but not at 16 x 16 since the
- * joint fit on W converges (its gap median fell 7.8e-6 -> 4.5e-6; the
- * bent one is 1.2e-5): the per-panel bends with two seam rounds do not
- * reach a joint fit's gaps there. */
-#define WGT_EXPECTED_FAILURES "intrinsic_catenoid_16_gaps",
+/* intrinsic_catenoid_16_gaps was an expected failure (2.68x, 1.60x)
+ * until the seam rows' gap weight went from 1 to 3 (now 1.02x, 0.57x). */
+#define WGT_EXPECTED_FAILURES /* none */
 #include "wgtest.h"
 #include "wgt_catenoid.h"
 
@@ -296,11 +293,12 @@ static void test_roof(void) {
   CHECK_STATUS(wg_panel_solve(F, &po, &pr, NULL), WG_OK);
   if (r && pr) {
     int j, sph = 0, pse = 0;
-    /* the issue's bar, 0.5x both, is a benchmark figure at 961 panels
-       (bench_bent); this coarse roof of 144 panels measured 0.64x and
-       0.36x */
-    CHECKF(r->report.gap_median <= 0.8 * pr->report.gap_median &&
-               r->report.kink_median_deg <= 0.45 * pr->report.kink_median_deg,
+    /* the issue's bar, 0.5x both, is a benchmark figure at 900 panels
+       (bench_bent: 0.11x, 0.11x); this coarse roof of 144 panels
+       measured 0.23x and 0.54x with the seam gap weight 3 (0.64x and
+       0.36x with 1: the weight trades kinks for gaps here) */
+    CHECKF(r->report.gap_median <= 0.4 * pr->report.gap_median &&
+               r->report.kink_median_deg <= 0.7 * pr->report.kink_median_deg,
            "roof: bendable medians %g %g vs rigid %g %g", r->report.gap_median,
            r->report.kink_median_deg, pr->report.gap_median,
            pr->report.kink_median_deg);
