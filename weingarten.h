@@ -18542,7 +18542,11 @@ WG__PRIV wg_status wg__bent_begin(const wg_mesh *S,
 
 /* The per-panel solves' options: the cap, a tight relative cost test,
  * Moré's scaling (the unknowns mix lengths and tilts, and a unit change
- * must not change the iterates). */
+ * must not change the iterates), initial damping 1e-6: every solve starts
+ * near its answer (the patch through S's points, or the last round's),
+ * so its first steps should be Gauss-Newton; from the LM's 1e-3 the
+ * bending took twice the time for the same figures to 4 digits
+ * (bench_bent: 256 panels 1.24 -> 0.67 s, 1024 panels 4.68 -> 2.39 s). */
 WG__PRIV void wg__bp_solvers_init(wg__bp_solvers *sv, int max_it,
                                  const wg_allocator *al) {
   memset(sv, 0, sizeof *sv);
@@ -18550,6 +18554,7 @@ WG__PRIV void wg__bp_solvers_init(wg__bp_solvers *sv, int max_it,
   sv->lm.cost_tol = 1e-10;
   sv->lm.allocator = *al;
   sv->lm.scaling = WG_LM_SCALING_RUNNING_MAX;
+  sv->lm.initial_lambda = 1e-6;
 }
 
 WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
