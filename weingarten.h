@@ -17592,15 +17592,10 @@ WG__PRIV int wg__bp_sample_rows(const wg__bp_run *u, const double *xb, int s,
   wp = u->w_pin / (b->tau * ns);
   for (m = 0; m < 3; m++)
     for (d = 0; d < 3; d++) {
-      double e[3] = {0, 0, 0};
-      e[d] = 1;
+      int k;
       r9[3 * m + d] += wp * mw[m] * (o[d] - b->st[3 * (size_t)i + d]);
-      if (J9) {
-        double row[WG__BP_NV];
-        int k;
-        wg__bp_jrow(row, B.w, e, wp * mw[m]);
-        for (k = 0; k < WG__BP_NV; k++) J9[(3 * m + d) * (size_t)nv + k] += row[k];
-      }
+      for (k = 0; J9 && k < WG__BP_CP; k++)
+        J9[(3 * m + d) * (size_t)nv + 3 * k + d] += wp * mw[m] * B.w[k];
     }
   return 1;
 }

@@ -85,7 +85,7 @@ static void test_roll(void) {
     CHECKF(r->reference.gap_max < 1e-12 && r->reference.kink_max_deg < 1e-9,
            "flat reference row %g %g", r->reference.gap_max,
            r->reference.kink_max_deg);
-    /* bent: measured 2.3e-7 and 7e-4 deg (the reference fit of S) */
+    /* bent: measured 1.5e-7 and 0.0011 deg (the reference fit of S) */
     CHECKF(r->report.gap_max < 1e-6, "roll: bent gap max %g", r->report.gap_max);
     CHECKF(r->report.kink_max_deg < 2e-3, "roll: bent kink max %g deg",
            r->report.kink_max_deg);
@@ -250,7 +250,7 @@ static void test_barrel(void) {
     CHECK(barrel_run(13, mode, f));
     if (!f[0]) continue; /* the run failed (checked above) */
     /* measured at 13 x 13 (bendable): K 0.02830 against 1/36 = 0.02778,
-       bent medians 2.4e-7 and 0.0077 deg, rigid 5.5e-6 and 1.15 deg */
+       bent medians 1.4e-7 and 0.0090 deg, rigid 5.5e-6 and 1.15 deg */
     CHECKF(fabs(f[4] * 36 - 1) < 0.025, "barrel, %s: mold K %g, 1/36", name, f[4]);
     CHECK((int)f[5] == (mode ? WG_BENT_MOLD_CUBIC : WG_BENT_MOLD_SPHERE));
     CHECKF(f[2] > 10 * f[0] && f[3] > 100 * f[1] && f[7] > 30 * f[6],
@@ -261,8 +261,8 @@ static void test_barrel(void) {
            "%.2e %.4f\n", name, f[0], f[1], f[2], f[3]);
   }
   /* at the isometry's error: the bent panels' kinks fall with the mesh
-     (the reference fit's error, measured 0.0363 -> 0.0077 deg from 8 x 8
-     to 12 x 12 panels: 4.7x), the rigid panels' only as the panel size
+     (the reference fit's error, measured 0.0385 -> 0.0090 deg from 8 x 8
+     to 12 x 12 panels: 4.3x), the rigid panels' only as the panel size
      (1.68 -> 1.15: 1.45x) */
   CHECK(barrel_run(9, 0, g));
   CHECKF(g[1] / f0[1] > 2 * (g[3] / f0[3]), "barrel refined: bent %g -> %g, rigid %g -> %g",
@@ -423,16 +423,16 @@ static void test_layouts(void) {
   grp[n + 1] = 1;
   CHECK_STATUS(wg_mesh_group_faces(F, grp, 3, &M, &e), WG_ERR_INVALID_ARG);
   CHECK(e.index == 0 && strstr(e.what, "hole"));
-  /* a group pinched at a vertex: an L of faces (0,0),(1,0),(1,1),(0,1)
-     without (0,0)... (1,0),(0,1) and (1,1): three faces around one vertex
-     plus a diagonal face touching it */
+  /* a group pinched at a vertex: faces (i, j) = (1,1), (1,0), (2,0),
+     (3,0), (3,1), (3,2), (2,2) go round face (2,1) (its own group) and
+     meet the outside through the corner vertex (2,2) that (1,1) and (2,2)
+     share: one boundary loop through that vertex twice */
   for (k = 0; k < n * n; k++) grp[k] = 1;
-  grp[0] = 0; grp[1] = 0; grp[2] = 0; grp[n + 2] = 0; grp[2 * n + 2] = 0;
-  grp[2 * n + 1] = 0; grp[2 * n] = 0; grp[n] = 0;
-  /* a 3 x 3 ring missing its centre, then closed at the corner (0,0) by
-     nothing: make it touch itself by removing face (2,1)'s link */
-  grp[n + 1] = 1;
-  CHECK_STATUS(wg_mesh_group_faces(F, grp, 2, &M, &e), WG_ERR_INVALID_ARG);
+  grp[n + 1] = grp[1] = grp[2] = grp[3] = grp[n + 3] = grp[2 * n + 3] =
+      grp[2 * n + 2] = 0;
+  grp[n + 2] = 2;
+  CHECK_STATUS(wg_mesh_group_faces(F, grp, 3, &M, &e), WG_ERR_INVALID_ARG);
+  CHECK(e.index == 0 && strstr(e.what, "pinched at vertex 24") != NULL);
   for (k = 0; k < n * n; k++) grp[k] = 0;
   grp[7] = 5;
   CHECK_STATUS(wg_mesh_group_faces(F, grp, 2, &M, &e), WG_ERR_INVALID_ARG);
