@@ -16627,49 +16627,106 @@ WG__PRIV void wg__panel_result_scale(wg_panel_result *r, double s) {
   r->seam_spacing *= s;
 }
 
-/* The solve runs on the mesh scaled by 1/s, s the power of two nearest
- * its mean edge length, so that every constant inside (finite-difference
- * steps, ridges, the LM's damping of lengths against curvatures) sees the
- * same numbers in any unit: a roof in millimetres gets the clusters, the
- * fits and the iteration counts it gets in metres (issue: results used to
- * depend on the unit, a largest kink of 15.6 deg at 0.001 against 0.52).
- * A power of two scales without rounding. */
+/* The solve runs on the mesh scaled by 1/s, s its mean edge length, so
+ * that every constant inside (finite-difference steps, ridges, the LM's
+ * damping of lengths against curvatures) sees the same numbers in any
+ * unit: a roof in millimetres gets the clusters, the fits and the
+ * iteration counts it gets in metres (issue: results used to depend on the
+ * unit, a largest kink of 15.6 deg at 0.001 against 0.52). s is the mean
+ * edge itself, not the power of two nearest it: a power of two scales
+ * without rounding but leaves a factor in [0.7, 1.4] between units, and
+ * the fits' path is not invariant under it (the 30-panel Enneper patch of
+ * test_units took 60 / 59 / 56 joint iterations at 1e-3 / 0.37 / 1e3);
+ * with the mean edge the scaled meshes differ by rounding only. */
+/* The features in the caller's unit, exactly: k1, k2 per face (or their
+ * product), not the scaled solve's values scaled back with rounding. */
+WG__PRIV void wg__panel_features_restore(wg_panel_result *r, const double *k1,
+                                         const double *k2) {
+  int p;
+  for (p = 0; p < r->num_panels; p++) {
+    if (r->feature_dim == 1) {
+      r->features[p] = k1[p] * k2[p];
+    } else {
+      r->features[2 * p] = k1[p];
+      r->features[2 * p + 1] = k2[p];
+    }
+  }
+}
+
+/* The clusters' spread from the restored features (in the caller's unit,
+ * where equal features give a spread of exactly 0). 0 when out of memory. */
+WG__PRIV int wg__panel_spread_restore(wg_panel_result *r,
+                                      const wg_allocator *al) {
+  int k = r->num_molds, dim = r->feature_dim;
+  double *cen = WG__ALLOC(al, double, 2 * (size_t)k * (size_t)dim);
+  int *sz = WG__ALLOC(al, int, k);
+  if (cen && sz) {
+    wg__cluster_means(r->features, r->num_panels, dim, k, r->labels, cen, sz,
+                      cen + (size_t)k * dim);
+    r->cluster_spread_rms =
+        sqrt(wg__cluster_sse(r->features, r->num_panels, dim, cen, r->labels,
+                             &r->cluster_spread_max) / r->num_panels);
+  }
+  wg__free(al, cen);
+  wg__free(al, sz);
+  return cen && sz;
+}
+
 WGDEF wg_status wg_panel_solve(const wg_mesh *m,
                                const wg_panel_options *options,
                                wg_panel_result **out, wg_error *err) {
   wg_panel_options o;
   wg_allocator al;
   wg_mesh ms;
+  wg_curvature *cv = NULL;
+  const double *k1u, *k2u;
   double s, *buf = NULL;
-  size_t nv3, nk, i;
+  size_t nv3, nf, i;
   wg_status st;
   if (!m || !out || m->num_faces <= 0 || !m->positions)
     return wg__panel_solve_unit(m, options, out, err);
   s = wg__panel_mean_edge(m);
-  s = wg__isfinite(s) && s > 0 ? ldexp(1.0, (int)floor(log2(s) + 0.5)) : 1.0;
+  s = wg__isfinite(s) && s > 0 ? s : 1.0;
   if (s == 1.0) return wg__panel_solve_unit(m, options, out, err);
   if (options)
     o = *options;
   else
     memset(&o, 0, sizeof o);
-  if (!wg__resolve_allocator(&o.allocator, &al))
+  if (!wg__resolve_allocator(&o.allocator, &al) || !o.face_k1 != !o.face_k2)
     return wg__panel_solve_unit(m, options, out, err); /* reports it */
+  *out = NULL;
+  k1u = o.face_k1 && o.face_k2 ? o.face_k1 : NULL;
+  k2u = k1u ? o.face_k2 : NULL;
+  if (!k1u) {
+    /* the features from the caller's mesh, as wg_curvature_faces gives
+       them to the caller (the scaled mesh's would differ by rounding);
+       when it cannot estimate the mesh, the solve falls back itself */
+    wg_curvature_options cvo;
+    memset(&cvo, 0, sizeof cvo);
+    cvo.allocator = al;
+    st = wg_curvature_faces(m, &cvo, &cv, NULL);
+    if (st == WG_ERR_NOMEM)
+      return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+    if (st == WG_OK) {
+      k1u = cv->mean_k1;
+      k2u = cv->mean_k2;
+    }
+  }
   nv3 = 3 * (size_t)m->num_vertices;
-  nk = o.face_k1 && o.face_k2 ? (size_t)m->num_faces : 0;
-  buf = WG__ALLOC(&al, double, nv3 + 2 * nk);
+  nf = k1u ? (size_t)m->num_faces : 0;
+  buf = WG__ALLOC(&al, double, nv3 + 2 * nf);
   if (!buf) {
-    if (out) *out = NULL;
+    wg_curvature_free(cv);
     return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
   }
   ms = *m;
   ms.positions = buf;
   for (i = 0; i < nv3; i++) buf[i] = m->positions[i] / s;
-  if (nk) {
-    double *k1 = buf + nv3, *k2 = k1 + nk;
-    size_t f;
-    for (f = 0; f < nk; f++) {
-      k1[f] = o.face_k1[f] * s;
-      k2[f] = o.face_k2[f] * s;
+  if (nf) {
+    double *k1 = buf + nv3, *k2 = k1 + nf;
+    for (i = 0; i < nf; i++) {
+      k1[i] = k1u[i] * s;
+      k2[i] = k2u[i] * s;
     }
     o.face_k1 = k1;
     o.face_k2 = k2;
@@ -16678,7 +16735,18 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   o.tol_gap /= s;
   o.seam_spacing /= s;
   st = wg__panel_solve_unit(&ms, &o, out, err);
-  if (st == WG_OK) wg__panel_result_scale(*out, s);
+  if (st == WG_OK) {
+    wg__panel_result_scale(*out, s);
+    if (nf) {
+      wg__panel_features_restore(*out, k1u, k2u);
+      if (!wg__panel_spread_restore(*out, &al)) {
+        wg_panel_result_free(*out);
+        *out = NULL;
+        st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+      }
+    }
+  }
+  wg_curvature_free(cv);
   wg__free(&al, buf);
   return st;
 }

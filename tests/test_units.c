@@ -7,7 +7,6 @@
  * answer at another scale (before the panel section solved on a mesh
  * scaled to its mean edge, 0.001 gave a median kink of 13.7 deg against
  * 0.91 deg in metres on the 30-panel surface below). */
-#define WGT_EXPECTED_FAILURES "units_panel_iterations",
 #include "wgtest.h"
 
 static const double scales[] = {1e-3, 0.37, 1e3};
@@ -130,11 +129,12 @@ static void test_panel_units(void) {
     wg_panel_result_free(r);
     r = NULL;
   }
-  /* the end game (noise rule, cost test) sees rounding that differs with
-     the unit: the counts differ by a few iterations */
-  wgt_xfail(iters_equal, "units_panel_iterations",
-            "joint fit iterations %d at scale 1 against %s", r0->lm_iterations,
-            fig);
+  /* the solve runs on the mesh over its mean edge, so the units differ by
+     rounding only (with the power of two nearest the mean edge instead,
+     the counts were 59 at 1 against 60, 59 and 56) */
+  CHECK_NAMED(iters_equal, "units_panel_iterations",
+              "joint fit iterations %d at scale 1 against %s",
+              r0->lm_iterations, fig);
   wg_panel_result_free(r0);
   wg_mesh_free(m);
 }
