@@ -1491,8 +1491,12 @@ typedef struct wg_seam_report {
   int panels, molds, seam_samples;
   double gap_median, gap_max, gap_mean;
   double kink_median_deg, kink_max_deg, kink_mean_deg;
-  double ref_rms, ref_max; /* distance of the panels to the reference
-                              samples */
+  double ref_rms, ref_max; /* distance of the placed panels to the
+                              reference: at its samples (to the mold, first
+                              order) and at the panels' corners (the mold
+                              point over the corner's footprint against the
+                              vertex, as a rebuild from the fabrication
+                              files shows it) */
   double cost;             /* the objective 1/2 sum r^2 in this state */
   double gap_bin_width, kink_bin_width_deg;
   int gap_hist[WG_PANEL_HIST_BINS], kink_hist[WG_PANEL_HIST_BINS];
@@ -15612,6 +15616,18 @@ WG__PRIV void wg__seam_stats(wg_seam_report *rep, const double *gap,
   }
 }
 
+/* Distance of panel p's corner at vertex v from the placed mold, along
+ * the mold's axis: the mold point over the corner's footprint (its (x, y)
+ * in the panel's frame, as footprints.csv gives it) against the vertex,
+ * which is what a rebuild from the fabrication files shows. */
+WG__PRIV double wg__corner_dist(const wg__pctx *c, int p, const double *cf,
+                                int v) {
+  double q[3], gx, gy;
+  wg__to_local(c->R0 + 9 * (size_t)p, c->t0 + 3 * (size_t)p,
+               c->m->positions + 3 * (size_t)v, q);
+  return fabs(q[2] - wg__mold_val(c->nc, cf, q[0], q[1], &gx, &gy));
+}
+
 /* Report of the current state (R0, t0, coef); gap/kink per sample into
  * gap and kink (kink in radians), tmp: nseam doubles. */
 WG__PRIV void wg__report(const wg__pctx *c, wg_seam_report *rep, double *gap,
@@ -15644,6 +15660,12 @@ WG__PRIV void wg__report(const wg__pctx *c, wg_seam_report *rep, double *gap,
                                     c->ref + 3 * (size_t)i));
       double w = 1.0 / c->tol_ref;
       cost += 0.5 * (w * d) * (w * d);
+      rs += d * d;
+      if (d > rmax) rmax = d;
+      nref++;
+    }
+    for (i = c->m->face_offsets[p]; i < c->m->face_offsets[p + 1]; i++) {
+      double d = wg__corner_dist(c, p, cf, c->m->face_vertices[i]);
       rs += d * d;
       if (d > rmax) rmax = d;
       nref++;

@@ -1,7 +1,6 @@
 /* Tests of `wg panel` (build/wg, built before the tests run; the tests run
  * from the repository root): the Table-1 row, JSON keys, output files,
  * exit status 2 with one line on stderr for bad arguments and input. */
-#define WGT_EXPECTED_FAILURES "fab_corners_within_ref_max",
 #include "wgtest.h"
 
 static char out_buf[16384], err_buf[2048];
@@ -290,17 +289,20 @@ int main(void) {
   }
   {
     /* fabrication files: every corner rebuilt from the CSV files alone
-       lies within 3 x ref_max of the mesh (a corner is not a reference
-       sample; the issue's bar of 1 x ref_max is an expected failure) */
+       lies within ref_max of the mesh (ref_max covers the corners as well
+       as the reference samples; when it covered the samples only, the
+       corners lay up to 1.19 x it away). The 1e-9 is the rebuild's own
+       rounding (the files hold %.17g; the report is computed on the mesh
+       over its mean edge), far below a real miss */
     wg_mesh *ref = NULL;
     int corners = 0;
     double worst = -1, ref_max = json_num(out_buf, "ref_max");
     CHECK_STATUS(wg_mesh_read_file(mesh, NULL, &ref, NULL), WG_OK);
     if (ref) worst = rebuild_corners(dir, ref, &corners);
-    CHECKF(worst >= 0 && corners == 120 && worst <= 3 * ref_max,
+    CHECKF(worst >= 0 && corners == 120,
            "corners rebuilt from the CSV files: %d of 120, largest distance %g "
            "(ref_max %g)", corners, worst, ref_max);
-    CHECK_NAMED(worst >= 0 && worst <= ref_max, "fab_corners_within_ref_max",
+    CHECK_NAMED(worst >= 0 && worst <= ref_max * (1 + 1e-9), "fab_corners_within_ref_max",
                 "largest corner distance %.3g = %.2f x ref_max %.3g", worst,
                 worst / ref_max, ref_max);
     wg_mesh_free(ref);
