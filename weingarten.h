@@ -9644,10 +9644,42 @@ WG__PRIV int wg__curv_fan_next(const wg_mesh *m, int h0, int h, int *dir) {
   }
 }
 
+/* The normal contribution of the corner of face f at v with edges e1 (to
+ * next) and e2 (to prev): x = e1 x e2, twice the corner triangle's area
+ * vector. At a nearly straight corner (|sin| < 0.2: a polygon's vertex in
+ * the middle of a side, as in a panel of two quads) e1 x e2 is the
+ * binormal of the side, not a normal of the surface, and a vertex with no
+ * other corner (mid-side on the boundary) took it as its normal: a frame
+ * tilted off the surface and a curvature 100x off (the corner brick of
+ * test_panel_bent's layout). There the face's own area vector (Newell's
+ * sum of p_i x p_(i+1)) gives the direction, at the length |e1| |e2| of a
+ * right-angled corner. */
+WG__PRIV void wg__curv_corner_vector(const double *P, const int *fo,
+                                     const int *fv, int f, const double *e1,
+                                     const double *e2, double *x) {
+  double l2 = wg__dot3(e1, e1) * wg__dot3(e2, e2), a[3] = {0, 0, 0}, len;
+  int c, c0 = fo[f], nc = fo[f + 1] - c0;
+  wg__cross3(x, e1, e2);
+  if (wg__dot3(x, x) >= 0.04 * l2) return;
+  for (c = 0; c < nc; c++) {
+    double y[3];
+    wg__cross3(y, P + 3 * fv[c0 + c], P + 3 * fv[c0 + (c + 1) % nc]);
+    a[0] += y[0];
+    a[1] += y[1];
+    a[2] += y[2];
+  }
+  len = wg__norm3(a);
+  if (!(len > 0)) return;
+  len = sqrt(l2) / len;
+  x[0] = a[0] * len;
+  x[1] = a[1] * len;
+  x[2] = a[2] * len;
+}
+
 /* Corner-weighted normal of v (unnormalised): (next - v) x (prev - v)
  * summed over the corners at v is twice the area vector of the corner
  * triangles, so it follows the winding (counter-clockwise seen from the
- * normal side). */
+ * normal side); straight corners as wg__curv_corner_vector. */
 WG__PRIV void wg__curv_corner_normal(const wg__curv_ws *w, int v, double *out) {
   const wg_mesh *m = w->m;
   const double *P = m->positions;
@@ -9657,7 +9689,8 @@ WG__PRIV void wg__curv_corner_normal(const wg__curv_ws *w, int v, double *out) {
     double e1[3], e2[3], x[3];
     wg__sub3(e1, P + 3 * m->face_vertices[m->he_next[h]], P + 3 * v);
     wg__sub3(e2, P + 3 * m->face_vertices[m->he_prev[h]], P + 3 * v);
-    wg__cross3(x, e1, e2);
+    wg__curv_corner_vector(P, m->face_offsets, m->face_vertices, m->he_face[h],
+                           e1, e2, x);
     out[0] += x[0];
     out[1] += x[1];
     out[2] += x[2];
@@ -9747,14 +9780,14 @@ WG__PRIV void wg__curv_add(wg__curv_ws *w, int v) {
 /* Corner (next - v) x (prev - v) of the half-edge h out of v, added to
  * cn (see wg__curv_corner_normal). */
 WG__PRIV WG__CURV_INLINE void wg__curv_add_corner(const double *P,
-                                                  const int *fv,
+                                                  const int *fo, const int *fv,
                                                   const int *he_next,
                                                   const int *he_prev, int v,
-                                                  int h, double *cn) {
+                                                  int h, int f, double *cn) {
   double e1[3], e2[3], x[3];
   wg__sub3(e1, P + 3 * fv[he_next[h]], P + 3 * v);
   wg__sub3(e2, P + 3 * fv[he_prev[h]], P + 3 * v);
-  wg__cross3(x, e1, e2);
+  wg__curv_corner_vector(P, fo, fv, f, e1, e2, x);
   cn[0] += x[0];
   cn[1] += x[1];
   cn[2] += x[2];
@@ -9804,7 +9837,7 @@ WG__PRIV WG__CURV_INLINE int wg__curv_grow_impl(wg__curv_ws *w, double *cn,
     int steps = 0;
     while (h >= 0 && steps++ < nh) {
       int f = he_face[h], t;
-      if (corner) wg__curv_add_corner(P, fv, he_next, he_prev, v, h, acc);
+      if (corner) wg__curv_add_corner(P, fo, fv, he_next, he_prev, v, h, f, acc);
       if (!fmark[f]) {
         int c1 = fo[f + 1];
         c = fo[f];

@@ -1234,7 +1234,58 @@ static void test_boundary_faces(void) {
   wg_mesh_free(m);
 }
 
+/* Sphere of radius 5 over latitude u, longitude v (normal outwards). */
+static void sphere5_fn(double u, double v, void *user, double o[3]) {
+  (void)user;
+  o[0] = 5 * cos(u) * cos(v);
+  o[1] = 5 * cos(u) * sin(v);
+  o[2] = 5 * sin(u);
+}
+
+/* Polygons with straight corners: a sphere patch grouped into bricks of
+ * two quads in staggered rows. A vertex in the middle of a brick's side
+ * has a 180-degree corner there, and on the boundary that is its only
+ * corner: its corner normal e1 x e2 was the side's binormal, a frame
+ * tilted off the surface (measured: K 100x off at such a vertex of a
+ * brick roof; here k1 = -0.03 instead of -0.2). The grid's normal
+ * X_u x X_v points inwards, so k1 = k2 = -1/5. Measured now: 0.0247 at
+ * worst (the patch's corners, 12 %; 4 % inside), where the quad mesh's
+ * own worst is 0.0094: the bricks' rings hold fewer points. */
+static void test_straight_corners(void) {
+  int n = 12, i, j, G = 0, grp[144], v, wv = -1;
+  wg_mesh *F = wgt_grid(sphere5_fn, NULL, n + 1, n + 1, -0.6, 0.6, -0.6, 0.6,
+                        0, 0),
+          *M = NULL;
+  wg_curvature *c = NULL;
+  double worst = 0;
+  if (!F) {
+    CHECK(F != NULL);
+    return;
+  }
+  for (j = 0; j < n; j++) {
+    int gi = -1;
+    for (i = 0; i < n; i++) {
+      if (i == 0 || (i + j % 2) % 2 == 0) gi = G++;
+      grp[j * n + i] = gi;
+    }
+  }
+  CHECK_STATUS(wg_mesh_group_faces(F, grp, G, &M, NULL), WG_OK);
+  if (M) CHECK_STATUS(wg_curvature_vertices(M, NULL, &c, NULL), WG_OK);
+  for (v = 0; c && v < c->count; v++) {
+    double e = fabs(c->k1[v] + 0.2) > fabs(c->k2[v] + 0.2)
+                   ? fabs(c->k1[v] + 0.2)
+                   : fabs(c->k2[v] + 0.2);
+    if (e > worst) worst = e, wv = v;
+  }
+  CHECKF(c && worst <= 0.15 * 0.2,
+         "bricks on a sphere: worst |k + 1/5| %.3g at vertex %d", worst, wv);
+  wg_curvature_free(c);
+  wg_mesh_free(M);
+  wg_mesh_free(F);
+}
+
 int main(void) {
+  test_straight_corners();
   test_boundary_faces();
   test_reference();
   test_sign();

@@ -373,6 +373,17 @@ static void test_layouts(void) {
       CHECKF(r->report.kink_median_deg < pr->report.kink_median_deg,
              "bricks: bendable kink median %g vs rigid %g",
              r->report.kink_median_deg, pr->report.kink_median_deg);
+    /* the corner brick: its mid-side boundary vertex has one straight
+       corner, whose e1 x e2 was its normal; its K came out 90x off, its
+       own mold needed a strain of 1.2e-2 and the largest gap and kink
+       were 2.6x and 2.0x the rigid panels' (measured: 0.73x and 1.08x
+       now, strain max 2.3e-3 inside the roof) */
+    if (r && pr)
+      CHECKF(r->report.gap_max <= pr->report.gap_max &&
+                 r->report.kink_max_deg <= 1.5 * pr->report.kink_max_deg,
+             "bricks: bendable largest gap %g, kink %g against rigid %g, %g",
+             r->report.gap_max, r->report.kink_max_deg, pr->report.gap_max,
+             pr->report.kink_max_deg);
     wg_bent_result_free(r);
     wg_panel_result_free(pr);
     wg_mesh_free(M);
