@@ -15023,6 +15023,10 @@ typedef struct wg__pctx {
                                    there (wg__jplace) */
   double *jcache;               /* joint fit: WG__JCACHE per panel, its
                                    last placement (wg__jplace_cached) */
+  /* wg_panel_solve's workspace: vertex -> faces (vf_off, vf), a stamp per
+     vertex, per-mold counts, per seam sample gap, kink and scratch */
+  int *vf_off, *vf, *stamp, *cnt;
+  double *gtmp, *ktmp, *tmp;
 } wg__pctx;
 
 /* Height field value and derivatives of face f's local fit at frame
@@ -16621,6 +16625,13 @@ WG__PRIV void wg__pctx_free(wg__pctx *c) {
   wg__free(&c->al, c->alone_R);
   wg__free(&c->al, c->alone_t);
   wg__free(&c->al, c->ws);
+  wg__free(&c->al, c->vf_off);
+  wg__free(&c->al, c->vf);
+  wg__free(&c->al, c->stamp);
+  wg__free(&c->al, c->cnt);
+  wg__free(&c->al, c->gtmp);
+  wg__free(&c->al, c->ktmp);
+  wg__free(&c->al, c->tmp);
 }
 
 /* Mean edge length h of a mesh (each edge once); 1 when there is none. */
@@ -16806,6 +16817,278 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   return st;
 }
 
+/* ---- wg_panel_solve in stages ----------------------------------------------
+ * setup (per-face frames and local fits, reference and seam samples) ->
+ * every panel alone (its own mold) -> features -> clusters -> shared molds
+ * (per-cluster fit, then the joint fit) -> result -> baseline (one mold per
+ * panel). The context owns every array of the solve (wg__pctx_free); each
+ * stage fills its part of the result. */
+
+/* Every stage returns WG_OK or its error, reported in err. */
+WG__PRIV wg_status wg__panel_nomem(wg_error *err) {
+  return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+}
+
+/* Arrays, frames, local fits, reference samples and seam samples. */
+WG__PRIV wg_status wg__panel_setup(wg__pctx *c, const wg__panel_opts *o,
+                                   wg_panel_result *res, wg_error *err) {
+  const wg_mesh *m = c->m;
+  int n = c->n, nv = m->num_vertices, ncorner = m->face_offsets[n];
+  int maxmc = (n > c->nmolds ? n : c->nmolds) * c->nc, i, p, nint;
+  double L;
+  c->frame = WG__ALLOC(&c->al, double, (size_t)n * 12);
+  c->hfit = WG__ALLOC(&c->al, double, (size_t)n * WG__REF_NB);
+  c->fscale = WG__ALLOC(&c->al, double, n);
+  c->ref_off = WG__ALLOC(&c->al, int, (size_t)n + 1);
+  c->vf_off = WG__CALLOC(&c->al, int, (size_t)nv + 1);
+  c->vf = WG__ALLOC(&c->al, int, ncorner);
+  c->stamp = WG__ALLOC(&c->al, int, nv);
+  c->R0 = WG__ALLOC(&c->al, double, (size_t)n * 9);
+  c->t0 = WG__ALLOC(&c->al, double, (size_t)n * 3);
+  c->coef = WG__ALLOC(&c->al, double, maxmc);
+  c->lab = WG__ALLOC(&c->al, int, n);
+  c->alone_coef = WG__ALLOC(&c->al, double, (size_t)n * c->nc);
+  c->alone_R = WG__ALLOC(&c->al, double, (size_t)n * 9);
+  c->alone_t = WG__ALLOC(&c->al, double, (size_t)n * 3);
+  c->cnt = WG__ALLOC(&c->al, int, maxmc);
+  if (!c->frame || !c->hfit || !c->fscale || !c->ref_off || !c->vf_off ||
+      !c->vf || !c->stamp || !c->R0 || !c->t0 || !c->coef || !c->lab ||
+      !c->alone_coef || !c->alone_R || !c->alone_t || !c->cnt)
+    return wg__panel_nomem(err);
+  /* vertex -> faces */
+  for (i = 0; i < ncorner; i++) c->vf_off[m->face_vertices[i] + 1]++;
+  for (i = 0; i < nv; i++) c->vf_off[i + 1] += c->vf_off[i];
+  for (i = 0; i < nv; i++) c->stamp[i] = c->vf_off[i];
+  for (p = 0; p < n; p++)
+    for (i = m->face_offsets[p]; i < m->face_offsets[p + 1]; i++)
+      c->vf[c->stamp[m->face_vertices[i]]++] = p;
+  for (i = 0; i < nv; i++) c->stamp[i] = -1;
+  wg__face_frames(c);
+  wg__face_fits(c, c->vf_off, c->vf, c->stamp);
+  c->ref_off[0] = 0;
+  c->ns_max = 0;
+  for (p = 0; p < n; p++) {
+    int k = wg__ref_count(m, p, o->g);
+    if (k > c->ns_max) c->ns_max = k;
+    c->ref_off[p + 1] = c->ref_off[p] + k;
+  }
+  res->face_offsets = WG__ALLOC(&c->al, int, (size_t)n + 1);
+  res->corners = WG__ALLOC(&c->al, double, 3 * (size_t)ncorner);
+  c->ref = WG__ALLOC(&c->al, double, 3 * (size_t)c->ref_off[n]);
+  c->ws = WG__ALLOC(&c->al, double,
+                    (size_t)(c->ns_max + 6) * (4 + 6 + WG_MOLD_MAX_COEFFS));
+  if (!res->face_offsets || !res->corners || !c->ref || !c->ws)
+    return wg__panel_nomem(err);
+  memcpy(res->face_offsets, m->face_offsets, sizeof(int) * ((size_t)n + 1));
+  for (i = 0; i < ncorner; i++)
+    memcpy(res->corners + 3 * (size_t)i,
+           m->positions + 3 * (size_t)m->face_vertices[i], sizeof(double) * 3);
+  wg__ref_samples(c, res->corners, o->g);
+  /* seam samples: counted, then placed */
+  L = wg__seam_length(m, &nint);
+  res->seam_spacing = o->spacing > 0 ? o->spacing : (L > 0 ? L / (10.0 * n) : 1);
+  c->nseam = nint ? wg__seam_samples(c, res->seam_spacing, 1) : 0;
+  c->seam_f = WG__ALLOC(&c->al, int, 2 * (size_t)c->nseam);
+  c->seam_p = WG__ALLOC(&c->al, double, 3 * (size_t)c->nseam);
+  c->tmp = WG__ALLOC(&c->al, double, c->nseam);
+  c->gtmp = WG__ALLOC(&c->al, double, c->nseam);
+  c->ktmp = WG__ALLOC(&c->al, double, c->nseam);
+  if (!c->seam_f || !c->seam_p || !c->tmp || !c->gtmp || !c->ktmp)
+    return wg__panel_nomem(err);
+  if (c->nseam) wg__seam_samples(c, res->seam_spacing, 0);
+  return WG_OK;
+}
+
+/* The clustering features per face: the caller's k1, k2 (or K), else the
+ * curvature section's per-face means (its fits are better on the
+ * boundary than the panels' own local fits, which stay the fallback when
+ * it cannot estimate a mesh). */
+WG__PRIV wg_status wg__panel_features_stage(wg__pctx *c,
+                                            const wg_panel_options *options,
+                                            int gauss, wg_panel_result *res,
+                                            wg_error *err) {
+  const double *k1 = options->face_k1, *k2 = options->face_k2;
+  wg_curvature *cv = NULL;
+  int p, dim = gauss ? 1 : 2;
+  res->feature_dim = dim;
+  res->features = WG__ALLOC(&c->al, double, (size_t)c->n * dim);
+  if (!res->features) return wg__panel_nomem(err);
+  if (!k1) {
+    wg_curvature_options cvo;
+    wg_status st;
+    memset(&cvo, 0, sizeof cvo);
+    cvo.allocator = c->al;
+    st = wg_curvature_faces(c->m, &cvo, &cv, NULL);
+    if (st == WG_ERR_NOMEM) return wg__panel_nomem(err);
+    if (st != WG_OK) {
+      wg__panel_features(c, gauss, res->features);
+      return WG_OK;
+    }
+    k1 = cv->mean_k1;
+    k2 = cv->mean_k2;
+  }
+  for (p = 0; p < c->n; p++) {
+    if (gauss) {
+      res->features[p] = k1[p] * k2[p];
+    } else {
+      res->features[2 * p] = k1[p];
+      res->features[2 * p + 1] = k2[p];
+    }
+  }
+  wg_curvature_free(cv);
+  return WG_OK;
+}
+
+/* Labels: the caller's (their spread measured), else wg_cluster into
+ * c->nmolds clusters of the features. */
+WG__PRIV wg_status wg__panel_cluster_stage(wg__pctx *c,
+                                           const wg_panel_options *options,
+                                           wg_panel_result *res,
+                                           wg_error *err) {
+  int n = c->n, dim = res->feature_dim;
+  res->cluster_method = options->cluster_method;
+  if (options->labels) {
+    double *cen = WG__CALLOC(&c->al, double, (size_t)c->nmolds * dim);
+    double *sums = WG__ALLOC(&c->al, double, (size_t)c->nmolds * dim);
+    int *sz = WG__ALLOC(&c->al, int, c->nmolds);
+    wg_status st = cen && sums && sz ? WG_OK : wg__panel_nomem(err);
+    if (st == WG_OK) {
+      memcpy(c->lab, options->labels, sizeof(int) * (size_t)n);
+      wg__cluster_means(res->features, n, dim, c->nmolds, c->lab, cen, sz,
+                        sums);
+      res->cluster_spread_rms =
+          sqrt(wg__cluster_sse(res->features, n, dim, cen, c->lab,
+                               &res->cluster_spread_max) / n);
+    }
+    wg__free(&c->al, cen);
+    wg__free(&c->al, sums);
+    wg__free(&c->al, sz);
+    return st;
+  } else {
+    wg_cluster_options co;
+    wg_clustering *cl = NULL;
+    wg_status st;
+    memset(&co, 0, sizeof co);
+    co.k = c->nmolds;
+    co.method = options->cluster_method;
+    co.seed = options->seed;
+    co.allocator = c->al;
+    st = wg_cluster(res->features, n, dim, &co, &cl, err);
+    if (st != WG_OK) return st;
+    memcpy(c->lab, cl->labels, sizeof(int) * (size_t)n);
+    res->cluster_spread_rms = cl->spread_rms;
+    res->cluster_spread_max = cl->spread_max;
+    res->cluster_method = cl->method;
+    wg_clustering_free(cl);
+    return WG_OK;
+  }
+}
+
+/* One shared mold per cluster (the per-cluster fit and its report as
+ * res->initial), then the joint fit (res->report, per-sample gaps and
+ * kinks in c->gtmp, c->ktmp). Only WG_ERR_NOMEM is returned as an error
+ * (wg__joint reports it); the joint fit's other statuses go to
+ * res->lm_status. */
+WG__PRIV wg_status wg__panel_shared_stage(wg__pctx *c,
+                                          const wg_panel_options *options,
+                                          const wg__panel_opts *o,
+                                          wg_panel_result *res,
+                                          wg_error *err) {
+  double t_mark = wg__seconds();
+  int iters = 0;
+  wg__fit_clusters(c, o->refit, c->cnt);
+  wg__report(c, &res->initial, c->gtmp, c->ktmp, c->tmp);
+  res->seconds_initial = wg__seconds() - t_mark;
+  t_mark = wg__seconds();
+  res->lm_status = WG_OK;
+  if (o->max_it > 0) {
+    wg_status st;
+    c->progress = options->progress;
+    c->progress_user = options->progress_user;
+    st = wg__joint(c, o->max_it, &iters, &res->lm_stop,
+                   options->check_jacobian ? &res->jacobian_error : NULL, err);
+    c->progress = NULL;
+    if (st == WG_ERR_NOMEM) return st;
+    res->lm_status = st;
+    wg__clear_error(err);
+  }
+  res->lm_iterations = iters;
+  wg__report(c, &res->report, c->gtmp, c->ktmp, c->tmp);
+  res->seconds_joint = wg__seconds() - t_mark;
+  return WG_OK;
+}
+
+/* The shared molds' state into the result. */
+WG__PRIV wg_status wg__panel_result_stage(const wg__pctx *c,
+                                          const wg__panel_opts *o,
+                                          wg_panel_result *res,
+                                          wg_error *err) {
+  int n = c->n;
+  res->num_panels = n;
+  res->num_molds = c->nmolds;
+  res->num_coeffs = c->nc;
+  res->shape = o->shape;
+  res->tol_ref = c->tol_ref;
+  res->tol_gap = c->tol_gap;
+  res->tol_kink = c->tol_kink;
+  res->num_seam_samples = c->nseam;
+  res->labels = WG__ALLOC(&c->al, int, n);
+  res->coeffs = WG__ALLOC(&c->al, double, (size_t)c->nmolds * c->nc);
+  res->rotation = WG__ALLOC(&c->al, double, 9 * (size_t)n);
+  res->translation = WG__ALLOC(&c->al, double, 3 * (size_t)n);
+  res->seam_faces = WG__ALLOC(&c->al, int, 2 * (size_t)c->nseam);
+  res->seam_points = WG__ALLOC(&c->al, double, 3 * (size_t)c->nseam);
+  res->seam_gap = WG__ALLOC(&c->al, double, c->nseam);
+  res->seam_kink = WG__ALLOC(&c->al, double, c->nseam);
+  if (!res->labels || !res->coeffs || !res->rotation || !res->translation ||
+      !res->seam_faces || !res->seam_points || !res->seam_gap ||
+      !res->seam_kink)
+    return wg__panel_nomem(err);
+  memcpy(res->labels, c->lab, sizeof(int) * (size_t)n);
+  memcpy(res->coeffs, c->coef, sizeof(double) * (size_t)c->nmolds * c->nc);
+  memcpy(res->rotation, c->R0, sizeof(double) * 9 * (size_t)n);
+  memcpy(res->translation, c->t0, sizeof(double) * 3 * (size_t)n);
+  memcpy(res->seam_faces, c->seam_f, sizeof(int) * 2 * (size_t)c->nseam);
+  memcpy(res->seam_points, c->seam_p, sizeof(double) * 3 * (size_t)c->nseam);
+  memcpy(res->seam_gap, c->gtmp, sizeof(double) * (size_t)c->nseam);
+  memcpy(res->seam_kink, c->ktmp, sizeof(double) * (size_t)c->nseam);
+  return WG_OK;
+}
+
+/* Baseline: one mold per panel, each panel's own fit, the same joint fit
+ * (capped at o->base_it), into res->baseline*. Only WG_ERR_NOMEM is
+ * returned as an error. */
+WG__PRIV wg_status wg__panel_baseline_stage(wg__pctx *c,
+                                            const wg__panel_opts *o,
+                                            wg_panel_result *res,
+                                            wg_error *err) {
+  double t_mark = wg__seconds();
+  int n = c->n, p, iters = 0;
+  c->nmolds = n;
+  for (p = 0; p < n; p++) c->lab[p] = p;
+  memcpy(c->coef, c->alone_coef, sizeof(double) * (size_t)n * c->nc);
+  memcpy(c->R0, c->alone_R, sizeof(double) * 9 * (size_t)n);
+  memcpy(c->t0, c->alone_t, sizeof(double) * 3 * (size_t)n);
+  if (o->base_it > 0) {
+    if (wg__joint(c, o->base_it, &iters, NULL, NULL, err) == WG_ERR_NOMEM)
+      return WG_ERR_NOMEM; /* reported by wg__joint */
+    wg__clear_error(err);
+  }
+  wg__report(c, &res->baseline, c->gtmp, c->ktmp, c->tmp);
+  res->baseline_coeffs = WG__ALLOC(&c->al, double, (size_t)n * c->nc);
+  res->baseline_rotation = WG__ALLOC(&c->al, double, 9 * (size_t)n);
+  res->baseline_translation = WG__ALLOC(&c->al, double, 3 * (size_t)n);
+  if (!res->baseline_coeffs || !res->baseline_rotation ||
+      !res->baseline_translation)
+    return wg__panel_nomem(err);
+  memcpy(res->baseline_coeffs, c->coef, sizeof(double) * (size_t)n * c->nc);
+  memcpy(res->baseline_rotation, c->R0, sizeof(double) * 9 * (size_t)n);
+  memcpy(res->baseline_translation, c->t0, sizeof(double) * 3 * (size_t)n);
+  res->have_baseline = 1;
+  res->seconds_baseline = wg__seconds() - t_mark;
+  return WG_OK;
+}
+
 WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
                                         const wg_panel_options *options,
                                         wg_panel_result **out, wg_error *err) {
@@ -16813,12 +17096,8 @@ WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
   wg__panel_opts o;
   wg__pctx c;
   wg_panel_result *res = NULL;
-  wg_clustering *cl = NULL;
-  int *vf_off = NULL, *vf = NULL, *stamp = NULL, *cnt = NULL;
-  double *tmp = NULL, *gtmp = NULL, *ktmp = NULL;
-  int n, i, p, nv, ncorner, dim, iters = 0, nint, maxmc;
-  double t_start, t_mark, L;
-  wg_status st = WG_OK;
+  double t_start, t_mark;
+  wg_status st;
 
   wg__clear_error(err);
   memset(&c, 0, sizeof c);
@@ -16835,12 +17114,9 @@ WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
   st = wg__panel_resolve(options, m, &o, err);
   if (st != WG_OK) return st;
   t_start = wg__seconds();
-  n = m->num_faces;
-  nv = m->num_vertices;
-  ncorner = m->face_offsets[n];
   c.m = m;
   c.al = o.al;
-  c.n = n;
+  c.n = m->num_faces;
   c.nc = wg__mold_ncoeffs(o.shape);
   c.nmolds = o.molds;
   c.h = wg__panel_mean_edge(m);
@@ -16848,247 +17124,29 @@ WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
   c.tol_gap = o.tol_gap > 0 ? o.tol_gap : 1e-3 * c.h;
   c.tol_kink = o.tol_kink;
   c.w_prior = 0.1;
-  maxmc = (n > c.nmolds ? n : c.nmolds) * c.nc;
-
   res = WG__CALLOC(&c.al, wg_panel_result, 1);
-  c.frame = WG__ALLOC(&c.al, double, (size_t)n * 12);
-  c.hfit = WG__ALLOC(&c.al, double, (size_t)n * WG__REF_NB);
-  c.fscale = WG__ALLOC(&c.al, double, n);
-  c.ref_off = WG__ALLOC(&c.al, int, (size_t)n + 1);
-  vf_off = WG__CALLOC(&c.al, int, (size_t)nv + 1);
-  vf = WG__ALLOC(&c.al, int, ncorner);
-  stamp = WG__ALLOC(&c.al, int, nv);
-  c.R0 = WG__ALLOC(&c.al, double, (size_t)n * 9);
-  c.t0 = WG__ALLOC(&c.al, double, (size_t)n * 3);
-  c.coef = WG__ALLOC(&c.al, double, maxmc);
-  c.lab = WG__ALLOC(&c.al, int, n);
-  c.alone_coef = WG__ALLOC(&c.al, double, (size_t)n * c.nc);
-  c.alone_R = WG__ALLOC(&c.al, double, (size_t)n * 9);
-  c.alone_t = WG__ALLOC(&c.al, double, (size_t)n * 3);
-  cnt = WG__ALLOC(&c.al, int, maxmc);
-  if (res) res->allocator = c.al;
-  if (!res || !c.frame || !c.hfit || !c.fscale || !c.ref_off || !vf_off ||
-      !vf || !stamp || !c.R0 || !c.t0 || !c.coef || !c.lab ||
-      !c.alone_coef || !c.alone_R || !c.alone_t || !cnt)
-    goto nomem;
-  /* vertex -> faces */
-  for (i = 0; i < ncorner; i++) vf_off[m->face_vertices[i] + 1]++;
-  for (i = 0; i < nv; i++) vf_off[i + 1] += vf_off[i];
-  for (i = 0; i < nv; i++) stamp[i] = vf_off[i];
-  for (p = 0; p < n; p++)
-    for (i = m->face_offsets[p]; i < m->face_offsets[p + 1]; i++)
-      vf[stamp[m->face_vertices[i]]++] = p;
-  for (i = 0; i < nv; i++) stamp[i] = -1;
-  wg__face_frames(&c);
-  wg__face_fits(&c, vf_off, vf, stamp);
-  c.ref_off[0] = 0;
-  c.ns_max = 0;
-  for (p = 0; p < n; p++) {
-    int k = wg__ref_count(m, p, o.g);
-    if (k > c.ns_max) c.ns_max = k;
-    c.ref_off[p + 1] = c.ref_off[p] + k;
-  }
-  res->face_offsets = WG__ALLOC(&c.al, int, (size_t)n + 1);
-  res->corners = WG__ALLOC(&c.al, double, 3 * (size_t)ncorner);
-  c.ref = WG__ALLOC(&c.al, double, 3 * (size_t)c.ref_off[n]);
-  c.ws = WG__ALLOC(&c.al, double,
-                   (size_t)(c.ns_max + 6) * (4 + 6 + WG_MOLD_MAX_COEFFS));
-  if (!res->face_offsets || !res->corners || !c.ref || !c.ws) goto nomem;
-  memcpy(res->face_offsets, m->face_offsets, sizeof(int) * ((size_t)n + 1));
-  for (i = 0; i < ncorner; i++)
-    memcpy(res->corners + 3 * (size_t)i,
-           m->positions + 3 * (size_t)m->face_vertices[i], sizeof(double) * 3);
-  wg__ref_samples(&c, res->corners, o.g);
-
-  /* seam samples */
-  L = wg__seam_length(m, &nint);
-  res->seam_spacing = o.spacing > 0 ? o.spacing : (L > 0 ? L / (10.0 * n) : 1);
-  c.nseam = nint ? wg__seam_samples(&c, res->seam_spacing, 1) : 0;
-  c.seam_f = WG__ALLOC(&c.al, int, 2 * (size_t)c.nseam);
-  c.seam_p = WG__ALLOC(&c.al, double, 3 * (size_t)c.nseam);
-  tmp = WG__ALLOC(&c.al, double, c.nseam);
-  gtmp = WG__ALLOC(&c.al, double, c.nseam);
-  ktmp = WG__ALLOC(&c.al, double, c.nseam);
-  if (!c.seam_f || !c.seam_p || !tmp || !gtmp || !ktmp) goto nomem;
-  if (c.nseam) wg__seam_samples(&c, res->seam_spacing, 0);
+  if (!res) return wg__panel_nomem(err);
+  res->allocator = c.al;
+  st = wg__panel_setup(&c, &o, res, err);
   res->seconds_setup = wg__seconds() - t_start;
-
-  /* every panel alone */
   t_mark = wg__seconds();
-  wg__fit_alone(&c);
-  memcpy(c.alone_R, c.R0, sizeof(double) * 9 * (size_t)n);
-  memcpy(c.alone_t, c.t0, sizeof(double) * 3 * (size_t)n);
-
-  /* features and clusters */
-  dim = o.gauss ? 1 : 2;
-  res->feature_dim = dim;
-  res->features = WG__ALLOC(&c.al, double, (size_t)n * dim);
-  if (!res->features) goto nomem;
-  if (options->face_k1) {
-    for (p = 0; p < n; p++) {
-      if (o.gauss) {
-        res->features[p] = options->face_k1[p] * options->face_k2[p];
-      } else {
-        res->features[2 * p] = options->face_k1[p];
-        res->features[2 * p + 1] = options->face_k2[p];
-      }
-    }
-  } else {
-    /* the curvature section's per-face means of k1 and k2 (its fits are
-       better on the boundary than the panels' own local fits, which stay
-       the fallback when it cannot estimate a mesh) */
-    wg_curvature_options cvo;
-    wg_curvature *cv = NULL;
-    memset(&cvo, 0, sizeof cvo);
-    cvo.allocator = c.al;
-    st = wg_curvature_faces(m, &cvo, &cv, NULL);
-    if (st == WG_ERR_NOMEM) goto nomem;
-    if (st == WG_OK) {
-      for (p = 0; p < n; p++) {
-        if (o.gauss) {
-          res->features[p] = cv->mean_k1[p] * cv->mean_k2[p];
-        } else {
-          res->features[2 * p] = cv->mean_k1[p];
-          res->features[2 * p + 1] = cv->mean_k2[p];
-        }
-      }
-    } else {
-      wg__panel_features(&c, o.gauss, res->features);
-    }
-    wg_curvature_free(cv);
-    st = WG_OK;
+  if (st == WG_OK) {
+    wg__fit_alone(&c);
+    memcpy(c.alone_R, c.R0, sizeof(double) * 9 * (size_t)c.n);
+    memcpy(c.alone_t, c.t0, sizeof(double) * 3 * (size_t)c.n);
+    st = wg__panel_features_stage(&c, options, o.gauss, res, err);
   }
-  res->cluster_method = options->cluster_method;
-  if (options->labels) {
-    double *cen = WG__CALLOC(&c.al, double, (size_t)c.nmolds * dim);
-    double *sums = WG__ALLOC(&c.al, double, (size_t)c.nmolds * dim);
-    int *sz = WG__ALLOC(&c.al, int, c.nmolds);
-    if (!cen || !sums || !sz) {
-      wg__free(&c.al, cen);
-      wg__free(&c.al, sums);
-      wg__free(&c.al, sz);
-      goto nomem;
-    }
-    memcpy(c.lab, options->labels, sizeof(int) * (size_t)n);
-    wg__cluster_means(res->features, n, dim, c.nmolds, c.lab, cen, sz, sums);
-    res->cluster_spread_rms =
-        sqrt(wg__cluster_sse(res->features, n, dim, cen, c.lab,
-                             &res->cluster_spread_max) / n);
-    wg__free(&c.al, cen);
-    wg__free(&c.al, sums);
-    wg__free(&c.al, sz);
-  } else {
-    wg_cluster_options co;
-    memset(&co, 0, sizeof co);
-    co.k = c.nmolds;
-    co.method = options->cluster_method;
-    co.seed = options->seed;
-    co.allocator = c.al;
-    st = wg_cluster(res->features, n, dim, &co, &cl, err);
-    if (st != WG_OK) goto fail;
-    memcpy(c.lab, cl->labels, sizeof(int) * (size_t)n);
-    res->cluster_spread_rms = cl->spread_rms;
-    res->cluster_spread_max = cl->spread_max;
-    res->cluster_method = cl->method;
-    wg_clustering_free(cl);
-    cl = NULL;
-  }
+  if (st == WG_OK) st = wg__panel_cluster_stage(&c, options, res, err);
   res->seconds_cluster = wg__seconds() - t_mark;
-
-  /* one shared mold per cluster, then the joint fit */
-  t_mark = wg__seconds();
-  wg__fit_clusters(&c, o.refit, cnt);
-  wg__report(&c, &res->initial, gtmp, ktmp, tmp);
-  res->seconds_initial = wg__seconds() - t_mark;
-  t_mark = wg__seconds();
-  res->lm_status = WG_OK;
-  if (o.max_it > 0) {
-    c.progress = options->progress;
-    c.progress_user = options->progress_user;
-    st = wg__joint(&c, o.max_it, &iters, &res->lm_stop,
-                   options->check_jacobian ? &res->jacobian_error : NULL, err);
-    c.progress = NULL;
-    if (st == WG_ERR_NOMEM) goto fail;
-    res->lm_status = st;
-    st = WG_OK;
-    wg__clear_error(err);
+  if (st == WG_OK) st = wg__panel_shared_stage(&c, options, &o, res, err);
+  if (st == WG_OK) st = wg__panel_result_stage(&c, &o, res, err);
+  if (st == WG_OK && !o.skip_baseline)
+    st = wg__panel_baseline_stage(&c, &o, res, err);
+  if (st != WG_OK) {
+    wg_panel_result_free(res);
+    res = NULL;
   }
-  res->lm_iterations = iters;
-  wg__report(&c, &res->report, gtmp, ktmp, tmp);
-  res->seconds_joint = wg__seconds() - t_mark;
-
-  res->num_panels = n;
-  res->num_molds = c.nmolds;
-  res->num_coeffs = c.nc;
-  res->shape = o.shape;
-  res->tol_ref = c.tol_ref;
-  res->tol_gap = c.tol_gap;
-  res->tol_kink = c.tol_kink;
-  res->num_seam_samples = c.nseam;
-  res->labels = WG__ALLOC(&c.al, int, n);
-  res->coeffs = WG__ALLOC(&c.al, double, (size_t)c.nmolds * c.nc);
-  res->rotation = WG__ALLOC(&c.al, double, 9 * (size_t)n);
-  res->translation = WG__ALLOC(&c.al, double, 3 * (size_t)n);
-  res->seam_faces = WG__ALLOC(&c.al, int, 2 * (size_t)c.nseam);
-  res->seam_points = WG__ALLOC(&c.al, double, 3 * (size_t)c.nseam);
-  res->seam_gap = WG__ALLOC(&c.al, double, c.nseam);
-  res->seam_kink = WG__ALLOC(&c.al, double, c.nseam);
-  if (!res->labels || !res->coeffs || !res->rotation || !res->translation ||
-      !res->seam_faces || !res->seam_points || !res->seam_gap ||
-      !res->seam_kink)
-    goto nomem;
-  memcpy(res->labels, c.lab, sizeof(int) * (size_t)n);
-  memcpy(res->coeffs, c.coef, sizeof(double) * (size_t)c.nmolds * c.nc);
-  memcpy(res->rotation, c.R0, sizeof(double) * 9 * (size_t)n);
-  memcpy(res->translation, c.t0, sizeof(double) * 3 * (size_t)n);
-  memcpy(res->seam_faces, c.seam_f, sizeof(int) * 2 * (size_t)c.nseam);
-  memcpy(res->seam_points, c.seam_p, sizeof(double) * 3 * (size_t)c.nseam);
-  memcpy(res->seam_gap, gtmp, sizeof(double) * (size_t)c.nseam);
-  memcpy(res->seam_kink, ktmp, sizeof(double) * (size_t)c.nseam);
-
-  /* baseline: one mold per panel, each panel's own fit, same joint fit */
-  if (!o.skip_baseline) {
-    t_mark = wg__seconds();
-    c.nmolds = n;
-    for (p = 0; p < n; p++) c.lab[p] = p;
-    memcpy(c.coef, c.alone_coef, sizeof(double) * (size_t)n * c.nc);
-    memcpy(c.R0, c.alone_R, sizeof(double) * 9 * (size_t)n);
-    memcpy(c.t0, c.alone_t, sizeof(double) * 3 * (size_t)n);
-    if (o.base_it > 0) {
-      st = wg__joint(&c, o.base_it, &iters, NULL, NULL, err);
-      if (st == WG_ERR_NOMEM) goto fail;
-      st = WG_OK;
-      wg__clear_error(err);
-    }
-    wg__report(&c, &res->baseline, gtmp, ktmp, tmp);
-    res->baseline_coeffs = WG__ALLOC(&c.al, double, (size_t)n * c.nc);
-    res->baseline_rotation = WG__ALLOC(&c.al, double, 9 * (size_t)n);
-    res->baseline_translation = WG__ALLOC(&c.al, double, 3 * (size_t)n);
-    if (!res->baseline_coeffs || !res->baseline_rotation ||
-        !res->baseline_translation)
-      goto nomem;
-    memcpy(res->baseline_coeffs, c.coef, sizeof(double) * (size_t)n * c.nc);
-    memcpy(res->baseline_rotation, c.R0, sizeof(double) * 9 * (size_t)n);
-    memcpy(res->baseline_translation, c.t0, sizeof(double) * 3 * (size_t)n);
-    res->have_baseline = 1;
-    res->seconds_baseline = wg__seconds() - t_mark;
-  }
-  goto done;
-nomem:
-  st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
-fail:
-  wg_clustering_free(cl);
-  wg_panel_result_free(res);
-  res = NULL;
-done:
   wg__pctx_free(&c);
-  wg__free(&c.al, vf_off);
-  wg__free(&c.al, vf);
-  wg__free(&c.al, stamp);
-  wg__free(&c.al, cnt);
-  wg__free(&c.al, tmp);
-  wg__free(&c.al, gtmp);
-  wg__free(&c.al, ktmp);
   *out = res;
   return st;
 }
