@@ -14470,25 +14470,206 @@ WGDEF void wg_clustering_free(wg_clustering *c) {
   wg__free(&a, c);
 }
 
+/* ---- wg_cluster in stages --------------------------------------------------
+ * layout (every array of the run carved from one block) -> principal axis
+ * -> k-means (seeding, Lloyd) -> the curve method (1-D k-means along the
+ * axis, polished by Lloyd) -> the better of the two, with its statistics. */
+
+/* Arrays carved from one block: with base NULL only their sizes are added
+ * up (the query-then-carve layout of miniaudio's heap sizes); every array
+ * starts at a multiple of 16 bytes, so any element type used here is
+ * aligned. A size that overflows sets overflow. */
+typedef struct wg__carver {
+  unsigned char *base;
+  size_t used;
+  int overflow;
+} wg__carver;
+
+WG__PRIV void *wg__carve(wg__carver *c, size_t count, size_t size) {
+  size_t bytes, at = c->used;
+  if (!wg__mul_size(count, size, &bytes) || bytes > (size_t)-1 - 15) {
+    c->overflow = 1;
+    return NULL;
+  }
+  bytes = (bytes + 15) & ~(size_t)15;
+  if (bytes > (size_t)-1 - c->used) {
+    c->overflow = 1;
+    return NULL;
+  }
+  c->used += bytes;
+  return c->base ? c->base + at : NULL;
+}
+#define WG__CARVE(c, type, count) \
+  ((type *)wg__carve((c), (size_t)(count), sizeof(type)))
+
+/* The run's choices and every array it uses. */
+typedef struct wg__cluster_run {
+  const double *points;
+  int n, dim, k;
+  int run_a, run_b, exact, big, msub;
+  wg__lloyd_ws w;
+  int *lab2, *next, *head, *perm, *seglab, *back, *bnd;
+  double *cent2, *cov, *sub, *gsum, *gmax, *y, *s1, *s2, *rows;
+  wg__keyidx *ord;
+  int it_a, it_b;
+  double sse_a, sse_b, sse_curve;
+} wg__cluster_run;
+
+/* Points every array of r into the block at c (sizes only when c->base is
+ * NULL): Lloyd's workspace, then what k-means and the curve method need
+ * when they run. */
+WG__PRIV void wg__cluster_layout(wg__cluster_run *r, wg__carver *c) {
+  size_t n = (size_t)r->n, k = (size_t)r->k, d = (size_t)r->dim;
+  r->w.u = WG__CARVE(c, double, n);
+  r->w.l = WG__CARVE(c, double, n);
+  r->w.px = WG__CARVE(c, double, n);
+  r->w.s = WG__CARVE(c, double, k);
+  r->w.drift = WG__CARVE(c, double, k);
+  r->w.old = WG__CARVE(c, double, k * d);
+  r->w.sums = WG__CARVE(c, double, k * d);
+  r->w.mean = WG__CARVE(c, double, d);
+  r->w.axis = WG__CARVE(c, double, d);
+  r->w.ck = WG__CARVE(c, wg__keyidx, k);
+  r->w.sizes = WG__CARVE(c, int, k);
+  r->w.grid.start = WG__CARVE(c, int, 3 * WG__CGRID_CELLS * k + 2);
+  r->w.grid.idx = WG__CARVE(c, int, k);
+  r->lab2 = WG__CARVE(c, int, n);
+  r->cent2 = WG__CARVE(c, double, k * d);
+  r->cov = WG__CARVE(c, double, d * (d + 1));
+  if (r->run_a) {
+    r->next = WG__CARVE(c, int, n);
+    r->head = WG__CARVE(c, int, k);
+    r->gsum = WG__CARVE(c, double, k);
+    r->gmax = WG__CARVE(c, double, k);
+    if (r->msub < r->n) {
+      r->perm = WG__CARVE(c, int, n);
+      r->sub = WG__CARVE(c, double, (size_t)r->msub * d);
+    }
+  }
+  if (r->run_b) {
+    r->ord = WG__CARVE(c, wg__keyidx, n);
+    r->y = WG__CARVE(c, double, n);
+    r->s1 = WG__CARVE(c, double, n + 1);
+    r->s2 = WG__CARVE(c, double, n + 1);
+    r->seglab = WG__CARVE(c, int, n);
+    if (r->exact && k > 1) {
+      r->rows = WG__CARVE(c, double, 2 * (n + 1));
+      r->back = WG__CARVE(c, int, (k - 1) * (n + 1));
+    } else if (k > 1) {
+      r->bnd = WG__CARVE(c, int, k + 1);
+    }
+  }
+}
+
+/* k-means: k-means++ seeding (on a subsample when n is large), then
+ * Lloyd; labels and centres into res, its sum of squares r->sse_a. */
+WG__PRIV void wg__cluster_kmeans(wg__cluster_run *r, int seed, int max_it,
+                                 wg_clustering *res) {
+  const double *x = r->points;
+  int n = r->n, dim = r->dim, k = r->k;
+  wg_rng rng;
+  wg_rng_seed(&rng, seed);
+  if (r->msub < n)
+    wg__seed_subsample(x, n, dim, k, r->msub, &rng, res->centers, res->labels,
+                       r->perm, r->sub, r->lab2, r->w.u, r->next, r->head,
+                       r->gsum, r->gmax, &r->w);
+  else
+    wg__kmeanspp(x, n, dim, k, &rng, res->centers, res->labels, r->w.u,
+                 r->next, r->head, r->gsum, r->gmax);
+  if (!r->big)
+    r->it_a = wg__lloyd_full(x, n, dim, k, res->centers, res->labels, max_it,
+                             &r->w);
+  wg__cluster_means(x, n, dim, k, res->labels, res->centers, r->w.sizes,
+                    r->w.sums);
+  r->sse_a = wg__cluster_sse(x, n, dim, res->centers, res->labels, NULL);
+}
+
+/* The curve method: optimal (or Lloyd's) 1-D k-means of the projections
+ * on the principal axis (sorted, with prefix sums of y and y^2), labels
+ * into r->lab2 and centres r->cent2; r->sse_curve. */
+WG__PRIV void wg__cluster_curve(wg__cluster_run *r) {
+  const double *x = r->points;
+  int n = r->n, dim = r->dim, k = r->k, i;
+  for (i = 0; i < n; i++) {
+    r->ord[i].key = r->w.px[i];
+    r->ord[i].idx = i;
+  }
+  qsort(r->ord, (size_t)n, sizeof(wg__keyidx), wg__keyidx_cmp);
+  r->s1[0] = r->s2[0] = 0;
+  for (i = 0; i < n; i++) {
+    r->y[i] = r->ord[i].key;
+    r->s1[i + 1] = r->s1[i] + r->y[i];
+    r->s2[i + 1] = r->s2[i] + r->y[i] * r->y[i];
+  }
+  if (r->exact && k > 1)
+    wg__kmeans1d_exact(n, k, r->s1, r->s2, r->rows, r->back, r->seglab);
+  else if (k > 1)
+    wg__kmeans1d_lloyd(r->y, n, k, r->s1, r->bnd, r->seglab);
+  else
+    for (i = 0; i < n; i++) r->seglab[i] = 0;
+  for (i = 0; i < n; i++) r->lab2[r->ord[i].idx] = r->seglab[i];
+  wg__cluster_means(x, n, dim, k, r->lab2, r->cent2, r->w.sizes, r->w.sums);
+  r->sse_curve = wg__cluster_sse(x, n, dim, r->cent2, r->lab2, NULL);
+  r->sse_b = r->sse_curve;
+}
+
+/* BEST: the curve result polished by Lloyd in full dimension; on very
+ * large inputs only the better of the two starts, by at most 20 rounds. */
+WG__PRIV void wg__cluster_polish(wg__cluster_run *r, int max_it,
+                                 wg_clustering *res) {
+  const double *x = r->points;
+  int n = r->n, dim = r->dim, k = r->k;
+  if (r->big && r->sse_a < r->sse_curve) {
+    int cap = max_it < 20 ? max_it : 20;
+    r->it_a = wg__lloyd_full(x, n, dim, k, res->centers, res->labels, cap,
+                             &r->w);
+    r->sse_a = wg__cluster_sse(x, n, dim, res->centers, res->labels, NULL);
+    return;
+  }
+  r->it_b = wg__lloyd(x, n, dim, k, r->cent2, r->lab2,
+                      r->big && max_it > 20 ? 20 : max_it, &r->w);
+  wg__cluster_means(x, n, dim, k, r->lab2, r->cent2, r->w.sizes, r->w.sums);
+  r->sse_b = wg__cluster_sse(x, n, dim, r->cent2, r->lab2, NULL);
+}
+
+/* The better of the two results into res, with its statistics. */
+WG__PRIV void wg__cluster_finish(wg__cluster_run *r, wg_clustering *res) {
+  const double *x = r->points;
+  int n = r->n, dim = r->dim, k = r->k;
+  if (!r->run_a || (r->run_b && r->sse_b < r->sse_a)) {
+    memcpy(res->labels, r->lab2, sizeof(int) * (size_t)n);
+    memcpy(res->centers, r->cent2, sizeof(double) * (size_t)k * (size_t)dim);
+    res->method = WG_CLUSTER_CURVE;
+    res->iterations = r->it_b;
+    res->exact_1d = r->exact;
+  } else {
+    res->method = WG_CLUSTER_KMEANS;
+    res->iterations = r->it_a;
+  }
+  res->n = n;
+  res->dim = dim;
+  res->k = k;
+  wg__cluster_means(x, n, dim, k, res->labels, res->centers, res->sizes,
+                    r->w.sums);
+  res->sse = wg__cluster_sse(x, n, dim, res->centers, res->labels,
+                             &res->spread_max);
+  res->spread_rms = sqrt(res->sse / n);
+  res->sse_kmeans = r->sse_a;
+  res->sse_curve = r->sse_curve;
+}
+
 WGDEF wg_status wg_cluster(const double *points, int n, int dim,
                            const wg_cluster_options *options,
                            wg_clustering **out, wg_error *err) {
   wg__cluster_opts o;
   wg_status st;
-  memset(&o, 0, sizeof o);
   wg_allocator *al;
   wg_clustering *res = NULL;
-  wg__lloyd_ws w;
-  int *lab2 = NULL, *next = NULL, *head = NULL, *seglab = NULL,
-      *back = NULL, *bnd = NULL, *perm = NULL, msub;
-  double *sub = NULL;
-  double *gsum = NULL, *gmax = NULL, *cov = NULL,
-         *s1 = NULL, *s2 = NULL, *rows = NULL, *y = NULL, *cent2 = NULL;
-  wg__keyidx *ord = NULL;
-  int i, k, it_a = 0, it_b = 0, run_a, run_b, exact = 0, big;
-  double sse_a = -1, sse_b = -1, sse_curve = -1;
-  wg_rng rng;
+  wg__cluster_run r;
+  wg__carver c;
+  int i, k;
 
+  memset(&o, 0, sizeof o);
   wg__clear_error(err);
   if (out) *out = NULL;
   if (!out || (!points && n > 0))
@@ -14505,188 +14686,54 @@ WGDEF wg_status wg_cluster(const double *points, int n, int dim,
   }
   k = o.k;
   al = &o.allocator;
-  memset(&w, 0, sizeof w);
+  memset(&r, 0, sizeof r);
+  r.points = points;
+  r.n = n;
+  r.dim = dim;
+  r.k = k;
+  r.sse_a = r.sse_b = r.sse_curve = -1;
   /* BEST skips the O(n k) seeding on very large inputs, where the 1-D
      result polished by Lloyd takes its place (docs/panel.md has timings) */
-  big = o.method == WG_CLUSTER_BEST &&
-        (double)n * (double)k > WG_CLUSTER_SEEDING_LIMIT;
-  run_a = o.method != WG_CLUSTER_CURVE;
-  run_b = o.method != WG_CLUSTER_KMEANS;
-  exact = (double)n * (double)k <= WG_CLUSTER_EXACT_LIMIT;
-
+  r.big = o.method == WG_CLUSTER_BEST &&
+          (double)n * (double)k > WG_CLUSTER_SEEDING_LIMIT;
+  r.run_a = o.method != WG_CLUSTER_CURVE;
+  r.run_b = o.method != WG_CLUSTER_KMEANS;
+  r.exact = (double)n * (double)k <= WG_CLUSTER_EXACT_LIMIT;
+  r.msub = (double)WG_CLUSTER_SEED_SAMPLE * k < n ? WG_CLUSTER_SEED_SAMPLE * k
+                                                  : n;
+  memset(&c, 0, sizeof c);
+  wg__cluster_layout(&r, &c);
+  if (!c.overflow) c.base = WG__ALLOC(al, unsigned char, c.used);
   res = WG__CALLOC(al, wg_clustering, 1);
-  if (!res) goto nomem;
-  res->allocator = *al;
-  res->labels = WG__ALLOC(al, int, n);
-  res->centers = WG__ALLOC(al, double, (size_t)k * (size_t)dim);
-  res->sizes = WG__ALLOC(al, int, k);
-  lab2 = WG__ALLOC(al, int, n);
-  cent2 = WG__ALLOC(al, double, (size_t)k * (size_t)dim);
-  w.u = WG__ALLOC(al, double, n);
-  w.l = WG__ALLOC(al, double, n);
-  w.px = WG__ALLOC(al, double, n);
-  w.s = WG__ALLOC(al, double, k);
-  w.drift = WG__ALLOC(al, double, k);
-  w.old = WG__ALLOC(al, double, (size_t)k * (size_t)dim);
-  w.sums = WG__ALLOC(al, double, (size_t)k * (size_t)dim);
-  w.mean = WG__ALLOC(al, double, dim);
-  w.axis = WG__ALLOC(al, double, dim);
-  w.ck = WG__ALLOC(al, wg__keyidx, k);
-  w.sizes = WG__ALLOC(al, int, k);
-  w.grid.start = WG__ALLOC(al, int, 3 * WG__CGRID_CELLS * (size_t)k + 2);
-  w.grid.idx = WG__ALLOC(al, int, k);
-  cov = WG__ALLOC(al, double, (size_t)dim * (size_t)(dim + 1));
-  if (!res->labels || !res->centers || !res->sizes || !lab2 || !cent2 ||
-      !w.u || !w.l || !w.px || !w.s || !w.drift || !w.old || !w.sums ||
-      !w.mean || !w.axis || !w.ck || !w.sizes || !w.grid.start ||
-      !w.grid.idx || !cov)
-    goto nomem;
-  wg__cluster_axis(points, n, dim, w.mean, cov, w.axis, cov + dim * dim);
-  for (i = 0; i < n; i++)
-    w.px[i] = wg__project(points + (size_t)i * dim, w.mean, w.axis, dim);
+  if (res) {
+    res->allocator = *al;
+    res->labels = WG__ALLOC(al, int, n);
+    res->centers = WG__ALLOC(al, double, (size_t)k * (size_t)dim);
+    res->sizes = WG__ALLOC(al, int, k);
+  }
+  if (!c.base || !res || !res->labels || !res->centers || !res->sizes) {
+    wg__free(al, c.base);
+    wg_clustering_free(res);
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                    "wg_cluster: out of memory");
+  }
+  c.used = 0;
+  wg__cluster_layout(&r, &c);
 
-  if (run_a) {
-    /* k-means++ seeding, then Lloyd; result in res->labels/centers */
-    next = WG__ALLOC(al, int, n);
-    head = WG__ALLOC(al, int, k);
-    gsum = WG__ALLOC(al, double, k);
-    gmax = WG__ALLOC(al, double, k);
-    if (!next || !head || !gsum || !gmax) goto nomem;
-    wg_rng_seed(&rng, o.seed);
-    msub = (double)WG_CLUSTER_SEED_SAMPLE * k < n
-               ? WG_CLUSTER_SEED_SAMPLE * k : n;
-    if (msub < n) {
-      perm = WG__ALLOC(al, int, n);
-      sub = WG__ALLOC(al, double, (size_t)msub * (size_t)dim);
-      if (!perm || !sub) goto nomem;
-      wg__seed_subsample(points, n, dim, k, msub, &rng, res->centers,
-                         res->labels, perm, sub, lab2, w.u, next, head,
-                         gsum, gmax, &w);
-    } else {
-      wg__kmeanspp(points, n, dim, k, &rng, res->centers, res->labels, w.u,
-                   next, head, gsum, gmax);
-    }
-    if (!big)
-      it_a = wg__lloyd_full(points, n, dim, k, res->centers, res->labels,
-                            o.max_iterations, &w);
-    wg__cluster_means(points, n, dim, k, res->labels, res->centers,
-                      w.sizes, w.sums);
-    sse_a = wg__cluster_sse(points, n, dim, res->centers, res->labels, NULL);
+  wg__cluster_axis(points, n, dim, r.w.mean, r.cov, r.w.axis,
+                   r.cov + dim * dim);
+  for (i = 0; i < n; i++)
+    r.w.px[i] = wg__project(points + (size_t)i * dim, r.w.mean, r.w.axis, dim);
+  if (r.run_a) wg__cluster_kmeans(&r, o.seed, o.max_iterations, res);
+  if (r.run_b) {
+    wg__cluster_curve(&r);
+    if (o.method == WG_CLUSTER_BEST)
+      wg__cluster_polish(&r, o.max_iterations, res);
   }
-  if (run_b) {
-    ord = WG__ALLOC(al, wg__keyidx, n);
-    y = WG__ALLOC(al, double, n);
-    s1 = WG__ALLOC(al, double, (size_t)n + 1);
-    s2 = WG__ALLOC(al, double, (size_t)n + 1);
-    seglab = WG__ALLOC(al, int, n);
-    if (!ord || !y || !s1 || !s2 || !seglab) goto nomem;
-    for (i = 0; i < n; i++) {
-      ord[i].key = w.px[i];
-      ord[i].idx = i;
-    }
-    qsort(ord, (size_t)n, sizeof(wg__keyidx), wg__keyidx_cmp);
-    s1[0] = s2[0] = 0;
-    for (i = 0; i < n; i++) {
-      y[i] = ord[i].key;
-      s1[i + 1] = s1[i] + y[i];
-      s2[i + 1] = s2[i] + y[i] * y[i];
-    }
-    if (exact && k > 1) {
-      rows = WG__ALLOC(al, double, 2 * ((size_t)n + 1));
-      back = WG__ALLOC(al, int, (size_t)(k - 1) * ((size_t)n + 1));
-      if (!rows || !back) goto nomem;
-      wg__kmeans1d_exact(n, k, s1, s2, rows, back, seglab);
-    } else if (k > 1) {
-      bnd = WG__ALLOC(al, int, (size_t)k + 1);
-      if (!bnd) goto nomem;
-      wg__kmeans1d_lloyd(y, n, k, s1, bnd, seglab);
-    } else {
-      for (i = 0; i < n; i++) seglab[i] = 0;
-    }
-    for (i = 0; i < n; i++) lab2[ord[i].idx] = seglab[i];
-    wg__cluster_means(points, n, dim, k, lab2, cent2, w.sizes, w.sums);
-    sse_curve = wg__cluster_sse(points, n, dim, cent2, lab2, NULL);
-    sse_b = sse_curve;
-    if (o.method == WG_CLUSTER_BEST && big) {
-      /* very large inputs: only the better of the two starts (seeds or
-         1-D) is polished, by at most 20 Lloyd rounds */
-      int cap = o.max_iterations < 20 ? o.max_iterations : 20;
-      if (sse_a < sse_curve) {
-        it_a = wg__lloyd_full(points, n, dim, k, res->centers, res->labels,
-                              cap, &w);
-        sse_a = wg__cluster_sse(points, n, dim, res->centers, res->labels,
-                                NULL);
-      } else {
-        it_b = wg__lloyd(points, n, dim, k, cent2, lab2, cap, &w);
-        wg__cluster_means(points, n, dim, k, lab2, cent2, w.sizes, w.sums);
-        sse_b = wg__cluster_sse(points, n, dim, cent2, lab2, NULL);
-      }
-    } else if (o.method == WG_CLUSTER_BEST) {
-      /* polish the 1-D result with Lloyd in full dim */
-      it_b = wg__lloyd(points, n, dim, k, cent2, lab2, o.max_iterations, &w);
-      wg__cluster_means(points, n, dim, k, lab2, cent2, w.sizes, w.sums);
-      sse_b = wg__cluster_sse(points, n, dim, cent2, lab2, NULL);
-    }
-  }
-  if (!run_a || (run_b && sse_b < sse_a)) {
-    memcpy(res->labels, lab2, sizeof(int) * (size_t)n);
-    memcpy(res->centers, cent2, sizeof(double) * (size_t)k * (size_t)dim);
-    res->method = WG_CLUSTER_CURVE;
-    res->iterations = it_b;
-    res->exact_1d = exact;
-  } else {
-    res->method = WG_CLUSTER_KMEANS;
-    res->iterations = it_a;
-  }
-  res->n = n;
-  res->dim = dim;
-  res->k = k;
-  wg__cluster_means(points, n, dim, k, res->labels, res->centers, res->sizes,
-                    w.sums);
-  res->sse = wg__cluster_sse(points, n, dim, res->centers, res->labels,
-                             &res->spread_max);
-  res->spread_rms = sqrt(res->sse / n);
-  res->sse_kmeans = sse_a;
-  res->sse_curve = sse_curve;
-  st = WG_OK;
-  goto done;
-nomem:
-  st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "wg_cluster: out of memory");
-  wg_clustering_free(res);
-  res = NULL;
-done:
-  wg__free(al, lab2);
-  wg__free(al, cent2);
-  wg__free(al, w.u);
-  wg__free(al, w.l);
-  wg__free(al, w.px);
-  wg__free(al, w.s);
-  wg__free(al, w.drift);
-  wg__free(al, w.old);
-  wg__free(al, w.sums);
-  wg__free(al, w.mean);
-  wg__free(al, w.axis);
-  wg__free(al, w.ck);
-  wg__free(al, w.sizes);
-  wg__free(al, w.grid.start);
-  wg__free(al, w.grid.idx);
-  wg__free(al, cov);
-  wg__free(al, next);
-  wg__free(al, perm);
-  wg__free(al, sub);
-  wg__free(al, head);
-  wg__free(al, gsum);
-  wg__free(al, gmax);
-  wg__free(al, ord);
-  wg__free(al, y);
-  wg__free(al, s1);
-  wg__free(al, s2);
-  wg__free(al, seglab);
-  wg__free(al, rows);
-  wg__free(al, back);
-  wg__free(al, bnd);
+  wg__cluster_finish(&r, res);
+  wg__free(al, c.base);
   *out = res;
-  return st;
+  return WG_OK;
 }
 
 /* ---- molds: evaluation, rigid motions ------------------------------------ */
