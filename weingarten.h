@@ -2657,6 +2657,33 @@ WG__PRIV void wg__free(const wg_allocator *a, void *p) {
 #define WG__CALLOC(a, type, count) \
   ((type *)wg__calloc_array((a), (size_t)(count), sizeof(type)))
 
+/* Arrays carved from one block: with base NULL only their sizes are added
+ * up (the query-then-carve layout of miniaudio's heap sizes); every array
+ * starts at a multiple of 16 bytes, so any element type used here is
+ * aligned. A size that overflows sets overflow. */
+typedef struct wg__carver {
+  unsigned char *base;
+  size_t used;
+  int overflow;
+} wg__carver;
+
+WG__PRIV void *wg__carve(wg__carver *c, size_t count, size_t size) {
+  size_t bytes, at = c->used;
+  if (!wg__mul_size(count, size, &bytes) || bytes > (size_t)-1 - 15) {
+    c->overflow = 1;
+    return NULL;
+  }
+  bytes = (bytes + 15) & ~(size_t)15;
+  if (bytes > (size_t)-1 - c->used) {
+    c->overflow = 1;
+    return NULL;
+  }
+  c->used += bytes;
+  return c->base ? c->base + at : NULL;
+}
+#define WG__CARVE(c, type, count) \
+  ((type *)wg__carve((c), (size_t)(count), sizeof(type)))
+
 /* ---- growable array (private) -------------------------------------------- */
 
 typedef struct wg__buf {
@@ -6503,6 +6530,7 @@ typedef struct wg__amd {
   int *member_next, *member_last; /* variables merged into a supervariable */
   int *hhead, *hnext, *hval;      /* hash buckets of supervariable detection */
   int stamp, mindeg;
+  void *block;  /* every array but iw (which grows), carved from one block */
 } wg__amd;
 
 WG__PRIV void wg__amd_bucket_insert(wg__amd *m, int i) {
@@ -6520,25 +6548,31 @@ WG__PRIV void wg__amd_bucket_remove(wg__amd *m, int i) {
 }
 
 WG__PRIV void wg__amd_free(wg__amd *m) {
-  const wg_allocator *al = m->al;
-  wg__free(al, m->iw);
-  wg__free(al, m->pe);
-  wg__free(al, m->len);
-  wg__free(al, m->elen);
-  wg__free(al, m->nv);
-  wg__free(al, m->kind);
-  wg__free(al, m->degree);
-  wg__free(al, m->esize);
-  wg__free(al, m->head);
-  wg__free(al, m->next);
-  wg__free(al, m->prev);
-  wg__free(al, m->wstamp);
-  wg__free(al, m->wval);
-  wg__free(al, m->member_next);
-  wg__free(al, m->member_last);
-  wg__free(al, m->hhead);
-  wg__free(al, m->hnext);
-  wg__free(al, m->hval);
+  wg__free(m->al, m->iw);
+  wg__free(m->al, m->block);
+}
+
+/* The per-node arrays of an n-node ordering, carved from c (sizes only
+ * when c->base is NULL). */
+WG__PRIV void wg__amd_layout(wg__amd *m, wg__carver *c, int n) {
+  size_t un = (size_t)n;
+  m->pe = WG__CARVE(c, size_t, un);
+  m->len = WG__CARVE(c, int, un);
+  m->elen = WG__CARVE(c, int, un);
+  m->nv = WG__CARVE(c, int, un);
+  m->kind = WG__CARVE(c, int, un);
+  m->degree = WG__CARVE(c, int, un);
+  m->esize = WG__CARVE(c, int, un);
+  m->head = WG__CARVE(c, int, un + 1);
+  m->next = WG__CARVE(c, int, un);
+  m->prev = WG__CARVE(c, int, un);
+  m->wstamp = WG__CARVE(c, int, un);
+  m->wval = WG__CARVE(c, int, un);
+  m->member_next = WG__CARVE(c, int, un);
+  m->member_last = WG__CARVE(c, int, un);
+  m->hhead = WG__CARVE(c, int, un);
+  m->hnext = WG__CARVE(c, int, un);
+  m->hval = WG__CARVE(c, int, un);
 }
 
 /* Room for `extra` more entries at the end of iw (pointers are offsets, so
@@ -6716,28 +6750,18 @@ WG__PRIV int wg__amd_order(const wg_allocator *al, int n, const int *xadj,
   m.n = n;
   m.iwcap = (size_t)xadj[n] + (size_t)n + 16;
   m.iw = WG__ALLOC(al, int, m.iwcap);
-  m.pe = WG__ALLOC(al, size_t, n);
-  m.len = WG__ALLOC(al, int, n);
-  m.elen = WG__ALLOC(al, int, n);
-  m.nv = WG__ALLOC(al, int, n);
-  m.kind = WG__ALLOC(al, int, n);
-  m.degree = WG__ALLOC(al, int, n);
-  m.esize = WG__ALLOC(al, int, n);
-  m.head = WG__ALLOC(al, int, (size_t)n + 1);
-  m.next = WG__ALLOC(al, int, n);
-  m.prev = WG__ALLOC(al, int, n);
-  m.wstamp = WG__CALLOC(al, int, n);
-  m.wval = WG__ALLOC(al, int, n);
-  m.member_next = WG__ALLOC(al, int, n);
-  m.member_last = WG__ALLOC(al, int, n);
-  m.hhead = WG__ALLOC(al, int, n);
-  m.hnext = WG__ALLOC(al, int, n);
-  m.hval = WG__ALLOC(al, int, n);
-  if (!m.iw || !m.pe || !m.len || !m.elen || !m.nv || !m.kind || !m.degree ||
-      !m.esize || !m.head || !m.next || !m.prev || !m.wstamp || !m.wval ||
-      !m.member_next || !m.member_last || !m.hhead || !m.hnext || !m.hval) {
-    wg__amd_free(&m);
-    return 0;
+  {
+    wg__carver c;
+    memset(&c, 0, sizeof c);
+    wg__amd_layout(&m, &c, n);
+    if (!c.overflow) m.block = c.base = WG__ALLOC(al, unsigned char, c.used);
+    if (!m.iw || !m.block) {
+      wg__amd_free(&m);
+      return 0;
+    }
+    c.used = 0;
+    wg__amd_layout(&m, &c, n);
+    memset(m.wstamp, 0, sizeof(int) * (size_t)n);
   }
   if (xadj[n] > 0) memcpy(m.iw, adj, sizeof(int) * (size_t)xadj[n]);
   m.iwlen = (size_t)xadj[n];
@@ -7806,13 +7830,19 @@ WG__PRIV int wg__nd_order(const wg_allocator *al, int n, const int *xadj,
   nd.xadj = xadj;
   nd.adj = adj;
   nd.nodes = order;
-  nd.inset = WG__CALLOC(al, int, (size_t)n + 1);
-  nd.seen = WG__CALLOC(al, int, (size_t)n + 1);
-  nd.flag = WG__ALLOC(al, int, (size_t)n + 1);
-  nd.level = WG__ALLOC(al, int, (size_t)n + 1);
-  nd.queue = WG__ALLOC(al, int, (size_t)n + 1);
-  nd.ranges = WG__ALLOC(al, int, 4 * (size_t)n + 8);
-  if (!nd.inset || !nd.seen || !nd.flag || !nd.level || !nd.queue || !nd.ranges) ok = 0;
+  /* one block: inset, seen (zeroed), flag, level, queue (n + 1 each),
+     ranges (4 n + 8) */
+  nd.inset = WG__ALLOC(al, int, 9 * (size_t)n + 13);
+  if (nd.inset) {
+    memset(nd.inset, 0, sizeof(int) * (2 * (size_t)n + 2));
+    nd.seen = nd.inset + (size_t)n + 1;
+    nd.flag = nd.seen + (size_t)n + 1;
+    nd.level = nd.flag + (size_t)n + 1;
+    nd.queue = nd.level + (size_t)n + 1;
+    nd.ranges = nd.queue + (size_t)n + 1;
+  } else {
+    ok = 0;
+  }
   for (k = 0; k < n; k++) order[k] = k;
   if (ok && n > 0) {
     nd.ranges[0] = 0;
@@ -7830,11 +7860,6 @@ WG__PRIV int wg__nd_order(const wg_allocator *al, int n, const int *xadj,
     ok = wg__nd_split(&nd, lo, hi, &nranges);
   }
   wg__free(al, nd.inset);
-  wg__free(al, nd.seen);
-  wg__free(al, nd.flag);
-  wg__free(al, nd.level);
-  wg__free(al, nd.queue);
-  wg__free(al, nd.ranges);
   return ok;
 }
 /* Predicted cost of an ordering of a graph: sum of squared column counts
@@ -7842,16 +7867,21 @@ WG__PRIV int wg__nd_order(const wg_allocator *al, int n, const int *xadj,
  * tree and the row-subtree counts. 0 = out of memory. */
 WG__PRIV int wg__order_cost(const wg_allocator *al, int n, const int *xadj,
                             const int *adj, const int *order, double *cost) {
-  int *inv = WG__ALLOC(al, int, (size_t)n + 1);
-  int *cp = WG__ALLOC(al, int, (size_t)n + 1);
-  int *ci = WG__ALLOC(al, int, (size_t)xadj[n] + 1);
-  int *parent = WG__ALLOC(al, int, (size_t)n + 1);
-  int *pparent = WG__ALLOC(al, int, (size_t)n + 1);
-  int *w = WG__ALLOC(al, int, 4 * (size_t)n + 1);
-  int *post = WG__ALLOC(al, int, (size_t)n + 1);
+  /* one block: inv, cp, parent, pparent, post (n + 1 each), w (4 n + 1),
+     ci (nnz + 1) */
+  size_t un = (size_t)n + 1;
+  int *inv = WG__ALLOC(al, int, 5 * un + 4 * (size_t)n + 1 +
+                                    (size_t)xadj[n] + 1);
+  int *cp, *parent, *pparent, *post, *w, *ci;
   int k, q, nz = 0;
-  int ok = inv && cp && ci && parent && pparent && w && post;
+  int ok = inv != NULL;
   if (ok) {
+    cp = inv + un;
+    parent = cp + un;
+    pparent = parent + un;
+    post = pparent + un;
+    w = post + un;
+    ci = w + 4 * (size_t)n + 1;
     int *ip = w + 3 * (size_t)n;
     for (k = 0; k < n; k++) inv[order[k]] = k;
     for (k = 0; k < n; k++) { /* column k: its neighbours ordered before */
@@ -7883,12 +7913,6 @@ WG__PRIV int wg__order_cost(const wg_allocator *al, int n, const int *xadj,
     for (k = 0; k < n; k++) *cost += (double)post[k] * (double)post[k];
   }
   wg__free(al, inv);
-  wg__free(al, cp);
-  wg__free(al, ci);
-  wg__free(al, parent);
-  wg__free(al, pparent);
-  wg__free(al, w);
-  wg__free(al, post);
   return ok;
 }
 
@@ -14474,33 +14498,6 @@ WGDEF void wg_clustering_free(wg_clustering *c) {
  * layout (every array of the run carved from one block) -> principal axis
  * -> k-means (seeding, Lloyd) -> the curve method (1-D k-means along the
  * axis, polished by Lloyd) -> the better of the two, with its statistics. */
-
-/* Arrays carved from one block: with base NULL only their sizes are added
- * up (the query-then-carve layout of miniaudio's heap sizes); every array
- * starts at a multiple of 16 bytes, so any element type used here is
- * aligned. A size that overflows sets overflow. */
-typedef struct wg__carver {
-  unsigned char *base;
-  size_t used;
-  int overflow;
-} wg__carver;
-
-WG__PRIV void *wg__carve(wg__carver *c, size_t count, size_t size) {
-  size_t bytes, at = c->used;
-  if (!wg__mul_size(count, size, &bytes) || bytes > (size_t)-1 - 15) {
-    c->overflow = 1;
-    return NULL;
-  }
-  bytes = (bytes + 15) & ~(size_t)15;
-  if (bytes > (size_t)-1 - c->used) {
-    c->overflow = 1;
-    return NULL;
-  }
-  c->used += bytes;
-  return c->base ? c->base + at : NULL;
-}
-#define WG__CARVE(c, type, count) \
-  ((type *)wg__carve((c), (size_t)(count), sizeof(type)))
 
 /* The run's choices and every array it uses. */
 typedef struct wg__cluster_run {
