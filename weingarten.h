@@ -9466,15 +9466,75 @@ WGDEF wg_status wg_lm_solve(const wg_lm_problem *p, double *x,
 
 /* ---- Jacobian checker ------------------------------------------------- */
 
+/* The one Jacobian checker (wg_lm_check_jacobian's, and the panel joint
+ * fit's): over the blocks with has_jacobian, the worst entry error
+ * |J - J_fd| / max(1, |J|) at x, J_fd by central differences with step
+ * wg__fd_step(x_j, rel, typ) (free and fixed columns alike), into *emax,
+ * and its block into *worst (-1 when no block has an analytic Jacobian).
+ * WG_ERR_NOMEM, WG_ERR_OVERFLOW, or WG_ERR_NONFINITE naming the block
+ * that cannot be evaluated at or near x. */
+WG__PRIV wg_status wg__lm_check_blocks(const wg_lm_block *blocks, int nb,
+                                       const double *x, const wg_allocator *al,
+                                       double rel, double typ, double *emax,
+                                       int *worst, wg_error *err) {
+  int b, maxres = 0, maxvar = 0;
+  size_t maxj = 0;
+  double *xb, *r, *J, *Jfd, *fp, *fm;
+  wg_status st = WG_OK;
+  *emax = 0;
+  *worst = -1;
+  for (b = 0; b < nb; b++) {
+    size_t nj;
+    if (blocks[b].num_residuals > maxres) maxres = blocks[b].num_residuals;
+    if (blocks[b].num_vars > maxvar) maxvar = blocks[b].num_vars;
+    if (!wg__mul_size((size_t)blocks[b].num_residuals,
+                      (size_t)blocks[b].num_vars, &nj))
+      return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, b, "lm: block too large");
+    if (nj > maxj) maxj = nj;
+  }
+  /* one block: xb (maxvar), r, fp, fm (maxres each), J, Jfd (maxj each) */
+  if (maxj > ((size_t)-1 / sizeof(double) - (size_t)maxvar -
+              3 * (size_t)maxres) / 2)
+    return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1, "lm: blocks too large");
+  xb = WG__ALLOC(al, double, (size_t)maxvar + 3 * (size_t)maxres + 2 * maxj);
+  if (!xb) return wg__lm_nomem(err);
+  r = xb + maxvar;
+  fp = r + maxres;
+  fm = fp + maxres;
+  J = fm + maxres;
+  Jfd = J + maxj;
+  for (b = 0; b < nb; b++) {
+    const wg_lm_block *blk = &blocks[b];
+    size_t n = (size_t)blk->num_residuals * (size_t)blk->num_vars, i;
+    if (!blk->has_jacobian) continue;
+    wg__lm_gather(blk->vars, blk->num_vars, x, xb);
+    if (blk->eval(xb, r, J, blk->user) ||
+        wg__lm_block_fd(blk, blk->num_residuals, blk->num_vars, blk->vars,
+                        NULL, xb, Jfd, fp, fm, rel, typ) ||
+        !wg__lm_all_finite(J, n) || !wg__lm_all_finite(Jfd, n)) {
+      st = wg__fail(err, WG_ERR_NONFINITE, NULL, 0, b,
+                    "lm: block %d cannot be evaluated at or near x", b);
+      break;
+    }
+    if (*worst < 0) *worst = b;
+    for (i = 0; i < n; i++) {
+      double scale = fabs(J[i]) > 1.0 ? fabs(J[i]) : 1.0;
+      double e = fabs(J[i] - Jfd[i]) / scale;
+      if (e > *emax) {
+        *emax = e;
+        *worst = b;
+      }
+    }
+  }
+  wg__free(al, xb);
+  return st;
+}
+
 WGDEF wg_status wg_lm_check_jacobian(const wg_lm_problem *p, const double *x,
                                      double *max_rel_error, int *worst_block,
                                      wg_error *err) {
   wg_allocator al;
   wg_status st;
-  int b, maxres = 0, maxvar = 0, worst = -1;
-  size_t maxj = 0;
-  double *xb = NULL, *r = NULL, *J = NULL, *Jfd = NULL, *fp = NULL, *fm = NULL;
-  double emax = 0;
   wg__clear_error(err);
   wg__resolve_allocator(NULL, &al);
   if (!x || !max_rel_error || !worst_block)
@@ -9483,55 +9543,10 @@ WGDEF wg_status wg_lm_check_jacobian(const wg_lm_problem *p, const double *x,
   if (st) return st;
   if (!wg__lm_all_finite(x, (size_t)p->num_vars))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "lm: x is not finite");
-  for (b = 0; b < p->num_blocks; b++) {
-    size_t nj;
-    if (p->blocks[b].num_residuals > maxres) maxres = p->blocks[b].num_residuals;
-    if (p->blocks[b].num_vars > maxvar) maxvar = p->blocks[b].num_vars;
-    if (!wg__mul_size((size_t)p->blocks[b].num_residuals,
-                      (size_t)p->blocks[b].num_vars, &nj))
-      return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, b, "lm: block too large");
-    if (nj > maxj) maxj = nj;
-  }
-  xb = WG__ALLOC(&al, double, maxvar);
-  r = WG__ALLOC(&al, double, maxres);
-  fp = WG__ALLOC(&al, double, maxres);
-  fm = WG__ALLOC(&al, double, maxres);
-  J = WG__ALLOC(&al, double, maxj);
-  Jfd = WG__ALLOC(&al, double, maxj);
-  if (!xb || !r || !fp || !fm || !J || !Jfd) {
-    st = wg__lm_nomem(err);
-    goto done;
-  }
-  for (b = 0; b < p->num_blocks; b++) {
-    const wg_lm_block *blk = &p->blocks[b];
-    size_t n = (size_t)blk->num_residuals * (size_t)blk->num_vars, i;
-    if (!blk->has_jacobian) continue;
-    wg__lm_gather(blk->vars, blk->num_vars, x, xb);
-    if (blk->eval(xb, r, J, blk->user) ||
-        wg__lm_block_fd(blk, blk->num_residuals, blk->num_vars, blk->vars,
-                        NULL, xb, Jfd, fp, fm, 6.0554544523933395e-06, 0.0) ||
-        !wg__lm_all_finite(J, n) || !wg__lm_all_finite(Jfd, n)) {
-      st = wg__fail(err, WG_ERR_NONFINITE, NULL, 0, b,
-                    "lm: block %d cannot be evaluated at or near x", b);
-      goto done;
-    }
-    if (worst < 0) worst = b;
-    for (i = 0; i < n; i++) {
-      double scale = fabs(J[i]) > 1.0 ? fabs(J[i]) : 1.0;
-      double e = fabs(J[i] - Jfd[i]) / scale;
-      if (e > emax) { emax = e; worst = b; }
-    }
-  }
-  *max_rel_error = emax;
-  *worst_block = worst;
-done:
-  wg__free(&al, xb);
-  wg__free(&al, r);
-  wg__free(&al, fp);
-  wg__free(&al, fm);
-  wg__free(&al, J);
-  wg__free(&al, Jfd);
-  return st;
+  /* rel: cbrt(eps) scaled as the solver's own differences */
+  return wg__lm_check_blocks(p->blocks, p->num_blocks, x, &al,
+                             6.0554544523933395e-06, 0.0, max_rel_error,
+                             worst_block, err);
 }
 /* WG-SECTION lm implementation END */
 
@@ -16304,42 +16319,16 @@ WG__PRIV int wg__jseam_eval(const double *xb, double *r, double *J,
   return 0;
 }
 
-/* Worst |J - J_fd| / max(1, |J|) of the analytic block Jacobians against
- * central differences with steps 1e-6 max(1, |x|) (the check of
- * options.check_jacobian; scratch on the stack: blocks are small). */
+/* The joint fit's blocks against central differences (the lm section's
+ * checker, step 1e-6 max(1, |x|): a mold coefficient of 1e-12 needs the
+ * typical size 1); -1 when the check could not run. */
 WG__PRIV double wg__jac_check(const wg__pctx *c, const wg_lm_block *blocks,
                              int nb, const double *x) {
-  enum { MV = 12 + 2 * WG_MOLD_MAX_COEFFS };
-  double xb[MV], worst = 0;
-  int b;
-  for (b = 0; b < nb; b++) {
-    const wg_lm_block *bl = blocks + b;
-    int nv = bl->num_vars, nr = bl->num_residuals, i, j;
-    double *Ja, *rp, *rm, *r0;
-    size_t need = (size_t)nr * (size_t)(nv + 3);
-    double *buf = WG__ALLOC(&c->al, double, need);
-    if (!buf) return -1;
-    Ja = buf;
-    r0 = buf + (size_t)nr * nv;
-    rp = r0 + nr;
-    rm = rp + nr;
-    for (j = 0; j < nv; j++) xb[j] = x[bl->vars[j]];
-    bl->eval(xb, r0, Ja, bl->user);
-    for (j = 0; j < nv; j++) {
-      double s = xb[j], h = 1e-6 * (fabs(s) > 1 ? fabs(s) : 1);
-      xb[j] = s + h;
-      bl->eval(xb, rp, NULL, bl->user);
-      xb[j] = s - h;
-      bl->eval(xb, rm, NULL, bl->user);
-      xb[j] = s;
-      for (i = 0; i < nr; i++) {
-        double fd = (rp[i] - rm[i]) / (2 * h), a = Ja[i * nv + j];
-        double e = fabs(a - fd) / (fabs(a) > 1 ? fabs(a) : 1);
-        if (e > worst) worst = e;
-      }
-    }
-    wg__free(&c->al, buf);
-  }
+  double worst;
+  int wb;
+  if (wg__lm_check_blocks(blocks, nb, x, &c->al, 1e-6, 1.0, &worst, &wb,
+                          NULL) != WG_OK)
+    return -1;
   return worst;
 }
 
