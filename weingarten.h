@@ -2684,6 +2684,40 @@ WG__PRIV void *wg__carve(wg__carver *c, size_t count, size_t size) {
 #define WG__CARVE(c, type, count) \
   ((type *)wg__carve((c), (size_t)(count), sizeof(type)))
 
+/* ---- the small dense SPD solver (private) -----------------------------------
+ * Cholesky A = L L^T of an n x n symmetric positive definite matrix in
+ * place (lower triangle, row-major), then L L^T x = b by forward and back
+ * substitution, x into b (Golub & Van Loan, Matrix Computations, 4th ed.,
+ * sec. 4.2); 0 when a pivot is not positive. Every small normal-equation
+ * solve of the header uses it; the curvature section's LDL^T, which drops
+ * unknowns at tiny pivots, is the one rank-revealing variant. */
+WG__PRIV int wg__chol_solve(double *A, double *b, int n) {
+  int i, j, l;
+  for (j = 0; j < n; j++) {
+    double d = A[j * n + j];
+    for (l = 0; l < j; l++) d -= A[j * n + l] * A[j * n + l];
+    if (!(d > 0)) return 0;
+    d = sqrt(d);
+    A[j * n + j] = d;
+    for (i = j + 1; i < n; i++) {
+      double s = A[i * n + j];
+      for (l = 0; l < j; l++) s -= A[i * n + l] * A[j * n + l];
+      A[i * n + j] = s / d;
+    }
+  }
+  for (i = 0; i < n; i++) {
+    double s = b[i];
+    for (l = 0; l < i; l++) s -= A[i * n + l] * b[l];
+    b[i] = s / A[i * n + i];
+  }
+  for (i = n - 1; i >= 0; i--) {
+    double s = b[i];
+    for (l = i + 1; l < n; l++) s -= A[l * n + i] * b[l];
+    b[i] = s / A[i * n + i];
+  }
+  return 1;
+}
+
 /* ---- growable array (private) -------------------------------------------- */
 
 typedef struct wg__buf {
@@ -10229,6 +10263,35 @@ WG__PRIV void wg__curv_to_world(const double *fr, double a, double b, double c,
   for (i = 0; i < 3; i++) out[i] = a * fr[i] + b * fr[3 + i] + c * fr[6 + i];
 }
 
+/* The one graph-curvature formula: H and K of the graph z = f(u, v) at a
+ * point from its derivatives jet = (p, q, f_uu, f_uv, f_vv) (do Carmo 3-3:
+ * H = -((1+q^2) f_uu - 2pq f_uv + (1+p^2) f_vv) /
+ * (2 w^3), K = (f_uu f_vv - f_uv^2) / w^4, w^2 = 1 + p^2 + q^2; the minus:
+ * positive where the surface bends away from the normal), and with gH, gK
+ * their gradients in the jet. */
+WG__PRIV void wg__graph_hk(const double *jet, double *H, double *K,
+                           double *gH, double *gK) {
+  double p = jet[0], q = jet[1], fuu = jet[2], fuv = jet[3], fvv = jet[4];
+  double w2 = 1.0 + p * p + q * q, w = sqrt(w2), w3 = w2 * w, w4 = w2 * w2;
+  double N = (1.0 + q * q) * fuu - 2.0 * p * q * fuv + (1.0 + p * p) * fvv;
+  double D = fuu * fvv - fuv * fuv;
+  *H = -N / (2.0 * w3);
+  *K = D / w4;
+  if (!gH) return;
+  gH[0] = -(-2.0 * q * fuv + 2.0 * p * fvv) / (2.0 * w3) +
+          3.0 * p * N / (2.0 * w3 * w2);
+  gH[1] = -(2.0 * q * fuu - 2.0 * p * fuv) / (2.0 * w3) +
+          3.0 * q * N / (2.0 * w3 * w2);
+  gH[2] = -(1.0 + q * q) / (2.0 * w3);
+  gH[3] = 2.0 * p * q / (2.0 * w3);
+  gH[4] = -(1.0 + p * p) / (2.0 * w3);
+  gK[0] = -4.0 * p * D / (w4 * w2);
+  gK[1] = -4.0 * q * D / (w4 * w2);
+  gK[2] = fvv / w4;
+  gK[3] = -2.0 * fuv / w4;
+  gK[4] = fuu / w4;
+}
+
 /* Principal curvatures and directions of the graph z = f(x, y) at the
  * origin of frame fr (do Carmo sec. 3-3), with the sign of DESIGN.md. */
 WG__PRIV void wg__curv_monge(const double *fr, const wg__curv_jet *j,
@@ -13153,39 +13216,6 @@ WG__PRIV double wg__bend_free_norm(const wg_bend *b) {
   return m;
 }
 
-/* Solve the m x m system A g = r in place (Gaussian elimination with
- * partial pivoting; A is a small Gram matrix with a ridge added).
- * Returns 0 if a pivot vanishes. */
-WG__PRIV int wg__bend_small_solve(double *A, double *r, int m) {
-  int i, j, k;
-  for (k = 0; k < m; k++) {
-    int p = k;
-    for (i = k + 1; i < m; i++)
-      if (fabs(A[i * m + k]) > fabs(A[p * m + k])) p = i;
-    if (!(fabs(A[p * m + k]) > 0.0)) return 0;
-    for (j = 0; j < m && p != k; j++) {
-      double t = A[k * m + j];
-      A[k * m + j] = A[p * m + j];
-      A[p * m + j] = t;
-    }
-    if (p != k) {
-      double t = r[k];
-      r[k] = r[p];
-      r[p] = t;
-    }
-    for (i = k + 1; i < m; i++) {
-      double l = A[i * m + k] / A[k * m + k];
-      for (j = k; j < m; j++) A[i * m + j] -= l * A[k * m + j];
-      r[i] -= l * r[k];
-    }
-  }
-  for (k = m - 1; k >= 0; k--) {
-    for (j = k + 1; j < m; j++) r[k] -= A[k * m + j] * r[j];
-    r[k] /= A[k * m + k];
-  }
-  return 1;
-}
-
 WG__PRIV void wg__bend_aa_reset(wg__bend_frozen *f) {
   f->aa_count = f->aa_head = f->aa_prev = 0;
 }
@@ -13231,7 +13261,7 @@ WG__PRIV int wg__bend_aa(wg__bend_frozen *f, double *u) {
     tr += A[i * m + i];
   }
   for (i = 0; i < m; i++) A[i * m + i] += 1e-12 * tr + 1e-300;
-  if (m > 0 && wg__bend_small_solve(A, g, m))
+  if (m > 0 && wg__chol_solve(A, g, m)) /* a Gram matrix with a ridge: SPD */
     for (i = 0; i < m; i++) {
       const double *x = dX + (size_t)i * n, *y = dF + (size_t)i * n;
       for (k = 0; k < n; k++) u[k] -= g[i] * (x[k] + y[k]);
@@ -14922,35 +14952,7 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
   if (kink) *kink = wg__angle(na, nb);
 }
 
-/* ---- small dense least squares ---------------------------------------------
- * Cholesky of an n x n SPD matrix in place (lower), then solve; 0 when not
- * positive definite. */
-WG__PRIV int wg__chol_solve(double *A, double *b, int n) {
-  int i, j, l;
-  for (j = 0; j < n; j++) {
-    double d = A[j * n + j];
-    for (l = 0; l < j; l++) d -= A[j * n + l] * A[j * n + l];
-    if (!(d > 0)) return 0;
-    d = sqrt(d);
-    A[j * n + j] = d;
-    for (i = j + 1; i < n; i++) {
-      double s = A[i * n + j];
-      for (l = 0; l < j; l++) s -= A[i * n + l] * A[j * n + l];
-      A[i * n + j] = s / d;
-    }
-  }
-  for (i = 0; i < n; i++) {
-    double s = b[i];
-    for (l = 0; l < i; l++) s -= A[i * n + l] * b[l];
-    b[i] = s / A[i * n + i];
-  }
-  for (i = n - 1; i >= 0; i--) {
-    double s = b[i];
-    for (l = i + 1; l < n; l++) s -= A[l * n + i] * b[l];
-    b[i] = s / A[i * n + i];
-  }
-  return 1;
-}
+/* ---- small dense least squares: wg__chol_solve (core section) ---------- */
 
 typedef void (*wg__resid_fn)(const double *x, double *r, void *user);
 #define WG__SMALL_MAXV 16
@@ -15106,18 +15108,16 @@ WG__PRIV void wg__hfit_eval(const wg__pctx *c, int f, double x, double y,
   o[5] = (2 * a[5] + 2 * a[8] * u + 6 * a[9] * v) / (s * s);
 }
 
-/* Principal curvatures of a height field z = h(x, y), normal towards +z,
- * in the header's sign convention (positive where the surface bends away
- * from the normal): k = -eig(I^-1 II) (do Carmo 1976, Sec. 3-3). */
+/* Principal curvatures of a height field z = h(x, y) (o = h, hx, hy, hxx,
+ * hxy, hyy), normal towards +z, in the header's sign convention: H and K
+ * by wg__graph_hk, k = H +- sqrt(H^2 - K). */
 WG__PRIV void wg__height_curv(const double *o, double *k1, double *k2) {
-  double hx = o[1], hy = o[2], W = sqrt(1 + hx * hx + hy * hy);
-  double E = 1 + hx * hx, F = hx * hy, G = 1 + hy * hy;
-  double L = o[3] / W, M = o[4] / W, N = o[5] / W, D = E * G - F * F;
-  double H = (E * N - 2 * F * M + G * L) / (2 * D), K = (L * N - M * M) / D;
-  double q = H * H - K;
+  double H, K, q;
+  wg__graph_hk(o + 1, &H, &K, NULL, NULL);
+  q = H * H - K;
   q = q > 0 ? sqrt(q) : 0;
-  *k1 = -H + q;
-  *k2 = -H - q;
+  *k1 = H + q;
+  *k2 = H - q;
 }
 
 WG__PRIV void wg__face_point(const wg__pctx *c, int f, const double *P,
@@ -19810,32 +19810,11 @@ WG__PRIV int wg__wd_fit_jet(const double *uvz, int k, int p, wg__wd_fit *f) {
   return 1;
 }
 
-/* H and K of the graph z = f(u, v) at 0 from its jet (do Carmo 3-3, as
- * the curvature section: H = -((1+q^2) f_uu - 2pq f_uv + (1+p^2) f_vv) /
- * (2 w^3), K = (f_uu f_vv - f_uv^2) / w^4, w^2 = 1 + p^2 + q^2; the minus:
- * positive where the surface bends away from the normal), and with gH, gK
- * their gradients in the jet. */
+/* H and K of the design fit's jet (p, q, f_uu, f_uv, f_vv), with their
+ * gradients in it: wg__graph_hk. */
 WG__PRIV void wg__wd_hk(const double *jet, double *H, double *K, double *gH,
                         double *gK) {
-  double p = jet[0], q = jet[1], fuu = jet[2], fuv = jet[3], fvv = jet[4];
-  double w2 = 1.0 + p * p + q * q, w = sqrt(w2), w3 = w2 * w, w4 = w2 * w2;
-  double N = (1.0 + q * q) * fuu - 2.0 * p * q * fuv + (1.0 + p * p) * fvv;
-  double D = fuu * fvv - fuv * fuv;
-  *H = -N / (2.0 * w3);
-  *K = D / w4;
-  if (!gH) return;
-  gH[0] = -(-2.0 * q * fuv + 2.0 * p * fvv) / (2.0 * w3) +
-          3.0 * p * N / (2.0 * w3 * w2);
-  gH[1] = -(2.0 * q * fuu - 2.0 * p * fuv) / (2.0 * w3) +
-          3.0 * q * N / (2.0 * w3 * w2);
-  gH[2] = -(1.0 + q * q) / (2.0 * w3);
-  gH[3] = 2.0 * p * q / (2.0 * w3);
-  gH[4] = -(1.0 + p * p) / (2.0 * w3);
-  gK[0] = -4.0 * p * D / (w4 * w2);
-  gK[1] = -4.0 * q * D / (w4 * w2);
-  gK[2] = fvv / w4;
-  gK[3] = -2.0 * fuv / w4;
-  gK[4] = fuu / w4;
+  wg__graph_hk(jet, H, K, gH, gK);
 }
 
 /* Derivatives of a function r(jet) of the fit with respect to every
