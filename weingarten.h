@@ -16752,19 +16752,16 @@ WG__PRIV void wg__panel_features_restore(wg_panel_result *r, const double *k1,
   }
 }
 
-/* The clusters' spread from the restored features (in the caller's unit,
- * where equal features give a spread of exactly 0). 0 when out of memory. */
-WG__PRIV int wg__panel_spread_restore(wg_panel_result *r,
-                                      const wg_allocator *al) {
-  int k = r->num_molds, dim = r->feature_dim;
-  double *cen = WG__ALLOC(al, double, 2 * (size_t)k * (size_t)dim);
+/* Spread of labelled features about their clusters' means (rms and
+ * largest distance, as wg_cluster's). 0 when out of memory. */
+WG__PRIV int wg__labelled_spread(const double *x, int n, int dim, int k,
+                                 const int *labels, const wg_allocator *al,
+                                 double *rms, double *max) {
+  double *cen = WG__CALLOC(al, double, 2 * (size_t)k * (size_t)dim);
   int *sz = WG__ALLOC(al, int, k);
   if (cen && sz) {
-    wg__cluster_means(r->features, r->num_panels, dim, k, r->labels, cen, sz,
-                      cen + (size_t)k * dim);
-    r->cluster_spread_rms =
-        sqrt(wg__cluster_sse(r->features, r->num_panels, dim, cen, r->labels,
-                             &r->cluster_spread_max) / r->num_panels);
+    wg__cluster_means(x, n, dim, k, labels, cen, sz, cen + (size_t)k * dim);
+    *rms = sqrt(wg__cluster_sse(x, n, dim, cen, labels, max) / n);
   }
   wg__free(al, cen);
   wg__free(al, sz);
@@ -16838,7 +16835,13 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
     wg__panel_result_scale(*out, s);
     if (nf) {
       wg__panel_features_restore(*out, k1u, k2u);
-      if (!wg__panel_spread_restore(*out, &al)) {
+      /* the spread from the restored features (in the caller's unit,
+         where equal features give a spread of exactly 0) */
+      if (!wg__labelled_spread((*out)->features, (*out)->num_panels,
+                               (*out)->feature_dim, (*out)->num_molds,
+                               (*out)->labels, &al,
+                               &(*out)->cluster_spread_rms,
+                               &(*out)->cluster_spread_max)) {
         wg_panel_result_free(*out);
         *out = NULL;
         st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
@@ -16981,22 +16984,12 @@ WG__PRIV wg_status wg__panel_cluster_stage(wg__pctx *c,
   int n = c->n, dim = res->feature_dim;
   res->cluster_method = options->cluster_method;
   if (options->labels) {
-    double *cen = WG__CALLOC(&c->al, double, (size_t)c->nmolds * dim);
-    double *sums = WG__ALLOC(&c->al, double, (size_t)c->nmolds * dim);
-    int *sz = WG__ALLOC(&c->al, int, c->nmolds);
-    wg_status st = cen && sums && sz ? WG_OK : wg__panel_nomem(err);
-    if (st == WG_OK) {
-      memcpy(c->lab, options->labels, sizeof(int) * (size_t)n);
-      wg__cluster_means(res->features, n, dim, c->nmolds, c->lab, cen, sz,
-                        sums);
-      res->cluster_spread_rms =
-          sqrt(wg__cluster_sse(res->features, n, dim, cen, c->lab,
-                               &res->cluster_spread_max) / n);
-    }
-    wg__free(&c->al, cen);
-    wg__free(&c->al, sums);
-    wg__free(&c->al, sz);
-    return st;
+    memcpy(c->lab, options->labels, sizeof(int) * (size_t)n);
+    return wg__labelled_spread(res->features, n, dim, c->nmolds, c->lab,
+                               &c->al, &res->cluster_spread_rms,
+                               &res->cluster_spread_max)
+               ? WG_OK
+               : wg__panel_nomem(err);
   } else {
     wg_cluster_options co;
     wg_clustering *cl = NULL;
