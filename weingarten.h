@@ -1957,7 +1957,8 @@ typedef struct wg_design_options {
                             (the reference the closed form is tested
                             against); 0 -> closed form */
   wg_lm_options lm;      /* per round; zero: defaults, max_iterations 0 ->
-                            50 per round; lm.allocator unused */
+                            50 per round, cost_tol 0 -> 1e-9;
+                            lm.allocator unused */
   wg_allocator allocator;
 } wg_design_options;
 
@@ -20167,6 +20168,13 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
   if (o->boundary_closeness == 0) o->boundary_closeness = 1.0;
   if (o->boundary_closeness < 0) o->boundary_closeness = o->closeness;
   if (o->lm.max_iterations == 0) o->lm.max_iterations = 50;
+  /* a round ends once a step gains less than 1e-9 of the cost: the LM's
+     1e-12 let the last steps of a round act on rounding-level gains, and
+     whether its test fired there depended on the unit (28 / 24 / 18
+     iterations at 1, 1e-3, 1e3 on test_weingarten's CMC patch; 15 at each
+     now, the same figures to 4 digits on the recovery benchmark with 10-35
+     % fewer iterations, docs/weingarten.md) */
+  if (o->lm.cost_tol == 0) o->lm.cost_tol = 1e-9;
   o->lm.allocator = *a;
   return WG_OK;
 }

@@ -569,11 +569,11 @@ static void test_design_still(void) {
   }
 }
 
-/* The same design in another unit: the positions scale (to rounding).
- * The iteration counts are printed, not compared: the last steps of a
- * round act on rounding-level differences, and whether the cost test
- * fires there differs between units (24 / 18 against 28 at 1e-3 / 1e3)
- * while the positions agree to 5e-12 of the patch. */
+/* The same design in another unit: the positions scale (to rounding) and
+ * the iteration counts are the same. With the LM's own cost test (1e-12)
+ * the last steps of a round acted on rounding-level gains and the counts
+ * differed (24 at 1 against 18 at 1e-3 and 1e3); the design's rounds now
+ * stop at a gain of 1e-9. */
 static void test_design_units(void) {
   static const double sc[] = {1e-3, 1e3};
   wgt_rev g;
@@ -601,7 +601,8 @@ static void test_design_units(void) {
         if (fabs(out[v] / sc[k] - ref[v]) > worst) worst = fabs(out[v] / sc[k] - ref[v]);
       for (v = 0; v < 3 * m->num_vertices; v++) m->positions[v] /= sc[k];
       CHECKF(worst < 1e-9, "scale %g: positions differ by %.3g", sc[k], worst);
-      printf("note: design at scale %g: %d iterations (unit scale %d)\n", sc[k],
+      CHECKF(r1.iterations == r0.iterations,
+             "design at scale %g: %d iterations (unit scale %d)", sc[k],
              r1.iterations, r0.iterations);
     }
   }
