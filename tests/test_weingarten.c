@@ -1048,7 +1048,73 @@ static void test_measure_mesh(void) {
   wgt_rev_free(&g);
 }
 
+/* S-nets and the emergent relation in another unit: the same iteration
+ * count (S-net), the same number of designs and deviation over the
+ * diagonal (emergent), positions and spreads scaled (measured: S-net 29
+ * iterations at each scale, positions to 9e-11; emergent 6 designs,
+ * deviation 0.00797497, at each). */
+static void test_snet_emergent_units(void) {
+  static const double sc[] = {1e-3, 1e3};
+  int n = 21, k, v, id = 0, it0 = 0, des0 = 0;
+  double *X = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double *P0 = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double *P = (double *)malloc(sizeof(double) * 3 * (size_t)n * n);
+  double *x0 = NULL, *x = NULL, dev0 = 0, sp0 = 0;
+  wg_mesh *m = X ? wgt_cylinder_net(n, 0.03, 0.018, 0.01, 5, X) : NULL, *q = NULL;
+  wg_grid_options g;
+  wg_snet_report r;
+  wg_emergent_report rep;
+  CHECK(m && P0 && P);
+  if (m && P0 && P && wg_snet_design(m, NULL, P0, &r, NULL) == WG_OK) {
+    it0 = r.iterations;
+    for (k = 0; k < 2; k++) {
+      double worst = 0;
+      for (v = 0; v < 3 * n * n; v++) m->positions[v] *= sc[k];
+      CHECK_STATUS(wg_snet_design(m, NULL, P, &r, NULL), WG_OK);
+      for (v = 0; v < 3 * n * n; v++) {
+        m->positions[v] /= sc[k];
+        if (fabs(P[v] / sc[k] - P0[v]) > worst) worst = fabs(P[v] / sc[k] - P0[v]);
+      }
+      CHECKF(r.iterations == it0 && worst <= 1e-9,
+             "S-net at scale %g: %d iterations (%d at 1), positions %.3g off",
+             sc[k], r.iterations, it0, worst);
+    }
+  }
+  memset(&g, 0, sizeof g);
+  g.nu = g.nv = 17;
+  g.u0 = g.v0 = -10;
+  g.u1 = g.v1 = 10;
+  if (wg_mesh_grid(wgt_roof, &id, &g, &q, NULL) == WG_OK) {
+    x0 = (double *)malloc(sizeof(double) * 3 * (size_t)q->num_vertices);
+    x = (double *)malloc(sizeof(double) * 3 * (size_t)q->num_vertices);
+  }
+  CHECK(q && x0 && x);
+  if (q && x0 && x && wg_emergent_design(q, NULL, x0, &rep, NULL) == WG_OK) {
+    des0 = rep.designs;
+    dev0 = rep.deviation_max;
+    sp0 = rep.spread_after;
+    for (k = 0; k < 2; k++) {
+      for (v = 0; v < 3 * q->num_vertices; v++) q->positions[v] *= sc[k];
+      CHECK_STATUS(wg_emergent_design(q, NULL, x, &rep, NULL), WG_OK);
+      for (v = 0; v < 3 * q->num_vertices; v++) q->positions[v] /= sc[k];
+      CHECKF(rep.designs == des0 && fabs(rep.deviation_max - dev0) <= 1e-9 &&
+                 fabs(rep.spread_after * sc[k] - sp0) <= 1e-9 * sp0,
+             "emergent at scale %g: %d designs (%d), deviation %.9g (%.9g), "
+             "spread x scale %.9g (%.9g)", sc[k], rep.designs, des0,
+             rep.deviation_max, dev0, rep.spread_after * sc[k], sp0);
+    }
+  }
+  free(X);
+  free(P0);
+  free(P);
+  free(x0);
+  free(x);
+  wg_mesh_free(m);
+  wg_mesh_free(q);
+}
+
 int main(void) {
+  test_snet_emergent_units();
   test_relation_values();
   test_relation_distance();
   test_relation_parse();
