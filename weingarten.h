@@ -16361,103 +16361,154 @@ WG__PRIV int wg__joint_progress(const wg_lm_iteration *it, void *user) {
   return g->plateau;
 }
 
-/* One solve over all coefficients and motions from the current state;
- * the state is updated (motions re-based) on success. */
-WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
-                            wg_lm_stop *stop, double *jac_error,
-                            wg_error *err) {
-  int n = c->n, nc = c->nc, nm = c->nmolds, p, j, s, nv = 0, nvi = 0;
-  int *pvar = NULL, *mvar = NULL, *cnt = NULL, *vars = NULL;
-  double *x = NULL;
-  wg_lm_block *blocks = NULL;
-  wg__jblk *ub = NULL;
-  wg_lm_problem prob;
-  wg_lm_options lo;
-  wg_lm_report rep;
-  wg__jprog prog;
-  wg_status st = WG_OK;
-  size_t nvars_total;
-  pvar = WG__ALLOC(&c->al, int, n);
-  mvar = WG__ALLOC(&c->al, int, nm);
-  cnt = WG__CALLOC(&c->al, int, nm);
-  nvars_total = (size_t)n * (6 + (size_t)nc) +
-                (size_t)c->nseam * (12 + 2 * (size_t)nc);
-  vars = WG__ALLOC(&c->al, int, nvars_total);
-  x = WG__ALLOC(&c->al, double, (size_t)n * 6 + (size_t)nm * nc);
-  blocks = WG__ALLOC(&c->al, wg_lm_block, (size_t)n + (size_t)c->nseam);
-  ub = WG__ALLOC(&c->al, wg__jblk, (size_t)n + (size_t)c->nseam);
-  c->jc = WG__ALLOC(&c->al, double, 14 * (size_t)n);
-  c->jcache = WG__CALLOC(&c->al, double, WG__JCACHE * (size_t)n);
-  if (!pvar || !mvar || !cnt || !vars || !x || !blocks || !ub || !c->jc ||
-      !c->jcache) {
-    st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
-    goto done;
-  }
-  /* variable order for the fill of the factor: a mold used by one panel
-     sits next to that panel, shared molds come last */
-  for (p = 0; p < n; p++) cnt[c->lab[p]]++;
-  for (j = 0; j < nm; j++) mvar[j] = -1;
+/* The joint problem: variables (each panel's 6 placement increments, each
+ * mold's coefficients), its blocks (one per panel's reference samples,
+ * one per seam sample) and their variable lists, all in one block. */
+typedef struct wg__jproblem {
+  int *pvar, *mvar, *cnt, *vars, nv;
+  double *x;
+  wg_lm_block *blocks;
+  wg__jblk *ub;
+  void *block;
+} wg__jproblem;
+
+/* Points q's arrays and the context's contact and cache arrays into the
+ * block at cv (sizes only when cv->base is NULL). */
+WG__PRIV void wg__joint_layout(wg__pctx *c, wg__jproblem *q, wg__carver *cv) {
+  size_t n = (size_t)c->n, nm = (size_t)c->nmolds, nc = (size_t)c->nc;
+  size_t ns = (size_t)c->nseam;
+  q->pvar = WG__CARVE(cv, int, n);
+  q->mvar = WG__CARVE(cv, int, nm);
+  q->cnt = WG__CARVE(cv, int, nm);
+  q->vars = WG__CARVE(cv, int, n * (6 + nc) + ns * (12 + 2 * nc));
+  q->x = WG__CARVE(cv, double, n * 6 + nm * nc);
+  q->blocks = WG__CARVE(cv, wg_lm_block, n + ns);
+  q->ub = WG__CARVE(cv, wg__jblk, n + ns);
+  c->jc = WG__CARVE(cv, double, 14 * n);
+  c->jcache = WG__CARVE(cv, double, WG__JCACHE * n);
+}
+
+/* Variable order for the fill of the factor: a mold used by one panel sits
+ * next to that panel, shared molds come last; x = zero increments and the
+ * molds' coefficients. */
+WG__PRIV void wg__joint_order(const wg__pctx *c, wg__jproblem *q) {
+  int n = c->n, nc = c->nc, nm = c->nmolds, p, j;
+  q->nv = 0;
+  for (p = 0; p < n; p++) q->cnt[c->lab[p]]++;
+  for (j = 0; j < nm; j++) q->mvar[j] = -1;
   for (p = 0; p < n; p++) {
-    pvar[p] = nv;
-    nv += 6;
-    if (cnt[c->lab[p]] == 1) {
-      mvar[c->lab[p]] = nv;
-      nv += nc;
+    q->pvar[p] = q->nv;
+    q->nv += 6;
+    if (q->cnt[c->lab[p]] == 1) {
+      q->mvar[c->lab[p]] = q->nv;
+      q->nv += nc;
     }
   }
   for (j = 0; j < nm; j++)
-    if (mvar[j] < 0) {
-      mvar[j] = nv;
-      nv += nc;
+    if (q->mvar[j] < 0) {
+      q->mvar[j] = q->nv;
+      q->nv += nc;
     }
   for (p = 0; p < n; p++)
-    for (j = 0; j < 6; j++) x[pvar[p] + j] = 0;
+    for (j = 0; j < 6; j++) q->x[q->pvar[p] + j] = 0;
   for (j = 0; j < nm; j++)
-    memcpy(x + mvar[j], c->coef + (size_t)nc * j, sizeof(double) * (size_t)nc);
+    memcpy(q->x + q->mvar[j], c->coef + (size_t)nc * j,
+           sizeof(double) * (size_t)nc);
+}
+
+/* The blocks: per panel its reference samples (+ 6 prior rows) on its
+ * motion and mold; per seam sample 5 rows on both panels' motions and
+ * their molds (one mold when they share it). */
+WG__PRIV void wg__joint_blocks(wg__pctx *c, wg__jproblem *q) {
+  int n = c->n, nc = c->nc, p, j, s, nvi = 0;
   for (p = 0; p < n; p++) {
-    int *v = vars + nvi;
-    for (j = 0; j < 6; j++) v[j] = pvar[p] + j;
-    for (j = 0; j < nc; j++) v[6 + j] = mvar[c->lab[p]] + j;
-    ub[p].c = c;
-    ub[p].index = p;
-    ub[p].same_mold = 0;
-    blocks[p].num_residuals = c->ref_off[p + 1] - c->ref_off[p] + 6;
-    blocks[p].num_vars = 6 + nc;
-    blocks[p].vars = v;
-    blocks[p].eval = wg__jref_eval;
-    blocks[p].user = &ub[p];
-    blocks[p].has_jacobian = 1;
+    int *v = q->vars + nvi;
+    wg_lm_block *bl = q->blocks + p;
+    for (j = 0; j < 6; j++) v[j] = q->pvar[p] + j;
+    for (j = 0; j < nc; j++) v[6 + j] = q->mvar[c->lab[p]] + j;
+    q->ub[p].c = c;
+    q->ub[p].index = p;
+    q->ub[p].same_mold = 0;
+    bl->num_residuals = c->ref_off[p + 1] - c->ref_off[p] + 6;
+    bl->num_vars = 6 + nc;
+    bl->vars = v;
+    bl->eval = wg__jref_eval;
+    bl->user = &q->ub[p];
+    bl->has_jacobian = 1;
     nvi += 6 + nc;
   }
   for (s = 0; s < c->nseam; s++) {
-    int pa = c->seam_f[2 * s], pb = c->seam_f[2 * s + 1], *v = vars + nvi;
+    int pa = c->seam_f[2 * s], pb = c->seam_f[2 * s + 1], *v = q->vars + nvi;
     int same = c->lab[pa] == c->lab[pb], k = 12;
-    wg_lm_block *bl = blocks + n + s;
+    wg_lm_block *bl = q->blocks + n + s;
     for (j = 0; j < 6; j++) {
-      v[j] = pvar[pa] + j;
-      v[6 + j] = pvar[pb] + j;
+      v[j] = q->pvar[pa] + j;
+      v[6 + j] = q->pvar[pb] + j;
     }
-    for (j = 0; j < nc; j++) v[k++] = mvar[c->lab[pa]] + j;
+    for (j = 0; j < nc; j++) v[k++] = q->mvar[c->lab[pa]] + j;
     if (!same)
-      for (j = 0; j < nc; j++) v[k++] = mvar[c->lab[pb]] + j;
-    ub[n + s].c = c;
-    ub[n + s].index = s;
-    ub[n + s].same_mold = same;
+      for (j = 0; j < nc; j++) v[k++] = q->mvar[c->lab[pb]] + j;
+    q->ub[n + s].c = c;
+    q->ub[n + s].index = s;
+    q->ub[n + s].same_mold = same;
     bl->num_residuals = 5;
     bl->num_vars = k;
     bl->vars = v;
     bl->eval = wg__jseam_eval;
-    bl->user = &ub[n + s];
+    bl->user = &q->ub[n + s];
     bl->has_jacobian = 1;
     nvi += k;
   }
-  /* every motion stays free, also of a panel alone on its mold, where
-     spin and slide are only nearly a gauge (the weak prior settles it):
-     fixing them costs a paraboloid panel real freedom */
+}
+
+/* The solved state back into the context: placements through the contact
+ * points, the molds' coefficients. */
+WG__PRIV void wg__joint_store(wg__pctx *c, const wg__jproblem *q) {
+  int p, j, nc = c->nc;
+  for (p = 0; p < c->n; p++) {
+    double R[9], t[3];
+    wg__jplace(c, p, q->x + q->pvar[p], q->x + q->mvar[c->lab[p]], R, t, NULL);
+    memcpy(c->R0 + 9 * (size_t)p, R, sizeof R);
+    memcpy(c->t0 + 3 * (size_t)p, t, sizeof t);
+  }
+  for (j = 0; j < c->nmolds; j++)
+    memcpy(c->coef + (size_t)nc * j, q->x + q->mvar[j],
+           sizeof(double) * (size_t)nc);
+}
+
+/* One solve over all coefficients and motions from the current state;
+ * the state is updated (motions re-based) on success. Every motion stays
+ * free, also of a panel alone on its mold, where spin and slide are only
+ * nearly a gauge (the weak prior settles it): fixing them costs a
+ * paraboloid panel real freedom. */
+WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
+                            wg_lm_stop *stop, double *jac_error,
+                            wg_error *err) {
+  wg__jproblem q;
+  wg__carver cv;
+  wg_lm_problem prob;
+  wg_lm_options lo;
+  wg_lm_report rep;
+  wg__jprog prog;
+  wg_status st;
+  memset(&q, 0, sizeof q);
+  memset(&cv, 0, sizeof cv);
+  wg__joint_layout(c, &q, &cv);
+  if (!cv.overflow) q.block = cv.base = WG__ALLOC(&c->al, unsigned char, cv.used);
+  if (!q.block) {
+    c->jc = c->jcache = NULL;
+    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+  }
+  cv.used = 0;
+  wg__joint_layout(c, &q, &cv);
+  memset(q.cnt, 0, sizeof(int) * (size_t)c->nmolds);
+  memset(c->jcache, 0, sizeof(double) * WG__JCACHE * (size_t)c->n);
+  wg__joint_order(c, &q);
+  wg__joint_blocks(c, &q);
   memset(&prob, 0, sizeof prob);
-  prob.num_vars = nv;
-  prob.num_blocks = n + c->nseam;
-  prob.blocks = blocks;
+  prob.num_vars = q.nv;
+  prob.num_blocks = c->n + c->nseam;
+  prob.blocks = q.blocks;
   memset(&lo, 0, sizeof lo);
   lo.max_iterations = max_it;
   lo.allocator = c->al;
@@ -16468,33 +16519,16 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   lo.progress_user = &prog;
   memset(&rep, 0, sizeof rep);
   wg__jcontact(c);
-  if (jac_error) *jac_error = wg__jac_check(c, blocks, n + c->nseam, x);
-  st = wg_lm_solve(&prob, x, &lo, &rep, err);
+  if (jac_error) *jac_error = wg__jac_check(c, q.blocks, prob.num_blocks, q.x);
+  st = wg_lm_solve(&prob, q.x, &lo, &rep, err);
   if (st == WG_OK) {
-    for (p = 0; p < n; p++) {
-      double R[9], t[3];
-      wg__jplace(c, p, x + pvar[p], x + mvar[c->lab[p]], R, t, NULL);
-      memcpy(c->R0 + 9 * (size_t)p, R, sizeof R);
-      memcpy(c->t0 + 3 * (size_t)p, t, sizeof t);
-    }
-    for (j = 0; j < nm; j++)
-      memcpy(c->coef + (size_t)nc * j, x + mvar[j],
-             sizeof(double) * (size_t)nc);
+    wg__joint_store(c, &q);
     *iters = rep.iterations;
     if (rep.stop == WG_LM_STOP_CALLBACK && prog.plateau)
       rep.stop = WG_LM_STOP_COST;
     if (stop) *stop = rep.stop;
   }
-done:
-  wg__free(&c->al, pvar);
-  wg__free(&c->al, mvar);
-  wg__free(&c->al, cnt);
-  wg__free(&c->al, vars);
-  wg__free(&c->al, x);
-  wg__free(&c->al, blocks);
-  wg__free(&c->al, ub);
-  wg__free(&c->al, c->jc);
-  wg__free(&c->al, c->jcache);
+  wg__free(&c->al, q.block);
   c->jc = NULL;
   c->jcache = NULL;
   return st;
