@@ -7305,7 +7305,30 @@ struct wg_cholesky {
   int simd; /* kernel level: 0 portable, 1 AVX2, 2 AVX-512 */
   size_t factor_nnz, factor_storage;
   double flops;
+  void *structure; /* one block: perm, iperm, a_colptr, a_rowind, sfirst,
+                      snode, srowp, relmap, lhead, lnext and the analysis's
+                      temporaries (wg__cholesky_layout) */
 };
+
+/* The analysis's n-sized arrays and its three temporaries (parent, count,
+ * w3) carved from cv (sizes only when cv->base is NULL). */
+WG__PRIV void wg__cholesky_layout(wg_cholesky *c, size_t nnz, wg__carver *cv,
+                                  int **tmp3) {
+  size_t n = (size_t)c->n;
+  c->perm = WG__CARVE(cv, int, n);
+  c->iperm = WG__CARVE(cv, int, n);
+  c->a_colptr = WG__CARVE(cv, int, n + 1);
+  c->a_rowind = WG__CARVE(cv, int, nnz);
+  c->sfirst = WG__CARVE(cv, int, n + 1);
+  c->snode = WG__CARVE(cv, int, n);
+  c->srowp = WG__CARVE(cv, int, n + 1);
+  c->relmap = WG__CARVE(cv, int, n);
+  c->lhead = WG__CARVE(cv, int, n + 1);
+  c->lnext = WG__CARVE(cv, int, n + 1);
+  tmp3[0] = WG__CARVE(cv, int, n);
+  tmp3[1] = WG__CARVE(cv, int, n);
+  tmp3[2] = WG__CARVE(cv, int, n + 1);
+}
 
 /* The options as the analysis uses them. An unknown ordering or a
  * negative block size is WG_ERR_INVALID_ARG (not coerced to a default:
@@ -7332,24 +7355,15 @@ WGDEF void wg_cholesky_free(wg_cholesky *c) {
   wg_allocator al;
   if (!c) return;
   al = c->allocator;
-  wg__free(&al, c->perm);
-  wg__free(&al, c->iperm);
-  wg__free(&al, c->a_colptr);
-  wg__free(&al, c->a_rowind);
+  wg__free(&al, c->structure);
   wg__free(&al, c->sap);
   wg__free(&al, c->asrc);
   wg__free(&al, c->adst);
-  wg__free(&al, c->sfirst);
-  wg__free(&al, c->snode);
-  wg__free(&al, c->srowp);
   wg__free(&al, c->srows);
   wg__free(&al, c->sxp);
   wg__free(&al, c->lx);
-  wg__free(&al, c->relmap);
   wg__free(&al, c->rmap);
   wg__free(&al, c->cmap);
-  wg__free(&al, c->lhead);
-  wg__free(&al, c->lnext);
   wg__free(&al, c->lpos);
   wg__free(&al, c->pad);
   wg__free(&al, c->x);
@@ -8183,38 +8197,32 @@ WGDEF wg_status wg_cholesky_analyze(const wg_sparse *a,
   c->ordering = ordering;
   c->block_size = block_size;
   c->simd = options && options->portable_kernels ? 0 : wg__sp_simd_level();
-  c->perm = WG__ALLOC(&al, int, n);
-  c->iperm = WG__ALLOC(&al, int, n);
-  c->a_colptr = WG__ALLOC(&al, int, (size_t)n + 1);
-  c->a_rowind = WG__ALLOC(&al, int, a->colptr[n]);
-  c->sfirst = WG__ALLOC(&al, int, (size_t)n + 1);
-  c->snode = WG__ALLOC(&al, int, n);
-  c->srowp = WG__ALLOC(&al, int, (size_t)n + 1);
-  c->relmap = WG__ALLOC(&al, int, n);
-  c->lhead = WG__ALLOC(&al, int, (size_t)n + 1);
-  c->lnext = WG__ALLOC(&al, int, (size_t)n + 1);
-  /* temporaries of the analysis live in relmap/lhead and these: */
-  parent = WG__ALLOC(&al, int, n);
-  count = WG__ALLOC(&al, int, n);
-  w3 = WG__ALLOC(&al, int, (size_t)n + 1);
+  {
+    wg__carver cv;
+    int *t3[3];
+    memset(&cv, 0, sizeof cv);
+    wg__cholesky_layout(c, (size_t)a->colptr[n], &cv, t3);
+    if (!cv.overflow)
+      c->structure = cv.base = WG__ALLOC(&al, unsigned char, cv.used);
+    if (!c->structure) {
+      c->perm = c->iperm = c->a_colptr = c->a_rowind = c->sfirst = NULL;
+      c->snode = c->srowp = c->relmap = c->lhead = c->lnext = NULL;
+      return wg__cholesky_analyze_nomem(c, err);
+    }
+    cv.used = 0;
+    wg__cholesky_layout(c, (size_t)a->colptr[n], &cv, t3);
+    /* temporaries of the analysis live in relmap/lhead and these: */
+    parent = t3[0];
+    count = t3[1];
+    w3 = t3[2];
+  }
   w1 = c->relmap;
   w2 = c->lhead;
-  if (!c->perm || !c->iperm || !c->a_colptr || !c->a_rowind || !c->sfirst ||
-      !c->snode || !c->srowp || !c->relmap || !c->lhead || !c->lnext ||
-      !parent || !count || !w3) {
-    wg__free(&al, parent);
-    wg__free(&al, count);
-    wg__free(&al, w3);
-    return wg__cholesky_analyze_nomem(c, err);
-  }
   memcpy(c->a_colptr, a->colptr, sizeof(int) * ((size_t)n + 1));
   if (a->colptr[n] > 0)
     memcpy(c->a_rowind, a->rowind, sizeof(int) * (size_t)a->colptr[n]);
   r = wg__cholesky_tree(c, a, parent, count, w1, w2, w3);
   if (r == 1) r = wg__cholesky_symbolic(c, a, parent, count, w1, w2, w3);
-  wg__free(&al, parent);
-  wg__free(&al, count);
-  wg__free(&al, w3);
   if (r == -1) {
     wg_cholesky_free(c);
     return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1,
