@@ -7305,6 +7305,8 @@ struct wg_cholesky {
   int simd; /* kernel level: 0 portable, 1 AVX2, 2 AVX-512 */
   size_t factor_nnz, factor_storage;
   double flops;
+  void *workspace; /* one block: asrc, adst, lpos, rmap, cmap, x, tmp
+                      (wg__cholesky_ws_layout) */
   void *structure; /* one block: perm, iperm, a_colptr, a_rowind, sfirst,
                       snode, srowp, relmap, lhead, lnext and the analysis's
                       temporaries (wg__cholesky_layout) */
@@ -7356,18 +7358,12 @@ WGDEF void wg_cholesky_free(wg_cholesky *c) {
   if (!c) return;
   al = c->allocator;
   wg__free(&al, c->structure);
+  wg__free(&al, c->workspace);
   wg__free(&al, c->sap);
-  wg__free(&al, c->asrc);
-  wg__free(&al, c->adst);
   wg__free(&al, c->srows);
   wg__free(&al, c->sxp);
   wg__free(&al, c->lx);
-  wg__free(&al, c->rmap);
-  wg__free(&al, c->cmap);
-  wg__free(&al, c->lpos);
   wg__free(&al, c->pad);
-  wg__free(&al, c->x);
-  wg__free(&al, c->tmp);
   wg__free(&al, c);
 }
 
@@ -8105,6 +8101,23 @@ WG__PRIV int wg__cholesky_symbolic(wg_cholesky *c, const wg_sparse *a,
   return j ? 1 : -1;
 }
 
+/* The assembly map (asrc, adst: nl entries), its temporaries tu, tv, the
+ * supernodes' fill positions lpos and the numeric workspace (rmap, cmap,
+ * tmp: the largest supernode's rows; x: n) carved from cv (sizes only
+ * when cv->base is NULL). */
+WG__PRIV void wg__cholesky_ws_layout(wg_cholesky *c, size_t nl, size_t maxr,
+                                     wg__carver *cv, int **tu, int **tv) {
+  c->asrc = WG__CARVE(cv, int, nl);
+  c->adst = WG__CARVE(cv, size_t, nl);
+  c->lpos = WG__CARVE(cv, int, (size_t)c->ns + 1);
+  c->rmap = WG__CARVE(cv, int, maxr);
+  c->cmap = WG__CARVE(cv, int, maxr);
+  c->x = WG__CARVE(cv, double, (size_t)c->n);
+  c->tmp = WG__CARVE(cv, double, maxr);
+  *tu = WG__CARVE(cv, int, nl);
+  *tv = WG__CARVE(cv, int, nl);
+}
+
 /* The map from A's entries to L's slots, grouped by supernode, and the
  * numeric workspace. */
 WG__PRIV int wg__cholesky_workspace(wg_cholesky *c, const wg_sparse *a) {
@@ -8122,17 +8135,26 @@ WG__PRIV int wg__cholesky_workspace(wg_cholesky *c, const wg_sparse *a) {
       nl++;
     }
   for (s = 0; s < c->ns; s++) c->sap[s + 1] += c->sap[s];
-  c->asrc = WG__ALLOC(al, int, nl);
-  c->adst = WG__ALLOC(al, size_t, nl);
+  for (s = 0; s < c->ns; s++)
+    if (c->srowp[s + 1] - c->srowp[s] > maxr) maxr = c->srowp[s + 1] - c->srowp[s];
   c->lx = WG__ALLOC(al, double, c->factor_storage);
-  c->lpos = WG__ALLOC(al, int, (size_t)c->ns + 1);
-  if (!c->asrc || !c->adst || !c->lx || !c->lpos) return 0;
-  tu = WG__ALLOC(al, int, nl);
-  tv = WG__ALLOC(al, int, nl);
-  if (!tu || !tv) {
-    wg__free(al, tu);
-    wg__free(al, tv);
-    return 0;
+  c->pad = WG__ALLOC(al, double, WG__SP_PAD);
+  {
+    wg__carver cv;
+    memset(&cv, 0, sizeof cv);
+    wg__cholesky_ws_layout(c, (size_t)nl, (size_t)maxr, &cv, &tu, &tv);
+    if (!cv.overflow)
+      c->workspace = cv.base = WG__ALLOC(al, unsigned char, cv.used);
+    if (!c->lx || !c->pad || !c->workspace) {
+      c->asrc = NULL;
+      c->adst = NULL;
+      c->lpos = c->rmap = c->cmap = NULL;
+      c->x = c->tmp = NULL;
+      return 0;
+    }
+    cv.used = 0;
+    wg__cholesky_ws_layout(c, (size_t)nl, (size_t)maxr, &cv, &tu, &tv);
+    memset(c->x, 0, sizeof(double) * (size_t)n);
   }
   for (s = 0; s < c->ns; s++) c->lpos[s] = c->sap[s];
   for (j = 0; j < n; j++)
@@ -8160,16 +8182,7 @@ WG__PRIV int wg__cholesky_workspace(wg_cholesky *c, const wg_sparse *a) {
       c->adst[t] = c->sxp[s] + (size_t)(tv[t] - c->sfirst[s]) * (size_t)nr +
                    (size_t)c->relmap[tu[t]];
   }
-  wg__free(al, tu);
-  wg__free(al, tv);
-  for (s = 0; s < c->ns; s++)
-    if (c->srowp[s + 1] - c->srowp[s] > maxr) maxr = c->srowp[s + 1] - c->srowp[s];
-  c->rmap = WG__ALLOC(al, int, maxr);
-  c->cmap = WG__ALLOC(al, int, maxr);
-  c->pad = WG__ALLOC(al, double, WG__SP_PAD);
-  c->x = WG__CALLOC(al, double, n);
-  c->tmp = WG__ALLOC(al, double, maxr);
-  return c->rmap && c->cmap && c->lpos && c->pad && c->x && c->tmp;
+  return 1;
 }
 
 WGDEF wg_status wg_cholesky_analyze(const wg_sparse *a,
