@@ -650,6 +650,14 @@ WGDEF void wg_sparse_free(wg_sparse *a);
 WGDEF wg_status wg_cholesky_analyze(const wg_sparse *a,
                                     const wg_cholesky_options *options,
                                     wg_cholesky **out, wg_error *err);
+/* The options as the analysis uses them: block size 0 -> 1 (scalar), the
+ * allocator filled in, the ordering kept (WG_ORDERING_DEFAULT is a choice:
+ * the better of AMD and nested dissection by predicted flops); in may be
+ * NULL (the defaults). Errors: WG_ERR_INVALID_ARG for an unknown ordering,
+ * a negative block size or a partial allocator. */
+WGDEF wg_status wg_cholesky_resolve_options(const wg_cholesky_options *in,
+                                            wg_cholesky_options *out,
+                                            wg_error *err);
 /* Numeric factorisation of `a`, which must have exactly the pattern given
  * to wg_cholesky_analyze (else WG_ERR_INVALID_ARG). WG_ERR_NONFINITE for a
  * NaN/Inf value in the lower triangle (err->index = its column);
@@ -958,6 +966,15 @@ typedef struct wg_curvature {
   unsigned char *flags;      /* count; WG_CURVATURE_* bits */
   wg_allocator allocator;
 } wg_curvature;
+
+/* The options as an estimation uses them: every zero replaced by its
+ * default, the allocator filled in; in may be NULL
+ * (wg_curvature_resolve_options(NULL, &o, NULL) gives the defaults).
+ * Errors: WG_ERR_INVALID_ARG for a value out of range or a partial
+ * allocator, as wg_curvature_vertices. */
+WGDEF wg_status wg_curvature_resolve_options(const wg_curvature_options *in,
+                                             wg_curvature_options *out,
+                                             wg_error *err);
 
 /* Curvature at every vertex of m. o may be NULL (defaults). On success *out
  * owns a new object (free with wg_curvature_free). Errors: WG_ERR_INVALID_ARG
@@ -7353,6 +7370,28 @@ WG__PRIV wg_status wg__cholesky_resolve_options(const wg_cholesky_options *in,
   return WG_OK;
 }
 
+WGDEF wg_status wg_cholesky_resolve_options(const wg_cholesky_options *in,
+                                            wg_cholesky_options *out,
+                                            wg_error *err) {
+  wg_cholesky_options o;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "cholesky: NULL out for the resolved options");
+  if (in)
+    o = *in;
+  else
+    memset(&o, 0, sizeof o);
+  if (!wg__resolve_allocator(&o.allocator, &o.allocator))
+    return wg__fail_allocator(err, NULL, "cholesky");
+  st = wg__cholesky_resolve_options(&o, &o.ordering, &o.block_size, err);
+  if (st != WG_OK) return st;
+  o.portable_kernels = o.portable_kernels ? 1 : 0;
+  *out = o;
+  return WG_OK;
+}
+
 WGDEF void wg_cholesky_free(wg_cholesky *c) {
   wg_allocator al;
   if (!c) return;
@@ -9689,6 +9728,27 @@ WG__PRIV wg_status wg__curvature_resolve_options(const wg_curvature_options *o,
   if (o->rings) cfg->rings = o->rings;
   if (o->degree) cfg->degree = o->degree;
   if (o->weighting) cfg->weighting = o->weighting;
+  return WG_OK;
+}
+
+WGDEF wg_status wg_curvature_resolve_options(const wg_curvature_options *in,
+                                             wg_curvature_options *out,
+                                             wg_error *err) {
+  wg__curv_cfg cfg;
+  wg_allocator a;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "curvature: NULL out for the resolved options");
+  st = wg__curvature_resolve_options(in, &cfg, &a, err);
+  if (st != WG_OK) return st;
+  memset(out, 0, sizeof *out);
+  out->rings = cfg.rings;
+  out->degree = cfg.degree;
+  out->weighting = cfg.weighting;
+  out->general_fit = cfg.general_fit;
+  out->allocator = a;
   return WG_OK;
 }
 

@@ -1284,7 +1284,43 @@ static void test_straight_corners(void) {
   wg_mesh_free(F);
 }
 
+/* The resolved defaults, as wg_curvature_vertices uses them: rings 2,
+ * degree 3, uniform weights, the allocator filled in; the resolved copy
+ * gives the same numbers bit for bit; values out of range rejected. */
+static void test_resolve_options(void) {
+  wg_curvature_options o, bad;
+  wg_mesh *m = wgt_grid(hypar_fn, NULL, 9, 9, 0, 5, 0, 5, 0, 0);
+  wg_curvature *a = NULL, *b = NULL;
+  wg_error e;
+  int v, same = 1;
+  CHECK_STATUS(wg_curvature_resolve_options(NULL, &o, NULL), WG_OK);
+  CHECK(o.rings == 2 && o.degree == 3 &&
+        o.weighting == WG_CURVATURE_WEIGHT_UNIFORM && o.general_fit == 0 &&
+        o.allocator.alloc && o.allocator.realloc && o.allocator.free);
+  if (m) {
+    CHECK_STATUS(wg_curvature_vertices(m, NULL, &a, NULL), WG_OK);
+    CHECK_STATUS(wg_curvature_vertices(m, &o, &b, NULL), WG_OK);
+    for (v = 0; a && b && v < a->count; v++)
+      same &= a->k1[v] == b->k1[v] && a->k2[v] == b->k2[v];
+    CHECK(a && b && same);
+  }
+  memset(&bad, 0, sizeof bad);
+  bad.rings = 9;
+  CHECK_STATUS(wg_curvature_resolve_options(&bad, &o, &e), WG_ERR_INVALID_ARG);
+  bad.rings = 0;
+  bad.weighting = 7;
+  CHECK_STATUS(wg_curvature_resolve_options(&bad, &o, &e), WG_ERR_INVALID_ARG);
+  bad.weighting = 0;
+  bad.allocator.alloc = o.allocator.alloc; /* partial */
+  CHECK_STATUS(wg_curvature_resolve_options(&bad, &o, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_curvature_resolve_options(NULL, NULL, &e), WG_ERR_INVALID_ARG);
+  wg_curvature_free(a);
+  wg_curvature_free(b);
+  wg_mesh_free(m);
+}
+
 int main(void) {
+  test_resolve_options();
   test_straight_corners();
   test_boundary_faces();
   test_reference();

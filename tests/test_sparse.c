@@ -819,7 +819,34 @@ static void test_random_indefinite(void) {
   CHECK(ok);
 }
 
+/* The resolved defaults (block size 1, the default ordering kept, the
+ * allocator filled in) and the values the analysis rejects. */
+static void test_resolve_options(void) {
+  wg_cholesky_options o, in;
+  wg_error e;
+  CHECK_STATUS(wg_cholesky_resolve_options(NULL, &o, NULL), WG_OK);
+  CHECK(o.ordering == WG_ORDERING_DEFAULT && o.block_size == 1 &&
+        o.portable_kernels == 0 && o.allocator.alloc && o.allocator.free);
+  memset(&in, 0, sizeof in);
+  in.ordering = WG_ORDERING_NESTED_DISSECTION;
+  in.block_size = 3;
+  in.portable_kernels = 5;
+  CHECK_STATUS(wg_cholesky_resolve_options(&in, &o, NULL), WG_OK);
+  CHECK(o.ordering == WG_ORDERING_NESTED_DISSECTION && o.block_size == 3 &&
+        o.portable_kernels == 1);
+  in.block_size = -2;
+  CHECK_STATUS(wg_cholesky_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  in.block_size = 0;
+  in.ordering = (wg_ordering)9;
+  CHECK_STATUS(wg_cholesky_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  in.ordering = WG_ORDERING_AMD;
+  in.allocator.free = o.allocator.free; /* partial */
+  CHECK_STATUS(wg_cholesky_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_cholesky_resolve_options(NULL, NULL, &e), WG_ERR_INVALID_ARG);
+}
+
 int main(void) {
+  test_resolve_options();
   test_triplets();
   test_triplet_errors();
   test_triplets_nomem();
