@@ -14743,15 +14743,14 @@ WG__PRIV void wg__cluster_polish(wg__cluster_run *r, int max_it,
                                  wg_clustering *res) {
   const double *x = r->points;
   int n = r->n, dim = r->dim, k = r->k;
+  int cap = r->big && max_it > 20 ? 20 : max_it;
   if (r->big && r->sse_a < r->sse_curve) {
-    int cap = max_it < 20 ? max_it : 20;
     r->it_a = wg__lloyd_full(x, n, dim, k, res->centers, res->labels, cap,
                              &r->w);
     r->sse_a = wg__cluster_sse(x, n, dim, res->centers, res->labels, NULL);
     return;
   }
-  r->it_b = wg__lloyd(x, n, dim, k, r->cent2, r->lab2,
-                      r->big && max_it > 20 ? 20 : max_it, &r->w);
+  r->it_b = wg__lloyd(x, n, dim, k, r->cent2, r->lab2, cap, &r->w);
   wg__cluster_means(x, n, dim, k, r->lab2, r->cent2, r->w.sizes, r->w.sums);
   r->sse_b = wg__cluster_sse(x, n, dim, r->cent2, r->lab2, NULL);
 }
@@ -16853,19 +16852,25 @@ WG__PRIV void wg__panel_result_scale(wg_panel_result *r, double s) {
  * the fits' path is not invariant under it (the 30-panel Enneper patch of
  * test_units took 60 / 59 / 56 joint iterations at 1e-3 / 0.37 / 1e3);
  * with the mean edge the scaled meshes differ by rounding only. */
-/* The features in the caller's unit, exactly: k1, k2 per face (or their
- * product), not the scaled solve's values scaled back with rounding. */
-WG__PRIV void wg__panel_features_restore(wg_panel_result *r, const double *k1,
-                                         const double *k2) {
+/* The clustering features of n faces from their k1, k2: K = k1 k2 when
+ * gauss, else the pair. */
+WG__PRIV void wg__features_from_k(double *features, int n, int gauss,
+                                  const double *k1, const double *k2) {
   int p;
-  for (p = 0; p < r->num_panels; p++) {
-    if (r->feature_dim == 1) {
-      r->features[p] = k1[p] * k2[p];
+  for (p = 0; p < n; p++) {
+    if (gauss) {
+      features[p] = k1[p] * k2[p];
     } else {
-      r->features[2 * p] = k1[p];
-      r->features[2 * p + 1] = k2[p];
+      features[2 * p] = k1[p];
+      features[2 * p + 1] = k2[p];
     }
   }
+}
+
+/* The panel section's out-of-memory error (every stage of wg_panel_solve
+ * returns WG_OK or its error, reported in err). */
+WG__PRIV wg_status wg__panel_nomem(wg_error *err) {
+  return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
 }
 
 /* Spread of labelled features about their clusters' means (rms and
@@ -16918,7 +16923,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
     cvo.allocator = al;
     st = wg_curvature_faces(m, &cvo, &cv, NULL);
     if (st == WG_ERR_NOMEM)
-      return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+      return wg__panel_nomem(err);
     if (st == WG_OK) {
       k1u = cv->mean_k1;
       k2u = cv->mean_k2;
@@ -16929,7 +16934,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   buf = WG__ALLOC(&al, double, nv3 + 2 * nf);
   if (!buf) {
     wg_curvature_free(cv);
-    return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+    return wg__panel_nomem(err);
   }
   ms = *m;
   ms.positions = buf;
@@ -16950,7 +16955,10 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
   if (st == WG_OK) {
     wg__panel_result_scale(*out, s);
     if (nf) {
-      wg__panel_features_restore(*out, k1u, k2u);
+      /* the features in the caller's unit, exactly, not the scaled
+         solve's scaled back with rounding */
+      wg__features_from_k((*out)->features, (*out)->num_panels,
+                          (*out)->feature_dim == 1, k1u, k2u);
       /* the spread from the restored features (in the caller's unit,
          where equal features give a spread of exactly 0) */
       if (!wg__labelled_spread((*out)->features, (*out)->num_panels,
@@ -16960,7 +16968,7 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
                                &(*out)->cluster_spread_max)) {
         wg_panel_result_free(*out);
         *out = NULL;
-        st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
+        st = wg__panel_nomem(err);
       }
     }
   }
@@ -16975,11 +16983,6 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
  * (per-cluster fit, then the joint fit) -> result -> baseline (one mold per
  * panel). The context owns every array of the solve (wg__pctx_free); each
  * stage fills its part of the result. */
-
-/* Every stage returns WG_OK or its error, reported in err. */
-WG__PRIV wg_status wg__panel_nomem(wg_error *err) {
-  return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "panel: out of memory");
-}
 
 /* Arrays, frames, local fits, reference samples and seam samples. */
 WG__PRIV wg_status wg__panel_setup(wg__pctx *c, const wg__panel_opts *o,
@@ -17061,7 +17064,7 @@ WG__PRIV wg_status wg__panel_features_stage(wg__pctx *c,
                                             wg_error *err) {
   const double *k1 = options->face_k1, *k2 = options->face_k2;
   wg_curvature *cv = NULL;
-  int p, dim = gauss ? 1 : 2;
+  int dim = gauss ? 1 : 2;
   res->feature_dim = dim;
   res->features = WG__ALLOC(&c->al, double, (size_t)c->n * dim);
   if (!res->features) return wg__panel_nomem(err);
@@ -17079,14 +17082,7 @@ WG__PRIV wg_status wg__panel_features_stage(wg__pctx *c,
     k1 = cv->mean_k1;
     k2 = cv->mean_k2;
   }
-  for (p = 0; p < c->n; p++) {
-    if (gauss) {
-      res->features[p] = k1[p] * k2[p];
-    } else {
-      res->features[2 * p] = k1[p];
-      res->features[2 * p + 1] = k2[p];
-    }
-  }
+  wg__features_from_k(res->features, c->n, gauss, k1, k2);
   wg_curvature_free(cv);
   return WG_OK;
 }
@@ -19919,13 +19915,6 @@ WG__PRIV int wg__wd_fit_jet(const double *uvz, int k, int p, wg__wd_fit *f) {
   return 1;
 }
 
-/* H and K of the design fit's jet (p, q, f_uu, f_uv, f_vv), with their
- * gradients in it: wg__graph_hk. */
-WG__PRIV void wg__wd_hk(const double *jet, double *H, double *K, double *gH,
-                        double *gK) {
-  wg__graph_hk(jet, H, K, gH, gK);
-}
-
 /* Derivatives of a function r(jet) of the fit with respect to every
  * sample's u, v, z, given g = dr/djet. The fit c = G^-1 A^T z: with
  * beta = dr/dc and gamma = G^-1 beta (one solve),
@@ -20044,7 +20033,7 @@ WG__PRIV int wg__wd_eval_rel(const double *tb, double *r, double *jac,
   wg__wd_fit fit;
   int k = wg__wd_samples(d, ref->i, tb, uvz, fr), j;
   if (!wg__wd_fit_jet(uvz, k, d->rel_p[ref->i], &fit)) return 1;
-  wg__wd_hk(fit.jet, &H, &K, gH, gK);
+  wg__graph_hk(fit.jet, &H, &K, gH, gK);
   F = wg_relation_eval(&d->rel, H, K, &FH, &FK);
   r[0] = sc * F;
   if (!wg__isfinite(r[0])) return 1;
@@ -20198,7 +20187,7 @@ WG__PRIV int wg__wd_entry_hk(const wg_design *d, const double *t, int i,
   for (j = 0; j < k; j++) tb[j] = t[d->nb[d->nb_off[i] + j]];
   k = wg__wd_samples(d, i, tb, uvz, fr);
   if (!wg__wd_fit_jet(uvz, k, d->rel_p[i], &fit)) return 0;
-  wg__wd_hk(fit.jet, H, K, NULL, NULL);
+  wg__graph_hk(fit.jet, H, K, NULL, NULL);
   return 1;
 }
 
