@@ -735,7 +735,8 @@ typedef enum wg_lm_stop {
                                 gradient_tol (r orthogonal to J) */
   WG_LM_STOP_STEP,           /* |h| <= step_tol (|x| + step_tol) */
   WG_LM_STOP_COST,           /* accepted step lowered the cost by less than
-                                cost_tol relative */
+                                cost_tol relative, or the plateau test
+                                (plateau_window) */
   WG_LM_STOP_MAX_ITERATIONS, /* max_iterations trial steps taken */
   WG_LM_STOP_CALLBACK,       /* progress callback returned nonzero */
   WG_LM_STOP_LAMBDA          /* damping blew up (> 1e32): no descent found */
@@ -815,6 +816,14 @@ typedef struct wg_lm_options {
                               coordinate rounded near 0) still gets a
                               usable step; 0 -> fd_step * |x|, fd_step at
                               x = 0 */
+  int plateau_window;      /* the plateau test: stop (as the cost test,
+                              WG_LM_STOP_COST) when the cost fell by less
+                              than plateau_tol relative over the last
+                              plateau_window trial steps; for valleys the
+                              one-step cost test never ends (a few parts
+                              in 10^4 per step for hundreds of steps);
+                              0 -> off, at most 64 */
+  double plateau_tol;      /* 0 -> 3e-3 (with plateau_window) */
 } wg_lm_options;
 
 /* The options as a solve uses them: every zero replaced by its default,
@@ -3002,6 +3011,8 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_lm_options, accept_ratio) WG__ABI_F(wg_lm_options, scaling)
     WG__ABI_F(wg_lm_options, extrapolate) WG__ABI_F(wg_lm_options, backtrack)
     WG__ABI_F(wg_lm_options, fd_typical)
+    WG__ABI_F(wg_lm_options, plateau_window)
+    WG__ABI_F(wg_lm_options, plateau_tol)
     WG__ABI_T(wg_lm_report)
     WG__ABI_F(wg_lm_report, stop) WG__ABI_F(wg_lm_report, iterations)
     WG__ABI_F(wg_lm_report, initial_cost) WG__ABI_F(wg_lm_report, final_cost)
@@ -8486,6 +8497,8 @@ WGDEF int wg_lm_stop_converged(wg_lm_stop stop) {
 
 /* ---- options and validation --------------------------------------------- */
 
+#define WG__LM_PLATEAU_MAX 64 /* the plateau test's window, kept in the run */
+
 WG__PRIV int wg__lm_bad_double(double v) { return !(v == v); }
 
 /* The one place where zero-means-default is resolved. */
@@ -8511,9 +8524,14 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
       o.initial_lambda < 0 || o.geodesic_alpha < 0 || o.geodesic_h < 0 ||
       o.min_diagonal < 0 || o.fd_step < 0 || o.extrapolate < 0 ||
       o.backtrack < 0 || !wg__isfinite(o.initial_lambda) ||
-      !(o.fd_typical >= 0) || !wg__isfinite(o.fd_typical))
+      !(o.fd_typical >= 0) || !wg__isfinite(o.fd_typical) ||
+      !(o.plateau_tol >= 0) || !wg__isfinite(o.plateau_tol))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "lm: an option is NaN or out of range");
+  if (o.plateau_window < 0 || o.plateau_window > WG__LM_PLATEAU_MAX)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "lm: plateau_window %d outside [0, %d]", o.plateau_window,
+                    WG__LM_PLATEAU_MAX);
   if ((int)o.damping < 0 || (int)o.damping > (int)WG_LM_DAMPING_DELAYED ||
       (int)o.geodesic < 0 || (int)o.geodesic > (int)WG_LM_GEODESIC_ON ||
       (int)o.scaling < 0 || (int)o.scaling > (int)WG_LM_SCALING_IDENTITY)
@@ -8533,6 +8551,7 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
   if (o.geodesic_h == 0) o.geodesic_h = 0.1;
   if (o.min_diagonal == 0) o.min_diagonal = 1e-12;
   if (o.fd_step == 0) o.fd_step = 6.0554544523933395e-06; /* cbrt(eps) */
+  if (o.plateau_window > 0 && o.plateau_tol == 0) o.plateau_tol = 3e-3;
   if (o.accept_ratio == 0)
     o.accept_ratio = 1e-4;
   else if (o.accept_ratio < 0)
@@ -9315,7 +9334,20 @@ typedef struct wg__lm_run {
                  damped matrix would not factor) */
   double probe_from; /* lambda before the probe */
   int probes;        /* probes made in this run */
+  double plateau[WG__LM_PLATEAU_MAX]; /* the last costs, a ring */
 } wg__lm_run;
+
+/* The plateau test after trial step k (1, 2, ...): the cost is within
+ * plateau_tol (relative) of the cost plateau_window steps before. */
+WG__PRIV int wg__lm_plateau(const wg_lm_solver *s, wg__lm_run *u, int k) {
+  int w = s->opt.plateau_window, hit;
+  double *old;
+  if (w <= 0) return 0;
+  old = u->plateau + (k - 1) % w;
+  hit = k > w && *old - u->cost <= s->opt.plateau_tol * *old;
+  *old = u->cost;
+  return hit;
+}
 
 /* Before the step or the cost test ends a run, one nearly undamped
  * (Gauss-Newton) trial: under heavy damping a tiny step or a tiny
@@ -9530,6 +9562,9 @@ WGDEF wg_status wg_lm_solver_run(wg_lm_solver *s, double *x,
     if (s->opt.progress && s->opt.progress(&it, s->opt.progress_user) &&
         u.rep.stop == WG_LM_STOP_NONE)
       u.rep.stop = WG_LM_STOP_CALLBACK;
+    if (wg__lm_plateau(s, &u, u.rep.iterations) &&
+        u.rep.stop == WG_LM_STOP_NONE)
+      u.rep.stop = WG_LM_STOP_COST;
     if (u.rep.stop == WG_LM_STOP_NONE && u.t.lambda > WG__LM_LAMBDA_MAX)
       u.rep.stop = WG_LM_STOP_LAMBDA;
   }
@@ -16413,33 +16448,15 @@ WG__PRIV double wg__jac_check(const wg__pctx *c, const wg_lm_block *blocks,
   return worst;
 }
 
-/* The joint fit's plateau test, on the LM's progress (chained before the
- * caller's callback): the run stops, as a cost test, when the cost fell
- * by less than WG__JOINT_PLATEAU_TOL relative over the last
- * WG__JOINT_PLATEAU_WINDOW iterations. The LM's own cost test looks at one
- * step (1e-12); the joint fit's valley of slides (panels finding their
- * curvature on a shared cubic mold) keeps yielding a few parts in 10^4
- * per iteration for hundreds of iterations, measured in docs/panel.md. */
+/* The joint fit's plateau test (the LM's plateau_window): the run stops,
+ * as a cost test, when the cost fell by less than WG__JOINT_PLATEAU_TOL
+ * relative over the last WG__JOINT_PLATEAU_WINDOW iterations. The LM's
+ * own cost test looks at one step (1e-12); the joint fit's valley of
+ * slides (panels finding their curvature on a shared cubic mold) keeps
+ * yielding a few parts in 10^4 per iteration for hundreds of iterations,
+ * measured in docs/panel.md. */
 #define WG__JOINT_PLATEAU_WINDOW 10
 #define WG__JOINT_PLATEAU_TOL 3e-3
-typedef struct wg__jprog {
-  wg_lm_progress_fn fn; /* the caller's, or NULL */
-  void *user;
-  double cost[WG__JOINT_PLATEAU_WINDOW];
-  int count, plateau;
-} wg__jprog;
-
-WG__PRIV int wg__joint_progress(const wg_lm_iteration *it, void *user) {
-  wg__jprog *g = (wg__jprog *)user;
-  double *old = g->cost + g->count % WG__JOINT_PLATEAU_WINDOW;
-  if (g->fn && g->fn(it, g->user)) return 1;
-  if (g->count >= WG__JOINT_PLATEAU_WINDOW &&
-      *old - it->cost <= WG__JOINT_PLATEAU_TOL * *old)
-    g->plateau = 1;
-  *old = it->cost;
-  g->count++;
-  return g->plateau;
-}
 
 /* The joint problem: variables (each panel's 6 placement increments, each
  * mold's coefficients), its blocks (one per panel's reference samples,
@@ -16569,7 +16586,6 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   wg_lm_problem prob;
   wg_lm_options lo;
   wg_lm_report rep;
-  wg__jprog prog;
   wg_status st;
   memset(&q, 0, sizeof q);
   memset(&cv, 0, sizeof cv);
@@ -16592,11 +16608,10 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   memset(&lo, 0, sizeof lo);
   lo.max_iterations = max_it;
   lo.allocator = c->al;
-  memset(&prog, 0, sizeof prog);
-  prog.fn = c->progress;
-  prog.user = c->progress_user;
-  lo.progress = wg__joint_progress;
-  lo.progress_user = &prog;
+  lo.progress = c->progress;
+  lo.progress_user = c->progress_user;
+  lo.plateau_window = WG__JOINT_PLATEAU_WINDOW;
+  lo.plateau_tol = WG__JOINT_PLATEAU_TOL;
   memset(&rep, 0, sizeof rep);
   wg__jcontact(c);
   if (jac_error) *jac_error = wg__jac_check(c, q.blocks, prob.num_blocks, q.x);
@@ -16604,8 +16619,6 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   if (st == WG_OK) {
     wg__joint_store(c, &q);
     *iters = rep.iterations;
-    if (rep.stop == WG_LM_STOP_CALLBACK && prog.plateau)
-      rep.stop = WG_LM_STOP_COST;
     if (stop) *stop = rep.stop;
   }
   wg__free(&c->al, q.block);
@@ -17474,7 +17487,6 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
 #define WG__BP_ROWS 4  /* per sample: 3 metric, 1 distance */
 #define WG__BP_PROWS 9 /* per panel: the anchor's three moments */
 #define WG__BP_SROWS 3 /* per seam sample: 1 gap, 2 kink */
-#define WG__BP_NP_MAX 5
 
 /* Cubic Bernstein polynomials and their first and second derivatives. */
 WG__PRIV void wg__bez3(double t, double *b, double *d, double *dd) {
@@ -17736,13 +17748,12 @@ typedef struct wg__bp {
   wg_bent_mold_kind *kind; /* per panel: its mold's kind */
   double *mold_r;          /* per panel: radius R or a */
   double *mbase;           /* 16 per panel: placement base of its mold */
-  double *mq;              /* WG__BP_NP_MAX per panel: placement increment */
 } wg__bp;
 
 /* One per-panel solve: which panel, which terms at which weights. */
 typedef struct wg__bp_run {
   wg__bp *b;
-  int p, onmold, seams;
+  int p, seams;
   double w_iso, w_near, w_pin;
   double floor;     /* the solve stops once the cost is at or below it */
   const double *I0; /* 3 per sample of the panel: the metric to keep */
@@ -17761,90 +17772,6 @@ WG__PRIV double wg__bp_dist_s(const wg__bp *b, int p, const double *X,
   for (i = 0; i < 3; i++)
     grad[i] = (fr[9 + i] - o[1] * fr[3 + i] - o[2] * fr[6 + i]) / W;
   return (z - o[0]) / W;
-}
-
-/* Signed distance of X from a placed constant-K mold: base = centre (0-2),
- * axis or normal (3-5), two directions across it (6-8, 9-11), offset
- * (12); q = increments (plane: tilt 2, offset 1; sphere: centre 3;
- * pseudosphere: centre 3, tilt 2). The pseudosphere is the tractrix
- * z = a acosh(a / r) - sqrt(a^2 - r^2), 0 < r <= a, turned about the
- * axis; its distance to first order is (z - z(r)) r / a. 0 when X is
- * off the mold's domain (returns 0 in *ok). */
-WG__PRIV double wg__bp_dist_mold(wg_bent_mold_kind kind, double R,
-                                const double *base, const double *q,
-                                const double *X, int *ok) {
-  double c[3], d[3], v[3], z, r2, r;
-  int i;
-  *ok = 1;
-  if (kind == WG_BENT_MOLD_PLANE) {
-    for (i = 0; i < 3; i++)
-      d[i] = base[3 + i] + q[0] * base[6 + i] + q[1] * base[9 + i];
-    wg__normalize3(d);
-    return wg__dot3(d, X) - (base[12] + q[2]);
-  }
-  for (i = 0; i < 3; i++) c[i] = base[i] + q[i];
-  wg__sub3(v, X, c);
-  if (kind == WG_BENT_MOLD_SPHERE) return wg__norm3(v) - R;
-  for (i = 0; i < 3; i++)
-    d[i] = base[3 + i] + q[3] * base[6 + i] + q[4] * base[9 + i];
-  wg__normalize3(d);
-  z = wg__dot3(v, d);
-  r2 = wg__dot3(v, v) - z * z;
-  r = sqrt(r2 > 0 ? r2 : 0);
-  if (!(r > 1e-9 * R) || r >= R) {
-    *ok = 0;
-    return 0;
-  }
-  return (z - (R * acosh(R / r) - sqrt(R * R - r * r))) * r / R;
-}
-
-WG__PRIV int wg__bp_mold_np(wg_bent_mold_kind kind) {
-  return kind == WG_BENT_MOLD_PLANE ? 3 : kind == WG_BENT_MOLD_SPHERE ? 3 : 5;
-}
-
-/* Step of the central differences of a mold's distance: lengths move by
- * 1e-6 of the mean edge, tilts by 1e-6 rad. */
-WG__PRIV double wg__bp_mold_step(const wg__bp *b, wg_bent_mold_kind kind,
-                                int j) {
-  int tilt = kind == WG_BENT_MOLD_PLANE ? j < 2
-                                        : kind == WG_BENT_MOLD_PSEUDOSPHERE
-                                              ? j >= 3
-                                              : 0;
-  return tilt ? 1e-6 : 1e-6 * b->h;
-}
-
-/* The distance row of a sample on its mold: value, gradient in X, and
- * derivatives in the placement increments (central differences). */
-WG__PRIV int wg__bp_mold_row(const wg__bp *b, int p, const double *q,
-                            const double *X, double *f, double *gX,
-                            double *gq) {
-  wg_bent_mold_kind kind = b->kind[p];
-  const double *base = b->mbase + 16 * (size_t)p;
-  double R = b->mold_r[p], Y[3], qq[WG__BP_NP_MAX], hX = 1e-6 * b->h;
-  int ok, okp, okm, j, np = wg__bp_mold_np(kind);
-  *f = wg__bp_dist_mold(kind, R, base, q, X, &ok);
-  if (!ok) return 0;
-  for (j = 0; j < 3; j++) {
-    double fp, fm;
-    memcpy(Y, X, sizeof Y);
-    Y[j] = X[j] + hX;
-    fp = wg__bp_dist_mold(kind, R, base, q, Y, &okp);
-    Y[j] = X[j] - hX;
-    fm = wg__bp_dist_mold(kind, R, base, q, Y, &okm);
-    if (!okp || !okm) return 0;
-    gX[j] = (fp - fm) / (2 * hX);
-  }
-  for (j = 0; j < np; j++) {
-    double s = wg__bp_mold_step(b, kind, j), fp, fm;
-    memcpy(qq, q, sizeof(double) * (size_t)np);
-    qq[j] = q[j] + s;
-    fp = wg__bp_dist_mold(kind, R, base, qq, X, &okp);
-    qq[j] = q[j] - s;
-    fm = wg__bp_dist_mold(kind, R, base, qq, X, &okm);
-    if (!okp || !okm) return 0;
-    gq[j] = (fp - fm) / (2 * s);
-  }
-  return 1;
 }
 
 /* Jacobian row of a function of X(x, y): g . dX / dP_k = g w_k. */
@@ -17886,19 +17813,11 @@ WG__PRIV int wg__bp_sample_rows(const wg__bp_run *u, const double *xb, int s,
   int p = u->p, i = b->s_off[p] + s, ns = b->s_off[p + 1] - b->s_off[p], d, m;
   const double *dom = b->dom + 4 * (size_t)p;
   wg__bp_basis B;
-  double o[18], g[3], gq[WG__BP_NP_MAX], dist, mw[3], wp;
+  double o[18], g[3], dist, mw[3], wp;
   wg__bp_basis_at(dom, b->sxy[2 * i], b->sxy[2 * i + 1], &B);
   wg__bp_eval(xb, &B, o);
   wg__bp_metric_rows(o, &B, u->I0 + 3 * (size_t)s, u->w_iso, nv, r, J);
-  if (u->onmold) {
-    int np = wg__bp_mold_np(b->kind[p]), j;
-    if (!wg__bp_mold_row(b, p, xb + WG__BP_NV, o, &dist, g, gq)) return 0;
-    if (J)
-      for (j = 0; j < np; j++)
-        J[3 * nv + WG__BP_NV + j] = u->w_near / b->tau * gq[j];
-  } else {
-    dist = wg__bp_dist_s(b, p, o, g);
-  }
+  dist = wg__bp_dist_s(b, p, o, g);
   r[3] = u->w_near * dist / b->tau;
   if (J) wg__bp_jrow(J + 3 * nv, B.w, g, u->w_near / b->tau);
   /* the anchor: moments 1, s - 1/2, t - 1/2 of the displacement from the
@@ -17967,7 +17886,7 @@ WG__PRIV int wg__bp_block(const double *xb, double *r, double *J,
   const wg__bp_run *u = (const wg__bp_run *)user;
   const wg__bp *b = u->b;
   int p = u->p, ns = b->s_off[p + 1] - b->s_off[p], s, j;
-  int nv = WG__BP_NV + (u->onmold ? wg__bp_mold_np(b->kind[p]) : 0);
+  int nv = WG__BP_NV;
   size_t pr = (size_t)WG__BP_ROWS * b->ns_max, sr = pr + WG__BP_PROWS;
   size_t rows = sr + (u->seams ? WG__BP_SROWS * (size_t)b->seam_max : 0);
   memset(r, 0, sizeof(double) * rows);
@@ -18031,7 +17950,6 @@ WG__PRIV void wg__bp_free(wg__bp *b) {
   wg__free(&b->al, b->kind);
   wg__free(&b->al, b->mold_r);
   wg__free(&b->al, b->mbase);
-  wg__free(&b->al, b->mq);
 }
 
 /* S's face frames and local fits (the panel section's reference surface). */
@@ -18217,23 +18135,22 @@ WG__PRIV void wg__bp_footprints(wg__bp *b) {
   }
 }
 
-/* One reusable LM solver per kind of solve (48 patch unknowns, plus 3 or
- * 5 for a mold's placement; with or without seam rows): one block holds
- * all of a panel's rows, padded to the widest panel, and its user data
- * says which panel. */
+/* One reusable LM solver per kind of solve (48 patch unknowns; with or
+ * without seam rows): one block holds all of a panel's rows, padded to
+ * the widest panel, and its user data says which panel. */
 typedef struct wg__bp_solvers {
-  int vars[WG__BP_NV + WG__BP_NP_MAX];
-  wg_lm_block block[4];
-  wg_lm_problem problem[4];
-  wg_lm_solver *solver[4];
-  wg__bp_run run[4];
+  int vars[WG__BP_NV];
+  wg_lm_block block[2];
+  wg_lm_problem problem[2];
+  wg_lm_solver *solver[2];
+  wg__bp_run run[2];
   wg_lm_options lm;
   int fits, converged;
 } wg__bp_solvers;
 
 WG__PRIV void wg__bp_solvers_free(wg__bp_solvers *S) {
   int i;
-  for (i = 0; i < 4; i++) wg_lm_solver_free(S->solver[i]);
+  for (i = 0; i < 2; i++) wg_lm_solver_free(S->solver[i]);
 }
 
 /* The rows a solve of panel u->p really has (the rest is padding). */
@@ -18245,34 +18162,33 @@ WG__PRIV double wg__bp_rows_used(const wg__bp *b, const wg__bp_run *u) {
 
 /* The absolute stop of a per-panel solve (through the lm section's
  * progress callback): every row at rms 1e-5 or less in its units (a
- * metric error of 1e-5, a distance of 1e-5 tol). Measured: bending onto
- * a sphere or pseudosphere otherwise creeps on at a few per cent a step
- * from there for 50-80 steps, gaining nothing at the figures' precision. */
+ * metric error of 1e-5, a distance of 1e-5 tol), where the slide along S
+ * that the anchor holds leaves steps gaining nothing at the figures'
+ * precision. */
 WG__PRIV int wg__bp_progress(const wg_lm_iteration *it, void *user) {
   return it->cost <= ((const wg__bp_run *)user)->floor;
 }
 
-/* Solve the run's panel from x in place; a failed solve (a start the
- * mold cannot evaluate) keeps x. Only WG_ERR_NOMEM is returned. A solve
+/* Solve the run's panel from x in place; a failed solve (a start S's fit
+ * cannot evaluate) keeps x. Only WG_ERR_NOMEM is returned. A solve
  * counts as converged when it stopped on a convergence test or at the
  * absolute stop. */
 WG__PRIV wg_status wg__bp_solve(wg__bp *b, wg__bp_solvers *S,
                                const wg__bp_run *u, double *x,
                                wg_error *err) {
-  int np = u->onmold ? wg__bp_mold_np(b->kind[u->p]) : 0;
-  int slot = u->seams ? 3 : np == 0 ? 0 : np == 3 ? 1 : 2, i;
+  int slot = u->seams ? 1 : 0, i;
   wg_lm_report rep;
   wg_status st;
   if (!S->solver[slot]) {
-    for (i = 0; i < WG__BP_NV + WG__BP_NP_MAX; i++) S->vars[i] = i;
+    for (i = 0; i < WG__BP_NV; i++) S->vars[i] = i;
     S->block[slot].num_residuals = WG__BP_ROWS * b->ns_max + WG__BP_PROWS +
                                    (u->seams ? WG__BP_SROWS * b->seam_max : 0);
-    S->block[slot].num_vars = WG__BP_NV + np;
+    S->block[slot].num_vars = WG__BP_NV;
     S->block[slot].vars = S->vars;
     S->block[slot].eval = wg__bp_block;
     S->block[slot].user = &S->run[slot];
     S->block[slot].has_jacobian = 1;
-    S->problem[slot].num_vars = WG__BP_NV + np;
+    S->problem[slot].num_vars = WG__BP_NV;
     S->problem[slot].num_blocks = 1;
     S->problem[slot].blocks = &S->block[slot];
     S->problem[slot].var_block_size = 3;
@@ -18415,27 +18331,17 @@ WG__PRIV int wg__bp_rigid(const wg__bp *b, double *out) {
   return 1;
 }
 
-/* Fit every panel: run u from x = the panel's patch in P (and, on a
- * mold, its placement increment in b->mq), metric I0 (3 per sample). */
+/* Fit every panel: run u from the panel's patch in P, in place, metric
+ * I0 (3 per sample). */
 WG__PRIV wg_status wg__bp_stage(wg__bp *b, wg__bp_solvers *S, wg__bp_run u,
                                const double *I0, double *P, wg_error *err) {
   int p;
   for (p = 0; p < b->n; p++) {
-    double x[WG__BP_NV + WG__BP_NP_MAX];
-    int np = u.onmold ? wg__bp_mold_np(b->kind[p]) : 0;
     wg_status st;
     u.p = p;
     u.I0 = I0 + 3 * (size_t)b->s_off[p];
-    memcpy(x, P + WG__BP_NV * (size_t)p, sizeof(double) * WG__BP_NV);
-    if (np)
-      memcpy(x + WG__BP_NV, b->mq + WG__BP_NP_MAX * (size_t)p,
-             sizeof(double) * (size_t)np);
-    st = wg__bp_solve(b, S, &u, x, err);
+    st = wg__bp_solve(b, S, &u, P + WG__BP_NV * (size_t)p, err);
     if (st != WG_OK) return st;
-    memcpy(P + WG__BP_NV * (size_t)p, x, sizeof(double) * WG__BP_NV);
-    if (np)
-      memcpy(b->mq + WG__BP_NP_MAX * (size_t)p, x + WG__BP_NV,
-             sizeof(double) * (size_t)np);
   }
   return WG_OK;
 }
@@ -18456,12 +18362,13 @@ WG__PRIV wg_status wg__bp_stage(wg__bp *b, wg__bp_solvers *S, wg__bp_run u,
 #define WG__BP_PIN_CONFORM 1e-2
 #define WG__BP_PIN_PLACE 1.0
 
-WG__PRIV wg_status wg__bp_conform(wg__bp *b, wg__bp_solvers *S, int onmold,
+/* The panel with metric I0 made to lie on S (the needed strain of the
+ * intrinsic pipeline). */
+WG__PRIV wg_status wg__bp_conform(wg__bp *b, wg__bp_solvers *S,
                                  const double *I0, double *P, wg_error *err) {
   wg__bp_run u;
   memset(&u, 0, sizeof u);
   u.b = b;
-  u.onmold = onmold;
   u.w_iso = 1;
   u.w_near = WG__BP_W_CONFORM;
   u.w_pin = WG__BP_PIN_CONFORM;
@@ -18902,7 +18809,7 @@ WGDEF wg_status wg_panel_intrinsic(const wg_mesh *S, const wg_mesh *W,
   if (st == WG_OK) {
     wg__bp_start(&b, b.P, b.st);
     wg__bp_solvers_init(&sv, o.max_it, &b.al);
-    st = wg__bp_conform(&b, &sv, 0, b.mI, b.P, err);
+    st = wg__bp_conform(&b, &sv, b.mI, b.P, err);
   }
   if (st == WG_OK) {
     wg__bp_needed(&b, b.P, b.mI, b.mII);
@@ -19081,7 +18988,6 @@ WG__PRIV void wg__bp_mold_base(wg__bp *b, int p) {
   int i;
   wg__bp_centre_curv(b, p, k, d1, d2, n, X);
   memset(base, 0, sizeof(double) * 16);
-  memset(b->mq + WG__BP_NP_MAX * (size_t)p, 0, sizeof(double) * WG__BP_NP_MAX);
   if (b->kind[p] == WG_BENT_MOLD_PLANE) {
     memcpy(base + 3, n, sizeof n);
     memcpy(base + 6, d1, sizeof d1);
@@ -19121,6 +19027,344 @@ WG__PRIV void wg__bp_mold_base(wg__bp *b, int p) {
   }
 }
 
+/* ---- bending onto a constant-K mold, intrinsically -----------------------
+ * A panel bent onto a sphere, a pseudosphere or a plane is a map u(x, y)
+ * from its footprint into the mold, and all three are homogeneous: where
+ * the panel sits does not matter, only the map's metric. In a conformal
+ * chart the mold's metric is lambda(u) |du|^2 with
+ *   lambda = (1 + K |u|^2 / 4)^-2
+ * (stereographic for K > 0, the Poincare disk for K < 0, the plane for
+ * K = 0; do Carmo 1976, Sec. 4-5 ex. and 5-11), isometric at u = 0, and
+ * the panel's metric is I = lambda Ju^T Ju, Ju = [u_x u_y]. The fit is
+ * over a bicubic u (2 x 16 control values): rows w (I - I0) at the
+ * samples as the metric rows above, and three gauge rows, u(0) = 0 and
+ * curl u(0) = 0, which every optimum meets after one of the mold's
+ * isometries (rotations about 0 are linear in u; the rest move u(0)).
+ * There is no distance to the mold to trade against the metric, so no
+ * valley where the panel slides to where its patch fits the mold better
+ * (the 3-D fit crept along one for thousands of steps on pseudospheres). */
+#define WG__BM_NV 32
+#define WG__BM_GROWS 3
+
+typedef struct wg__bm_run {
+  const wg__bp *b;
+  int p;
+  double K;         /* the mold's Gaussian curvature */
+  const double *I0; /* 3 per sample of the panel */
+} wg__bm_run;
+
+/* The chart's lambda at u and its gradient. 0 where the chart ends
+ * (Poincare disk: |u| -> 2 / sqrt(-K); kept well inside). */
+WG__PRIV int wg__bm_lambda(double K, const double *u, double *lam,
+                          double *grad) {
+  double q = 1 + 0.25 * K * (u[0] * u[0] + u[1] * u[1]);
+  if (!(q > 0.1)) return 0;
+  *lam = 1 / (q * q);
+  grad[0] = -K * u[0] / (q * q * q);
+  grad[1] = -K * u[1] / (q * q * q);
+  return 1;
+}
+
+/* u, u_x, u_y (2 each) of control values c at basis B. */
+WG__PRIV void wg__bm_eval(const double *c, const wg__bp_basis *B,
+                         double *o) {
+  int k, d;
+  for (d = 0; d < 6; d++) o[d] = 0;
+  for (k = 0; k < WG__BP_CP; k++)
+    for (d = 0; d < 2; d++) {
+      o[d] += B->w[k] * c[2 * k + d];
+      o[2 + d] += B->wx[k] * c[2 * k + d];
+      o[4 + d] += B->wy[k] * c[2 * k + d];
+    }
+}
+
+/* The metric rows of one sample: I = lambda (ux.ux, ux.uy, uy.uy),
+ * dI/dc_k = lambda d(Ju^T Ju)/dc_k + (Ju^T Ju) grad(lambda) w_k. */
+WG__PRIV int wg__bm_sample(const wg__bm_run *u, const wg__bp_basis *B,
+                          const double *c, const double *I0, double *r,
+                          double *J) {
+  double o[6], lam, g[2], m[3], s2 = sqrt(2.0), w[3] = {1, 0, 1};
+  int k, d;
+  w[1] = s2;
+  wg__bm_eval(c, B, o);
+  if (!wg__bm_lambda(u->K, o, &lam, g)) return 0;
+  m[0] = o[2] * o[2] + o[3] * o[3];
+  m[1] = o[2] * o[4] + o[3] * o[5];
+  m[2] = o[4] * o[4] + o[5] * o[5];
+  for (d = 0; d < 3; d++) r[d] = w[d] * (lam * m[d] - I0[d]);
+  if (!J) return 1;
+  for (k = 0; k < WG__BP_CP; k++)
+    for (d = 0; d < 2; d++) {
+      int j = 2 * k + d;
+      J[j] = lam * 2 * o[2 + d] * B->wx[k] + m[0] * g[d] * B->w[k];
+      J[WG__BM_NV + j] = s2 * (lam * (o[4 + d] * B->wx[k] +
+                                      o[2 + d] * B->wy[k]) +
+                               m[1] * g[d] * B->w[k]);
+      J[2 * WG__BM_NV + j] = lam * 2 * o[4 + d] * B->wy[k] +
+                             m[2] * g[d] * B->w[k];
+    }
+  return 1;
+}
+
+/* The block: every sample's metric rows, then the gauge rows u(0) / h
+ * and curl u(0) = v_x - u_y at the footprint origin (the panel's centre),
+ * zero rows up to the padding. */
+WG__PRIV int wg__bm_block(const double *c, double *r, double *J,
+                         void *user) {
+  const wg__bm_run *u = (const wg__bm_run *)user;
+  const wg__bp *b = u->b;
+  int p = u->p, s0 = b->s_off[p], ns = b->s_off[p + 1] - s0, s, k;
+  size_t gr = 3 * (size_t)b->ns_max, rows = gr + WG__BM_GROWS;
+  const double *dom = b->dom + 4 * (size_t)p;
+  wg__bp_basis B;
+  memset(r, 0, sizeof(double) * rows);
+  if (J) memset(J, 0, sizeof(double) * rows * WG__BM_NV);
+  for (s = 0; s < ns; s++) {
+    wg__bp_basis_at(dom, b->sxy[2 * (s0 + s)], b->sxy[2 * (s0 + s) + 1], &B);
+    if (!wg__bm_sample(u, &B, c, u->I0 + 3 * (size_t)s, r + 3 * s,
+                       J ? J + 3 * (size_t)s * WG__BM_NV : NULL))
+      return 1;
+  }
+  wg__bp_basis_at(dom, 0, 0, &B);
+  for (k = 0; k < WG__BP_CP; k++) {
+    r[gr] += B.w[k] * c[2 * k] / b->h;
+    r[gr + 1] += B.w[k] * c[2 * k + 1] / b->h;
+    r[gr + 2] += B.wx[k] * c[2 * k + 1] - B.wy[k] * c[2 * k];
+    if (J) {
+      J[gr * WG__BM_NV + 2 * k] = B.w[k] / b->h;
+      J[(gr + 1) * WG__BM_NV + 2 * k + 1] = B.w[k] / b->h;
+      J[(gr + 2) * WG__BM_NV + 2 * k + 1] = B.wx[k];
+      J[(gr + 2) * WG__BM_NV + 2 * k] = -B.wy[k];
+    }
+  }
+  return 0;
+}
+
+/* The start: the identity map, u = (x, y) (a Bezier patch of a linear
+ * function has evenly spaced control values). */
+WG__PRIV void wg__bm_start(const double *dom, double *c) {
+  int i, j;
+  for (j = 0; j < 4; j++)
+    for (i = 0; i < 4; i++) {
+      c[2 * (4 * j + i)] = dom[0] + dom[2] * i / 3.0;
+      c[2 * (4 * j + i) + 1] = dom[1] + dom[3] * j / 3.0;
+    }
+}
+
+/* Unit tangent frame (t1, t2) at the mold point whose unit normal is nm,
+ * t1 along the footprint's x axis ex, t2 = nf x t1 with nf the panel's
+ * normal (so the chart keeps the footprint's orientation). */
+WG__PRIV void wg__bm_frame(const double *ex, const double *nf,
+                          const double *nm, double *t1, double *t2) {
+  double d = wg__dot3(ex, nm);
+  int i;
+  for (i = 0; i < 3; i++) t1[i] = ex[i] - d * nm[i];
+  wg__normalize3(t1);
+  wg__cross3(t2, nf, t1);
+  d = wg__dot3(t2, nm);
+  for (i = 0; i < 3; i++) t2[i] -= d * nm[i];
+  wg__normalize3(t2);
+}
+
+/* The pseudosphere's point of chart point u: the Poincare disk zeta =
+ * e^{i theta} (u1 + i s u2) / (2a) goes to the upper half plane by
+ * omega = i eta0 (1 + zeta) / (1 - zeta) (an isometry of the metric
+ * a^2 |d omega|^2 / eta^2 onto 4 a^2 |d zeta|^2 / (1 - |zeta|^2)^2,
+ * taking 0 to the touching point X0 at eta0 = a / r0, phi = 0), and
+ * (xi, eta) to the surface by r = a / eta, phi = xi on the tractrix
+ * z(r) = a acosh(a / r) - sqrt(a^2 - r^2) turned about the axis (there
+ * ds^2 = (a / r)^2 dr^2 + r^2 dphi^2 = a^2 (d xi^2 + d eta^2) / eta^2). theta
+ * turns the footprint's x axis onto its direction at X0, s = +-1 keeps
+ * the footprint's orientation. 0 past the rim (r >= a). */
+WG__PRIV int wg__bm_embed_pseudo(const wg__bp *b, int p, const double *X0,
+                                const double *u, double *X) {
+  const double *base = b->mbase + 16 * (size_t)p;
+  const double *fr = b->fit.frame + 12 * (size_t)p;
+  const double *c = base, *ez = base + 3, *er = base + 6, *e3 = base + 9;
+  double a = b->mold_r[p], v[3], r0, te[3], nm[3], t1[3], t2[3], ar, ai, al;
+  double sg, zr, zi, wr, wi, dr, di, den, xi, eta, r, z;
+  int i;
+  wg__sub3(v, X0, c);
+  r0 = wg__dot3(v, er);
+  if (!(r0 > 0 && r0 < a)) return 0;
+  /* d omega / d eta at X0: the meridian towards the axis */
+  for (i = 0; i < 3; i++)
+    te[i] = -(er[i] - sqrt(a * a - r0 * r0) / r0 * ez[i]);
+  wg__normalize3(te);
+  wg__cross3(nm, e3, te);
+  sg = wg__dot3(nm, fr + 9) >= 0 ? 1 : -1;
+  wg__bm_frame(fr + 3, fr + 9, nm, t1, t2);
+  ar = wg__dot3(t1, e3);
+  ai = wg__dot3(t1, te);
+  al = sqrt(ar * ar + ai * ai);
+  if (!(al > 0)) return 0;
+  /* e^{i theta} = -i alpha / |alpha| */
+  wr = ai / al;
+  wi = -ar / al;
+  zr = (wr * u[0] - wi * sg * u[1]) / (2 * a);
+  zi = (wr * sg * u[1] + wi * u[0]) / (2 * a);
+  /* omega = i eta0 (1 + zeta) / (1 - zeta) */
+  dr = 1 - zr;
+  di = -zi;
+  den = dr * dr + di * di;
+  if (!(den > 0)) return 0;
+  {
+    double nr = 1 + zr, ni = zi, qr = (nr * dr + ni * di) / den,
+           qi = (ni * dr - nr * di) / den, eta0 = a / r0;
+    xi = -eta0 * qi;
+    eta = eta0 * qr;
+  }
+  if (!(eta > 1.0000001)) return 0;
+  r = a / eta;
+  z = a * acosh(a / r) - sqrt(a * a - r * r);
+  for (i = 0; i < 3; i++)
+    X[i] = c[i] + z * ez[i] + r * (cos(xi) * er[i] + sin(xi) * e3[i]);
+  return 1;
+}
+
+/* The mold point of chart point u for panel p (its mold placed by
+ * wg__bp_mold_base to touch S's fit at the footprint origin X0): the
+ * plane's point u1 t1 + u2 t2 from there; the sphere's inverse
+ * stereographic projection from the antipode of X0; the pseudosphere's
+ * above. 0 off the pseudosphere (past its rim). */
+WG__PRIV int wg__bm_embed(const wg__bp *b, int p, const double *u,
+                         double *X) {
+  const double *base = b->mbase + 16 * (size_t)p;
+  const double *fr = b->fit.frame + 12 * (size_t)p;
+  double R = b->mold_r[p], t1[3], t2[3], nm[3], P0[3], X0[3];
+  int i;
+  wg_bent_mold_kind kind = b->kind[p];
+  wg__face_lift(&b->fit, p, 0, 0, X0);
+  if (kind == WG_BENT_MOLD_PLANE) {
+    double d = wg__dot3(base + 3, X0) - base[12];
+    for (i = 0; i < 3; i++) P0[i] = X0[i] - d * base[3 + i];
+    wg__bm_frame(fr + 3, fr + 9, base + 3, t1, t2);
+    for (i = 0; i < 3; i++) X[i] = P0[i] + u[0] * t1[i] + u[1] * t2[i];
+    return 1;
+  }
+  if (kind == WG_BENT_MOLD_SPHERE) {
+    double w0 = u[0] / (2 * R), w1 = u[1] / (2 * R), ww = w0 * w0 + w1 * w1;
+    for (i = 0; i < 3; i++) nm[i] = X0[i] - base[i];
+    wg__normalize3(nm);
+    wg__bm_frame(fr + 3, fr + 9, nm, t1, t2);
+    for (i = 0; i < 3; i++)
+      X[i] = base[i] + R * (2 * w0 * t1[i] + 2 * w1 * t2[i] +
+                            (1 - ww) * nm[i]) / (1 + ww);
+    return 1;
+  }
+  return wg__bm_embed_pseudo(b, p, X0, u, X);
+}
+
+/* Panel p's forms from its chart map c (mold curvature K): mI the
+ * chart's metric at the samples (exact), the needed strain against
+ * b->sI (pst[0]), and the samples embedded on the mold into T. 0 when a
+ * sample leaves the chart or the mold. */
+WG__PRIV int wg__bm_panel_forms(wg__bp *b, int p, double K, const double *c,
+                               double *T) {
+  int s0 = b->s_off[p], ns = b->s_off[p + 1] - s0, i;
+  const double *dom = b->dom + 4 * (size_t)p;
+  b->pst[3 * (size_t)p] = 0;
+  for (i = 0; i < ns; i++) {
+    wg__bp_basis B;
+    double o[6], lam, g[2], *mI = b->mI + 3 * (size_t)(s0 + i), sn;
+    wg__bp_basis_at(dom, b->sxy[2 * (s0 + i)], b->sxy[2 * (s0 + i) + 1],
+                    &B);
+    wg__bm_eval(c, &B, o);
+    if (!wg__bm_lambda(K, o, &lam, g) || !wg__bm_embed(b, p, o, T + 3 * i))
+      return 0;
+    mI[0] = lam * (o[2] * o[2] + o[3] * o[3]);
+    mI[1] = lam * (o[2] * o[4] + o[3] * o[5]);
+    mI[2] = lam * (o[4] * o[4] + o[5] * o[5]);
+    sn = wg__bp_strain(b->sI + 3 * (size_t)(s0 + i), mI);
+    if (sn > b->pst[3 * (size_t)p]) b->pst[3 * (size_t)p] = sn;
+  }
+  return 1;
+}
+
+/* Panel p's mold panel Pm through the embedded samples T (embedded: 0
+ * keeps S's own patch and metric, no bend measured), its change of
+ * normal curvature against b->mII (S's, pst[1]), then b->mII its own. 0
+ * when no patch was measured. */
+WG__PRIV int wg__bm_panel_patch(wg__bp *b, int p, const double *T,
+                               int embedded) {
+  int s0 = b->s_off[p], ns = b->s_off[p + 1] - s0, i;
+  const double *dom = b->dom + 4 * (size_t)p, *xy = b->sxy + 2 * (size_t)s0;
+  double *Pm = b->Pm + WG__BP_NV * (size_t)p;
+  int ok = embedded && wg__bp_fit_points(dom, xy, T, ns, Pm);
+  if (!ok) {
+    if (!wg__bp_fit_points(dom, xy, b->st + 3 * (size_t)s0, ns, Pm))
+      memset(Pm, 0, sizeof(double) * WG__BP_NV);
+    memcpy(b->mI + 3 * (size_t)s0, b->sI + 3 * (size_t)s0,
+           sizeof(double) * 3 * (size_t)ns);
+    b->pst[3 * (size_t)p] = 0;
+  }
+  b->pst[3 * (size_t)p + 1] = 0;
+  for (i = s0; i < s0 + ns; i++) {
+    double I[3], II[3], bend;
+    wg__bp_forms_at(b, Pm, p, i, NULL, I, II, NULL);
+    bend = wg__bp_bending(b->sI + 3 * (size_t)i, b->mII + 3 * (size_t)i, II);
+    if (bend > b->pst[3 * (size_t)p + 1]) b->pst[3 * (size_t)p + 1] = bend;
+    memcpy(b->mII + 3 * (size_t)i, II, sizeof II);
+  }
+  return ok;
+}
+
+/* Bend every panel onto its mold (b->kind, b->mold_r, placed by
+ * wg__bp_mold_base) by the chart fit from the identity map, one
+ * reusable solver; then its forms and its mold panel. A fit counts as
+ * converged when it stopped on a convergence test and its panel was
+ * embedded. Only WG_ERR_NOMEM is returned. */
+WG__PRIV wg_status wg__bm_bend(wg__bp *b, wg__bp_solvers *S, wg_error *err) {
+  wg__bm_run run;
+  wg_lm_block blk;
+  wg_lm_problem prob;
+  wg_lm_solver *sol = NULL;
+  wg_lm_options lo = S->lm;
+  int vars[WG__BM_NV], p, i;
+  double *T = WG__ALLOC(&b->al, double, 3 * (size_t)b->ns_max);
+  wg_status st = T ? WG_OK : wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1,
+                                      "bent panels: out of memory");
+  for (i = 0; i < WG__BM_NV; i++) vars[i] = i;
+  memset(&run, 0, sizeof run);
+  memset(&blk, 0, sizeof blk);
+  memset(&prob, 0, sizeof prob);
+  run.b = b;
+  blk.num_residuals = 3 * b->ns_max + WG__BM_GROWS;
+  blk.num_vars = WG__BM_NV;
+  blk.vars = vars;
+  blk.eval = wg__bm_block;
+  blk.user = &run;
+  blk.has_jacobian = 1;
+  prob.num_vars = WG__BM_NV;
+  prob.num_blocks = 1;
+  prob.blocks = &blk;
+  prob.var_block_size = 2;
+  lo.progress = NULL;
+  if (st == WG_OK) st = wg_lm_solver_create(&prob, &lo, &sol, err);
+  for (p = 0; st == WG_OK && p < b->n; p++) {
+    double c[WG__BM_NV], R2 = b->mold_r[p] * b->mold_r[p];
+    wg_lm_report rep;
+    int conv, emb;
+    run.p = p;
+    run.K = b->kind[p] == WG_BENT_MOLD_PLANE    ? 0
+            : b->kind[p] == WG_BENT_MOLD_SPHERE ? 1 / R2
+                                                : -1 / R2;
+    run.I0 = b->sI + 3 * (size_t)b->s_off[p];
+    wg__bm_start(b->dom + 4 * (size_t)p, c);
+    st = wg_lm_solver_run(sol, c, &rep, err);
+    S->fits++;
+    if (st == WG_ERR_NOMEM) break;
+    conv = st == WG_OK && wg_lm_stop_converged(rep.stop);
+    wg__clear_error(err);
+    st = WG_OK;
+    emb = wg__bm_panel_forms(b, p, run.K, c, T);
+    S->converged += wg__bm_panel_patch(b, p, T, emb) && conv;
+  }
+  wg_lm_solver_free(sol);
+  wg__free(&b->al, T);
+  return st;
+}
+
 WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
                                   const wg_bent_options *options,
                                   wg_bent_result **out, wg_error *err) {
@@ -19155,9 +19399,8 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
   b.kind = WG__ALLOC(&b.al, wg_bent_mold_kind, b.n);
   b.mold_r = WG__ALLOC(&b.al, double, b.n);
   b.mbase = WG__ALLOC(&b.al, double, 16 * (size_t)b.n);
-  b.mq = WG__ALLOC(&b.al, double, WG__BP_NP_MAX * (size_t)b.n);
   if (st == WG_OK && (!K || !mk || !b.sI || !b.kind || !b.mold_r ||
-                      !b.mbase || !b.mq))
+                      !b.mbase))
     st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "bent panels: out of memory");
   if (st == WG_OK) st = wg__bp_gauss_features(&b, &options->panel, K, err);
   if (st == WG_OK) st = wg__bp_gauss_clusters(&b, &options->panel, K, k, mk, err);
@@ -19171,11 +19414,10 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
       b.mold_r[p] = b.kind[p] == WG_BENT_MOLD_PLANE ? 0 : 1 / sqrt(fabs(Kc));
       wg__bp_mold_base(&b, p);
     }
-    /* the mold panel: S's panel bent onto its mold */
-    wg__bp_start(&b, b.Pm, b.st);
-    wg__bp_solvers_init(&sv, 3 * o.max_it, &b.al); /* the slide on the mold */
-    st = wg__bp_conform(&b, &sv, 1, b.sI, b.Pm, err);
-    wg__bp_solvers_free(&sv);
+    /* the mold panel: S's panel bent onto its mold (needed strain,
+       change of normal curvature; then its forms are kept) */
+    wg__bp_solvers_init(&sv, 3 * o.max_it, &b.al);
+    st = wg__bm_bend(&b, &sv, err);
     {
       int fits = sv.fits, conv = sv.converged;
       wg__bp_solvers_init(&sv, o.max_it, &b.al);
@@ -19184,15 +19426,6 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
     }
   }
   if (st == WG_OK) {
-    /* needed strain: mold panel against S's; then its forms are kept */
-    double *IIs = b.mII;
-    wg__bp_needed(&b, b.Pm, b.sI, IIs);
-    for (p = 0; p < b.n; p++) {
-      int i;
-      for (i = b.s_off[p]; i < b.s_off[p + 1]; i++)
-        wg__bp_forms_at(&b, b.Pm + WG__BP_NV * (size_t)p, p, i, NULL,
-                        b.mI + 3 * (size_t)i, b.mII + 3 * (size_t)i, NULL);
-    }
     wg__bp_start(&b, b.P, b.st);
     st = wg__bp_place(&b, &sv, o.rounds, err);
   }

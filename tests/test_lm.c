@@ -863,6 +863,16 @@ static int stop_at_3(const wg_lm_iteration *it, void *user) {
   return it->iteration == 3;
 }
 
+typedef struct trace_costs {
+  double cost[600];
+  int n;
+} trace_costs;
+static int record_cost(const wg_lm_iteration *it, void *user) {
+  trace_costs *t = (trace_costs *)user;
+  if (t->n < 600) t->cost[t->n++] = it->cost;
+  return 0;
+}
+
 static void test_stopping(void) {
   static const int v[2] = {0, 1};
   wg_lm_block b;
@@ -958,6 +968,48 @@ static void test_stopping(void) {
     in.max_iterations = -1;
     CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
     CHECK_STATUS(wg_lm_resolve_options(NULL, NULL, NULL), WG_ERR_INVALID_ARG);
+  }
+  /* the plateau test: the run stops (as the cost test) at the first trial
+     step k > W whose cost is within tol of the cost W steps before, as
+     recomputed here from the costs the progress callback saw */
+  {
+    wg_lm_options d, in;
+    trace_costs tc;
+    int k, first = 0;
+    memset(&in, 0, sizeof in);
+    in.plateau_window = 5;
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_OK);
+    CHECK(d.plateau_window == 5 && d.plateau_tol == 3e-3);
+    CHECK_STATUS(wg_lm_resolve_options(NULL, &d, NULL), WG_OK);
+    CHECK(d.plateau_window == 0 && d.plateau_tol == 0);
+    in.plateau_window = -1;
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+    in.plateau_window = 65;
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+    in.plateau_window = 2;
+    in.plateau_tol = -1e-3;
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+    in.plateau_tol = strtod("nan", NULL);
+    CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+    /* Rosenbrock's valley from x0 falls by less than half over 3 steps
+       somewhere along the way; the cost and gradient tests would go on */
+    memset(&o, 0, sizeof o);
+    memset(&tc, 0, sizeof tc);
+    o.progress = record_cost;
+    o.progress_user = &tc;
+    o.plateau_window = 3;
+    o.plateau_tol = 0.5;
+    x[0] = -1.2;
+    x[1] = 1;
+    CHECK_STATUS(wg_lm_solve(&p, x, &o, &rep, NULL), WG_OK);
+    for (k = 4; k <= tc.n && !first; k++)
+      if (tc.cost[k - 4] - tc.cost[k - 1] <= 0.5 * tc.cost[k - 4]) first = k;
+    CHECKF(first > 0 && rep.stop == WG_LM_STOP_COST &&
+               rep.iterations == first && tc.n == first,
+           "plateau: stop %s after %d steps, expected at %d",
+           wg_lm_stop_string(rep.stop), rep.iterations, first);
+    CHECKF(fabs(x[0] - 1) > 1e-3, "plateau: stopped at x = %g %g", x[0],
+           x[1]);
   }
   /* the step strategies all reach the minimum of Rosenbrock */
   {

@@ -321,6 +321,93 @@ static void test_roof(void) {
   wg_mesh_free(F);
 }
 
+/* Every per-panel fit of a 24 x 24 roof converges. The bend of each
+ * panel onto its mold was a fit of a 3-D patch that had to lie on the
+ * mold: 17 of its 576 fits crept to their cap (`wg panel --bendable`
+ * exited 1) along slides of the patch over the mold, and the strain it
+ * reported held the patch's misfit to the mold (2.06e-6 median, 1.45e-5
+ * largest). The chart fit has no such slide. */
+static void test_roof_fits_converge(void) {
+  wg_mesh *F;
+  wg_bent_result *r = NULL;
+  if (wgt_quick()) {
+    wgt_quick_note("test_panel_bent: the 24 x 24 roof's fits in the full "
+                   "variant only");
+    return;
+  }
+  F = grid_of(roof, NULL, 25, 1);
+  CHECK(F != NULL);
+  if (!F) return;
+  CHECK_STATUS(wg_panel_bendable(F, NULL, &r, NULL), WG_OK);
+  if (r) {
+    CHECKF(r->fits == 4 * r->num_panels && r->fits_converged == r->fits,
+           "roof 24 x 24: %d of %d fits converged", r->fits_converged,
+           r->fits);
+    /* the needed strain (measured: 1.84e-6 median, 5.2e-6 largest) */
+    CHECKF(r->strain_median > 1.2e-6 && r->strain_median < 2.5e-6 &&
+               r->strain_max < 8e-6,
+           "roof 24 x 24: strain median %g max %g", r->strain_median,
+           r->strain_max);
+  }
+  wg_bent_result_free(r);
+  wg_mesh_free(F);
+}
+
+/* Surfaces of constant K < 0 clad from one mold: a patch of Beltrami's
+ * pseudosphere (a = 5, parallels r in [2.2, 3.8]) and of Dini's surface
+ * (a = 1, b = 0.2: K = -1 / (a^2 + b^2) everywhere, isometric to a
+ * pseudosphere but not congruent to one). The bend onto the mold is
+ * exact up to the mold's K, which is the mean of the panels' estimates:
+ * strain at the fit's error (pseudosphere: 2.2e-6, K 0.4 % off; Dini:
+ * 3.5e-5, K 1.2 % off on this coarse grid). With the chart's K of the
+ * wrong sign the metric is off by about |u|^2 |K|, 1e-3 and 1e-2 here. */
+static void pseudosphere_patch(double u, double v, void *user, double o[3]) {
+  double a = 5, r = 3 + 0.8 * u, ph = 0.3 * v;
+  (void)user;
+  o[0] = r * cos(ph);
+  o[1] = r * sin(ph);
+  o[2] = a * acosh(a / r) - sqrt(a * a - r * r);
+}
+static void dini_patch(double s, double t, void *user, double o[3]) {
+  double a = 1, b = 0.2, u = 1 + s, v = 0.75 + 0.35 * t;
+  (void)user;
+  o[0] = a * cos(u) * sin(v);
+  o[1] = a * sin(u) * sin(v);
+  o[2] = a * (cos(v) + log(tan(0.5 * v))) + b * u;
+}
+static void test_constant_negative_k(void) {
+  static const double Kx[2] = {-1 / 25.0, -1 / 1.04};
+  int which;
+  for (which = 0; which < 2; which++) {
+    wg_mesh *F = grid_of(which ? dini_patch : pseudosphere_patch, NULL, 13, 1);
+    wg_bent_options o;
+    wg_bent_result *r = NULL;
+    const char *name = which ? "dini" : "pseudosphere";
+    memset(&o, 0, sizeof o);
+    o.panel.molds = 1;
+    CHECK(F != NULL);
+    if (!F) continue;
+    CHECK_STATUS(wg_panel_bendable(F, &o, &r, NULL), WG_OK);
+    if (r) {
+      CHECKF(r->num_molds == 1 && r->mold_kind[0] == WG_BENT_MOLD_PSEUDOSPHERE &&
+                 fabs(r->mold_gauss[0] / Kx[which] - 1) < (which ? 0.02 : 0.01),
+             "%s: mold kind %d K %g (exact %g)", name, (int)r->mold_kind[0],
+             r->mold_gauss[0], Kx[which]);
+      CHECKF(r->fits_converged == r->fits, "%s: %d of %d fits converged", name,
+             r->fits_converged, r->fits);
+      CHECKF(r->strain_max < (which ? 1e-4 : 1e-5), "%s: needed strain %g",
+             name, r->strain_max);
+      printf("%s: strain max %.2e median %.2e, curvature change %.3e, rigid "
+             "gap %.2e kink %.4f deg, bent gap %.2e kink %.4f deg\n", name,
+             r->strain_max, r->strain_median, r->curvature_change_max,
+             r->rigid.gap_max, r->rigid.kink_max_deg, r->report.gap_max,
+             r->report.kink_max_deg);
+    }
+    wg_bent_result_free(r);
+    wg_mesh_free(F);
+  }
+}
+
 /* Panels of two quads in staggered rows, and the single-face grouping. */
 static void test_layouts(void) {
   int n = 10, i, j, G = 0, *grp = (int *)malloc(sizeof(int) * n * n), k;
@@ -839,6 +926,8 @@ int main(void) {
   test_catenoid();
   test_barrel();
   test_roof();
+  test_roof_fits_converge();
+  test_constant_negative_k();
   test_layouts();
   test_hexagons();
   test_units();

@@ -249,6 +249,8 @@ class wg_lm_options(ctypes.Structure):
         ('extrapolate', ctypes.c_int),
         ('backtrack', ctypes.c_int),
         ('fd_typical', ctypes.c_double),
+        ('plateau_window', ctypes.c_int),
+        ('plateau_tol', ctypes.c_double),
     ]
 
 class wg_lm_report(ctypes.Structure):
