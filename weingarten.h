@@ -799,7 +799,8 @@ typedef struct wg_lm_options {
   double min_diagonal;     /* 0 -> 1e-12: floor of the scaling D */
   double fd_step;          /* 0 -> cbrt(DBL_EPSILON): relative FD step */
   double accept_ratio;     /* 0 -> 1e-4 (gain ratio needed to accept);
-                              negative accepts any decrease */
+                              negative accepts any decrease (resolved
+                              to -1) */
   wg_lm_scaling scaling;   /* 0 -> identity (relative to max diagonal) */
   int extrapolate;         /* after an accepted step h, also try 2h, 4h, ...
                               (residual evaluations only) up to this many
@@ -1259,6 +1260,17 @@ typedef struct wg_bend_report {
  * face), WG_ERR_SINGULAR (L2 = 0), WG_ERR_NOMEM, and the lm section's
  * errors. */
 typedef struct wg_bend wg_bend;
+/* The options as wg_bend_create uses them (the shape of
+ * wg_lm_resolve_options; NULL in gives the defaults): every zero replaced
+ * by its default, the allocator filled in (lm.allocator too), and the
+ * bend's own LM defaults (initial damping 1e-5, cost test 1e-5,
+ * backtrack 4; -1 keeps backtracking off). Left to the mesh: length_scale
+ * 0 (sqrt of the mean squared quad diagonal, ISO.md) and lm.fd_typical 0
+ * (the length scale). A resolved copy resolves to itself and gives the
+ * same bend bit for bit. Errors: WG_ERR_INVALID_ARG (NULL out, an option
+ * out of range, a partial allocator). Thread-safe. */
+WGDEF wg_status wg_bend_resolve_options(const wg_bend_options *in,
+                                        wg_bend_options *out, wg_error *err);
 WGDEF wg_status wg_bend_create(const wg_mesh *reference,
                                const wg_handle *handles, int num_handles,
                                const wg_bend_options *options,
@@ -2007,6 +2019,17 @@ typedef struct wg_design_report {
 
 /* The design problem, built once; its positions start at the mesh's. */
 typedef struct wg_design wg_design;
+/* The options as wg_design_create uses them (the shape of
+ * wg_lm_resolve_options; NULL in gives the defaults): every zero replaced
+ * by its default, the allocator filled in (lm.allocator too), the
+ * design's own LM defaults (50 iterations a round, cost test 1e-9). Left
+ * to the mesh: lm.fd_typical 0 (the mean edge). A resolved copy resolves
+ * to itself and gives the same design bit for bit. Errors:
+ * WG_ERR_INVALID_ARG (NULL out, an option out of range, a partial
+ * allocator). Thread-safe. */
+WGDEF wg_status wg_design_resolve_options(const wg_design_options *in,
+                                          wg_design_options *out,
+                                          wg_error *err);
 /* Errors: WG_ERR_INVALID_ARG (NULL mesh or out, bad options), the
  * relation's (wg_relation_check), WG_ERR_INDEX_RANGE (a handle's vertex;
  * err->index = handle), WG_ERR_NONFINITE, WG_ERR_EMPTY (no vertex can
@@ -8555,7 +8578,8 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
   if (o.accept_ratio == 0)
     o.accept_ratio = 1e-4;
   else if (o.accept_ratio < 0)
-    o.accept_ratio = 0;
+    o.accept_ratio = -1; /* any decrease; kept negative so that a resolved
+                            copy resolves to itself */
   *out = o;
   return WG_OK;
 }
@@ -9413,6 +9437,12 @@ WG__PRIV void wg__lm_moved(wg_lm_solver *s, wg__lm_run *u) {
   if (wg__lm_gradient_small(s, u)) u->rep.stop = WG_LM_STOP_GRADIENT;
 }
 
+/* The gain ratio a trial must beat: accept_ratio, 0 when it is negative
+ * (any decrease). */
+WG__PRIV double wg__lm_accept_min(const wg_lm_solver *s) {
+  return s->opt.accept_ratio > 0 ? s->opt.accept_ratio : 0;
+}
+
 /* Evaluate the trial x + step and accept or reject it (gain ratio, MNT
  * 2004 sec. 3.2). accel: the step carries the geodesic acceleration. */
 WG__PRIV void wg__lm_trial(wg_lm_solver *s, double *x, wg__lm_run *u,
@@ -9436,7 +9466,7 @@ WG__PRIV void wg__lm_trial(wg_lm_solver *s, double *x, wg__lm_run *u,
     rho = u->step_norm < 0.9 * u->noise_prev ? 1.0 : -1.0;
     if (rho == 1.0) u->noise_prev = u->step_norm;
   }
-  if (usable && ((cnew < u->cost && rho > s->opt.accept_ratio) || rho == 1.0)) {
+  if (usable && ((cnew < u->cost && rho > wg__lm_accept_min(s)) || rho == 1.0)) {
     u->step_norm *= wg__lm_extrapolate(s, x, &cnew, &u->rep);
     if (wg__lm_accept(s, x, &u->rep)) {
       if (accel) u->rep.geodesic_accepted++;
@@ -12713,6 +12743,28 @@ WG__PRIV void wg__bend_lm_defaults(wg_lm_options *lm) {
     lm->backtrack = 4;
   else if (lm->backtrack == -1)
     lm->backtrack = 0;
+}
+
+WGDEF wg_status wg_bend_resolve_options(const wg_bend_options *in,
+                                        wg_bend_options *out, wg_error *err) {
+  wg_bend_options o;
+  wg_allocator al;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "bend: NULL out for the resolved options");
+  st = wg__bend_resolve_options(in, &o, err);
+  if (st != WG_OK) return st;
+  if (!wg__resolve_allocator(&o.allocator, &al))
+    return wg__fail_allocator(err, NULL, "bend");
+  o.allocator = al;
+  o.lm.allocator = al;
+  if (o.lm.initial_lambda == 0.0) o.lm.initial_lambda = 1e-5;
+  if (o.lm.cost_tol == 0.0) o.lm.cost_tol = 1e-5;
+  if (o.lm.backtrack == 0) o.lm.backtrack = 4;
+  *out = o;
+  return WG_OK;
 }
 
 WGDEF wg_status wg_bend_create(const wg_mesh *reference,
@@ -20513,6 +20565,23 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
      % fewer iterations, docs/weingarten.md) */
   if (o->lm.cost_tol == 0) o->lm.cost_tol = 1e-9;
   o->lm.allocator = *a;
+  return WG_OK;
+}
+
+WGDEF wg_status wg_design_resolve_options(const wg_design_options *in,
+                                          wg_design_options *out,
+                                          wg_error *err) {
+  wg_design_options o;
+  wg_allocator a;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: NULL out for the resolved options");
+  st = wg__design_resolve_options(in, &o, &a, err);
+  if (st != WG_OK) return st;
+  o.allocator = a;
+  *out = o;
   return WG_OK;
 }
 

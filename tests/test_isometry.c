@@ -818,6 +818,61 @@ static void test_rigid_boundary(void) {
   wg_mesh_free(m);
 }
 
+/* The resolved options: the documented defaults (the bend's own LM
+ * defaults included), a copy that resolves to itself and bends the same
+ * bit for bit; backtracking off (-1) stays off; bad values rejected. */
+static void test_bend_resolve_options(void) {
+  wg_mesh *m = grid(surf_sphere, 7, 7, -0.5, 0.5, -0.5, 0.5, 0, 0);
+  wg_bend_options o, o2, in;
+  wg_error e;
+  int verts[64], nh, i, r, same = 1;
+  double *y;
+  wg_handle *h;
+  wg_bend *b[2] = {NULL, NULL};
+  wg_bend_report rep[2];
+  CHECK_STATUS(wg_bend_resolve_options(NULL, &o, NULL), WG_OK);
+  CHECK(o.fairness_rounds == 1 && o.fairness_decay == 10.0 &&
+        o.isometry_weight == 1.0 && o.anchor_weight == 1e-4 &&
+        o.length_scale == 0 && o.lm.initial_lambda == 1e-5 &&
+        o.lm.cost_tol == 1e-5 && o.lm.backtrack == 4 && o.lm.fd_typical == 0 &&
+        o.allocator.alloc && o.lm.allocator.alloc == o.allocator.alloc);
+  CHECK_STATUS(wg_bend_resolve_options(&o, &o2, NULL), WG_OK);
+  CHECK(memcmp(&o, &o2, sizeof o) == 0);
+  memset(&in, 0, sizeof in);
+  in.lm.backtrack = -1;
+  CHECK_STATUS(wg_bend_resolve_options(&in, &o2, NULL), WG_OK);
+  CHECK(o2.lm.backtrack == -1);
+  CHECK(m != NULL);
+  if (!m) return;
+  y = (double *)malloc(sizeof(double) * 3 * m->num_vertices);
+  for (i = 0; i < m->num_vertices; i++)
+    rigid(AXIS, 0.3, SHIFT, m->positions + 3 * i, y + 3 * i);
+  nh = boundary_vertices(m, verts);
+  h = handles_from(verts, nh, y, 0);
+  for (r = 0; r < 2; r++) {
+    CHECK_STATUS(wg_bend_create(m, h, nh, r ? &o : NULL, &b[r], NULL), WG_OK);
+    if (b[r]) CHECK_STATUS(wg_bend_solve(b[r], &rep[r], NULL), WG_OK);
+  }
+  if (b[0] && b[1]) {
+    const double *p0 = wg_bend_positions(b[0]), *p1 = wg_bend_positions(b[1]);
+    for (i = 0; i < 3 * m->num_vertices; i++) same &= p0[i] == p1[i];
+    CHECKF(same && rep[0].iterations == rep[1].iterations,
+           "the resolved options bend otherwise (%d vs %d iterations)",
+           rep[0].iterations, rep[1].iterations);
+  }
+  in.lm.backtrack = 0;
+  in.fairness_decay = -2;
+  CHECK_STATUS(wg_bend_resolve_options(&in, &o2, &e), WG_ERR_INVALID_ARG);
+  in.fairness_decay = 0;
+  in.allocator.alloc = o.allocator.alloc; /* partial */
+  CHECK_STATUS(wg_bend_resolve_options(&in, &o2, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_bend_resolve_options(NULL, NULL, &e), WG_ERR_INVALID_ARG);
+  for (r = 0; r < 2; r++) wg_bend_free(b[r]);
+  free(h);
+  free(y);
+  wg_mesh_free(m);
+}
+
 /* With fairness, a few handles: the problem is invariant under rigid
  * motions, so rigidly moved handles (and start) give the rigidly moved
  * solution. */
@@ -2048,6 +2103,7 @@ static void test_alloc_failure(void) {
 }
 
 int main(void) {
+  test_bend_resolve_options();
   test_residual_values();
   test_arc_values();
   test_jacobians();

@@ -965,6 +965,18 @@ static void test_stopping(void) {
     in.max_iterations = 7;
     CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_OK);
     CHECK(d.step_tol == -1 && d.max_iterations == 7 && d.cost_tol == 1e-12);
+    /* a resolved copy resolves to itself (accept_ratio < 0, any
+       decrease, used to resolve to 0 and then to 1e-4) */
+    {
+      wg_lm_options d2;
+      in.accept_ratio = -0.5;
+      in.plateau_window = 4;
+      CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_OK);
+      CHECK_STATUS(wg_lm_resolve_options(&d, &d2, NULL), WG_OK);
+      CHECK(d.accept_ratio < 0 && memcmp(&d, &d2, sizeof d) == 0);
+      in.accept_ratio = 0;
+      in.plateau_window = 0;
+    }
     in.max_iterations = -1;
     CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
     CHECK_STATUS(wg_lm_resolve_options(NULL, NULL, NULL), WG_ERR_INVALID_ARG);

@@ -612,6 +612,60 @@ static void test_design_units(void) {
   wgt_rev_free(&g);
 }
 
+/* The resolved options: the documented defaults, a copy that resolves to
+ * itself and designs the same mesh bit for bit; bad values rejected. */
+static void test_design_resolve_options(void) {
+  wgt_rev g;
+  wg_mesh *m;
+  wg_design_options o, o2, in;
+  wg_design_report r0, r1;
+  double *a, *b;
+  wg_error e;
+  int v, same = 1;
+  CHECK_STATUS(wg_design_resolve_options(NULL, &o, NULL), WG_OK);
+  CHECK(o.rings == 2 && o.degree == 3 && o.fairness == 0.1 && o.rounds == 4 &&
+        o.fairness_decay == 4.0 && o.closeness == 0.01 &&
+        o.relation_weight == 1.0 && o.cross_weight == 0.75 &&
+        o.boundary_closeness == 1.0 && o.lm.max_iterations == 50 &&
+        o.lm.cost_tol == 1e-9 && o.lm.fd_typical == 0 && o.allocator.alloc &&
+        o.allocator.free && o.lm.allocator.alloc == o.allocator.alloc);
+  memset(&in, 0, sizeof in);
+  in.fixed_rings = 2;
+  in.boundary_closeness = -1; /* -> closeness */
+  in.degree = 2;
+  CHECK_STATUS(wg_design_resolve_options(&in, &o, NULL), WG_OK);
+  CHECK(o.rings == 1 && o.degree == 2 && o.boundary_closeness == o.closeness);
+  CHECK_STATUS(wg_design_resolve_options(&o, &o2, NULL), WG_OK);
+  CHECK(memcmp(&o, &o2, sizeof o) == 0);
+  if (!rev_setup(&g, wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 13)) {
+    CHECK(0);
+    return;
+  }
+  m = wgt_rev_mesh(&g);
+  wgt_rev_perturb(&g, m, 0.005, 0.002, 2, 3);
+  a = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  b = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &in, a, &r0, NULL), WG_OK);
+  CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &o, b, &r1, NULL), WG_OK);
+  for (v = 0; v < 3 * m->num_vertices; v++) same &= a[v] == b[v];
+  CHECKF(same && r0.iterations == r1.iterations,
+         "the resolved options design otherwise (%d vs %d iterations)",
+         r0.iterations, r1.iterations);
+  in.rings = 7;
+  CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  in.rings = 0;
+  in.fairness = -1;
+  CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  in.fairness = 0;
+  in.allocator.free = o.allocator.free; /* partial */
+  CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_design_resolve_options(NULL, NULL, &e), WG_ERR_INVALID_ARG);
+  free(a);
+  free(b);
+  wg_mesh_free(m);
+  wgt_rev_free(&g);
+}
+
 /* Closed form and finite differences reach the same design. */
 static void test_design_fd(void) {
   wgt_rev g;
@@ -1114,6 +1168,7 @@ static void test_snet_emergent_units(void) {
 }
 
 int main(void) {
+  test_design_resolve_options();
   test_snet_emergent_units();
   test_relation_values();
   test_relation_distance();
