@@ -1716,7 +1716,7 @@ typedef struct wg_bent_options {
                              panels that need more are counted */
   int samples;            /* samples per quad side; 0 -> 5, at least 4 */
   int seam_rounds;        /* seam-coupled refits; 0 -> 2, -1 = none */
-  int max_iterations;     /* each per-panel solve; 0 -> 30 */
+  int max_iterations;     /* each per-panel solve; 0 -> 60 */
   double flat_tol;        /* bendable: |K| h^2 at or below it gets a plane
                              mold (h the mean edge); 0 -> 1e-6 */
 } wg_bent_options;
@@ -8752,11 +8752,12 @@ WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
     for (i = 0; i < nr; i++) {
       const double *Ji = Jb + (size_t)i * nv;
       double *t = T;
-      for (a = 0; a < nv; a++) {
+      for (a = 0; a < nv; a++, t += a) {
         double x = Ji[a];
+        /* a zero entry adds nothing (padding rows, the anchor's rows) */
+        if (x == 0) continue;
         gl[a] += x * rb[i];
         for (c = 0; c <= a; c++) t[c] += x * Ji[c];
-        t += a + 1;
       }
     }
     for (a = 0; a < nv; a++) {
@@ -18490,7 +18491,12 @@ WG__PRIV wg_status wg__bent_resolve(const wg_bent_options *o,
   r->flat_tol = o->flat_tol > 0 ? o->flat_tol : 1e-6;
   r->g = o->samples ? o->samples : 5;
   r->rounds = o->seam_rounds == 0 ? 2 : o->seam_rounds < 0 ? 0 : o->seam_rounds;
-  r->max_it = o->max_iterations ? o->max_iterations : 30;
+  /* 60: the placement of a panel that needs more strain than its
+     material takes (about 3e-3 on YasIsland, the bubble) keeps its metric
+     against S slowly: 5 of 3904 and 1 of 4304 fits stopped on a cap of 30
+     (exit 1), none on 60, the rows the same to 5 digits; every other fit
+     measured stops before 30 */
+  r->max_it = o->max_iterations ? o->max_iterations : 60;
   return WG_OK;
 }
 

@@ -353,6 +353,43 @@ static void test_roof_fits_converge(void) {
   wg_mesh_free(F);
 }
 
+/* Real meshes clad with bendable panels: every per-panel fit converges
+ * (`wg panel --bendable` exits 0), and the panels that need more strain
+ * than 1e-3 are counted. With a per-fit cap of 30 the placements of 5
+ * such panels on YasIsland stopped unconverged (1 on the bubble of the
+ * shared folder, not run here for time). */
+static void test_shared_meshes(void) {
+  static const char *const names[1] = {"YasIsland.off"};
+  int k;
+  if (wgt_quick()) {
+    wgt_quick_note("test_panel_bent: the shared meshes in the full variant "
+                   "only");
+    return;
+  }
+  for (k = 0; k < 1; k++) {
+    char rel[256], path[512];
+    wg_mesh *m = NULL;
+    wg_bent_result *r = NULL;
+    snprintf(rel, sizeof rel, "data/meshes/%s", names[k]);
+    if (!wgt_shared_path(rel, path, sizeof path)) {
+      wgt_skip("test_panel_bent: ../shared/data/meshes/%s absent", names[k]);
+      continue;
+    }
+    CHECK_STATUS(wg_mesh_read_file(path, NULL, &m, NULL), WG_OK);
+    if (!m) continue;
+    CHECK_STATUS(wg_panel_bendable(m, NULL, &r, NULL), WG_OK);
+    if (r) {
+      CHECKF(r->fits_converged == r->fits && r->over_strain > 0 &&
+                 r->over_strain < r->num_panels / 10,
+             "%s: %d of %d fits converged, %d panels over the strain "
+             "tolerance", names[k], r->fits_converged, r->fits,
+             r->over_strain);
+    }
+    wg_bent_result_free(r);
+    wg_mesh_free(m);
+  }
+}
+
 /* Surfaces of constant K < 0 clad from one mold: a patch of Beltrami's
  * pseudosphere (a = 5, parallels r in [2.2, 3.8]) and of Dini's surface
  * (a = 1, b = 0.2: K = -1 / (a^2 + b^2) everywhere, isometric to a
@@ -928,6 +965,7 @@ int main(void) {
   test_roof();
   test_roof_fits_converge();
   test_constant_negative_k();
+  test_shared_meshes();
   test_layouts();
   test_hexagons();
   test_units();
