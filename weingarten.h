@@ -19092,8 +19092,9 @@ WG__PRIV void wg__bp_mold_base(wg__bp *b, int p) {
  * chart the mold's metric is lambda(u) |du|^2 with
  *   lambda = (1 + K |u|^2 / 4)^-2
  * (stereographic for K > 0, the Poincare disk for K < 0, the plane for
- * K = 0; do Carmo 1976, Sec. 4-5 ex. and 5-11), isometric at u = 0, and
- * the panel's metric is I = lambda Ju^T Ju, Ju = [u_x u_y]. The fit is
+ * K = 0; Stillwell 1992, "Geometry of Surfaces", ch. 3 and 4), isometric
+ * at u = 0, and the panel's metric is I = lambda Ju^T Ju, Ju = [u_x u_y].
+ * The fit is
  * over a bicubic u (2 x 16 control values): rows w (I - I0) at the
  * samples as the metric rows above, and three gauge rows, u(0) = 0 and
  * curl u(0) = 0, which every optimum meets after one of the mold's
