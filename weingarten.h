@@ -1425,6 +1425,17 @@ typedef struct wg_clustering {
   wg_allocator allocator;
 } wg_clustering;
 
+/* The options as wg_cluster uses them for n points (the shape of
+ * wg_lm_resolve_options, with the one datum a default depends on): k 0 ->
+ * ceil(sqrt(n)), max_iterations 0 -> 100, the allocator filled in; the
+ * method and seed as given (0 is WG_CLUSTER_BEST and a seed). n = 0
+ * leaves k 0 (decided by the data). A resolved copy resolves to itself
+ * and clusters the same. Errors: WG_ERR_INVALID_ARG (NULL out, n < 0, k
+ * < 0 or k > n for n > 0, bad method, max_iterations < 0, partial
+ * allocator). Thread-safe. */
+WGDEF wg_status wg_cluster_resolve_options(const wg_cluster_options *in,
+                                           int n, wg_cluster_options *out,
+                                           wg_error *err);
 /* Cluster n points of dimension dim (row-major, n*dim doubles).
  * Deterministic for a given seed. Errors: WG_ERR_EMPTY (n == 0),
  * WG_ERR_INVALID_ARG (dim < 1, k < 0 or k > n, bad method, max_iterations
@@ -13900,6 +13911,31 @@ WG__PRIV wg_status wg__cluster_resolve(const wg_cluster_options *o, int n,
   r->method = o->method;
   r->seed = o->seed;
   r->max_iterations = o->max_iterations ? o->max_iterations : 100;
+  return WG_OK;
+}
+
+WGDEF wg_status wg_cluster_resolve_options(const wg_cluster_options *in,
+                                           int n, wg_cluster_options *out,
+                                           wg_error *err) {
+  wg__cluster_opts r;
+  wg_cluster_options o;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out || n < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "cluster: NULL out or n = %d < 0", n);
+  if (in)
+    o = *in;
+  else
+    memset(&o, 0, sizeof o);
+  /* the checks and defaults of wg__cluster_resolve; with n = 0 only those
+     that do not need the points */
+  st = wg__cluster_resolve(&o, n > 0 ? n : (o.k > 0 ? o.k : 1), 1, &r, err);
+  if (st != WG_OK) return st;
+  o.k = n > 0 ? r.k : o.k;
+  o.max_iterations = r.max_iterations;
+  o.allocator = r.allocator;
+  *out = o;
   return WG_OK;
 }
 

@@ -432,7 +432,50 @@ static void test_assign_invalid(void) {
   CHECKF(ok && done, "wg_cluster_assign: allocation failure at every k");
 }
 
+/* The resolved options: k ceil(sqrt(n)), 100 iterations, the allocator
+ * filled in; a copy that resolves to itself and clusters the same; bad
+ * values rejected; n = 0 leaves k to the data. */
+static void test_resolve_options(void) {
+  enum { N = 300 };
+  double x[N];
+  wg_cluster_options o, o2, in;
+  wg_clustering *a = NULL, *b = NULL;
+  wg_error e;
+  wg_rng r;
+  int i, same = 1;
+  CHECK_STATUS(wg_cluster_resolve_options(NULL, 2000, &o, NULL), WG_OK);
+  CHECK(o.k == 45 && o.max_iterations == 100 && o.method == WG_CLUSTER_BEST &&
+        o.seed == 0 && o.allocator.alloc && o.allocator.free);
+  CHECK_STATUS(wg_cluster_resolve_options(&o, 2000, &o2, NULL), WG_OK);
+  CHECK(memcmp(&o, &o2, sizeof o) == 0);
+  CHECK_STATUS(wg_cluster_resolve_options(NULL, 0, &o2, NULL), WG_OK);
+  CHECK(o2.k == 0 && o2.max_iterations == 100);
+  wg_rng_seed(&r, 3);
+  for (i = 0; i < N; i++) x[i] = wg_rng_uniform(&r) + (i % 3);
+  memset(&in, 0, sizeof in);
+  in.seed = 7;
+  CHECK_STATUS(wg_cluster_resolve_options(&in, N, &o, NULL), WG_OK);
+  CHECK(o.k == 18 && o.seed == 7); /* ceil(sqrt(300)) */
+  CHECK_STATUS(wg_cluster(x, N, 1, &in, &a, NULL), WG_OK);
+  CHECK_STATUS(wg_cluster(x, N, 1, &o, &b, NULL), WG_OK);
+  for (i = 0; a && b && i < N; i++) same &= a->labels[i] == b->labels[i];
+  CHECK(a && b && same && a->sse == b->sse);
+  in.k = N + 1;
+  CHECK_STATUS(wg_cluster_resolve_options(&in, N, &o2, &e), WG_ERR_INVALID_ARG);
+  in.k = 0;
+  in.method = (wg_cluster_method)9;
+  CHECK_STATUS(wg_cluster_resolve_options(&in, N, &o2, &e), WG_ERR_INVALID_ARG);
+  in.method = WG_CLUSTER_BEST;
+  in.allocator.alloc = o.allocator.alloc; /* partial */
+  CHECK_STATUS(wg_cluster_resolve_options(&in, N, &o2, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_cluster_resolve_options(NULL, -1, &o2, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_cluster_resolve_options(NULL, N, NULL, &e), WG_ERR_INVALID_ARG);
+  wg_clustering_free(a);
+  wg_clustering_free(b);
+}
+
 int main(void) {
+  test_resolve_options();
   test_recovery();
   test_exact_1d();
   test_defaults_spread_determinism();
