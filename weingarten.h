@@ -19173,19 +19173,28 @@ WG__PRIV void wg__bm_eval(const double *c, const wg__bp_basis *B,
     }
 }
 
+/* The map at basis B: o = (u, u_x, u_y), the chart's lambda and its
+ * gradient g, and m = Ju^T Ju (the metric is lambda m); 0 where the
+ * chart ends. */
+WG__PRIV int wg__bm_at(double K, const double *c, const wg__bp_basis *B,
+                      double *o, double *lam, double *g, double *m) {
+  wg__bm_eval(c, B, o);
+  if (!wg__bm_lambda(K, o, lam, g)) return 0;
+  m[0] = o[2] * o[2] + o[3] * o[3];
+  m[1] = o[2] * o[4] + o[3] * o[5];
+  m[2] = o[4] * o[4] + o[5] * o[5];
+  return 1;
+}
+
 /* The metric rows of one sample: I = lambda (ux.ux, ux.uy, uy.uy),
  * dI/dc_k = lambda d(Ju^T Ju)/dc_k + (Ju^T Ju) grad(lambda) w_k. */
 WG__PRIV int wg__bm_sample(const wg__bm_run *u, const wg__bp_basis *B,
                           const double *c, const double *I0, double *r,
                           double *J) {
-  double o[6], lam, g[2], m[3], s2 = sqrt(2.0), w[3] = {1, 0, 1};
+  const double s2 = sqrt(2.0), w[3] = {1, s2, 1};
+  double o[6], lam, g[2], m[3];
   int k, d;
-  w[1] = s2;
-  wg__bm_eval(c, B, o);
-  if (!wg__bm_lambda(u->K, o, &lam, g)) return 0;
-  m[0] = o[2] * o[2] + o[3] * o[3];
-  m[1] = o[2] * o[4] + o[3] * o[5];
-  m[2] = o[4] * o[4] + o[5] * o[5];
+  if (!wg__bm_at(u->K, c, B, o, &lam, g, m)) return 0;
   for (d = 0; d < 3; d++) r[d] = w[d] * (lam * m[d] - I0[d]);
   if (!J) return 1;
   for (k = 0; k < WG__BP_CP; k++)
@@ -19361,15 +19370,14 @@ WG__PRIV int wg__bm_panel_forms(wg__bp *b, int p, double K, const double *c,
   b->pst[3 * (size_t)p] = 0;
   for (i = 0; i < ns; i++) {
     wg__bp_basis B;
-    double o[6], lam, g[2], *mI = b->mI + 3 * (size_t)(s0 + i), sn;
+    double o[6], lam, g[2], m[3], *mI = b->mI + 3 * (size_t)(s0 + i), sn;
+    int d;
     wg__bp_basis_at(dom, b->sxy[2 * (s0 + i)], b->sxy[2 * (s0 + i) + 1],
                     &B);
-    wg__bm_eval(c, &B, o);
-    if (!wg__bm_lambda(K, o, &lam, g) || !wg__bm_embed(b, p, o, T + 3 * i))
+    if (!wg__bm_at(K, c, &B, o, &lam, g, m) ||
+        !wg__bm_embed(b, p, o, T + 3 * i))
       return 0;
-    mI[0] = lam * (o[2] * o[2] + o[3] * o[3]);
-    mI[1] = lam * (o[2] * o[4] + o[3] * o[5]);
-    mI[2] = lam * (o[4] * o[4] + o[5] * o[5]);
+    for (d = 0; d < 3; d++) mI[d] = lam * m[d];
     sn = wg__bp_strain(b->sI + 3 * (size_t)(s0 + i), mI);
     if (sn > b->pst[3 * (size_t)p]) b->pst[3 * (size_t)p] = sn;
   }
@@ -19406,10 +19414,12 @@ WG__PRIV int wg__bm_panel_patch(wg__bp *b, int p, const double *T,
 
 /* Bend every panel onto its mold (b->kind, b->mold_r, placed by
  * wg__bp_mold_base) by the chart fit from the identity map, one
- * reusable solver; then its forms and its mold panel. A fit counts as
- * converged when it stopped on a convergence test and its panel was
- * embedded. Only WG_ERR_NOMEM is returned. */
-WG__PRIV wg_status wg__bm_bend(wg__bp *b, wg__bp_solvers *S, wg_error *err) {
+ * reusable solver with S's options and max_it steps; then its forms and
+ * its mold panel. A fit counts (in S) as converged when it stopped on a
+ * convergence test and its panel was embedded. Errors: out of memory,
+ * the solver's creation. */
+WG__PRIV wg_status wg__bm_bend(wg__bp *b, wg__bp_solvers *S, int max_it,
+                              wg_error *err) {
   wg__bm_run run;
   wg_lm_block blk;
   wg_lm_problem prob;
@@ -19435,6 +19445,7 @@ WG__PRIV wg_status wg__bm_bend(wg__bp *b, wg__bp_solvers *S, wg_error *err) {
   prob.blocks = &blk;
   prob.var_block_size = 2;
   lo.progress = NULL;
+  lo.max_iterations = max_it;
   if (st == WG_OK) st = wg_lm_solver_create(&prob, &lo, &sol, err);
   for (p = 0; st == WG_OK && p < b->n; p++) {
     double c[WG__BM_NV], R2 = b->mold_r[p] * b->mold_r[p];
@@ -19511,14 +19522,8 @@ WGDEF wg_status wg_panel_bendable(const wg_mesh *S,
     }
     /* the mold panel: S's panel bent onto its mold (needed strain,
        change of normal curvature; then its forms are kept) */
-    wg__bp_solvers_init(&sv, 3 * o.max_it, &b.al);
-    st = wg__bm_bend(&b, &sv, err);
-    {
-      int fits = sv.fits, conv = sv.converged;
-      wg__bp_solvers_init(&sv, o.max_it, &b.al);
-      sv.fits = fits;
-      sv.converged = conv;
-    }
+    wg__bp_solvers_init(&sv, o.max_it, &b.al);
+    st = wg__bm_bend(&b, &sv, 3 * o.max_it, err);
   }
   if (st == WG_OK) {
     wg__bp_start(&b, b.P, b.st);
