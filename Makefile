@@ -69,6 +69,8 @@ TEST_NAMES:= $(patsubst tests/%.c,%,$(TEST_SRCS))
 EXAMPLE_SRCS := $(filter-out examples/wg.c examples/wg_%.c,$(wildcard examples/*.c))
 EXAMPLES  := $(patsubst examples/%.c,$(B)/examples/%,$(EXAMPLE_SRCS))
 EXAMPLE_CHECKS := $(patsubst examples/%.c,$(B)/examples-check/%.ok,$(EXAMPLE_SRCS))
+EXAMPLE_NAMES := $(patsubst examples/%.c,%,$(EXAMPLE_SRCS))
+EXAMPLE_RUNS := $(patsubst examples/%.c,$(B)/examples-run/%,$(EXAMPLE_SRCS))
 WG_SRCS   := examples/wg.c $(wildcard examples/wg_*.c)
 BENCH_SRCS:= $(sort $(wildcard tests/bench/bench_*.c))
 BENCHES   := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
@@ -101,7 +103,7 @@ MISSING_VARIANTS += clangxx: $(CLANGXX) not found (apt-get install clang adds it
 endif
 LINKFLAGS_asan := -fsanitize=address,undefined
 
-.PHONY: all test test-build check-tools demo bench fuzz clean check-static lib figures test-blender
+.PHONY: all test test-build examples-expected check-tools demo bench fuzz clean check-static lib figures test-blender
 all: $(B)/wg $(EXAMPLES)
 
 $(B)/wg: $(WG_SRCS) weingarten.h
@@ -203,16 +205,29 @@ test: check-tools
 	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(JOBS)) test-build
 	@$(MAKE) --no-print-directory check-static
 	@WG_SHARED=$(SHARED) B=$(B) VARIANTS="$(VARIANTS)" TESTS="$(TEST_NAMES)" \
-	  PY_TESTS="$(PY_TESTS)" FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
+	  PY_TESTS="$(PY_TESTS)" EXAMPLE_NAMES="$(EXAMPLE_NAMES)" FULL_VARIANT=$(FULL_VARIANT) MISSING_VARIANTS="$(MISSING_VARIANTS)" \
 	  bash tests/run.sh
 
-test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/libweingarten.a $(B)/wg $(EXAMPLE_CHECKS)
+test-build: $(TEST_BINS) $(STATIC_BINS) $(B)/libweingarten.so $(B)/libweingarten.a $(B)/wg $(EXAMPLE_CHECKS) $(EXAMPLE_RUNS)
 
-# make test checks that every example compiles without a warning (no test
-# runs them; a full -O2 build of each costs about 10 s, `make` does it).
+# make test checks that every example compiles, implementation included,
+# without a warning, and runs each one (tests/examples.sh: its output
+# against tests/examples/NAME.out). The runs link the example's own code
+# (its implementation skipped through the header's inner guard) against
+# one portable build of the implementation (WG_NO_SIMD: the same figures
+# on every x86-64 CPU), so the six examples cost one -O2 build of the
+# header, not six. `make examples-expected` rewrites the expected outputs.
 $(B)/examples-check/%.ok: examples/%.c weingarten.h
 	@mkdir -p $(B)/examples-check
 	$(CC) -std=c99 -fsyntax-only $(POSIX) $(WARN) $< && touch $@
+$(B)/portable/weingarten.o: tests/impl.c weingarten.h
+	@mkdir -p $(B)/portable
+	$(CC) -std=c99 -O2 -DWG_NO_SIMD $(POSIX) $(WARN) -c -o $@ $<
+$(B)/examples-run/%: examples/%.c $(B)/portable/weingarten.o weingarten.h
+	@mkdir -p $(B)/examples-run
+	$(CC) -std=c99 -O2 -DWEINGARTEN_IMPLEMENTATION_DONE $(POSIX) $(WARN) -o $@ $< $(B)/portable/weingarten.o -lm
+examples-expected: $(EXAMPLE_RUNS)
+	@for e in $(EXAMPLE_NAMES); do B=$(B) bash tests/examples.sh --update $$e || exit 1; done
 
 # The Blender add-on inside Blender, headless; its own summary line. Skips,
 # saying so, without blender (.ci/run installs Debian's package first).

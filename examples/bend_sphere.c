@@ -22,6 +22,7 @@
 #define WEINGARTEN_IMPLEMENTATION
 #include "../weingarten.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

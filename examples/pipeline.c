@@ -8,7 +8,9 @@
 #define WEINGARTEN_IMPLEMENTATION
 #include "../weingarten.h"
 
+#include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 /* Catenoid x = c cosh(v/c) (cos u, sin u), z = v with waist radius c (m). */
 static void catenoid(double u, double v, void *user, double out[3]) {

@@ -11,7 +11,8 @@
 # Environment (set by `make test`): B (build directory), VARIANTS, TESTS,
 # FULL_VARIANT (the variant that runs the slow cases at full size, gcc;
 # every other one gets WGT_QUICK=1), MISSING_VARIANTS (lines "variant:
-# reason;" for variants not built), WG_SHARED.
+# reason;" for variants not built), WG_SHARED, EXAMPLE_NAMES (the
+# examples tests/examples.sh runs).
 set -u
 B=${B:-build}
 FULL_VARIANT=${FULL_VARIANT:-gcc}
@@ -149,6 +150,15 @@ for py in "${pys[@]}"; do
   done
   first=
 done
+# The examples (tests/examples.sh), each run once and its output compared
+# with tests/examples/NAME.out.
+if [ -n "${EXAMPLE_NAMES-}" ]; then
+  vtime[examples]=0
+  VARIANTS="$VARIANTS examples"
+  for t in $EXAMPLE_NAMES; do
+    enqueue examples "$t" env B="$B" bash tests/examples.sh "$t"
+  done
+fi
 run_queue
 for ((qi = 0; qi < ${#q_v[@]}; qi++)); do collect "$qi"; done
 echo "---"
