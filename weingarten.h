@@ -1515,11 +1515,13 @@ typedef struct wg_panel_options {
   double seam_spacing;     /* seam sample spacing; 0 -> total interior seam
                               length / (10 N): about 10 samples a panel */
   int ref_grid;            /* reference samples per quad side; 0 -> 5 */
-  int max_iterations;      /* joint LM iterations; 0 ->
-                              WG_PANEL_JOINT_ITERATIONS for the shared
-                              molds and WG_PANEL_BASELINE_ITERATIONS for
-                              one mold per panel; > 0: both; -1 = none
+  int max_iterations;      /* joint LM iterations of the shared molds;
+                              0 -> WG_PANEL_JOINT_ITERATIONS; -1 = none
                               (stop after the per-cluster fit) */
+  int baseline_iterations; /* the same for one mold per panel; 0 ->
+                              WG_PANEL_BASELINE_ITERATIONS when
+                              max_iterations is 0, else max_iterations
+                              (a given cap applies to both) */
   int refit_rounds;        /* per-cluster refit alternations; 0 -> 3 */
   int skip_baseline;       /* 1 = do not compute the one-mold-per-panel
                               baseline */
@@ -1594,6 +1596,22 @@ typedef struct wg_panel_result {
                               error of the analytic Jacobians (else 0) */
 } wg_panel_result;
 
+/* The options as wg_panel_solve uses them for num_panels panels (the
+ * shape of wg_lm_resolve_options): molds 0 -> ceil(sqrt(N)) (with labels:
+ * 1 + the largest), shape and feature named (cubic, k1 k2), tol_kink 0 ->
+ * 2e-3, ref_grid 0 -> 5, max_iterations 0 -> WG_PANEL_JOINT_ITERATIONS,
+ * baseline_iterations 0 -> WG_PANEL_BASELINE_ITERATIONS (or the given
+ * max_iterations), refit_rounds 0 -> 3, the allocator filled in. The mesh
+ * decides three values, which stay 0: tol_ref and tol_gap (1e-3 of its
+ * mean edge) and seam_spacing. num_panels = 0 leaves molds 0 and skips the
+ * checks that need the panels (labels, curvatures). A resolved copy
+ * resolves to itself and panels the same. Errors: WG_ERR_INVALID_ARG (NULL
+ * out, num_panels < 0, any value wg_panel_solve refuses),
+ * WG_ERR_NONFINITE (a face curvature). Thread-safe. */
+WGDEF wg_status wg_panel_resolve_options(const wg_panel_options *in,
+                                         int num_panels,
+                                         wg_panel_options *out,
+                                         wg_error *err);
 /* Cluster, fit and report. m: the reference mesh (every face a panel;
  * faces of 3 or more corners; quads get a grid of reference samples).
  * Errors: WG_ERR_INVALID_ARG (NULL, bad options: negative or too many
@@ -3144,6 +3162,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_panel_options, seam_spacing)
     WG__ABI_F(wg_panel_options, ref_grid)
     WG__ABI_F(wg_panel_options, max_iterations)
+    WG__ABI_F(wg_panel_options, baseline_iterations)
     WG__ABI_F(wg_panel_options, refit_rounds)
     WG__ABI_F(wg_panel_options, skip_baseline)
     WG__ABI_F(wg_panel_options, allocator)
@@ -16724,14 +16743,16 @@ typedef struct wg__panel_opts {
   wg_allocator al;
 } wg__panel_opts;
 
-WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o,
-                                    const wg_mesh *m, wg__panel_opts *r,
-                                    wg_error *err) {
-  int n = m->num_faces, i;
+/* The options' checks and defaults for n panels; n = 0 (the count not
+ * known: wg_panel_resolve_options) skips what needs the panels (the mold
+ * count's bound, the labels, the curvatures) and leaves molds 0. */
+WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o, int n,
+                                    wg__panel_opts *r, wg_error *err) {
+  int i;
   memset(r, 0, sizeof *r);
   if (!wg__resolve_allocator(&o->allocator, &r->al))
     return wg__fail_allocator(err, NULL, "panel");
-  if (o->molds < 0 || o->molds > n)
+  if (o->molds < 0 || (n > 0 && o->molds > n))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "molds = %d outside [1, %d] (0 = ceil(sqrt(N)))",
                     o->molds, n);
@@ -16754,9 +16775,12 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o,
   if (o->ref_grid < 0 || o->ref_grid == 1 || o->ref_grid > 64)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "ref_grid %d outside [2, 64] (0 = 5)", o->ref_grid);
-  if (o->max_iterations < -1 || o->refit_rounds < 0)
+  if (o->max_iterations < -1 || o->baseline_iterations < -1 ||
+      o->refit_rounds < 0)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "max_iterations < -1 or refit_rounds < 0");
+                    "max_iterations %d, baseline_iterations %d (>= -1) or "
+                    "refit_rounds %d (>= 0)", o->max_iterations,
+                    o->baseline_iterations, o->refit_rounds);
   if ((o->face_k1 == NULL) != (o->face_k2 == NULL))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "give both face_k1 and face_k2 or neither");
@@ -16770,7 +16794,7 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o,
       if (o->labels[i] > mx) mx = o->labels[i];
     }
     if (!o->molds) r->molds = mx + 1;
-  } else if (!r->molds) {
+  } else if (!r->molds && n > 0) {
     r->molds = (int)ceil(sqrt((double)n) - 1e-9);
   }
   if (o->face_k1)
@@ -16786,14 +16810,45 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o,
      mold per panel is settled after 10-20 */
   r->max_it = o->max_iterations == 0 ? WG_PANEL_JOINT_ITERATIONS
                                      : o->max_iterations;
-  r->base_it = o->max_iterations == 0 ? WG_PANEL_BASELINE_ITERATIONS
-                                      : o->max_iterations;
+  r->base_it = o->baseline_iterations ? o->baseline_iterations
+              : o->max_iterations == 0 ? WG_PANEL_BASELINE_ITERATIONS
+                                       : o->max_iterations;
   r->refit = o->refit_rounds ? o->refit_rounds : 3;
   r->skip_baseline = o->skip_baseline;
   r->tol_ref = o->tol_ref;
   r->tol_gap = o->tol_gap;
   r->tol_kink = o->tol_kink ? o->tol_kink : 2e-3;
   r->spacing = o->seam_spacing;
+  return WG_OK;
+}
+
+WGDEF wg_status wg_panel_resolve_options(const wg_panel_options *in,
+                                         int num_panels,
+                                         wg_panel_options *out,
+                                         wg_error *err) {
+  wg_panel_options o;
+  wg__panel_opts r;
+  wg_status st;
+  wg__clear_error(err);
+  if (!out || num_panels < 0)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "panel: NULL out or num_panels = %d < 0", num_panels);
+  if (in)
+    o = *in;
+  else
+    memset(&o, 0, sizeof o);
+  st = wg__panel_resolve(&o, num_panels, &r, err);
+  if (st != WG_OK) return st;
+  o.molds = r.molds;
+  o.shape = r.shape;
+  if (o.feature == WG_FEATURE_DEFAULT) o.feature = WG_FEATURE_K1K2;
+  o.tol_kink = r.tol_kink;
+  o.ref_grid = r.g;
+  o.max_iterations = r.max_it;
+  o.baseline_iterations = r.base_it;
+  o.refit_rounds = r.refit;
+  o.allocator = r.al;
+  *out = o;
   return WG_OK;
 }
 
@@ -16901,10 +16956,6 @@ WG__PRIV double wg__panel_mean_edge(const wg_mesh *m) {
   return ne && hsum > 0 ? hsum / ne : 1;
 }
 
-WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
-                                        const wg_panel_options *options,
-                                        wg_panel_result **out, wg_error *err);
-
 /* A report measured on the mesh scaled by 1/s, in the mesh's units. */
 WG__PRIV void wg__seam_report_scale(wg_seam_report *r, double s) {
   r->gap_median *= s;
@@ -16943,17 +16994,6 @@ WG__PRIV void wg__panel_result_scale(wg_panel_result *r, double s) {
   r->seam_spacing *= s;
 }
 
-/* The solve runs on the mesh scaled by 1/s, s its mean edge length, so
- * that every constant inside (finite-difference steps, ridges, the LM's
- * damping of lengths against curvatures) sees the same numbers in any
- * unit: a roof in millimetres gets the clusters, the fits and the
- * iteration counts it gets in metres (issue: results used to depend on the
- * unit, a largest kink of 15.6 deg at 0.001 against 0.52). s is the mean
- * edge itself, not the power of two nearest it: a power of two scales
- * without rounding but leaves a factor in [0.7, 1.4] between units, and
- * the fits' path is not invariant under it (the 30-panel Enneper patch of
- * test_units took 60 / 59 / 56 joint iterations at 1e-3 / 0.37 / 1e3);
- * with the mean edge the scaled meshes differ by rounding only. */
 /* The clustering features of n faces from their k1, k2: K = k1 k2 when
  * gauss, else the pair. */
 WG__PRIV void wg__features_from_k(double *features, int n, int gauss,
@@ -16991,93 +17031,6 @@ WG__PRIV int wg__labelled_spread(const double *x, int n, int dim, int k,
   return cen && sz;
 }
 
-WGDEF wg_status wg_panel_solve(const wg_mesh *m,
-                               const wg_panel_options *options,
-                               wg_panel_result **out, wg_error *err) {
-  wg_panel_options o;
-  wg_allocator al;
-  wg_mesh ms;
-  wg_curvature *cv = NULL;
-  const double *k1u, *k2u;
-  double s, *buf = NULL;
-  size_t nv3, nf, i;
-  wg_status st;
-  if (!m || !out || m->num_faces <= 0 || !m->positions)
-    return wg__panel_solve_unit(m, options, out, err);
-  s = wg__panel_mean_edge(m);
-  s = wg__isfinite(s) && s > 0 ? s : 1.0;
-  if (s == 1.0) return wg__panel_solve_unit(m, options, out, err);
-  if (options)
-    o = *options;
-  else
-    memset(&o, 0, sizeof o);
-  if (!wg__resolve_allocator(&o.allocator, &al) || !o.face_k1 != !o.face_k2)
-    return wg__panel_solve_unit(m, options, out, err); /* reports it */
-  *out = NULL;
-  k1u = o.face_k1 && o.face_k2 ? o.face_k1 : NULL;
-  k2u = k1u ? o.face_k2 : NULL;
-  if (!k1u) {
-    /* the features from the caller's mesh, as wg_curvature_faces gives
-       them to the caller (the scaled mesh's would differ by rounding);
-       when it cannot estimate the mesh, the solve falls back itself */
-    wg_curvature_options cvo;
-    memset(&cvo, 0, sizeof cvo);
-    cvo.allocator = al;
-    st = wg_curvature_faces(m, &cvo, &cv, NULL);
-    if (st == WG_ERR_NOMEM)
-      return wg__panel_nomem(err);
-    if (st == WG_OK) {
-      k1u = cv->mean_k1;
-      k2u = cv->mean_k2;
-    }
-  }
-  nv3 = 3 * (size_t)m->num_vertices;
-  nf = k1u ? (size_t)m->num_faces : 0;
-  buf = WG__ALLOC(&al, double, nv3 + 2 * nf);
-  if (!buf) {
-    wg_curvature_free(cv);
-    return wg__panel_nomem(err);
-  }
-  ms = *m;
-  ms.positions = buf;
-  for (i = 0; i < nv3; i++) buf[i] = m->positions[i] / s;
-  if (nf) {
-    double *k1 = buf + nv3, *k2 = k1 + nf;
-    for (i = 0; i < nf; i++) {
-      k1[i] = k1u[i] * s;
-      k2[i] = k2u[i] * s;
-    }
-    o.face_k1 = k1;
-    o.face_k2 = k2;
-  }
-  o.tol_ref /= s;
-  o.tol_gap /= s;
-  o.seam_spacing /= s;
-  st = wg__panel_solve_unit(&ms, &o, out, err);
-  if (st == WG_OK) {
-    wg__panel_result_scale(*out, s);
-    if (nf) {
-      /* the features in the caller's unit, exactly, not the scaled
-         solve's scaled back with rounding */
-      wg__features_from_k((*out)->features, (*out)->num_panels,
-                          (*out)->feature_dim == 1, k1u, k2u);
-      /* the spread from the restored features (in the caller's unit,
-         where equal features give a spread of exactly 0) */
-      if (!wg__labelled_spread((*out)->features, (*out)->num_panels,
-                               (*out)->feature_dim, (*out)->num_molds,
-                               (*out)->labels, &al,
-                               &(*out)->cluster_spread_rms,
-                               &(*out)->cluster_spread_max)) {
-        wg_panel_result_free(*out);
-        *out = NULL;
-        st = wg__panel_nomem(err);
-      }
-    }
-  }
-  wg_curvature_free(cv);
-  wg__free(&al, buf);
-  return st;
-}
 
 /* ---- wg_panel_solve in stages ----------------------------------------------
  * setup (per-face frames and local fits, reference and seam samples) ->
@@ -17329,65 +17282,244 @@ WG__PRIV wg_status wg__panel_baseline_stage(wg__pctx *c,
   return WG_OK;
 }
 
-WG__PRIV wg_status wg__panel_solve_unit(const wg_mesh *m,
-                                        const wg_panel_options *options,
-                                        wg_panel_result **out, wg_error *err) {
-  wg_panel_options zero;
-  wg__panel_opts o;
+/* ---- a paneling prepared once, fitted at any mold count ----------------------
+ * What does not depend on the count is done once (wg__psess_open): the mesh
+ * in the solve's unit, the setup stage, every panel alone, the features.
+ * wg__psess_fit then runs clusters -> shared molds -> result -> baseline at
+ * a count and returns the result in the caller's unit. wg_panel_solve is
+ * open, one fit, close; the tolerance search fits many counts on one
+ * session. */
+typedef struct wg__psess {
   wg__pctx c;
-  wg_panel_result *res = NULL;
+  wg_panel_options opt;    /* the caller's options in the solve's unit */
+  wg__panel_opts po;       /* resolved at open */
+  wg_mesh ms;              /* the mesh over s (when s != 1) */
+  wg_allocator al;         /* of buf (resolved before the options are) */
+  double s;                /* the solve's unit (1: the caller's own) */
+  double *buf;             /* ms's positions, then the scaled k1, k2 */
+  wg_curvature *cv;        /* the caller mesh's face curvatures */
+  const double *k1u, *k2u; /* face curvatures in the caller's unit, to
+                              restore the features exactly (NULL: none) */
+  wg_panel_result *proto;  /* the count-free part of every result: corners,
+                              face offsets, seam spacing, features */
+} wg__psess;
+
+WG__PRIV void wg__psess_close(wg__psess *S) {
+  wg__pctx_free(&S->c); /* NULL arrays when open failed early */
+  wg_panel_result_free(S->proto);
+  wg_curvature_free(S->cv);
+  if (S->buf) wg__free(&S->al, S->buf);
+  memset(S, 0, sizeof *S);
+}
+
+/* The solve's unit (wg_panel_solve: the mesh over its mean edge) and the
+ * mesh, tolerances and face curvatures scaled into it. s stays 1 (the
+ * mesh as given) when the mesh has no edge length or the options are
+ * refused (wg__panel_resolve then reports them). */
+WG__PRIV wg_status wg__psess_scale(wg__psess *S, const wg_mesh *m,
+                                   wg_error *err) {
+  wg_allocator al;
+  double s;
+  size_t nv3, nf, i;
+  wg_status st;
+  S->ms = *m;
+  S->s = 1.0;
+  if (!m->positions) return WG_OK;
+  s = wg__panel_mean_edge(m);
+  s = wg__isfinite(s) && s > 0 ? s : 1.0;
+  if (s == 1.0 || !wg__resolve_allocator(&S->opt.allocator, &al) ||
+      !S->opt.face_k1 != !S->opt.face_k2)
+    return WG_OK;
+  S->k1u = S->opt.face_k1 && S->opt.face_k2 ? S->opt.face_k1 : NULL;
+  S->k2u = S->k1u ? S->opt.face_k2 : NULL;
+  if (!S->k1u) {
+    /* the features from the caller's mesh, as wg_curvature_faces gives
+       them to the caller (the scaled mesh's would differ by rounding);
+       when it cannot estimate the mesh, the solve falls back itself */
+    wg_curvature_options cvo;
+    memset(&cvo, 0, sizeof cvo);
+    cvo.allocator = al;
+    st = wg_curvature_faces(m, &cvo, &S->cv, NULL);
+    if (st == WG_ERR_NOMEM) return wg__panel_nomem(err);
+    if (st == WG_OK) {
+      S->k1u = S->cv->mean_k1;
+      S->k2u = S->cv->mean_k2;
+    }
+  }
+  nv3 = 3 * (size_t)m->num_vertices;
+  nf = S->k1u ? (size_t)m->num_faces : 0;
+  S->al = al;
+  S->buf = WG__ALLOC(&al, double, nv3 + 2 * nf);
+  if (!S->buf) return wg__panel_nomem(err);
+  S->ms.positions = S->buf;
+  for (i = 0; i < nv3; i++) S->buf[i] = m->positions[i] / s;
+  if (nf) {
+    double *k1 = S->buf + nv3, *k2 = k1 + nf;
+    for (i = 0; i < nf; i++) {
+      k1[i] = S->k1u[i] * s;
+      k2[i] = S->k2u[i] * s;
+    }
+    S->opt.face_k1 = k1;
+    S->opt.face_k2 = k2;
+  }
+  S->opt.tol_ref /= s;
+  S->opt.tol_gap /= s;
+  S->opt.seam_spacing /= s;
+  S->s = s;
+  return WG_OK;
+}
+
+/* Scaling, the options resolved, the setup, every panel alone and the
+ * features, into S (closed by wg__psess_close also on failure). */
+WG__PRIV wg_status wg__psess_open(wg__psess *S, const wg_mesh *m,
+                                  const wg_panel_options *options,
+                                  wg_error *err) {
+  wg__pctx *c = &S->c;
   double t_start, t_mark;
   wg_status st;
+  memset(S, 0, sizeof *S);
+  if (options) S->opt = *options;
+  if (m->num_faces <= 0)
+    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "mesh has no faces");
+  st = wg__psess_scale(S, m, err);
+  if (st == WG_OK) st = wg__panel_resolve(&S->opt, S->ms.num_faces, &S->po, err);
+  if (st != WG_OK) return st;
+  t_start = wg__seconds();
+  c->m = &S->ms;
+  c->al = S->po.al;
+  c->n = S->ms.num_faces;
+  c->nc = wg__mold_ncoeffs(S->po.shape);
+  c->nmolds = S->po.molds;
+  c->h = wg__panel_mean_edge(&S->ms);
+  c->tol_ref = S->po.tol_ref > 0 ? S->po.tol_ref : 1e-3 * c->h;
+  c->tol_gap = S->po.tol_gap > 0 ? S->po.tol_gap : 1e-3 * c->h;
+  c->tol_kink = S->po.tol_kink;
+  c->w_prior = 0.1;
+  S->proto = WG__CALLOC(&c->al, wg_panel_result, 1);
+  if (!S->proto) return wg__panel_nomem(err);
+  S->proto->allocator = c->al;
+  st = wg__panel_setup(c, &S->po, S->proto, err);
+  S->proto->seconds_setup = wg__seconds() - t_start;
+  if (st != WG_OK) return st;
+  t_mark = wg__seconds();
+  wg__fit_alone(c);
+  memcpy(c->alone_R, c->R0, sizeof(double) * 9 * (size_t)c->n);
+  memcpy(c->alone_t, c->t0, sizeof(double) * 3 * (size_t)c->n);
+  st = wg__panel_features_stage(c, &S->opt, S->po.gauss, S->proto, err);
+  S->proto->seconds_cluster = wg__seconds() - t_mark;
+  return st;
+}
 
+/* A new result with the session's count-free part (corners, face offsets,
+ * seam spacing, features, their seconds). */
+WG__PRIV wg_panel_result *wg__psess_result(const wg__psess *S) {
+  const wg_panel_result *p = S->proto;
+  const wg_allocator *al = &S->c.al;
+  size_t n = (size_t)S->c.n, nc3 = 3 * (size_t)p->face_offsets[n];
+  size_t nfe = n * (size_t)p->feature_dim;
+  wg_panel_result *r = WG__CALLOC(al, wg_panel_result, 1);
+  if (!r) return NULL;
+  r->allocator = *al;
+  r->face_offsets = WG__ALLOC(al, int, n + 1);
+  r->corners = WG__ALLOC(al, double, nc3);
+  r->features = WG__ALLOC(al, double, nfe);
+  if (!r->face_offsets || !r->corners || !r->features) {
+    wg_panel_result_free(r);
+    return NULL;
+  }
+  memcpy(r->face_offsets, p->face_offsets, sizeof(int) * (n + 1));
+  memcpy(r->corners, p->corners, sizeof(double) * nc3);
+  memcpy(r->features, p->features, sizeof(double) * nfe);
+  r->feature_dim = p->feature_dim;
+  r->seam_spacing = p->seam_spacing;
+  r->seconds_setup = p->seconds_setup;
+  r->seconds_cluster = p->seconds_cluster;
+  return r;
+}
+
+/* A result solved in the session's unit back in the caller's: lengths and
+ * coefficients scaled, the features (and the clusters' spread) restored
+ * from the caller's own curvatures. */
+WG__PRIV wg_status wg__psess_unscale(const wg__psess *S, wg_panel_result *r,
+                                     wg_error *err) {
+  if (S->s == 1.0) return WG_OK;
+  wg__panel_result_scale(r, S->s);
+  if (!S->k1u) return WG_OK;
+  /* the features in the caller's unit, exactly, not the scaled solve's
+     scaled back with rounding; the spread from them (in the caller's
+     unit, where equal features give a spread of exactly 0) */
+  wg__features_from_k(r->features, r->num_panels, r->feature_dim == 1,
+                      S->k1u, S->k2u);
+  if (!wg__labelled_spread(r->features, r->num_panels, r->feature_dim,
+                           r->num_molds, r->labels, &S->c.al,
+                           &r->cluster_spread_rms, &r->cluster_spread_max))
+    return wg__panel_nomem(err);
+  return WG_OK;
+}
+
+/* One paneling on the session at the count, iteration cap and baseline
+ * choice of o (S->opt's other fields): clusters -> shared molds -> result
+ * -> baseline, in the caller's unit. */
+WG__PRIV wg_status wg__psess_fit(wg__psess *S, int molds, int max_iterations,
+                                 int skip_baseline, wg_panel_result **out,
+                                 wg_error *err) {
+  wg__pctx *c = &S->c;
+  wg_panel_options o = S->opt;
+  wg__panel_opts po;
+  wg_panel_result *res;
+  double t_mark;
+  wg_status st;
+  *out = NULL;
+  o.molds = molds;
+  o.max_iterations = max_iterations;
+  o.skip_baseline = skip_baseline;
+  st = wg__panel_resolve(&o, c->m->num_faces, &po, err);
+  if (st != WG_OK) return st;
+  c->nmolds = po.molds;
+  res = wg__psess_result(S);
+  if (!res) return wg__panel_nomem(err);
+  t_mark = wg__seconds();
+  st = wg__panel_cluster_stage(c, &o, res, err);
+  res->seconds_cluster += wg__seconds() - t_mark;
+  if (st == WG_OK) st = wg__panel_shared_stage(c, &o, &po, res, err);
+  if (st == WG_OK) st = wg__panel_result_stage(c, &po, res, err);
+  if (st == WG_OK && !po.skip_baseline)
+    st = wg__panel_baseline_stage(c, &po, res, err);
+  if (st == WG_OK) st = wg__psess_unscale(S, res, err);
+  if (st != WG_OK) {
+    wg_panel_result_free(res);
+    return st;
+  }
+  *out = res;
+  return WG_OK;
+}
+
+/* The solve runs on the mesh scaled by 1/s, s its mean edge length, so
+ * that every constant inside (finite-difference steps, ridges, the LM's
+ * damping of lengths against curvatures) sees the same numbers in any
+ * unit: a roof in millimetres gets the clusters, the fits and the
+ * iteration counts it gets in metres (issue: results used to depend on the
+ * unit, a largest kink of 15.6 deg at 0.001 against 0.52). s is the mean
+ * edge itself, not the power of two nearest it: a power of two scales
+ * without rounding but leaves a factor in [0.7, 1.4] between units, and
+ * the fits' path is not invariant under it (the 30-panel Enneper patch of
+ * test_units took 60 / 59 / 56 joint iterations at 1e-3 / 0.37 / 1e3);
+ * with the mean edge the scaled meshes differ by rounding only. */
+WGDEF wg_status wg_panel_solve(const wg_mesh *m,
+                               const wg_panel_options *options,
+                               wg_panel_result **out, wg_error *err) {
+  wg__psess S;
+  wg_status st;
   wg__clear_error(err);
-  memset(&c, 0, sizeof c);
   if (out) *out = NULL;
   if (!m || !out)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "wg_panel_solve: NULL mesh or out");
-  if (m->num_faces <= 0)
-    return wg__fail(err, WG_ERR_EMPTY, NULL, 0, -1, "mesh has no faces");
-  if (!options) {
-    memset(&zero, 0, sizeof zero);
-    options = &zero;
-  }
-  st = wg__panel_resolve(options, m, &o, err);
-  if (st != WG_OK) return st;
-  t_start = wg__seconds();
-  c.m = m;
-  c.al = o.al;
-  c.n = m->num_faces;
-  c.nc = wg__mold_ncoeffs(o.shape);
-  c.nmolds = o.molds;
-  c.h = wg__panel_mean_edge(m);
-  c.tol_ref = o.tol_ref > 0 ? o.tol_ref : 1e-3 * c.h;
-  c.tol_gap = o.tol_gap > 0 ? o.tol_gap : 1e-3 * c.h;
-  c.tol_kink = o.tol_kink;
-  c.w_prior = 0.1;
-  res = WG__CALLOC(&c.al, wg_panel_result, 1);
-  if (!res) return wg__panel_nomem(err);
-  res->allocator = c.al;
-  st = wg__panel_setup(&c, &o, res, err);
-  res->seconds_setup = wg__seconds() - t_start;
-  t_mark = wg__seconds();
-  if (st == WG_OK) {
-    wg__fit_alone(&c);
-    memcpy(c.alone_R, c.R0, sizeof(double) * 9 * (size_t)c.n);
-    memcpy(c.alone_t, c.t0, sizeof(double) * 3 * (size_t)c.n);
-    st = wg__panel_features_stage(&c, options, o.gauss, res, err);
-  }
-  if (st == WG_OK) st = wg__panel_cluster_stage(&c, options, res, err);
-  res->seconds_cluster = wg__seconds() - t_mark;
-  if (st == WG_OK) st = wg__panel_shared_stage(&c, options, &o, res, err);
-  if (st == WG_OK) st = wg__panel_result_stage(&c, &o, res, err);
-  if (st == WG_OK && !o.skip_baseline)
-    st = wg__panel_baseline_stage(&c, &o, res, err);
-  if (st != WG_OK) {
-    wg_panel_result_free(res);
-    res = NULL;
-  }
-  wg__pctx_free(&c);
-  *out = res;
+  st = wg__psess_open(&S, m, options, err);
+  if (st == WG_OK)
+    st = wg__psess_fit(&S, S.opt.molds, S.opt.max_iterations,
+                       S.opt.skip_baseline, out, err);
+  wg__psess_close(&S);
   return st;
 }
 /* ---- the fewest molds ------------------------------------------------------- */
@@ -17407,6 +17539,7 @@ WG__PRIV double wg__percentile(const double *v, int n, double p, double scale,
 typedef struct wg__msearch {
   const wg_mesh *m;
   const wg_molds_search_options *o;
+  wg__psess *S; /* the setup, own fits and features, shared by every fit */
   wg_molds_search_report *rep;
   const wg_allocator *a;
   double pct;
@@ -17438,17 +17571,11 @@ WG__PRIV void wg__msearch_record(wg_molds_search_report *rep, int k, double gap,
  * *keep when keep is not NULL, else freed. */
 WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
                                    wg_panel_result **keep, wg_error *err) {
-  wg_panel_options po = s->o->panel;
   wg_panel_result *r = NULL;
   double gap, kink, *tmp;
   wg_status st;
-  po.molds = k;
-  po.labels = NULL;
-  if (!full) {
-    po.max_iterations = s->probe_iters;
-    po.skip_baseline = 1;
-  }
-  st = wg_panel_solve(s->m, &po, &r, err);
+  st = wg__psess_fit(s->S, k, full ? s->o->panel.max_iterations : s->probe_iters,
+                     full ? s->o->panel.skip_baseline : 1, &r, err);
   if (st != WG_OK) return st;
   tmp = WG__ALLOC(s->a, double, (size_t)r->num_seam_samples + 1);
   if (!tmp) {
@@ -17528,8 +17655,10 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
                                       wg_molds_search_report *report,
                                       wg_error *err) {
   wg__msearch s;
+  wg__psess S;
+  wg_panel_options po;
   wg_allocator a;
-  int lo, hi, k, ok = 0, tries;
+  int lo = 0, hi = 0, k, ok = 0, tries;
   double t0 = wg__seconds();
   wg_status st = wg__msearch_check(m, o, out, report, err);
   if (st != WG_OK) return st;
@@ -17543,7 +17672,12 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
   s.pct = o->percentile > 0 ? o->percentile : 100.0;
   s.probe_iters = o->probe_iterations ? o->probe_iterations : 30;
   s.a = &a;
-  st = wg__msearch_bracket(&s, &lo, &hi, err);
+  s.S = &S;
+  po = o->panel; /* the count and the labels are the search's */
+  po.molds = 0;
+  po.labels = NULL;
+  st = wg__psess_open(&S, m, &po, err);
+  if (st == WG_OK) st = wg__msearch_bracket(&s, &lo, &hi, err);
   k = hi ? hi : m->num_faces;
   for (tries = 0; st == WG_OK; tries++) { /* the full fit, one up if it misses */
     wg_panel_result_free(*out);
@@ -17552,6 +17686,7 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
     if (st != WG_OK || ok || !hi || k == m->num_faces || tries == 3) break;
     k++;
   }
+  wg__psess_close(&S);
   if (st != WG_OK) {
     wg_panel_result_free(*out);
     *out = NULL;

@@ -109,6 +109,17 @@ collect() {
   fi
   passed=$((passed + p)); failed=$((failed + f)); skipped=$((skipped + k))
 }
+# The examples (tests/examples.sh), each run once and its output compared
+# with tests/examples/NAME.out; queued first, as the Weingarten design of
+# weingarten_fig3 is one of the longest programs (the queue runs two at a
+# time, and a long one last would leave a core idle).
+if [ -n "${EXAMPLE_NAMES-}" ]; then
+  quick=
+  vtime[examples]=0
+  for t in $EXAMPLE_NAMES; do
+    enqueue examples "$t" env B="$B" bash tests/examples.sh "$t"
+  done
+fi
 for v in $VARIANTS; do
   vtime[$v]=0
   quick=1; [ "$v" = "$FULL_VARIANT" ] && quick=
@@ -150,15 +161,7 @@ for py in "${pys[@]}"; do
   done
   first=
 done
-# The examples (tests/examples.sh), each run once and its output compared
-# with tests/examples/NAME.out.
-if [ -n "${EXAMPLE_NAMES-}" ]; then
-  vtime[examples]=0
-  VARIANTS="$VARIANTS examples"
-  for t in $EXAMPLE_NAMES; do
-    enqueue examples "$t" env B="$B" bash tests/examples.sh "$t"
-  done
-fi
+[ -n "${EXAMPLE_NAMES-}" ] && VARIANTS="$VARIANTS examples"
 run_queue
 for ((qi = 0; qi < ${#q_v[@]}; qi++)); do collect "$qi"; done
 echo "---"

@@ -432,6 +432,87 @@ static void test_joint_converges(void) {
   wg_mesh_free(m);
 }
 
+/* wg_panel_resolve_options: the documented defaults, a resolved copy that
+ * resolves to itself and panels the same bit for bit, the baseline's own
+ * cap, bad values refused. */
+static int same_fit(const wg_panel_result *a, const wg_panel_result *b) {
+  int n = a->num_panels;
+  return a->num_molds == b->num_molds && a->lm_iterations == b->lm_iterations &&
+         !memcmp(a->labels, b->labels, sizeof(int) * (size_t)n) &&
+         !memcmp(a->coeffs, b->coeffs,
+                 sizeof(double) * (size_t)(a->num_molds * a->num_coeffs)) &&
+         !memcmp(a->translation, b->translation, sizeof(double) * 3 * (size_t)n) &&
+         a->report.cost == b->report.cost && a->baseline.cost == b->baseline.cost;
+}
+static void test_resolve_options(void) {
+  double sc = 2.0;
+  wg_mesh *m = grid(enneper, &sc, 6, 5, -0.6, 0.6, -0.6, 0.6, 0);
+  wg_panel_options in, o, o2;
+  wg_panel_result *a = NULL, *b = NULL;
+  wg_error e;
+  int lab[20], i, n = 20; /* 5 x 4 quads */
+  CHECK(m && m->num_faces == n);
+  CHECK_STATUS(wg_panel_resolve_options(NULL, n, &o, NULL), WG_OK);
+  CHECK(o.molds == 5 && o.shape == WG_MOLD_CUBIC &&
+        o.feature == WG_FEATURE_K1K2 && o.cluster_method == WG_CLUSTER_BEST &&
+        o.tol_kink == 2e-3 && o.ref_grid == 5 &&
+        o.max_iterations == WG_PANEL_JOINT_ITERATIONS &&
+        o.baseline_iterations == WG_PANEL_BASELINE_ITERATIONS &&
+        o.refit_rounds == 3 && o.tol_ref == 0 && o.tol_gap == 0 &&
+        o.seam_spacing == 0 && o.allocator.alloc && o.allocator.free);
+  CHECK_STATUS(wg_panel_resolve_options(&o, n, &o2, NULL), WG_OK);
+  CHECK(memcmp(&o, &o2, sizeof o) == 0);
+  CHECK_STATUS(wg_panel_resolve_options(NULL, 0, &o2, NULL), WG_OK);
+  CHECK(o2.molds == 0 && o2.max_iterations == WG_PANEL_JOINT_ITERATIONS);
+  /* a given cap applies to both fits, as before the baseline had its own */
+  memset(&in, 0, sizeof in);
+  in.max_iterations = 7;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, NULL), WG_OK);
+  CHECK(o2.max_iterations == 7 && o2.baseline_iterations == 7);
+  in.max_iterations = -1;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, NULL), WG_OK);
+  CHECK(o2.max_iterations == -1 && o2.baseline_iterations == -1);
+  for (i = 0; i < n; i++) lab[i] = i % 4;
+  in.labels = lab;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, NULL), WG_OK);
+  CHECK(o2.molds == 4);
+  /* the resolved copy panels the same as the zero options, bit for bit */
+  memset(&in, 0, sizeof in);
+  if (m) {
+    CHECK_STATUS(wg_panel_solve(m, &in, &a, NULL), WG_OK);
+    CHECK_STATUS(wg_panel_solve(m, &o, &b, NULL), WG_OK);
+    CHECK(a && b && same_fit(a, b));
+    wg_panel_result_free(b);
+    b = NULL;
+    /* the baseline's own cap: the shared fit as before, the baseline
+       capped at 1 iteration (one mold per panel: a different cost) */
+    in.baseline_iterations = 1;
+    CHECK_STATUS(wg_panel_solve(m, &in, &b, NULL), WG_OK);
+    CHECK(a && b && a->report.cost == b->report.cost &&
+          a->lm_iterations == b->lm_iterations &&
+          b->baseline.cost > a->baseline.cost);
+  }
+  wg_panel_result_free(a);
+  wg_panel_result_free(b);
+  /* refused */
+  memset(&in, 0, sizeof in);
+  in.molds = n + 1;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, &e), WG_ERR_INVALID_ARG);
+  in.molds = 0;
+  in.baseline_iterations = -2;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, &e), WG_ERR_INVALID_ARG);
+  CHECK(strstr(e.what, "baseline_iterations -2") != NULL);
+  in.baseline_iterations = 0;
+  in.shape = (wg_mold_shape)7;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, &e), WG_ERR_INVALID_ARG);
+  in.shape = WG_MOLD_DEFAULT;
+  in.allocator.alloc = o.allocator.alloc; /* partial */
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_panel_resolve_options(NULL, -1, &o2, &e), WG_ERR_INVALID_ARG);
+  CHECK_STATUS(wg_panel_resolve_options(NULL, n, NULL, &e), WG_ERR_INVALID_ARG);
+  wg_mesh_free(m);
+}
+
 /* Histograms count every sample; user spacing sets the sample count. */
 static void test_report_fields(void) {
   double s = 2.0;
@@ -622,6 +703,7 @@ int main(void) {
   test_joint_improves();
   test_joint_converges();
   test_report_fields();
+  test_resolve_options();
   test_invalid();
   test_nomem();
   return wgt_summary();

@@ -78,6 +78,73 @@ static void check_answer(const char *what, const wg_panel_result *r,
          "%s: %d probes, %d full fits", what, q->probes, q->full_fits);
 }
 
+/* The search's answer is wg_panel_solve's fit at that count, bit for bit:
+ * the search shares one setup, one fit of every panel alone and the
+ * features between its fits, which must not change what they compute. */
+static void same_as_solve(const char *what, const wg_mesh *m,
+                          const wg_molds_search_options *o, int molds,
+                          const wg_panel_result *r) {
+  wg_panel_options po = o->panel;
+  wg_panel_result *s = NULL;
+  int n = m->num_faces, same;
+  po.molds = molds;
+  CHECK_STATUS(wg_panel_solve(m, &po, &s, NULL), WG_OK);
+  if (!s) return;
+  same = s->num_molds == r->num_molds && s->num_coeffs == r->num_coeffs &&
+         s->lm_iterations == r->lm_iterations &&
+         !memcmp(s->labels, r->labels, sizeof(int) * (size_t)n) &&
+         !memcmp(s->coeffs, r->coeffs,
+                 sizeof(double) * (size_t)(s->num_molds * s->num_coeffs)) &&
+         !memcmp(s->rotation, r->rotation, sizeof(double) * 9 * (size_t)n) &&
+         !memcmp(s->translation, r->translation,
+                 sizeof(double) * 3 * (size_t)n) &&
+         !memcmp(s->features, r->features,
+                 sizeof(double) * (size_t)(n * s->feature_dim)) &&
+         s->report.cost == r->report.cost &&
+         s->report.gap_max == r->report.gap_max &&
+         s->report.kink_max_deg == r->report.kink_max_deg &&
+         s->cluster_spread_rms == r->cluster_spread_rms &&
+         s->have_baseline == r->have_baseline &&
+         s->baseline.cost == r->baseline.cost;
+  CHECKF(same, "%s: the search's fit at %d molds differs from wg_panel_solve's "
+         "(cost %.17g against %.17g)", what, molds, r->report.cost,
+         s->report.cost);
+  wg_panel_result_free(s);
+}
+
+/* Allocation failure at every call of a small search: WG_ERR_NOMEM, no
+ * result and no block left alive, until it succeeds. */
+static void test_search_nomem(void) {
+  wg_mesh *m = wgt_grid(vase, NULL, 3, 2, 0, 2 * PI, 0, 2.5, 1, 0);
+  long k, step = wgt_quick() ? 7 : 1;
+  int done = 0, bad = 0;
+  for (k = 1; k < 100000 && !done && !bad; k += step) {
+    wgt_counting c;
+    wg_molds_search_options o;
+    wg_molds_search_report q;
+    wg_panel_result *r = NULL;
+    wg_status st;
+    memset(&o, 0, sizeof o);
+    o.gap_tol = 1e-3;
+    o.kink_tol_deg = 1;
+    o.panel.max_iterations = 1;
+    o.probe_iterations = 1;
+    o.panel.allocator = wgt_counting_allocator(&c, k);
+    st = wg_panel_fewest_molds(m, &o, &r, &q, NULL);
+    if (st == WG_OK) done = 1;
+    else if (st != WG_ERR_NOMEM || r) bad = 1;
+    wg_panel_result_free(r);
+    if (c.live) bad = 1;
+    CHECKF(!bad, "search: failing allocation %ld gave %s, %ld blocks live", k,
+           wg_status_string(st), c.live);
+  }
+  CHECKF(done, "search never succeeded (%ld allocations tried)", k);
+  if (step > 1)
+    wgt_quick_note("search: allocation failure at every 7th call (every call "
+                   "in the full variant)");
+  wg_mesh_free(m);
+}
+
 static void test_plane(void) {
   wg_mesh *m = wgt_grid(plane, NULL, 6, 5, 0, 5, 0, 4, 0, 0);
   wg_molds_search_options o;
@@ -111,6 +178,7 @@ static void test_vase(void) {
   if (r) {
     CHECK(q.met == 1 && q.molds > 1 && q.molds < m->num_faces);
     check_answer("vase", r, &q, &o, m->num_faces);
+    same_as_solve("vase", m, &o, q.molds, r);
   }
   wg_panel_result_free(r);
   r = NULL;
@@ -174,5 +242,6 @@ int main(void) {
   test_plane();
   test_vase();
   test_invalid();
+  test_search_nomem();
   return wgt_summary();
 }

@@ -418,6 +418,7 @@ class wg_panel_options(ctypes.Structure):
         ('seam_spacing', ctypes.c_double),
         ('ref_grid', ctypes.c_int),
         ('max_iterations', ctypes.c_int),
+        ('baseline_iterations', ctypes.c_int),
         ('refit_rounds', ctypes.c_int),
         ('skip_baseline', ctypes.c_int),
         ('allocator', wg_allocator),
