@@ -2024,8 +2024,9 @@ typedef struct wg_design_options {
                             (the reference the closed form is tested
                             against); 0 -> closed form */
   wg_lm_options lm;      /* per round; zero: defaults, max_iterations 0 ->
-                            50 per round, cost_tol 0 -> 1e-9;
-                            lm.allocator unused */
+                            50 per round, cost_tol 0 -> 1e-9,
+                            initial_lambda 0 -> 0.1; lm.allocator
+                            unused */
   wg_allocator allocator;
 } wg_design_options;
 
@@ -2181,8 +2182,9 @@ typedef struct wg_emergent_options {
   int control_points;    /* 4..16; 0 -> 10 */
   int alternations;      /* curve-mesh alternations; 0 -> 3 */
   wg_design_options design; /* the design's options (zero: its defaults,
-                            but smoothness 0 -> 10 and closeness 0 -> the
-                            search's start, 0.01) */
+                            but smoothness 0 -> 10, closeness 0 -> the
+                            search's start, 0.01, and lm.initial_lambda
+                            0 -> the LM's 1e-3) */
 } wg_emergent_options;
 
 typedef struct wg_emergent_report {
@@ -20747,6 +20749,15 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
      now, the same figures to 4 digits on the recovery benchmark with 10-35
      % fewer iterations, docs/weingarten.md) */
   if (o->lm.cost_tol == 0) o->lm.cost_tol = 1e-9;
+  /* each round starts damped (the LM's default is 1e-3): its Gauss-Newton
+     model is the jet estimators linearised in frames frozen for the round,
+     valid for small moves, and full early steps from a perturbed start
+     jumped to another stationary point, where both estimators' residuals
+     stay 15-25x the exact sampling's (the saddle ratio -0.5 at 81 x 81;
+     at 65 x 65 it and k1 + 0.5 k2 = 1 now meet the recovery bars; K = -1
+     falls 6.7x instead of 8.8x in its 200 iterations; docs/weingarten.md,
+     a damped start of a trust-region kind: Nocedal & Wright 2006, ch. 4) */
+  if (o->lm.initial_lambda == 0) o->lm.initial_lambda = 0.1;
   o->lm.allocator = *a;
   return WG_OK;
 }
@@ -21832,6 +21843,11 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
   dopt = o->design;
   if (dopt.smoothness == 0) dopt.smoothness = 10;
+  /* the LM's own first damping (1e-3), not the design's 0.1: the
+     closeness search wants each design to spend its iterations moving
+     towards the curve from the smooth input (with 0.1, roof 0 at 65 x 65
+     moved 0.11 % of the diagonal and reached rho 0.20 against 0.097) */
+  if (dopt.lm.initial_lambda == 0) dopt.lm.initial_lambda = 1e-3;
   c = dopt.closeness > 0 ? dopt.closeness : 0.01;
   if (!wg__resolve_allocator(&dopt.allocator, &a))
     return wg__fail_allocator(err, NULL, "emergent");

@@ -462,6 +462,7 @@ static void test_design_jacobians(void) {
 typedef struct rec_case {
   const char *name;
   wg_relation rel;
+  int n; /* vertices per side; 0 -> 41 */
   double r0, psi0;
   double fall, ratio, dist; /* bars: fall >= , ratio <= , dist <= */
 } rec_case;
@@ -472,8 +473,8 @@ typedef struct rec_case {
  * `fall` and end within `ratio` of the exact sampling's, and the mesh
  * come back within `dist` of the diagonal of the exact surface. */
 static void test_design_recovery(void) {
-  rec_case cs[6];
-  int n = 41, k, quick = wgt_quick();
+  rec_case cs[7];
+  int k, quick = wgt_quick();
   memset(cs, 0, sizeof cs);
   cs[0].name = "design_cmc";
   cs[0].rel = wgt_relation(WG_RELATION_CMC, 0, 0, 0.3);
@@ -487,7 +488,13 @@ static void test_design_recovery(void) {
   cs[4].rel = wgt_relation(WG_RELATION_GAUSS, 0, 0, -1);
   cs[5].name = "design_ratio_saddle";
   cs[5].rel = wgt_relation(WG_RELATION_RATIO, 0, 0, -0.5);
-  for (k = 0; k < 6; k++) {
+  /* the saddle at 65 x 65: full Gauss-Newton steps from the perturbed
+     start (the LM's own first damping, 1e-3) ended at 2.12x / 3.07x, 1.2e-4
+     of the diagonal off; the design's damped start gives 0.62x / 1.15x */
+  cs[6].name = "design_ratio_saddle_65";
+  cs[6].rel = cs[5].rel;
+  cs[6].n = 65;
+  for (k = 0; k < 7; k++) {
     cs[k].r0 = 1;
     cs[k].psi0 = PI / 2;
     cs[k].fall = 10;
@@ -496,8 +503,9 @@ static void test_design_recovery(void) {
   }
   cs[4].ratio = 1e300; /* hyperbolic: fall 10x within 1 % */
   cs[4].dist = 1e-2;
-  if (quick) wgt_quick_note("design recovery: cmc and linear only (of 6 cases)");
-  for (k = 0; k < 6; k++) {
+  if (quick) wgt_quick_note("design recovery: cmc and linear only (of 7 cases)");
+  for (k = 0; k < 7; k++) {
+    int n = cs[k].n ? cs[k].n : 41;
     if (quick && k != 0 && k != 3) continue;
     wgt_rev g;
     wg_mesh *m;
@@ -627,7 +635,8 @@ static void test_design_resolve_options(void) {
         o.fairness_decay == 4.0 && o.closeness == 0.01 &&
         o.relation_weight == 1.0 && o.cross_weight == 0.75 &&
         o.boundary_closeness == 1.0 && o.lm.max_iterations == 50 &&
-        o.lm.cost_tol == 1e-9 && o.lm.fd_typical == 0 && o.allocator.alloc &&
+        o.lm.cost_tol == 1e-9 && o.lm.initial_lambda == 0.1 &&
+        o.lm.fd_typical == 0 && o.allocator.alloc &&
         o.allocator.free && o.lm.allocator.alloc == o.allocator.alloc);
   memset(&in, 0, sizeof in);
   in.fixed_rings = 2;
