@@ -65,8 +65,10 @@ static const char *wgp_usage_text =
     "             gap_median, gap_max, kink_median_deg, kink_max_deg,\n"
     "             seam_samples, converged, stop_reason, baseline {same\n"
     "             keys}, ...)\n"
-    "  Exit status 1 with a warning when the joint fit did not converge (the\n"
-    "  result is still printed and written), 2 for a bad argument or file.\n";
+    "  Exit status 1 with a warning when the joint fit did not converge, the\n"
+    "  mesh folds or has no seams, or the largest gap or kink is over 100x the\n"
+    "  fit's tolerance (the result is still printed and written), 2 for a bad\n"
+    "  argument or file.\n";
 
 
 /* --intrinsic and --bendable: in wg_bent.c. */
@@ -198,6 +200,27 @@ static int wgp_converged(const wg_panel_result *r) {
       r->lm_status == WG_OK)
     return 1;
   return r->lm_status == WG_OK && wg_lm_stop_converged(r->lm_stop);
+}
+
+/* A result far outside the joint fit's own tolerances is a failed paneling
+ * even when the fit converged (a crease, a mesh too coarse for its molds):
+ * a largest gap or kink over 100 times its tolerance (at the defaults a
+ * tenth of the mean edge, 11.5 deg). Warns and returns exit status 1. */
+#define WGP_FAR_OUTSIDE 100.0
+static int wgp_warn_far(const wg_panel_result *r) {
+  double kt = r->tol_kink * 45.0 / atan(1.0);
+  const wg_seam_report *s = &r->report;
+  if (!(s->gap_max > WGP_FAR_OUTSIDE * r->tol_gap) &&
+      !(s->kink_max_deg > WGP_FAR_OUTSIDE * kt))
+    return 0;
+  fprintf(stderr,
+          "wg panel: warning: the result is far outside the fit's tolerances: "
+          "largest gap %g (%.0fx the gap tolerance %g), largest kink %g deg "
+          "(%.0fx the kink tolerance %g deg); the result is reported and "
+          "written anyway\n",
+          s->gap_max, s->gap_max / r->tol_gap, r->tol_gap, s->kink_max_deg,
+          s->kink_max_deg / kt, kt);
+  return 1;
 }
 
 /* The warning for a fit that did not converge; returns exit status 1. */
@@ -691,6 +714,7 @@ static int wg_cmd_panel(int argc, char **argv) {
   }
   if (!rc && !wgp_converged(r)) rc = wgp_warn(r);
   if (!rc && wgc_warn_input("panel", mesh_path, m)) rc = 1;
+  if (!rc && wgp_warn_far(r)) rc = 1;
   free(costs.cost);
   wg_panel_result_free(r);
   wg_mesh_free(m);

@@ -385,6 +385,27 @@ int main(void) {
     rc = run_wg("panel build/test_panel_wg_bowtie.obj");
     CHECKF(rc == 1 && strstr(err_buf, "folds"), "bow-tie: exit %d, '%s'", rc,
            err_buf);
+    /* a crease (two planes at 40 deg to the horizontal meeting along
+       x = 0) clad from one mold: the fit converges to panels flipped over
+       at the crease (largest kink 175 deg), which used to exit 0 */
+    w = fopen("build/test_panel_wg_crease.obj", "w");
+    if (w) {
+      int a, b;
+      double slope = tan(40 * atan(1.0) / 45);
+      for (b = 0; b < 5; b++)
+        for (a = 0; a < 7; a++)
+          fprintf(w, "v %d %d %.17g\n", a - 3, b, fabs(a - 3.0) * slope);
+      for (b = 0; b < 4; b++)
+        for (a = 0; a < 6; a++)
+          fprintf(w, "f %d %d %d %d\n", 7 * b + a + 1, 7 * b + a + 2,
+                  7 * b + a + 9, 7 * b + a + 8);
+      fclose(w);
+    }
+    rc = run_wg("panel build/test_panel_wg_crease.obj --molds 1 --no-baseline --json");
+    CHECKF(rc == 1 && strstr(err_buf, "far outside the fit's tolerances") &&
+               json_num(out_buf, "kink_max_deg") > 100 * 0.1145 &&
+               strstr(out_buf, "\"converged\": true"),
+           "crease: exit %d, '%s'", rc, err_buf);
   }
   /* the fit's controls from the command line */
   snprintf(args, sizeof args, "panel %s --iterations 3 --no-baseline --seed 7 "
