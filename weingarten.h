@@ -12772,10 +12772,7 @@ WG__PRIV wg_status wg__bend_build(wg_bend *b, const wg_mesh *m,
 WG__PRIV void wg__bend_lm_defaults(wg_lm_options *lm) {
   if (lm->initial_lambda == 0.0) lm->initial_lambda = 1e-5;
   if (lm->cost_tol == 0.0) lm->cost_tol = 1e-5;
-  if (lm->backtrack == 0)
-    lm->backtrack = 4;
-  else if (lm->backtrack == -1)
-    lm->backtrack = 0;
+  if (lm->backtrack == 0) lm->backtrack = 4;
 }
 
 WGDEF wg_status wg_bend_resolve_options(const wg_bend_options *in,
@@ -12793,9 +12790,7 @@ WGDEF wg_status wg_bend_resolve_options(const wg_bend_options *in,
     return wg__fail_allocator(err, NULL, "bend");
   o.allocator = al;
   o.lm.allocator = al;
-  if (o.lm.initial_lambda == 0.0) o.lm.initial_lambda = 1e-5;
-  if (o.lm.cost_tol == 0.0) o.lm.cost_tol = 1e-5;
-  if (o.lm.backtrack == 0) o.lm.backtrack = 4;
+  wg__bend_lm_defaults(&o.lm); /* -1 stays -1: the copy resolves to itself */
   *out = o;
   return WG_OK;
 }
@@ -12840,6 +12835,7 @@ WGDEF wg_status wg_bend_create(const wg_mesh *reference,
     b->lm.allocator = al;
     if (b->lm.fd_typical == 0.0) b->lm.fd_typical = b->length_scale;
     wg__bend_lm_defaults(&b->lm);
+    if (b->lm.backtrack == -1) b->lm.backtrack = 0; /* -1: off */
     st = wg_lm_solver_create(&b->problem, &b->lm, &b->solver, err);
     if (st == WG_OK && b->arc_length)
       st = wg_lm_solver_create(&b->arc_problem, &b->lm, &b->arc_solver, err);
@@ -17332,8 +17328,8 @@ WG__PRIV wg_status wg__psess_scale(wg__psess *S, const wg_mesh *m,
   if (s == 1.0 || !wg__resolve_allocator(&S->opt.allocator, &al) ||
       !S->opt.face_k1 != !S->opt.face_k2)
     return WG_OK;
-  S->k1u = S->opt.face_k1 && S->opt.face_k2 ? S->opt.face_k1 : NULL;
-  S->k2u = S->k1u ? S->opt.face_k2 : NULL;
+  S->k1u = S->opt.face_k1; /* both given or neither (checked above) */
+  S->k2u = S->opt.face_k2;
   if (!S->k1u) {
     /* the features from the caller's mesh, as wg_curvature_faces gives
        them to the caller (the scaled mesh's would differ by rounding);
