@@ -77,17 +77,19 @@ BENCHES   := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 
 # Build variants of the test programs: name, compiler, flags. The slow
 # numerical cases run at full size in FULL_VARIANT only; the others run
-# them smaller (WGT_QUICK, tests/wgtest.h).
+# them smaller (WGT_QUICK, tests/wgtest.h). -g1: line tables only (the
+# sanitizers' and gdb's backtraces keep file:line); full -g made the
+# implementation's one translation unit take 29 s instead of 20 under asan.
 V_gcc_CC     := $(CC)
-V_gcc_FLAGS  := -std=c99 -O2 -g
+V_gcc_FLAGS  := -std=c99 -O2 -g1
 V_gxx_CC     := $(CXX)
-V_gxx_FLAGS  := -x c++ -std=c++11 -O2 -g
+V_gxx_FLAGS  := -x c++ -std=c++11 -O2 -g1
 V_asan_CC    := $(CC)
-V_asan_FLAGS := -std=c99 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+V_asan_FLAGS := -std=c99 -O1 -g1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 V_clang_CC   := $(CLANG)
-V_clang_FLAGS:= -std=c99 -O2 -g
+V_clang_FLAGS:= -std=c99 -O2 -g1
 V_clangxx_CC := $(CLANGXX)
-V_clangxx_FLAGS := -x c++ -std=c++11 -O2 -g
+V_clangxx_FLAGS := -x c++ -std=c++11 -O2 -g1
 FULL_VARIANT := gcc
 VARIANTS := gcc gxx asan
 MISSING_VARIANTS :=
