@@ -2007,6 +2007,11 @@ WGDEF wg_status wg_mesh_boundary_distance(const wg_mesh *m, int *dist,
  *   soft handles: w_h * (x_v - target) / l; fixed handles are moved to
  *     their targets first and held. */
 
+/* The fairness weight of the first round by default: 2 for a prescribed
+ * relation, 0.1 for the emergent relation's designs. */
+#define WG_DESIGN_DEFAULT_FAIRNESS 2.0
+#define WG_EMERGENT_DEFAULT_FAIRNESS 0.1
+
 typedef struct wg_design_options {
   int rings;             /* the design estimator's rings 1..3; 0 -> 2
                             (1 when degree is 2) */
@@ -2014,7 +2019,8 @@ typedef struct wg_design_options {
                             1). Vertices whose cubic is ill-posed drop to
                             degree 2, then are left out */
   double relation_weight; /* w_F; 0 -> 1 */
-  double fairness;       /* 0 -> 0.1; must not be negative (fairness is
+  double fairness;       /* 0 -> WG_DESIGN_DEFAULT_FAIRNESS (2; 0.1 in
+                            wg_emergent_design); must not be negative (fairness is
                             never off: an optimiser pushes the curvature
                             into the estimator's blind spots) */
   int rounds;            /* LM solves, each from the moved mesh; 0 -> 4 */
@@ -2045,8 +2051,10 @@ typedef struct wg_design_options {
                             against); 0 -> closed form */
   wg_lm_options lm;      /* per round; zero: defaults, max_iterations 0 ->
                             50 per round, cost_tol 0 -> 1e-9,
-                            initial_lambda 0 -> 0.1; lm.allocator
-                            unused */
+                            initial_lambda 0 -> 0.1, plateau_window 0 ->
+                            10 with plateau_tol 0 -> 1e-5 (-1: no
+                            plateau test; the emergent design's default);
+                            lm.allocator unused */
   wg_allocator allocator;
 } wg_design_options;
 
@@ -20825,7 +20833,11 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
                     "design: cross_weight is not finite");
   if (o->cross_weight == 0) o->cross_weight = 0.75;
   if (o->relation_weight == 0) o->relation_weight = 1.0;
-  if (o->fairness == 0) o->fairness = 0.1;
+  /* a fair first round: at 0.1 the hyperbolic K = -1 at 65 x 65 crawled
+     (damping near 2e-3 for all 200 iterations, |F| fell 6.7x), at 2 it
+     converges in 92 (falls 45x); the elliptic relations keep their
+     figures to 3 digits with a few more iterations (docs/weingarten.md) */
+  if (o->fairness == 0) o->fairness = WG_DESIGN_DEFAULT_FAIRNESS;
   if (!o->rounds) o->rounds = 4;
   if (o->fairness_decay == 0) o->fairness_decay = 4.0;
   if (o->closeness == 0) o->closeness = 0.01;
@@ -20851,6 +20863,18 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
      falls 6.7x instead of 8.8x in its 200 iterations; docs/weingarten.md,
      a damped start of a trust-region kind: Nocedal & Wright 2006, ch. 4) */
   if (o->lm.initial_lambda == 0) o->lm.initial_lambda = 0.1;
+  /* a round also ends on a plateau (cost down less than 1e-5 relative over
+     10 trial steps): with Gauss-Newton steps the last round of K = -1 at
+     53 x 53 gained 1e-7..1e-6 per step for its whole 50 (the 1e-9 test
+     never fired; the figures had settled to 3 digits); -1: no plateau */
+  if (o->lm.plateau_window < -1)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: lm.plateau_window %d (-1: off, 0: 10, or a "
+                    "window)", o->lm.plateau_window);
+  if (o->lm.plateau_window == 0) {
+    o->lm.plateau_window = 10;
+    if (o->lm.plateau_tol == 0) o->lm.plateau_tol = 1e-5;
+  }
   o->lm.allocator = *a;
   return WG_OK;
 }
@@ -21221,8 +21245,11 @@ WG__PRIV wg_status wg__wd_build(wg_design *d, const wg_mesh *m,
   if (st == WG_OK) st = wg__wd_terms(d, m, err);
   if (st == WG_OK) st = wg__wd_blocks(d, err);
   if (st == WG_OK) {
+    wg_lm_options lo;
     if (d->o.lm.fd_typical == 0) d->o.lm.fd_typical = d->ell;
-    st = wg_lm_solver_create(&d->prob, &d->o.lm, &d->solver, err);
+    lo = d->o.lm;
+    if (lo.plateau_window < 0) lo.plateau_window = 0; /* -1: off */
+    st = wg_lm_solver_create(&d->prob, &lo, &d->solver, err);
   }
   if (st == WG_OK) wg__wd_rebase(d); /* fixed handles moved */
   return st;
@@ -21936,6 +21963,10 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
   dopt = o->design;
   if (dopt.smoothness == 0) dopt.smoothness = 10;
+  /* the emergent designs were measured with fairness 0.1 (docs/weingarten.md,
+     Emergent relation); the prescribed default's 2 is not re-measured there */
+  if (dopt.fairness == 0) dopt.fairness = WG_EMERGENT_DEFAULT_FAIRNESS;
+  if (dopt.lm.plateau_window == 0) dopt.lm.plateau_window = -1; /* as measured */
   /* the LM's own first damping (1e-3), not the design's 0.1: the
      closeness search wants each design to spend its iterations moving
      towards the curve from the smooth input (with 0.1, roof 0 at 65 x 65

@@ -33,7 +33,8 @@ static void wgc_weingarten_help(FILE *f) {
           "                    0 turns it off)\n"
           "  --fairness W      weight of the fairness terms, divided by 4 "
           "after each of 4 rounds\n"
-          "                    (default 0.1; > 0, never off)\n"
+          "                    (default 2, 0.1 for 'emergent'; > 0, never "
+          "off)\n"
           "  --handles FILE    soft handles, one 'i x y z' per line\n"
           "  --fixed-boundary  hold the boundary vertices\n"
           "  --max-deviation F exit 1 with a warning when a vertex moved more "
@@ -63,8 +64,7 @@ typedef struct wgc_wg_args {
 static int wgc_wg_parse(int argc, char **argv, wgc_wg_args *a) {
   int i;
   memset(a, 0, sizeof *a);
-  a->fairness = 0.1;
-  a->max_dev = -1;
+  a->max_dev = -1; /* fairness 0: the library's default */
   for (i = 1; i < argc; i++) {
     const char *s = argv[i];
     if (wgc_is_help(s)) {

@@ -503,7 +503,11 @@ static void test_design_recovery(void) {
   }
   cs[4].ratio = 1e300; /* hyperbolic: fall 10x within 1 % */
   cs[4].dist = 1e-2;
-  if (quick) wgt_quick_note("design recovery: cmc and linear only (of 7 cases)");
+  /* at 65 x 65 (the full run): with the former default fairness 0.1 the
+     design crawled (damping near 2e-3 for its 200 iterations) and |F| fell
+     6.7x / 26.5x, 2.2e-3 of the diagonal off; with 2, 45x / 696x */
+  if (!quick) cs[4].n = 65;
+  if (quick) wgt_quick_note("design recovery: cmc and linear only (of 7 cases; K = -1 at 65 x 65 in the full run)");
   for (k = 0; k < 7; k++) {
     int n = cs[k].n ? cs[k].n : 41;
     if (quick && k != 0 && k != 3) continue;
@@ -631,19 +635,22 @@ static void test_design_resolve_options(void) {
   wg_error e;
   int v, same = 1;
   CHECK_STATUS(wg_design_resolve_options(NULL, &o, NULL), WG_OK);
-  CHECK(o.rings == 2 && o.degree == 3 && o.fairness == 0.1 && o.rounds == 4 &&
+  CHECK(o.rings == 2 && o.degree == 3 && o.fairness == 2.0 && o.rounds == 4 &&
         o.fairness_decay == 4.0 && o.closeness == 0.01 &&
         o.relation_weight == 1.0 && o.cross_weight == 0.75 &&
         o.boundary_closeness == 1.0 && o.lm.max_iterations == 50 &&
         o.lm.cost_tol == 1e-9 && o.lm.initial_lambda == 0.1 &&
-        o.lm.fd_typical == 0 && o.allocator.alloc &&
+        o.lm.fd_typical == 0 && o.lm.plateau_window == 10 &&
+        o.lm.plateau_tol == 1e-5 && o.allocator.alloc &&
         o.allocator.free && o.lm.allocator.alloc == o.allocator.alloc);
   memset(&in, 0, sizeof in);
   in.fixed_rings = 2;
   in.boundary_closeness = -1; /* -> closeness */
   in.degree = 2;
+  in.lm.plateau_window = -1; /* off, kept as -1 so that resolving is idempotent */
   CHECK_STATUS(wg_design_resolve_options(&in, &o, NULL), WG_OK);
-  CHECK(o.rings == 1 && o.degree == 2 && o.boundary_closeness == o.closeness);
+  CHECK(o.rings == 1 && o.degree == 2 && o.boundary_closeness == o.closeness &&
+        o.lm.plateau_window == -1 && o.lm.plateau_tol == 0);
   CHECK_STATUS(wg_design_resolve_options(&o, &o2, NULL), WG_OK);
   CHECK(memcmp(&o, &o2, sizeof o) == 0);
   if (!rev_setup(&g, wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), 1, PI / 2, 1.2, 13)) {
@@ -663,6 +670,9 @@ static void test_design_resolve_options(void) {
   in.rings = 7;
   CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
   in.rings = 0;
+  in.lm.plateau_window = -2;
+  CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  in.lm.plateau_window = -1;
   in.fairness = -1;
   CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
   in.fairness = 0;

@@ -157,7 +157,7 @@ int main(int argc, char **argv) {
   printf("columns: relation, n, |F| 2-ring cubic / 1-ring quadric\n");
   for (i = 0; i < nn; i++) {
     run("cmc:0.3", wgt_relation(WG_RELATION_CMC, 0, 0, 0.3), ns[i]);
-    if (ns[i] > 65) continue; /* the speed row only */
+    if (ns[i] > 81) continue; /* the speed row only */
     run("minimal", wgt_relation(WG_RELATION_MINIMAL, 0, 0, 0), ns[i]);
     run("ratio:2", wgt_relation(WG_RELATION_RATIO, 0, 0, 2), ns[i]);
     run("ratio:-0.5", wgt_relation(WG_RELATION_RATIO, 0, 0, -0.5), ns[i]);
