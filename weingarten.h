@@ -2007,10 +2007,10 @@ WGDEF wg_status wg_mesh_boundary_distance(const wg_mesh *m, int *dist,
  *   soft handles: w_h * (x_v - target) / l; fixed handles are moved to
  *     their targets first and held. */
 
-/* The fairness weight of the first round by default: 2 for a prescribed
- * relation, 0.1 for the emergent relation's designs. */
-#define WG_DESIGN_DEFAULT_FAIRNESS 2.0
-#define WG_EMERGENT_DEFAULT_FAIRNESS 0.1
+/* The fairness weight of the first round by default, and the factor of
+ * the fair retry (wg_design_options.fairness_retry). */
+#define WG_DESIGN_DEFAULT_FAIRNESS 0.1
+#define WG_DESIGN_DEFAULT_FAIRNESS_RETRY 20.0
 
 typedef struct wg_design_options {
   int rings;             /* the design estimator's rings 1..3; 0 -> 2
@@ -2019,12 +2019,20 @@ typedef struct wg_design_options {
                             1). Vertices whose cubic is ill-posed drop to
                             degree 2, then are left out */
   double relation_weight; /* w_F; 0 -> 1 */
-  double fairness;       /* 0 -> WG_DESIGN_DEFAULT_FAIRNESS (2; 0.1 in
-                            wg_emergent_design); must not be negative (fairness is
+  double fairness;       /* 0 -> WG_DESIGN_DEFAULT_FAIRNESS (0.1); must
+                            not be negative (fairness is
                             never off: an optimiser pushes the curvature
                             into the estimator's blind spots) */
   int rounds;            /* LM solves, each from the moved mesh; 0 -> 4 */
   double fairness_decay; /* 0 -> 4; >= 1 */
+  double fairness_retry; /* when the first round stops on its iteration
+                            cap (a crawl: hyperbolic relations), the design
+                            is run again from the start with the fairness
+                            this many times higher, and the run whose end
+                            has the lower objective (both at the first
+                            run's last weights) is kept; 0 -> 20
+                            (WG_DESIGN_DEFAULT_FAIRNESS_RETRY), negative ->
+                            no retry (wg_emergent_design's default) */
   double closeness;      /* w_c; 0 -> 0.01, negative -> none */
   double boundary_closeness; /* closeness weight at the free vertices
                             that carry no relation residual (the
@@ -2073,6 +2081,10 @@ typedef struct wg_design_report {
   double deviation_max, deviation_rms; /* distance moved, over the
                             bounding-box diagonal */
   wg_lm_report lm;        /* the last round's */
+  int retried;            /* the fair retry ran (its iterations are in
+                             iterations too) */
+  double fairness;        /* the first round's fairness weight of the
+                             kept run */
 } wg_design_report;
 
 /* The design problem, built once; its positions start at the mesh's. */
@@ -3334,6 +3346,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_design_options, fairness)
     WG__ABI_F(wg_design_options, rounds)
     WG__ABI_F(wg_design_options, fairness_decay)
+    WG__ABI_F(wg_design_options, fairness_retry)
     WG__ABI_F(wg_design_options, closeness)
     WG__ABI_F(wg_design_options, boundary_closeness)
     WG__ABI_F(wg_design_options, project)
@@ -3357,6 +3370,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_design_report, residual_after)
     WG__ABI_F(wg_design_report, deviation_max)
     WG__ABI_F(wg_design_report, deviation_rms) WG__ABI_F(wg_design_report, lm)
+    WG__ABI_F(wg_design_report, retried) WG__ABI_F(wg_design_report, fairness)
     WG__ABI_T(wg_snet_options)
     WG__ABI_F(wg_snet_options, fix_curvature)
     WG__ABI_F(wg_snet_options, curvature)
@@ -20833,11 +20847,13 @@ WG__PRIV wg_status wg__design_resolve_options(const wg_design_options *in,
                     "design: cross_weight is not finite");
   if (o->cross_weight == 0) o->cross_weight = 0.75;
   if (o->relation_weight == 0) o->relation_weight = 1.0;
-  /* a fair first round: at 0.1 the hyperbolic K = -1 at 65 x 65 crawled
-     (damping near 2e-3 for all 200 iterations, |F| fell 6.7x), at 2 it
-     converges in 92 (falls 45x); the elliptic relations keep their
-     figures to 3 digits with a few more iterations (docs/weingarten.md) */
   if (o->fairness == 0) o->fairness = WG_DESIGN_DEFAULT_FAIRNESS;
+  if (!wg__isfinite(o->fairness_retry) ||
+      (o->fairness_retry > 0 && o->fairness_retry < 1))
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "design: fairness_retry %g (>= 1, 0: 20, negative: off)",
+                    o->fairness_retry);
+  if (o->fairness_retry == 0) o->fairness_retry = WG_DESIGN_DEFAULT_FAIRNESS_RETRY;
   if (!o->rounds) o->rounds = 4;
   if (o->fairness_decay == 0) o->fairness_decay = 4.0;
   if (o->closeness == 0) o->closeness = 0.01;
@@ -21303,33 +21319,126 @@ WG__PRIV void wg__wd_deviation(const wg_design *d, wg_design_report *r) {
   r->deviation_rms = d->nv ? sqrt(s / d->nv) / d->diag : 0.0;
 }
 
+/* The design objective 1/2 sum r^2 at the current positions (t = 0 after
+ * a rebase), with the fairness scale of the caller's choice; HUGE_VAL
+ * where a block cannot be evaluated. */
+WG__PRIV double wg__wd_cost(const wg_design *d) {
+  double xb[WG__WD_MAXS + 1], r[8], c = 0;
+  int b, i;
+  memset(xb, 0, sizeof xb);
+  for (b = 0; b < d->nblocks; b++) {
+    const wg_lm_block *bl = d->blocks + b;
+    if (bl->num_vars > WG__WD_MAXS + 1 || bl->num_residuals > 8 ||
+        bl->eval(xb, r, NULL, bl->user))
+      return HUGE_VAL;
+    for (i = 0; i < bl->num_residuals; i++) c += r[i] * r[i];
+  }
+  return 0.5 * c;
+}
+
+/* Rounds [k0, k1) of one fairness schedule from the current positions:
+ * LM solves with the fairness f0 divided by fairness_decay after each
+ * round (Jiang et al. 2020 relax it this way). *capped: a round stopped
+ * on its iteration cap. */
+WG__PRIV wg_status wg__wd_schedule(wg_design *d, double f0, int k0, int k1,
+                                   wg_design_report *r, wg_lm_report *lr,
+                                   int *capped, wg_error *err) {
+  int k;
+  wg_status st = WG_OK;
+  *capped = 0;
+  for (k = k0; k < k1; k++) {
+    d->fair_scale = f0 * pow(d->o.fairness_decay, -k) / d->ell;
+    wg__wd_rebase(d);
+    st = wg_lm_solver_run(d->solver, d->t, lr, err);
+    if (st != WG_OK) break;
+    wg__wd_apply(d);
+    if (k == 0) r->initial_cost = lr->initial_cost;
+    *capped |= lr->stop == WG_LM_STOP_MAX_ITERATIONS;
+    r->iterations += lr->iterations;
+    r->rounds++;
+  }
+  wg__wd_rebase(d);
+  return st;
+}
+
+/* The objective at the current positions at fairness f0's last round. */
+WG__PRIV double wg__wd_final_cost(wg_design *d, double f0) {
+  d->fair_scale = f0 * pow(d->o.fairness_decay, 1 - d->o.rounds) / d->ell;
+  return wg__wd_cost(d);
+}
+
+/* The fair retry, after a first round (fairness f0, from x0) that stopped
+ * on its cap: such a round is crawling (the hyperbolic K = -1 at 65 x 65
+ * with fairness 0.1: damping near 2e-3 and steps of 4e-4 for all 200
+ * iterations, |F| fell 6.7x), and a fair first round keeps the
+ * Gauss-Newton model, the jets linearised in frozen frames, valid while
+ * the large moves are made (45x in 68 iterations). The fair run B (f0 *
+ * fairness_retry, from x0) is kept when every round of it converged;
+ * otherwise the first run A goes on from its first round (saved in xa)
+ * and the end with the lower objective at A's last weights wins, so that
+ * a mesh which a fair start flattens keeps A (a folded real mesh moved
+ * 2.0 % of its diagonal with fairness 0.1, 6.9 % with 2 throughout). w:
+ * 6 nv doubles of work. */
+WG__PRIV wg_status wg__wd_retry(wg_design *d, wg_design_report *r,
+                                wg_lm_report *lr, const double *x0,
+                                double *w, wg_error *err) {
+  size_t n3 = sizeof(double) * 3 * (size_t)d->nv;
+  double fb = d->o.fairness * d->o.fairness_retry, *xa = w, *xb = w + n3 / sizeof(double);
+  wg_design_report rb = *r;
+  wg_lm_report lb;
+  int capped;
+  wg_status st;
+  memcpy(xa, d->x, n3);
+  memcpy(d->x, x0, n3);
+  rb.rounds = 0;
+  rb.retried = 1;
+  memset(&lb, 0, sizeof lb);
+  st = wg__wd_schedule(d, fb, 0, d->o.rounds, &rb, &lb, &capped, err);
+  if (st == WG_OK && capped) {
+    double cb = wg__wd_final_cost(d, d->o.fairness), ca;
+    memcpy(xb, d->x, n3);
+    memcpy(d->x, xa, n3);
+    r->iterations = rb.iterations;
+    r->retried = 1;
+    st = wg__wd_schedule(d, d->o.fairness, 1, d->o.rounds, r, lr, &capped, err);
+    if (st != WG_OK) return st;
+    ca = wg__wd_final_cost(d, d->o.fairness);
+    rb.iterations = r->iterations;
+    if (!(cb < ca)) return WG_OK; /* A kept */
+    memcpy(d->x, xb, n3);
+    wg__wd_rebase(d);
+  }
+  if (st != WG_OK) return st;
+  rb.fairness = fb;
+  *r = rb;
+  *lr = lb;
+  return WG_OK;
+}
+
 WGDEF wg_status wg_design_solve(wg_design *d, wg_design_report *report,
                                 wg_error *err) {
   wg_design_report r;
   wg_lm_report lr;
-  double t0 = wg__seconds(), *tmp;
-  int k;
-  wg_status st = WG_OK;
+  double t0 = wg__seconds(), *tmp, *x0;
+  int k, capped = 0;
+  wg_status st;
   wg__clear_error(err);
   if (!d)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1, "design: NULL design");
-  tmp = WG__ALLOC(&d->a, double, 3 * (size_t)d->nprim);
+  tmp = WG__ALLOC(&d->a, double, 3 * (size_t)d->nprim + 9 * (size_t)d->nv);
   if (!tmp) return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "design: out of memory");
+  x0 = tmp + 3 * (size_t)d->nprim;
   memset(&r, 0, sizeof r);
   memset(&lr, 0, sizeof lr);
+  memcpy(x0, d->x, sizeof(double) * 3 * (size_t)d->nv);
   k = wg__wd_all_hk(d, d->t, tmp + d->nprim);
   r.residual_before = wg__wd_residual(d, tmp + d->nprim, k, tmp, NULL);
-  for (k = 0; k < d->o.rounds; k++) {
-    d->fair_scale = d->o.fairness * pow(d->o.fairness_decay, -k) / d->ell;
-    wg__wd_rebase(d);
-    st = wg_lm_solver_run(d->solver, d->t, &lr, err);
-    if (st != WG_OK) break;
-    wg__wd_apply(d);
-    if (k == 0) r.initial_cost = lr.initial_cost;
-    r.iterations += lr.iterations;
-    r.rounds++;
-  }
-  wg__wd_rebase(d);
+  r.fairness = d->o.fairness;
+  st = wg__wd_schedule(d, d->o.fairness, 0, d->o.rounds > 0, &r, &lr, &capped, err);
+  if (st == WG_OK && capped && d->o.fairness_retry > 0)
+    st = wg__wd_retry(d, &r, &lr, x0, x0 + 3 * (size_t)d->nv, err);
+  else if (st == WG_OK)
+    st = wg__wd_schedule(d, d->o.fairness, 1, d->o.rounds, &r, &lr, &capped, err);
   if (st == WG_OK) {
     r.cost = lr.final_cost;
     r.stop = lr.stop;
@@ -21963,10 +22072,9 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
   dopt = o->design;
   if (dopt.smoothness == 0) dopt.smoothness = 10;
-  /* the emergent designs were measured with fairness 0.1 (docs/weingarten.md,
-     Emergent relation); the prescribed default's 2 is not re-measured there */
-  if (dopt.fairness == 0) dopt.fairness = WG_EMERGENT_DEFAULT_FAIRNESS;
-  if (dopt.lm.plateau_window == 0) dopt.lm.plateau_window = -1; /* as measured */
+  /* as measured (docs/weingarten.md): no fair retry, no plateau test */
+  if (dopt.fairness_retry == 0) dopt.fairness_retry = -1;
+  if (dopt.lm.plateau_window == 0) dopt.lm.plateau_window = -1;
   /* the LM's own first damping (1e-3), not the design's 0.1: the
      closeness search wants each design to spend its iterations moving
      towards the curve from the smooth input (with 0.1, roof 0 at 65 x 65

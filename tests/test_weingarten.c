@@ -503,9 +503,9 @@ static void test_design_recovery(void) {
   }
   cs[4].ratio = 1e300; /* hyperbolic: fall 10x within 1 % */
   cs[4].dist = 1e-2;
-  /* at 65 x 65 (the full run): with the former default fairness 0.1 the
-     design crawled (damping near 2e-3 for its 200 iterations) and |F| fell
-     6.7x / 26.5x, 2.2e-3 of the diagonal off; with 2, 45x / 696x */
+  /* at 65 x 65 (the full run): without the fair retry the design crawled
+     (damping near 2e-3 for its 200 iterations) and |F| fell 6.7x / 26.5x,
+     2.2e-3 of the diagonal off; with it 45x / 696x */
   if (!quick) cs[4].n = 65;
   if (quick) wgt_quick_note("design recovery: cmc and linear only (of 7 cases; K = -1 at 65 x 65 in the full run)");
   for (k = 0; k < 7; k++) {
@@ -532,10 +532,31 @@ static void test_design_recovery(void) {
     out = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
     st = wg_weingarten_design(m, &g.rel, NULL, 0, &o, out, &rep, NULL);
     CHECK_STATUS(st, WG_OK);
+    if (k == 4) { /* one capped round of 10: retried, and not when off */
+      wg_design_options o2 = o;
+      wg_design_report r2, r3;
+      double *out2 = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+      o2.rounds = 1;
+      o2.lm.max_iterations = 10;
+      CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &o2, out2, &r2, NULL), WG_OK);
+      o2.fairness_retry = -1;
+      CHECK_STATUS(wg_weingarten_design(m, &g.rel, NULL, 0, &o2, out2, &r3, NULL), WG_OK);
+      CHECKF(r2.retried && r2.iterations == 20 && !r3.retried &&
+                 r3.iterations == 10 && r3.fairness == 0.1,
+             "K = -1, one round of 10: retried %d in %d iterations; off: "
+             "retried %d in %d", r2.retried, r2.iterations, r3.retried,
+             r3.iterations);
+      free(out2);
+    }
     memcpy(m->positions, out, sizeof(double) * 3 * (size_t)m->num_vertices);
     a2 = wgt_rev_residual(m, &g.rel, 1, 2);
     a3 = wgt_rev_residual(m, &g.rel, 2, 3);
     dist = wgt_rev_deviation(&g, m);
+    /* the fair retry runs where the first round crawls: K = -1 only */
+    CHECKF(rep.retried == (k == 4) &&
+               rep.fairness == (rep.retried ? 2.0 : 0.1),
+           "%s: retried %d, first-round fairness %g", cs[k].name, rep.retried,
+           rep.fairness);
     CHECK_NAMED(st == WG_OK && p2 / a2 >= cs[k].fall && p3 / a3 >= cs[k].fall &&
                     a2 / e2 <= cs[k].ratio && a3 / e3 <= cs[k].ratio &&
                     dist <= cs[k].dist,
@@ -635,7 +656,8 @@ static void test_design_resolve_options(void) {
   wg_error e;
   int v, same = 1;
   CHECK_STATUS(wg_design_resolve_options(NULL, &o, NULL), WG_OK);
-  CHECK(o.rings == 2 && o.degree == 3 && o.fairness == 2.0 && o.rounds == 4 &&
+  CHECK(o.rings == 2 && o.degree == 3 && o.fairness == 0.1 && o.rounds == 4 &&
+        o.fairness_retry == 20 &&
         o.fairness_decay == 4.0 && o.closeness == 0.01 &&
         o.relation_weight == 1.0 && o.cross_weight == 0.75 &&
         o.boundary_closeness == 1.0 && o.lm.max_iterations == 50 &&
@@ -670,6 +692,9 @@ static void test_design_resolve_options(void) {
   in.rings = 7;
   CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
   in.rings = 0;
+  in.fairness_retry = 0.5; /* a retry must be fairer */
+  CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
+  in.fairness_retry = 0;
   in.lm.plateau_window = -2;
   CHECK_STATUS(wg_design_resolve_options(&in, &o, &e), WG_ERR_INVALID_ARG);
   in.lm.plateau_window = -1;

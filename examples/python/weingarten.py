@@ -597,6 +597,7 @@ class wg_design_options(ctypes.Structure):
         ('fairness', ctypes.c_double),
         ('rounds', ctypes.c_int),
         ('fairness_decay', ctypes.c_double),
+        ('fairness_retry', ctypes.c_double),
         ('closeness', ctypes.c_double),
         ('boundary_closeness', ctypes.c_double),
         ('project', ctypes.c_void_p),
@@ -627,6 +628,8 @@ class wg_design_report(ctypes.Structure):
         ('deviation_max', ctypes.c_double),
         ('deviation_rms', ctypes.c_double),
         ('lm', wg_lm_report),
+        ('retried', ctypes.c_int),
+        ('fairness', ctypes.c_double),
     ]
 
 class wg_snet_options(ctypes.Structure):
