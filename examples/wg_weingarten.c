@@ -270,8 +270,11 @@ static void wgc_wg_print_design(const wgc_wg_args *a, const wg_relation *rel,
     wgc_wg_kv(", \"residual_after\": ", f[1].residual);
     wgc_wg_kv(", \"rho_before\": ", b[1].rho);
     wgc_wg_kv(", \"rho_after\": ", f[1].rho);
-    printf("}, \"relation_vertices\": %d, \"rounds\": %d}\n",
-           r->relation_vertices, r->rounds);
+    printf("}, \"relation_vertices\": %d, \"rounds\": %d, \"retried\": %s, "
+           "\"fairness\": ", r->relation_vertices, r->rounds,
+           r->retried ? "true" : "false");
+    wgc_json_num(stdout, r->fairness);
+    printf("}\n");
     return;
   }
   printf("relation        %s\n", spec);
@@ -282,7 +285,8 @@ static void wgc_wg_print_design(const wgc_wg_args *a, const wg_relation *rel,
   printf("rho             %.4g -> %.4g\n", b[0].rho, f[0].rho);
   printf("deviation       max %.4g, rms %.4g of the diagonal\n",
          r->deviation_max, r->deviation_rms);
-  printf("iterations      %d (%d rounds), %.2f s\n", r->iterations, r->rounds,
+  printf("iterations      %d (%d rounds%s), %.2f s\n", r->iterations,
+         r->rounds, r->retried ? "; the first crawled: retried fairer" : "",
          r->seconds);
   printf("converged       %s (%s)\n", r->converged ? "yes" : "NO",
          wg_lm_stop_string(r->stop));

@@ -80,6 +80,9 @@ int main(void) {
     CHECKF(has_key(out_buf, design_keys[k]), "design: no key %s", design_keys[k]);
   CHECK(strstr(out_buf, "\"relation\": \"cmc:0.") != NULL);
   CHECK(strstr(out_buf, "\"converged\": true") != NULL);
+  /* a CMC design whose first round converges: no fair retry */
+  CHECK(strstr(out_buf, "\"retried\": false") != NULL &&
+        json_num(out_buf, "fairness") == 0.1);
   CHECKF(json_num(out_buf, "residual_after") < 0.1 * json_num(out_buf, "residual_before"),
          "residual %g -> %g", json_num(out_buf, "residual_before"),
          json_num(out_buf, "residual_after"));
