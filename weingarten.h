@@ -21320,20 +21320,13 @@ WG__PRIV void wg__wd_deviation(const wg_design *d, wg_design_report *r) {
 }
 
 /* The design objective 1/2 sum r^2 at the current positions (t = 0 after
- * a rebase), with the fairness scale of the caller's choice; HUGE_VAL
- * where a block cannot be evaluated. */
-WG__PRIV double wg__wd_cost(const wg_design *d) {
-  double xb[WG__WD_MAXS + 1], r[8], c = 0;
-  int b, i;
-  memset(xb, 0, sizeof xb);
-  for (b = 0; b < d->nblocks; b++) {
-    const wg_lm_block *bl = d->blocks + b;
-    if (bl->num_vars > WG__WD_MAXS + 1 || bl->num_residuals > 8 ||
-        bl->eval(xb, r, NULL, bl->user))
-      return HUGE_VAL;
-    for (i = 0; i < bl->num_residuals; i++) c += r[i] * r[i];
-  }
-  return 0.5 * c;
+ * a rebase) with the current fairness scale, by the LM's own evaluation
+ * into its residual workspace; HUGE_VAL where a block cannot be
+ * evaluated. */
+WG__PRIV double wg__wd_cost(wg_design *d) {
+  wg_lm_solver *s = d->solver;
+  if (wg__lm_eval_residuals(s, d->t, s->r) >= 0) return HUGE_VAL;
+  return wg__lm_cost(s->r, s->nres);
 }
 
 /* Rounds [k0, k1) of one fairness schedule from the current positions:
@@ -21382,8 +21375,8 @@ WG__PRIV double wg__wd_final_cost(wg_design *d, double f0) {
 WG__PRIV wg_status wg__wd_retry(wg_design *d, wg_design_report *r,
                                 wg_lm_report *lr, const double *x0,
                                 double *w, wg_error *err) {
-  size_t n3 = sizeof(double) * 3 * (size_t)d->nv;
-  double fb = d->o.fairness * d->o.fairness_retry, *xa = w, *xb = w + n3 / sizeof(double);
+  size_t n = 3 * (size_t)d->nv, n3 = sizeof(double) * n;
+  double fb = d->o.fairness * d->o.fairness_retry, *xa = w, *xb = w + n;
   wg_design_report rb = *r;
   wg_lm_report lb;
   int capped;
@@ -21434,7 +21427,9 @@ WGDEF wg_status wg_design_solve(wg_design *d, wg_design_report *report,
   k = wg__wd_all_hk(d, d->t, tmp + d->nprim);
   r.residual_before = wg__wd_residual(d, tmp + d->nprim, k, tmp, NULL);
   r.fairness = d->o.fairness;
-  st = wg__wd_schedule(d, d->o.fairness, 0, d->o.rounds > 0, &r, &lr, &capped, err);
+  /* the first round alone (rounds >= 1 once resolved), then the retry or
+     the other rounds */
+  st = wg__wd_schedule(d, d->o.fairness, 0, 1, &r, &lr, &capped, err);
   if (st == WG_OK && capped && d->o.fairness_retry > 0)
     st = wg__wd_retry(d, &r, &lr, x0, x0 + 3 * (size_t)d->nv, err);
   else if (st == WG_OK)
