@@ -21993,25 +21993,29 @@ WG__PRIV wg_status wg__em_design(const wg_mesh *m, wg_emergent_report *rep,
 
 /* The closeness weight for the budget: designs from the input with c
  * raised (x4) while the largest move exceeds the budget and lowered (/4)
- * while it uses less than 85 % of it (until a lower weight moves the mesh
- * less than 2 % further), then bisected (geometric mean) between the two,
- * at most 6 designs; the lowest weight within the budget wins (into pos,
- * its report dr, *c). work: 3 nv doubles. */
+ * while it uses less than 85 % of it, then bisected (geometric mean)
+ * between the two, at most 6 designs; the lowest weight within the budget
+ * wins (into pos, its report dr, *c). The move is flat in c over decades
+ * where fairness and smoothness hold the mesh, not closeness (measured:
+ * roof 1 at 65 x 65 moved 0.70-0.76 % for c from 4e-5 to 1e-2), so the
+ * search stops lowering once a lower weight moves the mesh less than 5 %
+ * further, and raises x16 after a raise that cut the move by less than
+ * 5 %. work: 3 nv doubles. */
 WG__PRIV wg_status wg__em_search(const wg_mesh *m, wg_emergent_report *rep,
                                  const wg_design_options *dopt, double budget,
                                  double *c, double *pos, double *work,
                                  wg_design_report *dr, wg_error *err) {
-  double lo = -1, hi = -1, w = *c, prev = -1;
+  double lo = -1, hi = -1, w = *c, prev = -1, prev_lo = -1;
   wg_design_report r;
   size_t n3 = 3 * (size_t)m->num_vertices;
-  int t;
+  int t, flat = 0;
   for (t = 0; t < 6; t++) {
     wg_status st = wg__em_design(m, rep, dopt, w, work, &r, err);
     if (st != WG_OK) return st;
     rep->designs++;
     rep->iterations += r.iterations;
     if (r.deviation_max <= budget) {
-      int saturated = prev > 0 && fabs(r.deviation_max - prev) < 0.02 * prev;
+      int saturated = prev > 0 && r.deviation_max < 1.05 * prev;
       hi = w;
       memcpy(pos, work, sizeof(double) * n3);
       *dr = r;
@@ -22020,14 +22024,16 @@ WG__PRIV wg_status wg__em_search(const wg_mesh *m, wg_emergent_report *rep,
       if (r.deviation_max >= 0.85 * budget || saturated) break;
       prev = r.deviation_max;
     } else {
+      flat = lo > 0 && hi < 0 && r.deviation_max > 0.95 * prev_lo;
       lo = w;
+      prev_lo = r.deviation_max;
       if (hi < 0) { /* keep the latest as the fallback */
         memcpy(pos, work, sizeof(double) * n3);
         *dr = r;
       }
     }
     if (lo > 0 && hi > 0 && hi / lo < 1.5) break;
-    w = lo > 0 && hi > 0 ? sqrt(lo * hi) : hi > 0 ? w / 4 : w * 4;
+    w = lo > 0 && hi > 0 ? sqrt(lo * hi) : hi > 0 ? w / 4 : w * (flat ? 16 : 4);
   }
   *c = hi > 0 ? hi : w;
   return WG_OK;
