@@ -2222,7 +2222,9 @@ typedef struct wg_emergent_options {
   int control_points;    /* 4..16; 0 -> 10 */
   int alternations;      /* curve-mesh alternations; 0 -> 3 */
   wg_design_options design; /* the design's options (zero: its defaults,
-                            but smoothness 0 -> 10, closeness 0 -> the
+                            but smoothness 0 -> 10 sqrt(0.01 /
+                            max_deviation) (10 at the default 1 %),
+                            closeness 0 -> the
                             search's start, 0.01, and lm.initial_lambda
                             0 -> the LM's 1e-3) */
 } wg_emergent_options;
@@ -22072,7 +22074,14 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
   rep->relation.user = rep;
   budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
   dopt = o->design;
-  if (dopt.smoothness == 0) dopt.smoothness = 10;
+  /* The smoothness weight follows the budget: its residuals grow with
+     the displacement's size, the relation's do not, so 10 at 1 % holds a
+     2 % design to about 1 % (measured: roof 1 at 33 x 33 moved 1.03 %,
+     rho 0.183). 10 (0.01 / budget) used the budget better (rho 0.092)
+     but the two estimators parted (roof 0: 0.099 / 0.061), the roughness
+     the cross-check guards against; with the square root they stay
+     within 1.5x (docs/weingarten.md). */
+  if (dopt.smoothness == 0) dopt.smoothness = 10 * sqrt(0.01 / budget);
   /* as measured (docs/weingarten.md): no fair retry, no plateau test */
   if (dopt.fairness_retry == 0) dopt.fairness_retry = -1;
   if (dopt.lm.plateau_window == 0) dopt.lm.plateau_window = -1;

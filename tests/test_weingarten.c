@@ -1025,6 +1025,43 @@ static void test_snet(void) {
 
 /* ---- emergent relation --------------------------------------------------- */
 
+/* The default smoothness follows the budget (10 sqrt(0.01 /
+ * max_deviation)): at 2 % the default design is the one with smoothness
+ * 10 sqrt(1/2) given, bit for bit, and not the one with 10 (a small roof,
+ * one alternation). */
+static void test_emergent_smoothness_default(void) {
+  int roof0 = 0, nv, k;
+  wg_mesh *m = wgt_grid(wgt_roof, &roof0, 15, 15, -10, 10, -10, 10, 0, 0);
+  double *x[3], sm[3];
+  wg_emergent_report rep[3];
+  int same = 1, differ = 0;
+  CHECK(m != NULL);
+  if (!m) return;
+  nv = m->num_vertices;
+  sm[0] = 0;
+  sm[1] = 10 * sqrt(0.01 / 0.02);
+  sm[2] = 10;
+  for (k = 0; k < 3; k++) {
+    wg_emergent_options o;
+    x[k] = (double *)malloc(sizeof(double) * 3 * (size_t)nv);
+    memset(&o, 0, sizeof o);
+    o.max_deviation = 0.02;
+    o.alternations = 1;
+    o.design.smoothness = sm[k];
+    CHECK_STATUS(wg_emergent_design(m, &o, x[k], &rep[k], NULL), WG_OK);
+  }
+  for (k = 0; k < 3 * nv; k++) {
+    if (x[0][k] != x[1][k]) same = 0;
+    if (x[0][k] != x[2][k]) differ = 1;
+  }
+  CHECKF(same && differ && rep[0].rho_after == rep[1].rho_after,
+         "emergent at 2 %%: default smoothness as 7.07 %s, unlike 10 %s (rho %.4f, "
+         "%.4f, %.4f)", same ? "yes" : "no", differ ? "yes" : "no",
+         rep[0].rho_after, rep[1].rho_after, rep[2].rho_after);
+  for (k = 0; k < 3; k++) free(x[k]);
+  wg_mesh_free(m);
+}
+
 /* Issue targets on a freeform roof (rho 0.30): rho <= 0.10 within 1 % of
  * the diagonal (<= 0.05 within 2 %: bench_weingarten), by both estimators
  * (within 1.5x of each other), spread >= 0.7x the input's (the paneling
@@ -1086,6 +1123,7 @@ static void test_emergent(void) {
   }
   free(x);
   wg_mesh_free(m);
+  test_emergent_smoothness_default();
 }
 
 static void test_alloc_failure(void) {

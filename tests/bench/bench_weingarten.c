@@ -134,7 +134,7 @@ static void run_emergent(int id, int n, double budget) {
            id, n, n, budget, b3, wgt_rho(d, 2, 3), b2, wgt_rho(d, 1, 2),
            rep.spread_after / rep.spread_before, rep.deviation_max, rep.designs,
            rep.seconds);
-    if (budget < 0.015 && wgt_panel_figures(m, before, NULL) && wgt_panel_figures(d, after, NULL))
+    if (wgt_panel_figures(m, before, NULL) && wgt_panel_figures(d, after, NULL))
       printf("; payoff: spread %.2fx, kink median %.2fx, max %.2fx, gap median "
              "%.2fx, one-mold kink median %.2fx", after[0] / before[0],
              after[1] / before[1], after[2] / before[2], after[3] / before[3],
