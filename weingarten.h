@@ -8587,7 +8587,8 @@ struct wg_lm_solver {
   double *g, *v, *a, *step, *D, *jd, *rhs;  /* unknown space */
   double *xt, *xo, *xe, *re;                /* trial points */
   double *xb, *fp, *fm;                     /* one block */
-  double *tri, *tri_g; /* one block's J^T J (packed lower) and J^T r */
+  double *tri, *tri_g; /* one block's J^T J (lower, rows of stride
+                          WG__LM_PAD(maxvar)), a padded row, J^T r */
   double t_eval;
 };
 
@@ -8819,41 +8820,71 @@ WG__PRIV double wg__lm_cost(const double *r, size_t n) {
 
 /* ---- normal equations ---------------------------------------------------- */
 
+/* Rows of a block's J^T J are WG__LM_PAD(nv) long: nv rounded up to a
+ * multiple of 4, so that the update below runs in groups of four (which
+ * compilers turn into one vector operation at -O2). */
+#define WG__LM_PAD(nv) (((nv) + 3) / 4 * 4)
+
+/* One block's J^T J (lower triangle: T[a * nvp + c], c <= a) and J^T r
+ * (gl), row by row so that a tall block is read in order. Each entry is
+ * the sum over the rows in ascending order of J_ia J_ic, as a plain
+ * triangle loop would give it, bit for bit; the groups of four also
+ * write up to 3 entries right of the diagonal, which are not read. T and
+ * row: nv x nvp and nvp doubles. */
+WG__PRIV void wg__lm_block_normal(const double *Jb, const double *rb, int nr,
+                                  int nv, double *T, double *gl, double *row) {
+  int nvp = WG__LM_PAD(nv), i, a, c;
+  for (a = 0; a < nv; a++) /* only the entries the groups touch */
+    memset(T + (size_t)a * nvp, 0, sizeof(double) * (size_t)WG__LM_PAD(a + 1));
+  memset(gl, 0, sizeof(double) * (size_t)nv);
+  for (c = nv; c < nvp; c++) row[c] = 0;
+  for (i = 0; i < nr; i++) {
+    memcpy(row, Jb + (size_t)i * nv, sizeof(double) * (size_t)nv);
+    for (a = 0; a < nv; a++) {
+      double x = row[a], *t = T + (size_t)a * nvp;
+      int end = WG__LM_PAD(a + 1);
+      /* a zero entry adds nothing (padding rows, the anchor's rows) */
+      if (x == 0) continue;
+      gl[a] += x * rb[i];
+      for (c = 0; c < end; c += 4) { /* all loads first: no aliasing
+                                          question for the vectoriser */
+        double r0 = row[c], r1 = row[c + 1], r2 = row[c + 2], r3 = row[c + 3];
+        double t0 = t[c], t1 = t[c + 1], t2 = t[c + 2], t3 = t[c + 3];
+        t[c] = t0 + x * r0;
+        t[c + 1] = t1 + x * r1;
+        t[c + 2] = t2 + x * r2;
+        t[c + 3] = t3 + x * r3;
+      }
+    }
+  }
+}
+
 /* J^T J into A's values through the scatter map (lower triangle), the
  * gradient g = J^T r, and the undamped diagonal jd. */
 WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
-  double *val = s->A->values, *T = s->tri, *gl = s->tri_g;
+  double *val = s->A->values, *gl = s->tri_g;
   size_t nnz = (size_t)s->A->colptr[s->nu];
-  int b, j;
+  int b, j, nvp_max = WG__LM_PAD(s->maxvar);
+  double *T = s->tri, *row = s->tri + (size_t)s->maxvar * nvp_max;
   memset(val, 0, nnz * sizeof(double));
   memset(s->g, 0, (size_t)s->nu * sizeof(double));
   for (b = 0; b < s->num_blocks; b++) {
     const int *vars = s->vars + s->voff[b], *mp = s->map + s->moff[b];
-    const double *Jb = s->J + s->joff[b], *rb = s->r + s->roff[b];
-    int nr = s->bnres[b], nv = s->bnvar[b], a, c, i;
-    /* the block's J^T J (lower, packed by rows) and J^T r, row by row so
-       that a tall block is read in order; each sum still runs over the
-       rows in ascending order */
-    memset(T, 0, sizeof(double) * (size_t)nv * (nv + 1) / 2);
-    memset(gl, 0, sizeof(double) * (size_t)nv);
-    for (i = 0; i < nr; i++) {
-      const double *Ji = Jb + (size_t)i * nv;
-      double *t = T;
-      for (a = 0; a < nv; a++, t += a) {
-        double x = Ji[a];
-        /* a zero entry adds nothing (padding rows, the anchor's rows) */
-        if (x == 0) continue;
-        gl[a] += x * rb[i];
-        for (c = 0; c <= a; c++) t[c] += x * Ji[c];
-      }
-    }
+    int nv = s->bnvar[b], nvp = WG__LM_PAD(nv), a, c, all_free = 1;
+    wg__lm_block_normal(s->J + s->joff[b], s->r + s->roff[b], s->bnres[b],
+                        nv, T, gl, row);
+    for (a = 0; a < nv && all_free; a++) all_free = s->unk[vars[a]] >= 0;
     for (a = 0; a < nv; a++) {
       int ua = s->unk[vars[a]];
-      const double *t = T + (size_t)a * (a + 1) / 2;
+      const double *t = T + (size_t)a * nvp;
       if (ua < 0) continue;
       s->g[ua] += gl[a];
-      for (c = 0; c <= a; c++)
-        if (s->unk[vars[c]] >= 0) val[*mp++] += t[c];
+      if (all_free) /* the common case: no lookup per entry */
+        for (c = 0; c <= a; c++) val[mp[c]] += t[c];
+      else
+        for (c = 0; c <= a; c++)
+          if (s->unk[vars[c]] >= 0) val[*mp++] += t[c];
+      if (all_free) mp += a + 1;
     }
   }
   for (j = 0; j < s->nu; j++) s->jd[j] = val[s->diag[j]];
@@ -9103,7 +9134,8 @@ WG__PRIV wg_status wg__lm_alloc_work(wg_lm_solver *s, wg_error *err) {
   s->xb = WG__ALLOC(al, double, s->maxvar);
   s->fp = WG__ALLOC(al, double, s->maxres);
   s->fm = WG__ALLOC(al, double, s->maxres);
-  s->tri = WG__ALLOC(al, double, (size_t)s->maxvar * (s->maxvar + 1) / 2 + 1);
+  s->tri = WG__ALLOC(al, double,
+                     ((size_t)s->maxvar + 1) * WG__LM_PAD((size_t)s->maxvar) + 4);
   s->tri_g = WG__ALLOC(al, double, (size_t)s->maxvar + 1);
   if (!s->r || !s->rt || !s->rg || !s->jv || !s->J || !s->g || !s->v ||
       !s->a || !s->step || !s->D || !s->jd || !s->rhs || !s->xt || !s->xo || !s->xe || !s->re ||

@@ -1030,13 +1030,15 @@ static void test_snet(void) {
  * 10 sqrt(1/2) given, bit for bit, and not the one with 10 (a small roof,
  * one alternation). */
 static void test_emergent_smoothness_default(void) {
-  int roof0 = 0, nv, k;
-  wg_mesh *m = wgt_grid(wgt_roof, &roof0, 15, 15, -10, 10, -10, 10, 0, 0);
+  int roof0 = 0, nv, k, n = wgt_quick() ? 11 : 15;
+  wg_mesh *m = wgt_grid(wgt_roof, &roof0, n, n, -10, 10, -10, 10, 0, 0);
   double *x[3], sm[3];
   wg_emergent_report rep[3];
   int same = 1, differ = 0;
   CHECK(m != NULL);
   if (!m) return;
+  if (wgt_quick())
+    wgt_quick_note("emergent smoothness default on an %d x %d roof (15 x 15)", n, n);
   nv = m->num_vertices;
   sm[0] = 0;
   sm[1] = 10 * sqrt(0.01 / 0.02);
