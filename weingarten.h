@@ -8879,12 +8879,13 @@ WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
       const double *t = T + (size_t)a * nvp;
       if (ua < 0) continue;
       s->g[ua] += gl[a];
-      if (all_free) /* the common case: no lookup per entry */
+      if (all_free) { /* the common case: no lookup per entry */
         for (c = 0; c <= a; c++) val[mp[c]] += t[c];
-      else
+        mp += a + 1;
+      } else {
         for (c = 0; c <= a; c++)
           if (s->unk[vars[c]] >= 0) val[*mp++] += t[c];
-      if (all_free) mp += a + 1;
+      }
     }
   }
   for (j = 0; j < s->nu; j++) s->jd[j] = val[s->diag[j]];
