@@ -8870,10 +8870,11 @@ WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
   memset(s->g, 0, (size_t)s->nu * sizeof(double));
   for (b = 0; b < s->num_blocks; b++) {
     const int *vars = s->vars + s->voff[b], *mp = s->map + s->moff[b];
-    int nv = s->bnvar[b], nvp = WG__LM_PAD(nv), a, c, all_free = 1;
+    int nv = s->bnvar[b], nvp = WG__LM_PAD(nv), a, c;
+    /* no fixed variable: the map holds every pair (wg__lm_build_map) */
+    int all_free = s->moff[b + 1] - s->moff[b] == (size_t)nv * (nv + 1) / 2;
     wg__lm_block_normal(s->J + s->joff[b], s->r + s->roff[b], s->bnres[b],
                         nv, T, gl, row);
-    for (a = 0; a < nv && all_free; a++) all_free = s->unk[vars[a]] >= 0;
     for (a = 0; a < nv; a++) {
       int ua = s->unk[vars[a]];
       const double *t = T + (size_t)a * nvp;
