@@ -2214,13 +2214,25 @@ WGDEF int wg_snet_star_residuals(const double *x21, double *r7, double *jac);
  * again. The closeness weight is searched (x4 / 4 steps) so that the
  * largest move stays within max_deviation of the bounding-box diagonal;
  * the spread along the curve is kept by construction (the residual is the
- * distance across the curve, not along it). */
+ * distance across the curve, not along it).
+ *
+ * Passes (opt-in): the displacement's smoothness is measured from the
+ * design's input, so it also holds back large smooth moves (removing a
+ * hump); where a design leaves at least a third of the budget unused, the
+ * next pass designs again from its result (smoothness, fairness and
+ * closeness anchored there), within what is left of the budget as
+ * measured from the caller's mesh, while rho falls by at least 10 % per
+ * pass and the two estimators agree within 1.5x (docs/weingarten.md). */
 #define WG_EMERGENT_MAX_CONTROL 16
+#define WG_EMERGENT_MAX_PASSES 8
 
 typedef struct wg_emergent_options {
   double max_deviation;  /* fraction of the bounding-box diagonal; 0 -> 0.01 */
   int control_points;    /* 4..16; 0 -> 10 */
   int alternations;      /* curve-mesh alternations; 0 -> 3 */
+  int passes;            /* most passes (see above), 1..
+                            WG_EMERGENT_MAX_PASSES; 0 -> 1 (one design
+                            from the input, as before passes) */
   wg_design_options design; /* the design's options (zero: its defaults,
                             but smoothness 0 -> 10 sqrt(0.01 /
                             max_deviation) (10 at the default 1 %),
@@ -2231,9 +2243,11 @@ typedef struct wg_emergent_options {
 
 typedef struct wg_emergent_report {
   int designs, iterations;
+  int passes;            /* passes kept (>= 1) */
   double seconds;
   double closeness;      /* the weight the search settled on */
-  double deviation_max, deviation_rms; /* over the diagonal */
+  double deviation_max, deviation_rms; /* from the caller's mesh, over its
+                            diagonal */
   double rho_before, rho_after;        /* by the 2-ring cubic */
   double spread_before, spread_after;
   int control_points;
@@ -3394,10 +3408,12 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_emergent_options, max_deviation)
     WG__ABI_F(wg_emergent_options, control_points)
     WG__ABI_F(wg_emergent_options, alternations)
+    WG__ABI_F(wg_emergent_options, passes)
     WG__ABI_F(wg_emergent_options, design)
     WG__ABI_T(wg_emergent_report)
     WG__ABI_F(wg_emergent_report, designs)
     WG__ABI_F(wg_emergent_report, iterations)
+    WG__ABI_F(wg_emergent_report, passes)
     WG__ABI_F(wg_emergent_report, seconds)
     WG__ABI_F(wg_emergent_report, closeness)
     WG__ABI_F(wg_emergent_report, deviation_max)
@@ -21191,6 +21207,15 @@ WG__PRIV wg_status wg__wd_blocks(wg_design *d, wg_error *err) {
  * the design estimator, F_scale = kappa times the median |grad F| there
  * (so the relation residual is about the distance in the curvature plane
  * over kappa), kappa^degree where that is 0. */
+/* The bounding-box diagonal of a mesh from its statistics. */
+WG__PRIV double wg__stats_diag(const wg_mesh_stats *s) {
+  double d = 0;
+  int k;
+  for (k = 0; k < 3; k++)
+    d += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
+  return sqrt(d);
+}
+
 WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
                                  wg_error *err) {
   wg_mesh_stats s;
@@ -21198,9 +21223,7 @@ WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
   int i, n = 0;
   wg_mesh_get_stats(m, &s);
   d->ell = s.edge_mean;
-  d->diag = sqrt((s.bbox_max[0] - s.bbox_min[0]) * (s.bbox_max[0] - s.bbox_min[0]) +
-                 (s.bbox_max[1] - s.bbox_min[1]) * (s.bbox_max[1] - s.bbox_min[1]) +
-                 (s.bbox_max[2] - s.bbox_min[2]) * (s.bbox_max[2] - s.bbox_min[2]));
+  d->diag = wg__stats_diag(&s);
   if (!(d->ell > 0.0) || !(d->diag > 0.0))
     return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
                     "design: the mesh has no extent (edge lengths 0)");
@@ -22075,39 +22098,70 @@ WG__PRIV wg_status wg__em_search(const wg_mesh *m, wg_emergent_report *rep,
   return WG_OK;
 }
 
-WGDEF wg_status wg_emergent_design(const wg_mesh *m,
-                                   const wg_emergent_options *o, double *out,
-                                   wg_emergent_report *report,
-                                   wg_error *err) {
-  wg_emergent_options z;
-  wg_design_options dopt;
-  wg_design_report dr;
-  wg_weingarten_measure me;
-  wg_allocator a;
-  wg_mesh *cur = NULL;
-  double *k1 = NULL, *k2 = NULL, *tmp = NULL, *pos = NULL, budget, c, t0 = wg__seconds();
-  int *dist = NULL, n = 0, alt, nv;
+/* Bounding-box diagonal of m (as the design's, wg__wd_scales). */
+WG__PRIV double wg__em_diag(const wg_mesh *m) {
+  wg_mesh_stats s;
+  wg_mesh_get_stats(m, &s);
+  return wg__stats_diag(&s);
+}
+
+/* Largest and rms distance of pos from P0 (nv points), over diag (as
+ * wg__wd_deviation). */
+WG__PRIV void wg__em_deviation(const double *P0, const double *pos, int nv,
+                               double diag, double *mx, double *rms) {
+  double m2 = 0, s = 0;
+  int v;
+  for (v = 0; v < nv; v++) {
+    double e[3], l;
+    wg__sub3(e, pos + 3 * v, P0 + 3 * v);
+    l = wg__dot3(e, e);
+    s += l;
+    if (l > m2) m2 = l;
+  }
+  *mx = sqrt(m2) / diag;
+  *rms = nv ? sqrt(s / nv) / diag : 0.0;
+}
+
+/* Workspace of the emergent design (nv vertices): the curvature pairs of
+ * the vertices two rings inside, scratch, a pass's result and the kept
+ * one, and the pass's result as a mesh (for its curvature). */
+typedef struct wg__em_ws {
+  double *k1, *k2, *tmp, *pos, *best;
+  int *dist, n;
+  wg_mesh *cur;
+} wg__em_ws;
+
+/* One pass: alternations of the curve's fit to the pairs in w (those of
+ * in on entry) and the closeness search designing in within budget (over
+ * in's diagonal); the result into w->pos and w->cur, its pairs into w. */
+WG__PRIV wg_status wg__em_pass(const wg_mesh *in, wg_emergent_report *rep,
+                               const wg_design_options *dopt, int alts,
+                               double budget, double *c, wg__em_ws *w,
+                               wg_design_report *dr, wg_allocator a,
+                               wg_error *err) {
+  size_t n3 = 3 * (size_t)in->num_vertices;
+  int alt;
   wg_status st;
-  wg_emergent_report *rep = report;
-  wg__clear_error(err);
-  memset(&z, 0, sizeof z);
-  if (!o) o = &z;
-  if (!m || !out || !report || o->max_deviation < 0 || !wg__isfinite(o->max_deviation) ||
-      o->control_points < 0 || (o->control_points && o->control_points < 4) ||
-      o->control_points > WG_EMERGENT_MAX_CONTROL || o->alternations < 0 ||
-      o->alternations > 20)
-    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "emergent: NULL argument, or max_deviation, control_points "
-                    "(4..%d) or alternations (0..20) out of range",
-                    WG_EMERGENT_MAX_CONTROL);
-  memset(rep, 0, sizeof *rep);
-  memset(&dr, 0, sizeof dr);
-  rep->control_points = o->control_points ? o->control_points : 10;
-  rep->relation.kind = WG_RELATION_CALLBACK;
-  rep->relation.fn = wg__em_relation;
-  rep->relation.user = rep;
-  budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
-  dopt = o->design;
+  for (alt = 0; alt < alts; alt++) {
+    if (!wg__em_fit_pairs(rep, w->k1, w->k2, w->n, w->tmp))
+      return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
+                      "emergent: the curvature pairs have no spread to fit "
+                      "a curve to");
+    st = wg__em_search(in, rep, dopt, budget, c, w->pos, w->tmp, dr, err);
+    if (st != WG_OK) return st;
+    memcpy(w->cur->positions, w->pos, sizeof(double) * n3);
+    st = wg__em_pairs(w->cur, w->dist, a, w->k1, w->k2, &w->n, err);
+    if (st != WG_OK) return st;
+  }
+  return WG_OK;
+}
+
+/* The design's options as the emergent design uses them (see
+ * wg_emergent_options), and the closeness search's first weight. */
+WG__PRIV void wg__em_design_options(const wg_emergent_options *o,
+                                    double budget, wg_design_options *dopt,
+                                    double *c) {
+  *dopt = o->design;
   /* The smoothness weight follows the budget: its residuals grow with
      the displacement's size, the relation's do not, so 10 at 1 % holds a
      2 % design to about 1 % (measured: roof 1 at 33 x 33 moved 1.03 %,
@@ -22115,67 +22169,161 @@ WGDEF wg_status wg_emergent_design(const wg_mesh *m,
      but the two estimators parted (roof 0: 0.099 / 0.061), the roughness
      the cross-check guards against; with the square root they stay
      within 1.5x (docs/weingarten.md). */
-  if (dopt.smoothness == 0) dopt.smoothness = 10 * sqrt(0.01 / budget);
+  if (dopt->smoothness == 0) dopt->smoothness = 10 * sqrt(0.01 / budget);
   /* as measured (docs/weingarten.md): no fair retry, no plateau test */
-  if (dopt.fairness_retry == 0) dopt.fairness_retry = -1;
-  if (dopt.lm.plateau_window == 0) dopt.lm.plateau_window = -1;
+  if (dopt->fairness_retry == 0) dopt->fairness_retry = -1;
+  if (dopt->lm.plateau_window == 0) dopt->lm.plateau_window = -1;
   /* the LM's own first damping (1e-3), not the design's 0.1: the
      closeness search wants each design to spend its iterations moving
      towards the curve from the smooth input (with 0.1, roof 0 at 65 x 65
      moved 0.11 % of the diagonal and reached rho 0.20 against 0.097) */
-  if (dopt.lm.initial_lambda == 0) dopt.lm.initial_lambda = 1e-3;
-  c = dopt.closeness > 0 ? dopt.closeness : 0.01;
+  if (dopt->lm.initial_lambda == 0) dopt->lm.initial_lambda = 1e-3;
+  *c = dopt->closeness > 0 ? dopt->closeness : 0.01;
+}
+
+/* rho of w->cur by the other estimator (1-ring quadric) within 1.5x of
+ * rho (the 2-ring cubic's): the cross-check of the emergent bars, here a
+ * pass's guard against panel-scale roughness (measured: roof 0 at 33 x 33
+ * and 2 %, a second pass reached 0.084 / 0.049). 0 when not. */
+#define WG__EM_AGREE 1.5
+WG__PRIV int wg__em_agree(const wg__em_ws *w, double rho, wg_allocator a,
+                          wg_status *st, wg_error *err) {
+  wg_curvature_options co;
+  wg_weingarten_measure me;
+  memset(&co, 0, sizeof co);
+  co.rings = 1;
+  co.degree = 2;
+  co.allocator = a;
+  *st = wg_weingarten_measure_mesh(w->cur, &co, 2, NULL, &me, err);
+  return *st == WG_OK && me.rho <= WG__EM_AGREE * rho &&
+         rho <= WG__EM_AGREE * me.rho;
+}
+
+/* The passes (see WG_EMERGENT_MAX_PASSES): pass 0 designs m, each further
+ * one the kept result (in base) within the budget left, measured from m;
+ * a pass that does not lower rho, breaks the budget or parts the two
+ * estimators is dropped. The kept result into w->best and the report. */
+WG__PRIV wg_status wg__em_passes(const wg_mesh *m, wg_mesh *base,
+                                 wg_emergent_report *rep,
+                                 const wg_design_options *dopt, int alts,
+                                 int max_passes, double budget, double c,
+                                 wg__em_ws *w, wg_allocator a,
+                                 wg_error *err) {
+  size_t n3 = 3 * (size_t)m->num_vertices;
+  double diag = wg__em_diag(m), rho_prev = rep->rho_before, moved = 0;
+  int pass, stale = 0;
+  wg_status st = WG_OK;
+  for (pass = 0; pass < max_passes; pass++) {
+    wg_weingarten_measure me;
+    wg_design_report dr;
+    double b = pass ? (budget - moved) * diag / wg__em_diag(base) : budget;
+    double mx, rms;
+    memset(&dr, 0, sizeof dr);
+    st = wg__em_pass(pass ? base : m, rep, dopt, alts, b, &c, w, &dr, a, err);
+    if (st == WG_OK)
+      st = wg_weingarten_measure_pairs(w->k1, w->k2, w->n, NULL, &me, err);
+    if (st != WG_OK) return st;
+    wg__em_deviation(m->positions, w->pos, m->num_vertices, diag, &mx, &rms);
+    if (pass > 0 && (!(me.rho < rho_prev) || mx > budget ||
+                     !wg__em_agree(w, me.rho, a, &st, err))) {
+      if (st != WG_OK) return st;
+      stale = 1; /* w's pairs are the dropped pass's */
+      break;
+    }
+    memcpy(w->best, w->pos, sizeof(double) * n3);
+    rep->passes = pass + 1;
+    rep->rho_after = me.rho;
+    rep->spread_after = me.spread;
+    rep->closeness = c;
+    rep->deviation_max = mx;
+    rep->deviation_rms = rms;
+    if (budget - mx < budget / 3 || !(me.rho <= 0.9 * rho_prev)) break;
+    rho_prev = me.rho;
+    moved = mx;
+    memcpy(base->positions, w->pos, sizeof(double) * n3);
+  }
+  if (stale) { /* the kept result's pairs again */
+    memcpy(w->cur->positions, w->best, sizeof(double) * n3);
+    st = wg__em_pairs(w->cur, w->dist, a, w->k1, w->k2, &w->n, err);
+  }
+  return st;
+}
+
+WGDEF wg_status wg_emergent_design(const wg_mesh *m,
+                                   const wg_emergent_options *o, double *out,
+                                   wg_emergent_report *report,
+                                   wg_error *err) {
+  wg_emergent_options z;
+  wg_design_options dopt;
+  wg_weingarten_measure me;
+  wg_allocator a;
+  wg_mesh *base = NULL;
+  wg__em_ws w;
+  double budget, c, t0 = wg__seconds();
+  int nv;
+  wg_status st;
+  wg_emergent_report *rep = report;
+  wg__clear_error(err);
+  memset(&z, 0, sizeof z);
+  memset(&w, 0, sizeof w);
+  if (!o) o = &z;
+  if (!m || !out || !report || o->max_deviation < 0 || !wg__isfinite(o->max_deviation) ||
+      o->control_points < 0 || (o->control_points && o->control_points < 4) ||
+      o->control_points > WG_EMERGENT_MAX_CONTROL || o->alternations < 0 ||
+      o->alternations > 20 || o->passes < 0 ||
+      o->passes > WG_EMERGENT_MAX_PASSES)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "emergent: NULL argument, or max_deviation, control_points "
+                    "(4..%d), alternations (0..20) or passes (0..%d) out of "
+                    "range",
+                    WG_EMERGENT_MAX_CONTROL, WG_EMERGENT_MAX_PASSES);
+  memset(rep, 0, sizeof *rep);
+  rep->control_points = o->control_points ? o->control_points : 10;
+  rep->relation.kind = WG_RELATION_CALLBACK;
+  rep->relation.fn = wg__em_relation;
+  rep->relation.user = rep;
+  budget = o->max_deviation > 0 ? o->max_deviation : 0.01;
+  wg__em_design_options(o, budget, &dopt, &c);
   if (!wg__resolve_allocator(&dopt.allocator, &a))
     return wg__fail_allocator(err, NULL, "emergent");
   nv = m->num_vertices;
-  k1 = WG__ALLOC(&a, double, (size_t)nv);
-  k2 = WG__ALLOC(&a, double, (size_t)nv);
-  tmp = WG__ALLOC(&a, double, 5 * (size_t)nv);
-  pos = WG__ALLOC(&a, double, 3 * (size_t)nv);
-  dist = WG__ALLOC(&a, int, (size_t)nv);
-  if (!k1 || !k2 || !tmp || !pos || !dist) {
+  w.k1 = WG__ALLOC(&a, double, (size_t)nv);
+  w.k2 = WG__ALLOC(&a, double, (size_t)nv);
+  w.tmp = WG__ALLOC(&a, double, 5 * (size_t)nv);
+  w.pos = WG__ALLOC(&a, double, 3 * (size_t)nv);
+  w.best = WG__ALLOC(&a, double, 3 * (size_t)nv);
+  w.dist = WG__ALLOC(&a, int, (size_t)nv);
+  if (!w.k1 || !w.k2 || !w.tmp || !w.pos || !w.best || !w.dist) {
     st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "emergent: out of memory");
     goto done;
   }
-  st = wg__boundary_distance(m, dist, a, err);
-  if (st == WG_OK) st = wg_mesh_copy(m, &cur, err);
-  if (st == WG_OK) st = wg__em_pairs(m, dist, a, k1, k2, &n, err);
-  if (st == WG_OK) st = wg_weingarten_measure_pairs(k1, k2, n, NULL, &me, err);
+  st = wg__boundary_distance(m, w.dist, a, err);
+  if (st == WG_OK) st = wg_mesh_copy(m, &w.cur, err);
+  if (st == WG_OK) st = wg_mesh_copy(m, &base, err);
+  if (st == WG_OK) st = wg__em_pairs(m, w.dist, a, w.k1, w.k2, &w.n, err);
+  if (st == WG_OK) st = wg_weingarten_measure_pairs(w.k1, w.k2, w.n, NULL, &me, err);
   if (st != WG_OK) goto done;
   rep->rho_before = me.rho;
   rep->spread_before = me.spread;
-  for (alt = 0; alt < (o->alternations ? o->alternations : 3); alt++) {
-    if (!wg__em_fit_pairs(rep, k1, k2, n, tmp)) {
-      st = wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
-                    "emergent: the curvature pairs have no spread to fit a curve to");
-      goto done;
-    }
-    st = wg__em_search(m, rep, &dopt, budget, &c, pos, tmp, &dr, err);
-    if (st != WG_OK) goto done;
-    memcpy(cur->positions, pos, sizeof(double) * 3 * (size_t)nv);
-    st = wg__em_pairs(cur, dist, a, k1, k2, &n, err);
-    if (st != WG_OK) goto done;
-  }
-  memcpy(out, pos, sizeof(double) * 3 * (size_t)nv);
-  st = wg_weingarten_measure_pairs(k1, k2, n, NULL, &me, err);
+  st = wg__em_passes(m, base, rep, &dopt, o->alternations ? o->alternations : 3,
+                     o->passes ? o->passes : 1, budget, c,
+                     &w, a, err);
   if (st != WG_OK) goto done;
-  if (!wg__em_fit_pairs(rep, k1, k2, n, tmp)) {
+  memcpy(out, w.best, sizeof(double) * 3 * (size_t)nv);
+  if (!wg__em_fit_pairs(rep, w.k1, w.k2, w.n, w.tmp)) {
     st = wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1, "emergent: no spread left");
     goto done;
   }
-  rep->rho_after = me.rho;
-  rep->spread_after = me.spread;
-  rep->closeness = c;
-  rep->deviation_max = dr.deviation_max;
-  rep->deviation_rms = dr.deviation_rms;
   rep->seconds = wg__seconds() - t0;
 done:
-  wg_mesh_free(cur);
-  wg__free(&a, k1);
-  wg__free(&a, k2);
-  wg__free(&a, tmp);
-  wg__free(&a, pos);
-  wg__free(&a, dist);
+  wg_mesh_free(w.cur);
+  wg_mesh_free(base);
+  wg__free(&a, w.k1);
+  wg__free(&a, w.k2);
+  wg__free(&a, w.tmp);
+  wg__free(&a, w.pos);
+  wg__free(&a, w.best);
+  wg__free(&a, w.dist);
   return st;
 }
 /* WG-SECTION weingarten implementation END */

@@ -1,5 +1,6 @@
 /* wg weingarten MESH --relation SPEC [--closeness W] [--fairness W]
  *               [--handles FILE] [--fixed-boundary] [--max-deviation F]
+ *               [--passes N]
  *               -o OUT.obj [--json]
  * wg weingarten MESH --measure [--relation SPEC] [--json]
  * Weingarten design and measurement (section weingarten,
@@ -12,7 +13,8 @@ static void wgc_weingarten_help(FILE *f) {
           "usage: wg weingarten MESH --relation SPEC [--closeness W] "
           "[--fairness W]\n"
           "                     [--handles FILE] [--fixed-boundary] "
-          "[--max-deviation F] -o OUT.obj [--json]\n"
+          "[--max-deviation F]\n"
+          "                     [--passes N] -o OUT.obj [--json]\n"
           "       wg weingarten MESH --measure [--relation SPEC] [--json]\n"
           "  MESH              OBJ, OFF, PLY or STL (quads or any polygons)\n"
           "  --relation SPEC   minimal | cmc[:H] | gauss[:K] | hk:a,b,c (a H + "
@@ -43,6 +45,12 @@ static void wgc_weingarten_help(FILE *f) {
           "than F times the\n"
           "                    bounding-box diagonal (default: no limit; "
           "emergent: the budget, 0.01)\n"
+          "  --passes N        emergent: at most N passes, each designing "
+          "again from the last\n"
+          "                    result while a third of the budget is left and "
+          "rho falls 10 %%\n"
+          "                    (default 1: one design from the input; at most "
+          "8)\n"
           "  --measure         only measure: the best-fitting curve of the "
           "curvature pairs, its\n"
           "                    width W (rms, 90th percentile), spread S, rho "
@@ -60,7 +68,7 @@ static void wgc_weingarten_help(FILE *f) {
 typedef struct wgc_wg_args {
   const char *mesh, *relation, *handles, *out;
   double closeness, fairness, max_dev;
-  int fixed_boundary, measure, json, have_closeness;
+  int fixed_boundary, measure, json, have_closeness, passes;
 } wgc_wg_args;
 
 static int wgc_wg_parse(int argc, char **argv, wgc_wg_args *a) {
@@ -97,6 +105,14 @@ static int wgc_wg_parse(int argc, char **argv, wgc_wg_args *a) {
         a->have_closeness = 1;
       } else if (!strcmp(s, "--fairness")) a->fairness = v;
       else a->max_dev = v;
+    } else if (!strcmp(s, "--passes")) {
+      double v;
+      if (i + 1 >= argc) return wgc_usage("weingarten", "%s needs a value", s);
+      if (!wgc_parse_double(argv[++i], &v) || v != floor(v) || v < 1 ||
+          v > WG_EMERGENT_MAX_PASSES)
+        return wgc_usage("weingarten", "--passes needs a whole number 1..%d, "
+                         "not '%s'", WG_EMERGENT_MAX_PASSES, argv[i]);
+      a->passes = (int)v;
     } else if (s[0] == '-' && s[1] != '\0') {
       return wgc_usage("weingarten", "unknown option '%s'", s);
     } else if (a->mesh) {
@@ -459,6 +475,7 @@ static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
   o.design.fairness = a->fairness;
   if (a->have_closeness) o.design.closeness = a->closeness > 0 ? a->closeness : -1;
   o.design.fixed_rings = a->fixed_boundary ? 1 : 0;
+  o.passes = a->passes;
   if (!x) st = WG_ERR_NOMEM;
   if (st == WG_OK) st = wg_emergent_design(m, &o, x, &r, &e);
   if (st == WG_OK) st = wgc_wg_measure2(m, &r.relation, b, &e);
@@ -482,7 +499,8 @@ static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
     }
     printf("]");
     wgc_wg_kv(", \"closeness\": ", r.closeness);
-    printf(", \"designs\": %d, \"check\": {", r.designs);
+    printf(", \"designs\": %d, \"passes\": %d, \"check\": {", r.designs,
+           r.passes);
     wgc_wg_kv("\"rho_before\": ", b[1].rho);
     wgc_wg_kv(", \"rho_after\": ", f[1].rho);
     wgc_wg_kv(", \"residual_after\": ", f[1].residual);
@@ -495,8 +513,9 @@ static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
     printf("spread          %.4g -> %.4g\n", b[0].spread, f[0].spread);
     printf("deviation       max %.4g, rms %.4g of the diagonal (budget %g)\n",
            r.deviation_max, r.deviation_rms, o.max_deviation);
-    printf("designs         %d (%d iterations), closeness %.3g, %.2f s\n",
-           r.designs, r.iterations, r.closeness, r.seconds);
+    printf("designs         %d in %d pass%s (%d iterations), closeness "
+           "%.3g, %.2f s\n", r.designs, r.passes, r.passes == 1 ? "" : "es",
+           r.iterations, r.closeness, r.seconds);
     printf("wrote %s\n", a->out);
   }
   if (r.deviation_max > o.max_deviation) {

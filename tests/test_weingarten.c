@@ -1128,6 +1128,168 @@ static void test_emergent(void) {
   test_emergent_smoothness_default();
 }
 
+/* A catenoid patch (minimal: rho ~1e-8) with four smooth bumps along its
+ * normal, the largest amp (user) times the normal. */
+static void cat_bumps(double u, double v, void *user, double out[3]) {
+  static const double B[4][4] = {{-0.3, 0.35, 0.3, 1.0},
+                                 {0.4, -0.2, 0.35, -0.8},
+                                 {0.1, 0.5, 0.25, 0.6},
+                                 {-0.45, -0.5, 0.4, 0.9}};
+  double amp = *(const double *)user, d = 0, ch = cosh(v);
+  int k;
+  for (k = 0; k < 4; k++)
+    d += B[k][3] * exp(-((u - B[k][0]) * (u - B[k][0]) +
+                         (v - B[k][1]) * (v - B[k][1])) /
+                       (2 * B[k][2] * B[k][2]));
+  out[0] = ch * cos(u) + amp * d * cos(u) / ch;
+  out[1] = ch * sin(u) + amp * d * sin(u) / ch;
+  out[2] = v - amp * d * sinh(v) / ch;
+}
+
+/* Largest distance between two position arrays over m's diagonal. */
+static double moved_frac(const wg_mesh *m, const double *x) {
+  wg_mesh_stats s;
+  double mx = 0, dg;
+  int v;
+  wg_mesh_get_stats(m, &s);
+  dg = sqrt(pow(s.bbox_max[0] - s.bbox_min[0], 2) +
+            pow(s.bbox_max[1] - s.bbox_min[1], 2) +
+            pow(s.bbox_max[2] - s.bbox_min[2], 2));
+  for (v = 0; v < m->num_vertices; v++) {
+    const double *p = m->positions + 3 * v, *q = x + 3 * v;
+    double e = sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                    (p[2] - q[2]) * (p[2] - q[2]));
+    if (e > mx) mx = e;
+  }
+  return mx / dg;
+}
+
+/* Passes (opt-in): on a bumped catenoid whose one design stops far inside
+ * the 1 % budget (the displacement's smoothness holds it), further
+ * passes from each result lower rho several times, within the budget as
+ * measured from the input, both estimators agreeing; passes 1 is the
+ * default bit for bit; allocation failure at every call with passes. */
+static void test_emergent_passes(void) {
+  int quick = wgt_quick(), n = quick ? 13 : 17, k, nv;
+  double amp = 0.026, rho1 = 0, *x[3];
+  wg_mesh *m = wgt_grid(cat_bumps, &amp, n, n, -0.8, 0.8, -0.8, 0.8, 0, 0);
+  wg_emergent_report rep[3];
+  CHECK(m != NULL);
+  if (!m) return;
+  if (wgt_quick())
+    wgt_quick_note("emergent passes on a %d x %d catenoid, at most 4 passes "
+                   "(17 x 17, 8)", n, n);
+  nv = m->num_vertices;
+  for (k = 0; k < 3; k++) {
+    wg_emergent_options o;
+    x[k] = (double *)malloc(sizeof(double) * 3 * (size_t)nv);
+    memset(&o, 0, sizeof o);
+    o.passes = k == 0 ? 0 : k == 1 ? 1 : quick ? 4 : WG_EMERGENT_MAX_PASSES;
+    CHECK_STATUS(wg_emergent_design(m, &o, x[k], &rep[k], NULL), WG_OK);
+  }
+  CHECKF(memcmp(x[0], x[1], sizeof(double) * 3 * (size_t)nv) == 0 &&
+             rep[0].passes == 1 && rep[1].passes == 1 &&
+             rep[0].rho_after == rep[1].rho_after,
+         "passes 0 is passes 1 (passes %d / %d)", rep[0].passes, rep[1].passes);
+  {
+    wg_mesh *d = NULL;
+    double a3, a2, mv;
+    CHECK_STATUS(wg_mesh_copy(m, &d, NULL), WG_OK);
+    if (d) {
+      memcpy(d->positions, x[2], sizeof(double) * 3 * (size_t)nv);
+      a3 = wgt_rho(d, 2, 3);
+      a2 = wgt_rho(d, 1, 2);
+      mv = moved_frac(m, x[2]);
+      rho1 = rep[1].rho_after;
+      printf("info: emergent passes on a bumped catenoid %d x %d: rho %.4f -> "
+             "%.4f (1 pass, moved %.4f) -> %.4f / %.4f (%d passes, moved "
+             "%.4f), %d designs\n", n, n, rep[1].rho_before, rho1,
+             rep[1].deviation_max, a3, a2, rep[2].passes, mv, rep[2].designs);
+      /* measured 0.088x (8 passes, 17 x 17), 0.68x (4, 13 x 13) */
+      CHECKF(rep[2].passes >= 2 && a3 < (quick ? 0.75 : 0.5) * rho1 &&
+                 mv <= 0.01 &&
+                 fabs(mv - rep[2].deviation_max) < 1e-12 &&
+                 fabs(rep[2].rho_after - a3) < 1e-12 && a3 <= 1.5 * a2 &&
+                 a2 <= 1.5 * a3,
+             "passes: %d, rho %.4f / %.4f against one pass's %.4f, moved %.4g "
+             "(reported %.4g)", rep[2].passes, a3, a2, rho1, mv,
+             rep[2].deviation_max);
+      wg_mesh_free(d);
+    }
+  }
+  {
+    wg_emergent_options o;
+    memset(&o, 0, sizeof o);
+    o.passes = WG_EMERGENT_MAX_PASSES + 1;
+    CHECK_STATUS(wg_emergent_design(m, &o, x[0], &rep[0], NULL), WG_ERR_INVALID_ARG);
+    o.passes = -1;
+    CHECK_STATUS(wg_emergent_design(m, &o, x[0], &rep[0], NULL), WG_ERR_INVALID_ARG);
+  }
+  for (k = 0; k < 3; k++) free(x[k]);
+  wg_mesh_free(m);
+}
+
+/* One emergent design of m with the k-th allocation failing (0: none):
+ * 1 when it behaved (WG_OK or WG_ERR_NOMEM, nothing left allocated);
+ * *calls the allocations made, *st the status. */
+static int emergent_alloc_run(const wg_mesh *m, wg_emergent_options o, long k,
+                              double *x, long *calls, wg_status *st) {
+  wgt_counting c;
+  wg_emergent_report rep;
+  o.design.allocator = wgt_counting_allocator(&c, k);
+  *st = wg_emergent_design(m, &o, x, &rep, NULL);
+  *calls = c.calls;
+  return (*st == WG_OK || *st == WG_ERR_NOMEM) && c.live == 0;
+}
+
+/* Allocation failure in an emergent design with passes (an 11 x 11 bumped
+ * catenoid, bumps of 5 % of the diagonal, one alternation, one LM round
+ * of 10 iterations per design; 2 passes, the second tried): at every call
+ * of the first pass (passes 1; every third in quick runs) and at 25
+ * calls spread over the second (each of those runs does the whole first
+ * pass first); the run that succeeds is the reference's bit for bit. */
+static void test_emergent_alloc_failure(void) {
+  double amp = 0.05, *x, *ref;
+  wg_mesh *m = wgt_grid(cat_bumps, &amp, 11, 11, -0.8, 0.8, -0.8, 0.8, 0, 0);
+  wg_emergent_options o;
+  wg_status st;
+  long k, n1 = 0, n2 = 0, calls, step;
+  int ok = 1, pass, runs = 0;
+  CHECK(m != NULL);
+  if (!m) return;
+  if (wgt_quick())
+    wgt_quick_note("emergent allocation failure at every third call of the "
+                   "first pass (every call)");
+  x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  ref = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  memset(&o, 0, sizeof o);
+  o.alternations = 1;
+  o.design.rounds = 1;
+  o.design.lm.max_iterations = 10;
+  for (pass = 1; pass <= 2; pass++) {
+    o.passes = pass;
+    CHECK(emergent_alloc_run(m, o, 0, ref, pass == 1 ? &n1 : &n2, &st) &&
+          st == WG_OK);
+    for (k = pass == 1 ? 1 : n1 + 1,
+        step = pass == 1 ? (wgt_quick() ? 3 : 1) : (n2 - n1 + 24) / 25;
+         k <= (pass == 1 ? n1 : n2); k += step) {
+      if (!emergent_alloc_run(m, o, k, x, &calls, &st) || st != WG_ERR_NOMEM)
+        ok = 0;
+      runs++;
+    }
+    if (!emergent_alloc_run(m, o, (pass == 1 ? n1 : n2) + 1, x, &calls, &st) ||
+        st != WG_OK || memcmp(x, ref, sizeof(double) * 3 * (size_t)m->num_vertices))
+      ok = 0;
+  }
+  printf("info: emergent allocation failure: %d failing runs, %ld calls in "
+         "one pass, %ld in two\n", runs, n1, n2);
+  CHECKF(ok && n2 > n1, "emergent allocation failure: %d failing runs, %ld "
+         "calls in one pass, %ld in two", runs, n1, n2);
+  free(x);
+  free(ref);
+  wg_mesh_free(m);
+}
+
 static void test_alloc_failure(void) {
   wgt_rev g;
   wg_mesh *m;
@@ -1271,6 +1433,8 @@ int main(void) {
   test_design_triangles();
   test_design_recovery();
   test_emergent();
+  test_emergent_passes();
+  test_emergent_alloc_failure();
   test_snet_jacobian();
   test_snet();
   test_alloc_failure();

@@ -664,6 +664,7 @@ class wg_emergent_options(ctypes.Structure):
         ('max_deviation', ctypes.c_double),
         ('control_points', ctypes.c_int),
         ('alternations', ctypes.c_int),
+        ('passes', ctypes.c_int),
         ('design', wg_design_options),
     ]
 
@@ -671,6 +672,7 @@ class wg_emergent_report(ctypes.Structure):
     _fields_ = [
         ('designs', ctypes.c_int),
         ('iterations', ctypes.c_int),
+        ('passes', ctypes.c_int),
         ('seconds', ctypes.c_double),
         ('closeness', ctypes.c_double),
         ('deviation_max', ctypes.c_double),

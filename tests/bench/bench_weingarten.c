@@ -28,7 +28,14 @@
  * with ceil(sqrt(N)) molds the payoff ratios (after / before) of the
  * cluster spread, median kink, largest kink, median gap and the
  * one-mold-per-panel median kink (bars: rho <= 0.10 at 1 %, <= 0.05 at
- * 2 %; spread >= 0.7x; 0.6, 0.8, 1.0, 1.0, 1.5; < 60 s at 65 x 65).
+ * 2 %; spread >= 0.7x; 0.6, 0.8, 1.0, 1.0, 1.5; < 60 s at 65 x 65);
+ * the 2 % rows again with up to 8 passes (wg_emergent_options.passes).
+ *
+ * Moonshot (issue 13): a bumped catenoid F at 1 % of the diagonal from
+ * the exact minimal patch W (3 seeds, 33 x 33), its emergent design at
+ * 1 % with one pass and with up to 8: rho by both estimators, the move
+ * from F and the distance from W (bar: a Weingarten surface within half
+ * the distance, 0.5 %).
  *
  * usage: bench_weingarten [N ...]   (default 41 65 129) */
 #define WEINGARTEN_IMPLEMENTATION
@@ -110,7 +117,7 @@ static void run_snet(int n) {
   free(X);
 }
 
-static void run_emergent(int id, int n, double budget) {
+static void run_emergent(int id, int n, double budget, int passes) {
   wg_grid_options g;
   wg_mesh *m = NULL, *d = NULL;
   wg_emergent_options o;
@@ -126,14 +133,16 @@ static void run_emergent(int id, int n, double budget) {
   b2 = wgt_rho(m, 1, 2);
   memset(&o, 0, sizeof o);
   o.max_deviation = budget;
+  o.passes = passes;
   if (wg_emergent_design(m, &o, x, &rep, NULL) == WG_OK &&
       wg_mesh_copy(m, &d, NULL) == WG_OK) {
     memcpy(d->positions, x, sizeof(double) * 3 * (size_t)m->num_vertices);
     printf("emergent roof %d %3d x %-3d budget %.2f: rho %.3f -> %.3f (1-ring "
-           "%.3f -> %.3f), spread %.2fx, moved %.4f, %d designs, %.1f s",
-           id, n, n, budget, b3, wgt_rho(d, 2, 3), b2, wgt_rho(d, 1, 2),
-           rep.spread_after / rep.spread_before, rep.deviation_max, rep.designs,
-           rep.seconds);
+           "%.3f -> %.3f), spread %.2fx, moved %.4f, %d designs in %d "
+           "pass%s, %.1f s", id, n, n, budget, b3, wgt_rho(d, 2, 3), b2,
+           wgt_rho(d, 1, 2), rep.spread_after / rep.spread_before,
+           rep.deviation_max, rep.designs, rep.passes,
+           rep.passes == 1 ? "" : "es", rep.seconds);
     if (wgt_panel_figures(m, before, NULL) && wgt_panel_figures(d, after, NULL))
       printf("; payoff: spread %.2fx, kink median %.2fx, max %.2fx, gap median "
              "%.2fx, one-mold kink median %.2fx", after[0] / before[0],
@@ -144,6 +153,109 @@ static void run_emergent(int id, int n, double budget) {
   }
   free(x);
   wg_mesh_free(m);
+  wg_mesh_free(d);
+}
+
+/* The moonshot of issue 13: a freeform surface F at 1 % of the diagonal
+ * from an exact Weingarten surface W (a minimal catenoid patch, u, v in
+ * [-0.8, 0.8]: rho ~1e-8) -- W plus four Gaussian bumps along its normal
+ * (centres, widths and signs from the seed), scaled so that the largest
+ * is 1 % of W's diagonal. The emergent design of F should find a
+ * Weingarten surface within half that distance. */
+typedef struct moon_bumps {
+  double b[4][4], amp;
+} moon_bumps;
+
+static double moon_hash01(unsigned long long x) { /* splitmix64 */
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return (double)((x ^ (x >> 31)) >> 11) / 9007199254740992.0;
+}
+
+static double moon_d(const moon_bumps *B, double u, double v) {
+  double d = 0;
+  int k;
+  for (k = 0; k < 4; k++) {
+    const double *b = B->b[k];
+    d += b[3] * exp(-((u - b[0]) * (u - b[0]) + (v - b[1]) * (v - b[1])) /
+                    (2 * b[2] * b[2]));
+  }
+  return d;
+}
+
+static void moon_surface(double u, double v, void *user, double out[3]) {
+  const moon_bumps *B = (const moon_bumps *)user;
+  double ch = cosh(v), a = B->amp * moon_d(B, u, v);
+  out[0] = ch * cos(u) + a * cos(u) / ch; /* normal (cos u, sin u, -sinh v) / cosh v */
+  out[1] = ch * sin(u) + a * sin(u) / ch;
+  out[2] = v - a * sinh(v) / ch;
+}
+
+static double moon_dist(const wg_mesh *a, const double *x, double diag) {
+  double mx = 0;
+  int v, k;
+  for (v = 0; v < a->num_vertices; v++) {
+    double e = 0;
+    for (k = 0; k < 3; k++)
+      e += (x[3 * v + k] - a->positions[3 * v + k]) *
+           (x[3 * v + k] - a->positions[3 * v + k]);
+    if (e > mx) mx = e;
+  }
+  return sqrt(mx) / diag;
+}
+
+static void run_moonshot(int seed, int n, double budget, int passes) {
+  moon_bumps B;
+  wg_grid_options g;
+  wg_mesh *W = NULL, *F = NULL, *d = NULL;
+  wg_mesh_stats st;
+  wg_emergent_options o;
+  wg_emergent_report rep;
+  double *x, diag, dmax = 0;
+  int i, j, k;
+  for (k = 0; k < 4; k++) {
+    unsigned long long h = 1000ull * (unsigned long long)seed + 10ull * k;
+    B.b[k][0] = -0.6 + 1.2 * moon_hash01(h);
+    B.b[k][1] = -0.6 + 1.2 * moon_hash01(h + 1);
+    B.b[k][2] = 0.25 + 0.2 * moon_hash01(h + 2);
+    B.b[k][3] = (moon_hash01(h + 3) < 0.5 ? -1 : 1) * (0.5 + 0.5 * moon_hash01(h + 4));
+  }
+  memset(&g, 0, sizeof g);
+  g.nu = g.nv = n;
+  g.u0 = g.v0 = -0.8;
+  g.u1 = g.v1 = 0.8;
+  B.amp = 0;
+  if (wg_mesh_grid(moon_surface, &B, &g, &W, NULL) != WG_OK) return;
+  wg_mesh_get_stats(W, &st);
+  diag = sqrt(pow(st.bbox_max[0] - st.bbox_min[0], 2) +
+              pow(st.bbox_max[1] - st.bbox_min[1], 2) +
+              pow(st.bbox_max[2] - st.bbox_min[2], 2));
+  for (i = 0; i < n; i++)
+    for (j = 0; j < n; j++)
+      dmax = fmax(dmax, fabs(moon_d(&B, -0.8 + 1.6 * i / (n - 1),
+                                    -0.8 + 1.6 * j / (n - 1))));
+  B.amp = 0.01 * diag / dmax;
+  if (wg_mesh_grid(moon_surface, &B, &g, &F, NULL) != WG_OK) return;
+  x = (double *)malloc(sizeof(double) * 3 * (size_t)F->num_vertices);
+  memset(&o, 0, sizeof o);
+  o.max_deviation = budget;
+  o.passes = passes;
+  if (x && wg_emergent_design(F, &o, x, &rep, NULL) == WG_OK &&
+      wg_mesh_copy(F, &d, NULL) == WG_OK) {
+    memcpy(d->positions, x, sizeof(double) * 3 * (size_t)F->num_vertices);
+    printf("moonshot seed %d %d x %d budget %.3f passes %d: W rho %.2g, F %.4f "
+           "from W, rho %.3f / %.3f -> %.4f / %.4f, moved %.4f, %.4f from W, "
+           "%d passes, %d designs, %.1f s\n", seed, n, n, budget, passes,
+           wgt_rho(W, 2, 3), moon_dist(W, F->positions, diag), wgt_rho(F, 2, 3),
+           wgt_rho(F, 1, 2), wgt_rho(d, 2, 3), wgt_rho(d, 1, 2),
+           rep.deviation_max, moon_dist(W, x, diag), rep.passes, rep.designs,
+           rep.seconds);
+    fflush(stdout);
+  }
+  free(x);
+  wg_mesh_free(W);
+  wg_mesh_free(F);
   wg_mesh_free(d);
 }
 
@@ -170,11 +282,20 @@ int main(int argc, char **argv) {
   {
     int id;
     for (id = 0; id < 4; id++) {
-      run_emergent(id, 33, 0.01);
-      run_emergent(id, 33, 0.02);
+      run_emergent(id, 33, 0.01, 1);
+      run_emergent(id, 33, 0.02, 1);
     }
-    run_emergent(0, 65, 0.01);
-    run_emergent(1, 65, 0.01);
+    run_emergent(0, 65, 0.01, 1);
+    run_emergent(1, 65, 0.01, 1);
+    for (id = 0; id < 4; id++) /* opt-in passes */
+      run_emergent(id, 33, 0.02, WG_EMERGENT_MAX_PASSES);
+  }
+  {
+    int seed;
+    for (seed = 1; seed <= 3; seed++) {
+      run_moonshot(seed, 33, 0.01, 1);
+      run_moonshot(seed, 33, 0.01, WG_EMERGENT_MAX_PASSES);
+    }
   }
   return 0;
 }
