@@ -169,8 +169,25 @@ int main(void) {
          "emergent: exit %d, moved %g, rho %g -> %g", rc,
          json_num(out_buf, "deviation_max"), json_num(out_buf, "rho_before"),
          json_num(out_buf, "rho_after"));
+  CHECKF(json_num(out_buf, "passes") == 1, "emergent: passes %g (default 1)",
+         json_num(out_buf, "passes"));
+  /* --passes: at most N passes (a whole number 1..8), reported */
+  rc = run_wg("weingarten build/test_weingarten_wg.obj --relation emergent "
+              "--max-deviation 0.005 --passes 2 -o build/test_weingarten_wg_em2.obj --json");
+  CHECKF((rc == 0 || rc == 1) && json_num(out_buf, "passes") >= 1 &&
+             json_num(out_buf, "passes") <= 2 &&
+             json_num(out_buf, "deviation_max") <= 0.005,
+         "emergent --passes 2: exit %d, passes %g, moved %g", rc,
+         json_num(out_buf, "passes"), json_num(out_buf, "deviation_max"));
+  rc = run_wg("weingarten build/test_weingarten_wg.obj --relation emergent "
+              "--passes 0 -o build/x.obj");
+  CHECK(rc == 2 && strstr(err_buf, "--passes") != NULL);
+  rc = run_wg("weingarten build/test_weingarten_wg.obj --relation emergent "
+              "--passes 9 -o build/x.obj");
+  CHECK(rc == 2);
   rc = run_wg("weingarten --help");
-  CHECK(rc == 0 && strstr(out_buf, "--relation") != NULL);
+  CHECK(rc == 0 && strstr(out_buf, "--relation") != NULL &&
+        strstr(out_buf, "--passes") != NULL);
   wg_mesh_free(m);
   wg_mesh_free(r);
   wgt_rev_free(&g);
