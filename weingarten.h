@@ -2243,7 +2243,8 @@ typedef struct wg_emergent_options {
 
 typedef struct wg_emergent_report {
   int designs, iterations;
-  int passes;            /* passes kept (>= 1) */
+  int passes;            /* passes kept; 0: no design lowered rho, the
+                            input is returned unchanged */
   double seconds;
   double closeness;      /* the weight the search settled on */
   double deviation_max, deviation_rms; /* from the caller's mesh, over its
@@ -22202,7 +22203,12 @@ WG__PRIV int wg__em_agree(const wg__em_ws *w, double rho, wg_allocator a,
 /* The passes (see WG_EMERGENT_MAX_PASSES): pass 0 designs m, each further
  * one the kept result (in base) within the budget left, measured from m;
  * a pass that does not lower rho, breaks the budget or parts the two
- * estimators is dropped. The kept result into w->best and the report. */
+ * estimators is dropped. When pass 0 does not lower rho either, m itself
+ * is kept (passes 0): an optimiser that cannot improve a mesh that is
+ * already Weingarten must not make it worse (measured: shared
+ * helical-minimal.obj rho 1.2e-4 -> 1.4e-3, chebyshev_sphere.obj 0.026 ->
+ * 0.044 with the 1-ring quadric's 0.040 -> 0.51). The kept result into
+ * w->best and the report. */
 WG__PRIV wg_status wg__em_passes(const wg_mesh *m, wg_mesh *base,
                                  wg_emergent_report *rep,
                                  const wg_design_options *dopt, int alts,
@@ -22213,6 +22219,10 @@ WG__PRIV wg_status wg__em_passes(const wg_mesh *m, wg_mesh *base,
   double diag = wg__em_diag(m), rho_prev = rep->rho_before, moved = 0;
   int pass, stale = 0;
   wg_status st = WG_OK;
+  memcpy(w->best, m->positions, sizeof(double) * n3); /* passes 0: m */
+  rep->rho_after = rep->rho_before;
+  rep->spread_after = rep->spread_before;
+  rep->closeness = c;
   for (pass = 0; pass < max_passes; pass++) {
     wg_weingarten_measure me;
     wg_design_report dr;
@@ -22224,8 +22234,8 @@ WG__PRIV wg_status wg__em_passes(const wg_mesh *m, wg_mesh *base,
       st = wg_weingarten_measure_pairs(w->k1, w->k2, w->n, NULL, &me, err);
     if (st != WG_OK) return st;
     wg__em_deviation(m->positions, w->pos, m->num_vertices, diag, &mx, &rms);
-    if (pass > 0 && (!(me.rho < rho_prev) || mx > budget ||
-                     !wg__em_agree(w, me.rho, a, &st, err))) {
+    if (!(me.rho < rho_prev) ||
+        (pass > 0 && (mx > budget || !wg__em_agree(w, me.rho, a, &st, err)))) {
       if (st != WG_OK) return st;
       stale = 1; /* w's pairs are the dropped pass's */
       break;

@@ -516,6 +516,8 @@ static int wgc_wg_emergent(wg_mesh *m, const wgc_wg_args *a) {
     printf("designs         %d in %d pass%s (%d iterations), closeness "
            "%.3g, %.2f s\n", r.designs, r.passes, r.passes == 1 ? "" : "es",
            r.iterations, r.closeness, r.seconds);
+    if (r.passes == 0)
+      printf("kept            the input: no design lowered rho\n");
     printf("wrote %s\n", a->out);
   }
   if (r.deviation_max > o.max_deviation) {

@@ -1229,6 +1229,39 @@ static void test_emergent_passes(void) {
   wg_mesh_free(m);
 }
 
+/* A helicoid (x, y, z) = (v cos u, v sin u, u): exactly minimal. */
+static void helicoid(double u, double v, void *user, double out[3]) {
+  (void)user;
+  out[0] = v * cos(u);
+  out[1] = v * sin(u);
+  out[2] = u;
+}
+
+/* A mesh that is already Weingarten comes back unchanged (passes 0) when
+ * no design lowers its rho (measured on this 17 x 17 helicoid, whose
+ * pairs lie on k1 + k2 = 0 to rho 6.7e-15: the design alone moved it
+ * 1e-5 of the diagonal to rho 1.4e-4). */
+static void test_emergent_keeps_weingarten(void) {
+  int n = wgt_quick() ? 13 : 17;
+  wg_mesh *m = wgt_grid(helicoid, NULL, n, n, 0, 2, 0.5, 2, 0, 0);
+  wg_emergent_report rep;
+  double *x;
+  CHECK(m != NULL);
+  if (!m) return;
+  x = (double *)malloc(sizeof(double) * 3 * (size_t)m->num_vertices);
+  CHECK_STATUS(wg_emergent_design(m, NULL, x, &rep, NULL), WG_OK);
+  printf("info: emergent on a %d x %d helicoid: rho %.3g, passes %d, %d "
+         "designs, moved %g\n", n, n, rep.rho_before, rep.passes, rep.designs,
+         rep.deviation_max);
+  CHECKF(rep.passes == 0 && rep.designs >= 1 && rep.deviation_max == 0 &&
+             rep.rho_after == rep.rho_before &&
+             memcmp(x, m->positions, sizeof(double) * 3 * (size_t)m->num_vertices) == 0,
+         "helicoid: passes %d, moved %g, rho %g -> %g", rep.passes,
+         rep.deviation_max, rep.rho_before, rep.rho_after);
+  free(x);
+  wg_mesh_free(m);
+}
+
 /* One emergent design of m with the k-th allocation failing (0: none):
  * 1 when it behaved (WG_OK or WG_ERR_NOMEM, nothing left allocated);
  * *calls the allocations made, *st the status. */
@@ -1434,6 +1467,7 @@ int main(void) {
   test_design_recovery();
   test_emergent();
   test_emergent_passes();
+  test_emergent_keeps_weingarten();
   test_emergent_alloc_failure();
   test_snet_jacobian();
   test_snet();
