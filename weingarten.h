@@ -4526,6 +4526,15 @@ WGDEF int wg_mesh_vertex_is_irregular(const wg_mesh *m, int v) {
   return val != 4;
 }
 
+/* The bounding-box diagonal of a mesh from its statistics. */
+WG__PRIV double wg__stats_diag(const wg_mesh_stats *s) {
+  double d = 0;
+  int k;
+  for (k = 0; k < 3; k++)
+    d += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
+  return sqrt(d);
+}
+
 WGDEF void wg_mesh_get_stats(const wg_mesh *m, wg_mesh_stats *s) {
   int f, v, e, k;
   double sum = 0.0;
@@ -6510,9 +6519,7 @@ WGDEF wg_status wg_mesh_check(const wg_mesh *m, double weld_tolerance,
   c->planarity_median = wg__median_sorted(plan, c->quads);
   c->components = wg__check_components(m, parent);
   wg_mesh_get_stats(m, &st);
-  diag = sqrt((st.bbox_max[0] - st.bbox_min[0]) * (st.bbox_max[0] - st.bbox_min[0]) +
-              (st.bbox_max[1] - st.bbox_min[1]) * (st.bbox_max[1] - st.bbox_min[1]) +
-              (st.bbox_max[2] - st.bbox_min[2]) * (st.bbox_max[2] - st.bbox_min[2]));
+  diag = wg__stats_diag(&st);
   c->weld_tolerance = weld_tolerance > 0.0 ? weld_tolerance : 1e-9 * diag;
   c->duplicate_vertices = wg__check_duplicates(m, c->weld_tolerance, work + 5 * nf);
   wg__free(&m->allocator, work);
@@ -21208,15 +21215,6 @@ WG__PRIV wg_status wg__wd_blocks(wg_design *d, wg_error *err) {
  * the design estimator, F_scale = kappa times the median |grad F| there
  * (so the relation residual is about the distance in the curvature plane
  * over kappa), kappa^degree where that is 0. */
-/* The bounding-box diagonal of a mesh from its statistics. */
-WG__PRIV double wg__stats_diag(const wg_mesh_stats *s) {
-  double d = 0;
-  int k;
-  for (k = 0; k < 3; k++)
-    d += (s->bbox_max[k] - s->bbox_min[k]) * (s->bbox_max[k] - s->bbox_min[k]);
-  return sqrt(d);
-}
-
 WG__PRIV wg_status wg__wd_scales(wg_design *d, const wg_mesh *m,
                                  wg_error *err) {
   wg_mesh_stats s;
@@ -21365,18 +21363,25 @@ WGDEF wg_status wg_design_create(const wg_mesh *m, const wg_relation *rel,
 }
 
 /* Largest and rms distance from the input, over the diagonal. */
-WG__PRIV void wg__wd_deviation(const wg_design *d, wg_design_report *r) {
-  double mx = 0, s = 0;
+/* Largest and rms distance of pos from P0 (nv points), over diag. */
+WG__PRIV void wg__deviation(const double *P0, const double *pos, int nv,
+                            double diag, double *mx, double *rms) {
+  double m2 = 0, s = 0;
   int v;
-  for (v = 0; v < d->nv; v++) {
+  for (v = 0; v < nv; v++) {
     double e[3], l;
-    wg__sub3(e, d->x + 3 * v, d->xin + 3 * v);
+    wg__sub3(e, pos + 3 * v, P0 + 3 * v);
     l = wg__dot3(e, e);
     s += l;
-    if (l > mx) mx = l;
+    if (l > m2) m2 = l;
   }
-  r->deviation_max = sqrt(mx) / d->diag;
-  r->deviation_rms = d->nv ? sqrt(s / d->nv) / d->diag : 0.0;
+  *mx = sqrt(m2) / diag;
+  *rms = nv ? sqrt(s / nv) / diag : 0.0;
+}
+
+WG__PRIV void wg__wd_deviation(const wg_design *d, wg_design_report *r) {
+  wg__deviation(d->xin, d->x, d->nv, d->diag, &r->deviation_max,
+                &r->deviation_rms);
 }
 
 /* The design objective 1/2 sum r^2 at the current positions (t = 0 after
@@ -22106,23 +22111,6 @@ WG__PRIV double wg__em_diag(const wg_mesh *m) {
   return wg__stats_diag(&s);
 }
 
-/* Largest and rms distance of pos from P0 (nv points), over diag (as
- * wg__wd_deviation). */
-WG__PRIV void wg__em_deviation(const double *P0, const double *pos, int nv,
-                               double diag, double *mx, double *rms) {
-  double m2 = 0, s = 0;
-  int v;
-  for (v = 0; v < nv; v++) {
-    double e[3], l;
-    wg__sub3(e, pos + 3 * v, P0 + 3 * v);
-    l = wg__dot3(e, e);
-    s += l;
-    if (l > m2) m2 = l;
-  }
-  *mx = sqrt(m2) / diag;
-  *rms = nv ? sqrt(s / nv) / diag : 0.0;
-}
-
 /* Workspace of the emergent design (nv vertices): the curvature pairs of
  * the vertices two rings inside, scratch, a pass's result and the kept
  * one, and the pass's result as a mesh (for its curvature). */
@@ -22138,9 +22126,9 @@ typedef struct wg__em_ws {
 WG__PRIV wg_status wg__em_pass(const wg_mesh *in, wg_emergent_report *rep,
                                const wg_design_options *dopt, int alts,
                                double budget, double *c, wg__em_ws *w,
-                               wg_design_report *dr, wg_allocator a,
-                               wg_error *err) {
+                               wg_allocator a, wg_error *err) {
   size_t n3 = 3 * (size_t)in->num_vertices;
+  wg_design_report dr;
   int alt;
   wg_status st;
   for (alt = 0; alt < alts; alt++) {
@@ -22148,7 +22136,7 @@ WG__PRIV wg_status wg__em_pass(const wg_mesh *in, wg_emergent_report *rep,
       return wg__fail(err, WG_ERR_SINGULAR, NULL, 0, -1,
                       "emergent: the curvature pairs have no spread to fit "
                       "a curve to");
-    st = wg__em_search(in, rep, dopt, budget, c, w->pos, w->tmp, dr, err);
+    st = wg__em_search(in, rep, dopt, budget, c, w->pos, w->tmp, &dr, err);
     if (st != WG_OK) return st;
     memcpy(w->cur->positions, w->pos, sizeof(double) * n3);
     st = wg__em_pairs(w->cur, w->dist, a, w->k1, w->k2, &w->n, err);
@@ -22225,15 +22213,13 @@ WG__PRIV wg_status wg__em_passes(const wg_mesh *m, wg_mesh *base,
   rep->closeness = c;
   for (pass = 0; pass < max_passes; pass++) {
     wg_weingarten_measure me;
-    wg_design_report dr;
     double b = pass ? (budget - moved) * diag / wg__em_diag(base) : budget;
     double mx, rms;
-    memset(&dr, 0, sizeof dr);
-    st = wg__em_pass(pass ? base : m, rep, dopt, alts, b, &c, w, &dr, a, err);
+    st = wg__em_pass(pass ? base : m, rep, dopt, alts, b, &c, w, a, err);
     if (st == WG_OK)
       st = wg_weingarten_measure_pairs(w->k1, w->k2, w->n, NULL, &me, err);
     if (st != WG_OK) return st;
-    wg__em_deviation(m->positions, w->pos, m->num_vertices, diag, &mx, &rms);
+    wg__deviation(m->positions, w->pos, m->num_vertices, diag, &mx, &rms);
     if (!(me.rho < rho_prev) ||
         (pass > 0 && (mx > budget || !wg__em_agree(w, me.rho, a, &st, err)))) {
       if (st != WG_OK) return st;

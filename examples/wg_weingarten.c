@@ -106,13 +106,10 @@ static int wgc_wg_parse(int argc, char **argv, wgc_wg_args *a) {
       } else if (!strcmp(s, "--fairness")) a->fairness = v;
       else a->max_dev = v;
     } else if (!strcmp(s, "--passes")) {
-      double v;
       if (i + 1 >= argc) return wgc_usage("weingarten", "%s needs a value", s);
-      if (!wgc_parse_double(argv[++i], &v) || v != floor(v) || v < 1 ||
-          v > WG_EMERGENT_MAX_PASSES)
+      if (!wgc_parse_int(argv[++i], 1, WG_EMERGENT_MAX_PASSES, &a->passes))
         return wgc_usage("weingarten", "--passes needs a whole number 1..%d, "
                          "not '%s'", WG_EMERGENT_MAX_PASSES, argv[i]);
-      a->passes = (int)v;
     } else if (s[0] == '-' && s[1] != '\0') {
       return wgc_usage("weingarten", "unknown option '%s'", s);
     } else if (a->mesh) {

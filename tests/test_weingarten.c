@@ -1206,7 +1206,7 @@ static void test_emergent_passes(void) {
              "%.4f), %d designs\n", n, n, rep[1].rho_before, rho1,
              rep[1].deviation_max, a3, a2, rep[2].passes, mv, rep[2].designs);
       /* measured 0.088x (8 passes, 17 x 17), 0.68x (4, 13 x 13) */
-      CHECKF(rep[2].passes >= 2 && a3 < (quick ? 0.75 : 0.5) * rho1 &&
+      CHECKF(rep[2].passes >= 2 && a3 < (quick ? 0.75 : 0.2) * rho1 &&
                  mv <= 0.01 &&
                  fabs(mv - rep[2].deviation_max) < 1e-12 &&
                  fabs(rep[2].rho_after - a3) < 1e-12 && a3 <= 1.5 * a2 &&

@@ -166,13 +166,6 @@ typedef struct moon_bumps {
   double b[4][4], amp;
 } moon_bumps;
 
-static double moon_hash01(unsigned long long x) { /* splitmix64 */
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return (double)((x ^ (x >> 31)) >> 11) / 9007199254740992.0;
-}
-
 static double moon_d(const moon_bumps *B, double u, double v) {
   double d = 0;
   int k;
@@ -212,14 +205,16 @@ static void run_moonshot(int seed, int n, double budget, int passes) {
   wg_mesh_stats st;
   wg_emergent_options o;
   wg_emergent_report rep;
+  wg_rng rng;
   double *x, diag, dmax = 0;
   int i, j, k;
+  wg_rng_seed(&rng, (uint64_t)seed);
   for (k = 0; k < 4; k++) {
-    unsigned long long h = 1000ull * (unsigned long long)seed + 10ull * k;
-    B.b[k][0] = -0.6 + 1.2 * moon_hash01(h);
-    B.b[k][1] = -0.6 + 1.2 * moon_hash01(h + 1);
-    B.b[k][2] = 0.25 + 0.2 * moon_hash01(h + 2);
-    B.b[k][3] = (moon_hash01(h + 3) < 0.5 ? -1 : 1) * (0.5 + 0.5 * moon_hash01(h + 4));
+    B.b[k][0] = -0.6 + 1.2 * wg_rng_uniform(&rng);
+    B.b[k][1] = -0.6 + 1.2 * wg_rng_uniform(&rng);
+    B.b[k][2] = 0.25 + 0.2 * wg_rng_uniform(&rng);
+    B.b[k][3] = (wg_rng_uniform(&rng) < 0.5 ? -1 : 1) *
+                (0.5 + 0.5 * wg_rng_uniform(&rng));
   }
   memset(&g, 0, sizeof g);
   g.nu = g.nv = n;
