@@ -1413,8 +1413,11 @@ typedef enum wg_cluster_method {
 #define WG_CLUSTER_SEED_SAMPLE 64
 
 /* Default iteration caps of the joint LM (wg_panel_options.max_iterations
- * = 0), chosen by measurement on the demo surface (docs/panel.md). */
-#define WG_PANEL_JOINT_ITERATIONS 100
+ * = 0), chosen by measurement (docs/panel.md, "Joint LM iterations"): the
+ * joint fit ends on its plateau test; 300 is a safety cap above the 189
+ * iterations the slowest of nine real meshes needs (100 cut four of them
+ * short); one mold per panel is settled after 10-20. */
+#define WG_PANEL_JOINT_ITERATIONS 300
 #define WG_PANEL_BASELINE_ITERATIONS 20
 
 typedef struct wg_cluster_options {

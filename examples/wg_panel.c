@@ -32,7 +32,7 @@ static const char *wgp_usage_text =
     "             (worst first), panels.mtl (formats: docs/panel.md),\n"
     "             report.html (one self-contained page to hand on)\n"
     "  --iterations N  joint-fit iterations, shared molds and baseline (default\n"
-    "             100 and 20; 0: none, the per-cluster fit only)\n"
+    "             300 and 20; 0: none, the per-cluster fit only)\n"
     "  --seed S   clustering seed (default 0)\n"
     "  --tol-gap G, --tol-kink DEG  the joint fit's tolerances, by which the gap\n"
     "             (mesh units) and kink (degrees) residuals are divided (defaults\n"

@@ -181,7 +181,7 @@ int main(void) {
            dir);
   rc = run_wg(args);
   /* 4 cubic molds: the joint fit stops on its plateau test (a cost test)
-     before its 100-iteration cap (it used to reach the cap) */
+     before its cap (it used to reach the former cap of 100) */
   CHECKF(rc == 0, "exit %d: %s", rc, err_buf);
   CHECK(err_buf[0] == '\0');
   CHECK(strstr(out_buf, "\"converged\": true, \"stop_reason\": "
