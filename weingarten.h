@@ -1674,7 +1674,9 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
  * whose fit meets a largest gap and a largest kink at every seam sample
  * (or at a percentile of them). Probes are fits without the baseline and
  * with the joint fit capped at probe_iterations (about a quarter of a
- * default fit's time). The search starts at ceil(sqrt(N)), doubles the
+ * default fit's time); a probe that misses both by at most 1.5x is fitted
+ * again with the joint fit's own cap (a capped fit is not converged, and
+ * a near miss is often a meet). The search starts at ceil(sqrt(N)), doubles the
  * count until a probe meets both tolerances (up to N, one mold per panel),
  * or halves it while they still meet, then bisects between the largest
  * count that failed and the smallest that met. The returned count gets
@@ -17675,7 +17677,16 @@ typedef struct wg__msearch {
   const wg_allocator *a;
   double pct;
   int probe_iters;
+  double last_gap, last_kink; /* the latest fit's figures at pct */
 } wg__msearch;
+
+/* A probe that misses both tolerances by at most this factor (the larger
+ * of gap / gap_tol and kink / kink_tol) is fitted again with the joint
+ * fit's own cap: a capped fit is not converged, and on real meshes a near
+ * miss is often a meet (shared enneper2, 900 panels, 30 molds: largest
+ * kink 0.519 deg after 30 iterations, 0.487 at the plateau test; with
+ * probes alone the search answered 881 molds for a 0.5 deg tolerance). */
+#define WG__MSEARCH_NEAR 1.5
 
 /* Record (k, gap, kink) in the curve, kept sorted by k; a count seen
  * again takes the new figures. */
@@ -17697,16 +17708,17 @@ WG__PRIV void wg__msearch_record(wg_molds_search_report *rep, int k, double gap,
   rep->curve_kink_deg[i] = kink;
 }
 
-/* One fit at k molds: a probe (capped joint fit, no baseline) or the full
- * fit; *meets from its figures at the percentile. The result is kept in
- * *keep when keep is not NULL, else freed. */
+/* One fit at k molds: a probe (full 0: capped joint fit, no baseline; 2:
+ * the joint fit's own cap, no baseline) or the full fit (1); *meets from
+ * its figures at the percentile. The result is kept in *keep when keep is
+ * not NULL, else freed. */
 WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
                                    wg_panel_result **keep, wg_error *err) {
   wg_panel_result *r = NULL;
   double gap, kink, *tmp;
   wg_status st;
   st = wg__psess_fit(s->S, k, full ? s->o->panel.max_iterations : s->probe_iters,
-                     full ? s->o->panel.skip_baseline : 1, &r, err);
+                     full == 1 ? s->o->panel.skip_baseline : 1, &r, err);
   if (st != WG_OK) return st;
   tmp = WG__ALLOC(s->a, double, (size_t)r->num_seam_samples + 1);
   if (!tmp) {
@@ -17718,8 +17730,10 @@ WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
                         180.0 / WG__PI, tmp);
   wg__free(s->a, tmp);
   *meets = gap <= s->o->gap_tol && kink <= s->o->kink_tol_deg;
+  s->last_gap = gap;
+  s->last_kink = kink;
   wg__msearch_record(s->rep, k, gap, kink);
-  if (full) {
+  if (full == 1) {
     s->rep->full_fits++;
     s->rep->gap = gap;
     s->rep->kink_deg = kink;
@@ -17731,6 +17745,23 @@ WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
   return WG_OK;
 }
 
+/* A probe at k; a near miss (WG__MSEARCH_NEAR) is fitted again with the
+ * joint fit's own cap when that is the larger, and that verdict (and its
+ * figures in the curve) stand. */
+WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
+                                     wg_error *err) {
+  int cap = s->o->panel.max_iterations ? s->o->panel.max_iterations
+                                        : WG_PANEL_JOINT_ITERATIONS;
+  double over;
+  wg_status st = wg__msearch_fit(s, k, 0, ok, NULL, err);
+  if (st != WG_OK || *ok || cap <= s->probe_iters) return st;
+  over = s->last_gap / s->o->gap_tol;
+  if (s->last_kink / s->o->kink_tol_deg > over)
+    over = s->last_kink / s->o->kink_tol_deg;
+  if (!(over <= WG__MSEARCH_NEAR)) return WG_OK;
+  return wg__msearch_fit(s, k, 2, ok, NULL, err);
+}
+
 /* The bracket: lo the largest count that failed (0: none), hi the
  * smallest that met (0: none up to N). */
 WG__PRIV wg_status wg__msearch_bracket(wg__msearch *s, int *lo, int *hi,
@@ -17740,7 +17771,7 @@ WG__PRIV wg_status wg__msearch_bracket(wg__msearch *s, int *lo, int *hi,
   if (k > n) k = n;
   *lo = *hi = 0;
   for (;;) { /* double while failing, halve while meeting */
-    st = wg__msearch_fit(s, k, 0, &ok, NULL, err);
+    st = wg__msearch_probe(s, k, &ok, err);
     if (st != WG_OK) return st;
     if (ok) *hi = k;
     else *lo = k;
@@ -17750,7 +17781,7 @@ WG__PRIV wg_status wg__msearch_bracket(wg__msearch *s, int *lo, int *hi,
   }
   while (*hi && *hi - *lo > 1) { /* bisect */
     k = *lo + (*hi - *lo) / 2;
-    st = wg__msearch_fit(s, k, 0, &ok, NULL, err);
+    st = wg__msearch_probe(s, k, &ok, err);
     if (st != WG_OK) return st;
     if (ok) *hi = k;
     else *lo = k;

@@ -252,6 +252,67 @@ static void test_vase_fallback(void) {
   wg_mesh_free(m);
 }
 
+/* A probe that nearly misses is fitted again with the joint fit's own
+ * cap (WG__MSEARCH_NEAR = 1.5): tolerances 1 % above what the converged
+ * fit reaches at ceil(sqrt(60)) = 8 molds, probes of 40 joint iterations
+ * (with 1 to 30 the probe at 8 is 2.4-2.5x off, with 130 it meets). The
+ * search starts at 8: its probe misses by less than 1.5x (checked below),
+ * the converged fit meets, so the answer is at most 8; with the probes'
+ * verdict alone it is above 8 (every count up to the answer from the
+ * largest failed probe; measured: 44). On shared enneper2 (900 panels,
+ * largest gap 0.002, kink 0.5 deg) probes alone answered 881 molds where
+ * 27 meet. */
+static void test_vase_near_miss(void) {
+  wg_mesh *m;
+  wg_molds_search_options o;
+  wg_molds_search_report q;
+  wg_panel_options po;
+  wg_panel_result *r = NULL, *f = NULL;
+  double g8, k8;
+  if (wgt_quick()) { /* 19 s under the sanitizers */
+    wgt_quick_note("the near-miss search runs in the full variant only");
+    return;
+  }
+  m = wgt_grid(vase, NULL, 12, 6, 0, 2 * PI, 0, 2.5, 1, 0);
+  memset(&po, 0, sizeof po);
+  po.molds = 8;
+  po.skip_baseline = 1;
+  CHECK_STATUS(wg_panel_solve(m, &po, &f, NULL), WG_OK);
+  if (!f) {
+    wg_mesh_free(m);
+    return;
+  }
+  g8 = nearest_rank(f->seam_gap, f->num_seam_samples, 100, 1.0);
+  k8 = nearest_rank(f->seam_kink, f->num_seam_samples, 100, 180.0 / PI);
+  wg_panel_result_free(f);
+  f = NULL;
+  po.max_iterations = 40; /* the probe at 8, as the search runs it */
+  CHECK_STATUS(wg_panel_solve(m, &po, &f, NULL), WG_OK);
+  if (f) {
+    double pg = nearest_rank(f->seam_gap, f->num_seam_samples, 100, 1.0);
+    double pk = nearest_rank(f->seam_kink, f->num_seam_samples, 100, 180.0 / PI);
+    double over = pg / (1.01 * g8) > pk / (1.01 * k8) ? pg / (1.01 * g8)
+                                                      : pk / (1.01 * k8);
+    CHECKF(over > 1 && over <= 1.5,
+           "near miss: the probe at 8 molds is %.3g x the tolerance (gap "
+           "%.4g vs %.4g, kink %.4g vs %.4g deg)", over, pg,
+           1.01 * g8, pk, 1.01 * k8);
+  }
+  wg_panel_result_free(f);
+  memset(&o, 0, sizeof o);
+  o.gap_tol = 1.01 * g8;
+  o.kink_tol_deg = 1.01 * k8;
+  o.probe_iterations = 40;
+  CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
+  if (r) {
+    CHECKF(q.met == 1 && q.molds <= 8, "near miss: met %d at %d molds (<= 8)",
+           q.met, q.molds);
+    check_answer("vase near miss", r, &q, &o, m->num_faces);
+  }
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
 static void test_invalid(void) {
   wg_mesh *m = wgt_grid(plane, NULL, 4, 4, 0, 3, 0, 3, 0, 0);
   wg_molds_search_options o;
@@ -283,6 +344,7 @@ int main(void) {
   test_plane();
   test_vase();
   test_vase_fallback();
+  test_vase_near_miss();
   test_invalid();
   test_search_nomem();
   return wgt_summary();
