@@ -82,6 +82,11 @@ BENCHES   := $(patsubst tests/bench/%.c,$(B)/bench/%,$(BENCH_SRCS))
 # implementation's one translation unit take 29 s instead of 20 under asan.
 V_gcc_CC     := $(CC)
 V_gcc_FLAGS  := -std=c99 -O2 -g1
+# The gcc variant's implementation object is also the libraries' (below):
+# position-independent, wg_ names of default visibility, the rest hidden;
+# no semantic interposition, so calls between wg_ functions inline as in
+# a static build. One optimised compile of the header less per make test.
+V_gcc_IMPL   := -fPIC -fvisibility=hidden -fno-semantic-interposition -DWG_SHARED_LIBRARY
 V_gxx_CC     := $(CXX)
 V_gxx_FLAGS  := -x c++ -std=c++11 -O2 -g1
 V_asan_CC    := $(CC)
@@ -128,7 +133,7 @@ define VARIANT_RULES
 $(B)/$(1)/impl.o: tests/impl.c weingarten.h
 	$$(call need_cc,$(V_$(1)_CC))
 	@mkdir -p $(B)/$(1)
-	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(POSIX) $(WARN) -c -o $$@ tests/impl.c
+	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(V_$(1)_IMPL) $(POSIX) $(WARN) -c -o $$@ tests/impl.c
 $(B)/$(1)/%: tests/%.c $(B)/$(1)/impl.o $(TEST_HDRS)
 	$(V_$(1)_CC) $(V_$(1)_FLAGS) $(POSIX) $(WARN) -c -o $$@.o $$<
 	$(V_$(1)_CC) $(LINKFLAGS_$(1)) -o $$@ $$@.o $(B)/$(1)/impl.o -lm
@@ -138,11 +143,12 @@ $(foreach v,$(VARIANTS),$(eval $(call VARIANT_RULES,$(v))))
 TEST_BINS := $(foreach v,$(VARIANTS),$(addprefix $(B)/$(v)/,$(TEST_NAMES)))
 
 # WEINGARTEN_STATIC: the implementation private to one file, as C and C++;
-# WG_NO_STDIO (C and C++) and host allocator macros. One target per
+# WG_NO_STDIO (C and C++) and host allocator macros (WG_NO_SIMD is the
+# portable object the examples run on, below). One target per
 # program, so that they build in parallel with the rest; at -O0, as they
 # check that the configurations compile and link (the variants compile
 # the same code optimised, with every warning).
-STATIC_BINS := $(addprefix $(B)/static/,static_c static_cxx no_stdio no_stdio_cxx host_alloc no_simd)
+STATIC_BINS := $(addprefix $(B)/static/,static_c static_cxx no_stdio no_stdio_cxx host_alloc)
 $(B)/static/static_c: tests/static_build.c weingarten.h
 	@mkdir -p $(B)/static
 	$(CC) -std=c99 -O0 $(WARN) -o $@ $< -lm
@@ -159,10 +165,6 @@ $(B)/static/host_alloc: tests/config_build.c weingarten.h
 	@mkdir -p $(B)/static
 	$(CC) -std=c99 -O0 $(WARN) -DCONFIG_HOST_ALLOCATOR -o $@ $< -lm
 
-$(B)/static/no_simd: tests/config_build.c weingarten.h
-	@mkdir -p $(B)/static
-	$(CC) -std=c99 -O0 $(WARN) -DWG_NO_SIMD -o $@ $< -lm
-
 # The libraries for hosts (Python's ctypes, Blender, a plugin's build):
 # build/libweingarten.so exports only the wg_ names (-fvisibility=hidden,
 # WGDEF with WG_SHARED_LIBRARY) under the soname libweingarten.so.MAJOR
@@ -171,15 +173,13 @@ $(B)/static/no_simd: tests/config_build.c weingarten.h
 LIB_VERSION := $(shell sed -n 's/^\#define WG_VERSION_STRING "\(.*\)"/\1/p' weingarten.h)
 LIB_MAJOR   := $(firstword $(subst ., ,$(LIB_VERSION)))
 lib: $(B)/libweingarten.so $(B)/libweingarten.a
-# One object for both: position-independent, wg_ names of default
-# visibility, everything else hidden (a static link sees them all the same).
-$(B)/lib/weingarten.o: tests/shared_lib.c weingarten.h
-	@mkdir -p $(B)/lib
-	$(CC) -std=c99 -O2 -fPIC -fvisibility=hidden -DWG_SHARED_LIBRARY $(POSIX) $(WARN) -c -o $@ $<
-$(B)/libweingarten.so: $(B)/lib/weingarten.o
+# One object for both, the gcc variant's implementation (V_gcc_IMPL):
+# position-independent, wg_ names of default visibility, everything else
+# hidden (a static link sees them all the same).
+$(B)/libweingarten.so: $(B)/gcc/impl.o
 	$(CC) -shared -Wl,-soname,libweingarten.so.$(LIB_MAJOR) -o $@ $< -lm
 	@ln -sf libweingarten.so $(B)/libweingarten.so.$(LIB_MAJOR)
-$(B)/libweingarten.a: $(B)/lib/weingarten.o
+$(B)/libweingarten.a: $(B)/gcc/impl.o
 	rm -f $@ && ar rcs $@ $<
 
 # The Python module's tests (run by tests/run.sh with each python3 found).
@@ -191,7 +191,7 @@ check-static: $(STATIC_BINS) $(B)/libweingarten.so $(B)/libweingarten.a
 	$(B)/static/lib_client_a && $(B)/static/lib_client_so
 	$(B)/static/static_c > $(B)/static/static_c.out
 	$(B)/static/static_cxx > $(B)/static/static_cxx.out
-	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null && $(B)/static/no_simd > /dev/null
+	$(B)/static/no_stdio > /dev/null && $(B)/static/no_stdio_cxx > /dev/null && $(B)/static/host_alloc > /dev/null
 	@if command -v nm > /dev/null; then \
 	  n=$$(nm -D --defined-only $(B)/libweingarten.so | awk 'NF == 3 {print $$3}' | grep -c '^wg_'); \
 	  bad=$$(nm -D --defined-only $(B)/libweingarten.so | awk 'NF == 3 {print $$3}' | grep -v '^wg_' | head -3); \

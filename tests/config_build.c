@@ -1,6 +1,6 @@
 /* Configuration builds (part of `make check-static`): the header with
- * WG_NO_STDIO, with WG_NO_SIMD (portable kernels only), and with the
- * allocator macros of the host (all three). */
+ * WG_NO_STDIO and with the allocator macros of the host (WG_NO_SIMD is
+ * checked by the examples' portable object, tests/impl.c). */
 #ifdef CONFIG_HOST_ALLOCATOR
 #include <stdlib.h>
 static long config_allocs = 0;
