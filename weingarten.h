@@ -1674,9 +1674,9 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
  * whose fit meets a largest gap and a largest kink at every seam sample
  * (or at a percentile of them). Probes are fits without the baseline and
  * with the joint fit capped at probe_iterations (about a quarter of a
- * default fit's time); a probe that misses both by at most 1.5x is fitted
- * again with the joint fit's own cap (a capped fit is not converged, and
- * a near miss is often a meet). The search starts at ceil(sqrt(N)), doubles the
+ * default fit's time); a probe that misses by at most 1.5x is continued
+ * up to the joint fit's own cap (a capped fit is not converged, and a
+ * near miss is often a meet). The search starts at ceil(sqrt(N)), doubles the
  * count until a probe meets both tolerances (up to N, one mold per panel),
  * or halves it while they still meet, then bisects between the largest
  * count that failed and the smallest that met. The returned count gets
@@ -17627,6 +17627,43 @@ WG__PRIV wg_status wg__psess_fit(wg__psess *S, int molds, int max_iterations,
   return WG_OK;
 }
 
+/* The joint fit continued for at most more_iterations from the state the
+ * last fit of this session left (its clusters, molds and placements; no
+ * baseline): the fewest-molds search's re-fit of a near-miss probe, which
+ * so does not repeat the probe's iterations. */
+WG__PRIV wg_status wg__psess_continue(wg__psess *S, int more_iterations,
+                                      wg_panel_result **out, wg_error *err) {
+  wg__pctx *c = &S->c;
+  wg_panel_options o = S->opt;
+  wg__panel_opts po;
+  wg_panel_result *res;
+  int iters = 0;
+  wg_status st;
+  *out = NULL;
+  o.molds = c->nmolds;
+  o.max_iterations = more_iterations;
+  o.skip_baseline = 1;
+  st = wg__panel_resolve(&o, c->m->num_faces, &po, err);
+  if (st != WG_OK) return st;
+  res = wg__psess_result(S);
+  if (!res) return wg__panel_nomem(err);
+  st = wg__joint(c, more_iterations, &iters, &res->lm_stop, NULL, err);
+  if (st != WG_ERR_NOMEM) {
+    res->lm_status = st;
+    res->lm_iterations = iters;
+    wg__clear_error(err);
+    wg__report(c, &res->report, c->gtmp, c->ktmp, c->tmp);
+    st = wg__panel_result_stage(c, &po, res, err);
+  }
+  if (st == WG_OK) st = wg__psess_unscale(S, res, err);
+  if (st != WG_OK) {
+    wg_panel_result_free(res);
+    return st;
+  }
+  *out = res;
+  return WG_OK;
+}
+
 /* The solve runs on the mesh scaled by 1/s, s its mean edge length, so
  * that every constant inside (finite-difference steps, ridges, the LM's
  * damping of lengths against curvatures) sees the same numbers in any
@@ -17678,14 +17715,16 @@ typedef struct wg__msearch {
   double pct;
   int probe_iters;
   double last_gap, last_kink; /* the latest fit's figures at pct */
+  wg_lm_stop last_stop;       /* and why its joint fit stopped */
+  int more_iters;             /* a re-fit's iterations (wg__msearch_probe) */
 } wg__msearch;
 
-/* A probe that misses both tolerances by at most this factor (the larger
- * of gap / gap_tol and kink / kink_tol) is fitted again with the joint
- * fit's own cap: a capped fit is not converged, and on real meshes a near
- * miss is often a meet (shared enneper2, 900 panels, 30 molds: largest
- * kink 0.519 deg after 30 iterations, 0.487 at the plateau test; with
- * probes alone the search answered 881 molds for a 0.5 deg tolerance). */
+/* A probe that misses by at most this factor (the larger of gap / gap_tol
+ * and kink / kink_tol) is continued up to the joint fit's own cap: a
+ * capped fit is not converged, and on real meshes a near miss is often a
+ * meet (shared enneper2, 900 panels, 30 molds: largest kink 0.519 deg
+ * after 30 iterations, 0.487 at the plateau test; with probes alone the
+ * search answered 881 molds for a 0.5 deg tolerance, now 27). */
 #define WG__MSEARCH_NEAR 1.5
 
 /* Record (k, gap, kink) in the curve, kept sorted by k; a count seen
@@ -17709,17 +17748,21 @@ WG__PRIV void wg__msearch_record(wg_molds_search_report *rep, int k, double gap,
 }
 
 /* One fit at k molds: a probe (full 0: capped joint fit, no baseline; 2:
- * the joint fit's own cap, no baseline) or the full fit (1); *meets from
- * its figures at the percentile. The result is kept in *keep when keep is
- * not NULL, else freed. */
+ * the last fit's joint fit continued for s->more_iters, no baseline) or
+ * the full fit (1); *meets from its figures at the percentile. The result
+ * is kept in *keep when keep is not NULL, else freed. */
 WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
                                    wg_panel_result **keep, wg_error *err) {
   wg_panel_result *r = NULL;
   double gap, kink, *tmp;
   wg_status st;
-  st = wg__psess_fit(s->S, k, full ? s->o->panel.max_iterations : s->probe_iters,
-                     full == 1 ? s->o->panel.skip_baseline : 1, &r, err);
+  if (full == 2)
+    st = wg__psess_continue(s->S, s->more_iters, &r, err);
+  else
+    st = wg__psess_fit(s->S, k, full ? s->o->panel.max_iterations : s->probe_iters,
+                       full ? s->o->panel.skip_baseline : 1, &r, err);
   if (st != WG_OK) return st;
+  s->last_stop = r->lm_stop;
   tmp = WG__ALLOC(s->a, double, (size_t)r->num_seam_samples + 1);
   if (!tmp) {
     wg_panel_result_free(r);
@@ -17745,9 +17788,9 @@ WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
   return WG_OK;
 }
 
-/* A probe at k; a near miss (WG__MSEARCH_NEAR) is fitted again with the
- * joint fit's own cap when that is the larger, and that verdict (and its
- * figures in the curve) stand. */
+/* A probe at k; a near miss (WG__MSEARCH_NEAR) whose joint fit stopped on
+ * its cap is continued up to the joint fit's own cap (when that is the
+ * larger), and that verdict (and its figures in the curve) stand. */
 WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
                                      wg_error *err) {
   int cap = s->o->panel.max_iterations ? s->o->panel.max_iterations
@@ -17758,7 +17801,9 @@ WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
   over = s->last_gap / s->o->gap_tol;
   if (s->last_kink / s->o->kink_tol_deg > over)
     over = s->last_kink / s->o->kink_tol_deg;
-  if (!(over <= WG__MSEARCH_NEAR)) return WG_OK;
+  if (!(over <= WG__MSEARCH_NEAR) || wg_lm_stop_converged(s->last_stop))
+    return WG_OK;
+  s->more_iters = cap - s->probe_iters;
   return wg__msearch_fit(s, k, 2, ok, NULL, err);
 }
 

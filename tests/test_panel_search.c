@@ -252,14 +252,15 @@ static void test_vase_fallback(void) {
   wg_mesh_free(m);
 }
 
-/* A probe that nearly misses is fitted again with the joint fit's own
- * cap (WG__MSEARCH_NEAR = 1.5): tolerances 1 % above what the converged
- * fit reaches at ceil(sqrt(60)) = 8 molds, probes of 40 joint iterations
- * (with 1 to 30 the probe at 8 is 2.4-2.5x off, with 130 it meets). The
- * search starts at 8: its probe misses by less than 1.5x (checked below),
- * the converged fit meets, so the answer is at most 8; with the probes'
+/* A probe that nearly misses is continued up to the joint fit's own cap
+ * (WG__MSEARCH_NEAR = 1.5): tolerances 5 % above what the converged fit
+ * reaches at ceil(sqrt(60)) = 8 molds (the continued fit ends 0.3 % above
+ * the fresh one on the gap), probes of 40 joint iterations (with 1 to 30
+ * the probe at 8 is 2.4-2.5x off, with 130 it meets). The search starts
+ * at 8: its probe misses by less than 1.5x (checked below), the continued
+ * fit meets, so the answer is at most 8; with the probes'
  * verdict alone it is above 8 (every count up to the answer from the
- * largest failed probe; measured: 44). On shared enneper2 (900 panels,
+ * largest failed probe; measured: 42). On shared enneper2 (900 panels,
  * largest gap 0.002, kink 0.5 deg) probes alone answered 881 molds where
  * 27 meet. */
 static void test_vase_near_miss(void) {
@@ -291,17 +292,17 @@ static void test_vase_near_miss(void) {
   if (f) {
     double pg = nearest_rank(f->seam_gap, f->num_seam_samples, 100, 1.0);
     double pk = nearest_rank(f->seam_kink, f->num_seam_samples, 100, 180.0 / PI);
-    double over = pg / (1.01 * g8) > pk / (1.01 * k8) ? pg / (1.01 * g8)
-                                                      : pk / (1.01 * k8);
+    double over = pg / (1.05 * g8) > pk / (1.05 * k8) ? pg / (1.05 * g8)
+                                                      : pk / (1.05 * k8);
     CHECKF(over > 1 && over <= 1.5,
            "near miss: the probe at 8 molds is %.3g x the tolerance (gap "
            "%.4g vs %.4g, kink %.4g vs %.4g deg)", over, pg,
-           1.01 * g8, pk, 1.01 * k8);
+           1.05 * g8, pk, 1.05 * k8);
   }
   wg_panel_result_free(f);
   memset(&o, 0, sizeof o);
-  o.gap_tol = 1.01 * g8;
-  o.kink_tol_deg = 1.01 * k8;
+  o.gap_tol = 1.05 * g8;
+  o.kink_tol_deg = 1.05 * k8;
   o.probe_iterations = 40;
   CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
   if (r) {
