@@ -16935,9 +16935,9 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o, int n,
   r->shape = o->shape == WG_MOLD_PARABOLOID ? WG_MOLD_PARABOLOID : WG_MOLD_CUBIC;
   r->gauss = o->feature == WG_FEATURE_GAUSS;
   r->g = o->ref_grid ? o->ref_grid : 5;
-  /* caps measured on the demo surface (docs/panel.md): the shared molds
-     stop on the joint fit's plateau test after about 65 iterations, one
-     mold per panel is settled after 10-20 */
+  /* caps measured (docs/panel.md): the shared molds stop on the joint
+     fit's plateau test (the demo after 90 iterations, nine real meshes
+     after 12-189), one mold per panel is settled after 10-20 */
   r->max_it = o->max_iterations == 0 ? WG_PANEL_JOINT_ITERATIONS
                                      : o->max_iterations;
   r->base_it = o->baseline_iterations ? o->baseline_iterations
@@ -17305,6 +17305,32 @@ WG__PRIV wg_status wg__panel_cluster_stage(wg__pctx *c,
   }
 }
 
+/* The joint fit from c's state, at most max_it iterations (none when
+ * max_it <= 0), progress reported to fn, and its seam report: res->
+ * lm_status, lm_stop, lm_iterations, report (per-sample gaps and kinks in
+ * c->gtmp, c->ktmp). Only WG_ERR_NOMEM is returned as an error. */
+WG__PRIV wg_status wg__panel_joint_stage(wg__pctx *c, int max_it,
+                                         wg_lm_progress_fn fn, void *user,
+                                         double *jac_error,
+                                         wg_panel_result *res,
+                                         wg_error *err) {
+  int iters = 0;
+  res->lm_status = WG_OK;
+  if (max_it > 0) {
+    wg_status st;
+    c->progress = fn;
+    c->progress_user = user;
+    st = wg__joint(c, max_it, &iters, &res->lm_stop, jac_error, err);
+    c->progress = NULL;
+    if (st == WG_ERR_NOMEM) return st;
+    res->lm_status = st;
+    wg__clear_error(err);
+  }
+  res->lm_iterations = iters;
+  wg__report(c, &res->report, c->gtmp, c->ktmp, c->tmp);
+  return WG_OK;
+}
+
 /* One shared mold per cluster (the per-cluster fit and its report as
  * res->initial), then the joint fit (res->report, per-sample gaps and
  * kinks in c->gtmp, c->ktmp). Only WG_ERR_NOMEM is returned as an error
@@ -17316,29 +17342,21 @@ WG__PRIV wg_status wg__panel_shared_stage(wg__pctx *c,
                                           wg_panel_result *res,
                                           wg_error *err) {
   double t_mark = wg__seconds();
-  int iters = 0;
+  wg_status st;
   wg__fit_clusters(c, o->refit, c->cnt);
   wg__report(c, &res->initial, c->gtmp, c->ktmp, c->tmp);
   res->seconds_initial = wg__seconds() - t_mark;
   t_mark = wg__seconds();
-  res->lm_status = WG_OK;
-  if (o->max_it > 0) {
-    wg_status st;
-    c->progress = options->progress;
-    c->progress_user = options->progress_user;
-    st = wg__joint(c, o->max_it, &iters, &res->lm_stop,
-                   options->check_jacobian ? &res->jacobian_error : NULL, err);
-    c->progress = NULL;
-    if (st == WG_ERR_NOMEM) return st;
-    res->lm_status = st;
-    wg__clear_error(err);
-  }
+  st = wg__panel_joint_stage(c, o->max_it, options->progress,
+                             options->progress_user,
+                             options->check_jacobian ? &res->jacobian_error
+                                                     : NULL,
+                             res, err);
+  if (st != WG_OK) return st;
   if (options->check_jacobian && res->jacobian_error >= 0) /* the worst */
     res->jacobian_error = c->lm_check_error < 0
                               ? -1
                               : fmax(res->jacobian_error, c->lm_check_error);
-  res->lm_iterations = iters;
-  wg__report(c, &res->report, c->gtmp, c->ktmp, c->tmp);
   res->seconds_joint = wg__seconds() - t_mark;
   return WG_OK;
 }
@@ -17637,7 +17655,6 @@ WG__PRIV wg_status wg__psess_continue(wg__psess *S, int more_iterations,
   wg_panel_options o = S->opt;
   wg__panel_opts po;
   wg_panel_result *res;
-  int iters = 0;
   wg_status st;
   *out = NULL;
   o.molds = c->nmolds;
@@ -17647,14 +17664,8 @@ WG__PRIV wg_status wg__psess_continue(wg__psess *S, int more_iterations,
   if (st != WG_OK) return st;
   res = wg__psess_result(S);
   if (!res) return wg__panel_nomem(err);
-  st = wg__joint(c, more_iterations, &iters, &res->lm_stop, NULL, err);
-  if (st != WG_ERR_NOMEM) {
-    res->lm_status = st;
-    res->lm_iterations = iters;
-    wg__clear_error(err);
-    wg__report(c, &res->report, c->gtmp, c->ktmp, c->tmp);
-    st = wg__panel_result_stage(c, &po, res, err);
-  }
+  st = wg__panel_joint_stage(c, more_iterations, NULL, NULL, NULL, res, err);
+  if (st == WG_OK) st = wg__panel_result_stage(c, &po, res, err);
   if (st == WG_OK) st = wg__psess_unscale(S, res, err);
   if (st != WG_OK) {
     wg_panel_result_free(res);
@@ -17793,8 +17804,7 @@ WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
  * larger), and that verdict (and its figures in the curve) stand. */
 WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
                                      wg_error *err) {
-  int cap = s->o->panel.max_iterations ? s->o->panel.max_iterations
-                                        : WG_PANEL_JOINT_ITERATIONS;
+  int cap = s->S->po.max_it; /* the joint fit's own, resolved at open */
   double over;
   wg_status st = wg__msearch_fit(s, k, 0, ok, NULL, err);
   if (st != WG_OK || *ok || cap <= s->probe_iters) return st;
@@ -21441,7 +21451,6 @@ WGDEF wg_status wg_design_create(const wg_mesh *m, const wg_relation *rel,
   return WG_OK;
 }
 
-/* Largest and rms distance from the input, over the diagonal. */
 /* Largest and rms distance of pos from P0 (nv points), over diag. */
 WG__PRIV void wg__deviation(const double *P0, const double *pos, int nv,
                             double diag, double *mx, double *rms) {
@@ -21458,6 +21467,7 @@ WG__PRIV void wg__deviation(const double *P0, const double *pos, int nv,
   *rms = nv ? sqrt(s / nv) / diag : 0.0;
 }
 
+/* Largest and rms distance from the input, over the diagonal. */
 WG__PRIV void wg__wd_deviation(const wg_design *d, wg_design_report *r) {
   wg__deviation(d->xin, d->x, d->nv, d->diag, &r->deviation_max,
                 &r->deviation_rms);
