@@ -1676,7 +1676,10 @@ WGDEF void wg_mold_seam_measure(wg_mold_shape shape, const double *coeffs_a,
  * with the joint fit capped at probe_iterations (about a quarter of a
  * default fit's time); a probe that misses by at most 1.5x is continued
  * up to the joint fit's own cap (a capped fit is not converged, and a
- * near miss is often a meet). The search starts at ceil(sqrt(N)), doubles the
+ * near miss is often a meet). A probe asks only whether its count can
+ * meet, so its joint fit (continued or not) stops as soon as an iterate
+ * meets 0.95 x both tolerances (checked every 5 steps), and that iterate
+ * is its fit. The search starts at ceil(sqrt(N)), doubles the
  * count until a probe meets both tolerances (up to N, one mold per panel),
  * or halves it while they still meet, then bisects between the largest
  * count that failed and the smallest that met. The returned count gets
@@ -1696,7 +1699,11 @@ typedef struct wg_molds_search_options {
                               (nearest rank); 0 -> 100: every sample */
   int probe_iterations;    /* joint-fit iterations of a probe; 0 -> 30 */
   wg_panel_options panel;  /* the fits' options; molds and labels are
-                              ignored (zero: the defaults) */
+                              ignored (zero: the defaults); its progress
+                              sees the joint steps of every fit (probes,
+                              continued near misses, full fits), each
+                              fit numbered from 1, and nonzero stops that
+                              fit (its figures still count) */
 } wg_molds_search_options;
 
 typedef struct wg_molds_search_report {
@@ -15328,11 +15335,15 @@ WG__PRIV void wg__mold_rotate(int nc, const double *c, double phi,
 
 #define WG__REF_NB 10 /* cubic height field: 1 u v u2 uv v2 u3 u2v uv2 v3 */
 
+struct wg__meet;
+
 typedef struct wg__pctx {
   const wg_mesh *m;
   wg_allocator al;
   wg_lm_progress_fn progress; /* of the joint fit (NULL for the baseline) */
   void *progress_user;
+  struct wg__meet *meet;      /* NULL, or the joint fit's early stop when
+                                 its seams meet tolerances (wg__joint_meets) */
   int n, nc, nmolds, ns_max;
   double h;                     /* mean edge length */
   double tol_ref, tol_gap, tol_kink, w_prior;
@@ -16811,6 +16822,80 @@ WG__PRIV void wg__joint_store(wg__pctx *c, const wg__jproblem *q) {
            sizeof(double) * (size_t)nc);
 }
 
+/* The p-th percentile (nearest rank, p in (0, 100]) of v[0..n) times
+ * scale; 0 for n = 0. tmp holds n doubles. */
+WG__PRIV double wg__percentile(const double *v, int n, double p, double scale,
+                               double *tmp) {
+  int r;
+  if (n <= 0) return 0.0;
+  memcpy(tmp, v, sizeof(double) * (size_t)n);
+  qsort(tmp, (size_t)n, sizeof(double), wg__dcmp);
+  r = (int)ceil(p / 100.0 * n) - 1;
+  return scale * tmp[r < 0 ? 0 : r >= n ? n - 1 : r];
+}
+
+/* The fewest-molds search asks of a probe only whether its count can meet
+ * the tolerances, so its joint fit stops as soon as an iterate's seams
+ * meet them with a margin (checked every WG__MEET_EVERY steps: the
+ * figures cost about a seam pass of the residuals). The margin, because a
+ * fit's largest kink can still rise a little until it converges (shared
+ * hypar, 4 molds, continued probe: 0.990 of the tolerance at 75 steps,
+ * 1.002 converged; without the margin the search then spent a second full
+ * fit). Tolerances in the solve's unit (gap_tol times scale is the
+ * caller's), the kink in radians; R, t, gap, kink and tmp hold 9 n, 3 n
+ * and 3 x nseam doubles. */
+#define WG__MEET_EVERY 5
+#define WG__MEET_MARGIN 0.95
+typedef struct wg__meet {
+  double gap_tol, kink_tol, pct, scale;
+  double *R, *t, *gap, *kink, *tmp;
+  int met; /* set when a check stopped the fit */
+} wg__meet;
+
+/* Whether the joint fit's iterate x (q's layout) meets c->meet: the seam
+ * gaps and kinks of wg__report from the placements wg__joint_store would
+ * make (the same bits, c unchanged), at the percentile, times the scale
+ * as wg__psess_unscale gives them to the search, within the margin. */
+WG__PRIV int wg__joint_meets(const wg__pctx *c, const wg__jproblem *q) {
+  const wg__meet *mt = c->meet;
+  int p, s, nc = c->nc;
+  for (p = 0; p < c->n; p++)
+    wg__jplace(c, p, q->x + q->pvar[p], q->x + q->mvar[c->lab[p]],
+               mt->R + 9 * (size_t)p, mt->t + 3 * (size_t)p, NULL);
+  for (s = 0; s < c->nseam; s++) {
+    int pa = c->seam_f[2 * s], pb = c->seam_f[2 * s + 1];
+    double dab, dba, na[3], nb[3];
+    wg__seam_eval(nc, q->x + q->mvar[c->lab[pa]], mt->R + 9 * (size_t)pa,
+                  mt->t + 3 * (size_t)pa, q->x + q->mvar[c->lab[pb]],
+                  mt->R + 9 * (size_t)pb, mt->t + 3 * (size_t)pb,
+                  c->seam_p + 3 * (size_t)s, &dab, &dba, na, nb);
+    mt->gap[s] = 0.5 * (fabs(dab) + fabs(dba));
+    mt->kink[s] = wg__angle(na, nb);
+  }
+  return wg__percentile(mt->gap, c->nseam, mt->pct, mt->scale, mt->tmp) <=
+             WG__MEET_MARGIN * mt->gap_tol &&
+         wg__percentile(mt->kink, c->nseam, mt->pct, 1.0, mt->tmp) <=
+             WG__MEET_MARGIN * mt->kink_tol;
+}
+
+typedef struct wg__jprogress {
+  wg__pctx *c;
+  const wg__jproblem *q;
+} wg__jprogress;
+
+/* The joint fit's progress: the caller's callback, then the meet test. */
+WG__PRIV int wg__joint_progress(const wg_lm_iteration *it, void *user) {
+  wg__jprogress *j = (wg__jprogress *)user;
+  wg__pctx *c = j->c;
+  if (c->progress && c->progress(it, c->progress_user)) return 1;
+  if (c->meet && it->iteration % WG__MEET_EVERY == 0 &&
+      wg__joint_meets(c, j->q)) {
+    c->meet->met = 1;
+    return 1;
+  }
+  return 0;
+}
+
 /* One solve over all coefficients and motions from the current state;
  * the state is updated (motions re-based) on success. Every motion stays
  * free, also of a panel alone on its mold, where spin and slide are only
@@ -16820,6 +16905,7 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
                             wg_lm_stop *stop, double *jac_error,
                             wg_error *err) {
   wg__jproblem q;
+  wg__jprogress jp;
   wg__carver cv;
   wg_lm_problem prob;
   wg_lm_options lo;
@@ -16846,8 +16932,11 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   memset(&lo, 0, sizeof lo);
   lo.max_iterations = max_it;
   lo.allocator = c->al;
-  lo.progress = c->progress;
-  lo.progress_user = c->progress_user;
+  jp.c = c;
+  jp.q = &q;
+  if (c->meet) c->meet->met = 0;
+  lo.progress = c->progress || c->meet ? wg__joint_progress : NULL;
+  lo.progress_user = &jp;
   lo.plateau_window = WG__JOINT_PLATEAU_WINDOW;
   lo.plateau_tol = WG__JOINT_PLATEAU_TOL;
   memset(&rep, 0, sizeof rep);
@@ -17648,7 +17737,9 @@ WG__PRIV wg_status wg__psess_fit(wg__psess *S, int molds, int max_iterations,
 /* The joint fit continued for at most more_iterations from the state the
  * last fit of this session left (its clusters, molds and placements; no
  * baseline): the fewest-molds search's re-fit of a near-miss probe, which
- * so does not repeat the probe's iterations. */
+ * so does not repeat the probe's iterations. The caller's progress
+ * callback sees its steps (numbered from 1 again) and may stop it, as in
+ * every other fit of the search. */
 WG__PRIV wg_status wg__psess_continue(wg__psess *S, int more_iterations,
                                       wg_panel_result **out, wg_error *err) {
   wg__pctx *c = &S->c;
@@ -17664,7 +17755,8 @@ WG__PRIV wg_status wg__psess_continue(wg__psess *S, int more_iterations,
   if (st != WG_OK) return st;
   res = wg__psess_result(S);
   if (!res) return wg__panel_nomem(err);
-  st = wg__panel_joint_stage(c, more_iterations, NULL, NULL, NULL, res, err);
+  st = wg__panel_joint_stage(c, more_iterations, o.progress, o.progress_user,
+                             NULL, res, err);
   if (st == WG_OK) st = wg__panel_result_stage(c, &po, res, err);
   if (st == WG_OK) st = wg__psess_unscale(S, res, err);
   if (st != WG_OK) {
@@ -17705,18 +17797,6 @@ WGDEF wg_status wg_panel_solve(const wg_mesh *m,
 }
 /* ---- the fewest molds ------------------------------------------------------- */
 
-/* The p-th percentile (nearest rank, p in (0, 100]) of v[0..n) times
- * scale; 0 for n = 0. tmp holds n doubles. */
-WG__PRIV double wg__percentile(const double *v, int n, double p, double scale,
-                               double *tmp) {
-  int r;
-  if (n <= 0) return 0.0;
-  memcpy(tmp, v, sizeof(double) * (size_t)n);
-  qsort(tmp, (size_t)n, sizeof(double), wg__dcmp);
-  r = (int)ceil(p / 100.0 * n) - 1;
-  return scale * tmp[r < 0 ? 0 : r >= n ? n - 1 : r];
-}
-
 typedef struct wg__msearch {
   const wg_mesh *m;
   const wg_molds_search_options *o;
@@ -17728,6 +17808,7 @@ typedef struct wg__msearch {
   double last_gap, last_kink; /* the latest fit's figures at pct */
   wg_lm_stop last_stop;       /* and why its joint fit stopped */
   int more_iters;             /* a re-fit's iterations (wg__msearch_probe) */
+  wg__meet meet;              /* the probes' early stop (wg__joint_meets) */
 } wg__msearch;
 
 /* A probe that misses by at most this factor (the larger of gap / gap_tol
@@ -17767,11 +17848,13 @@ WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
   wg_panel_result *r = NULL;
   double gap, kink, *tmp;
   wg_status st;
+  s->S->c.meet = full == 1 ? NULL : &s->meet; /* probes stop on a meet */
   if (full == 2)
     st = wg__psess_continue(s->S, s->more_iters, &r, err);
   else
     st = wg__psess_fit(s->S, k, full ? s->o->panel.max_iterations : s->probe_iters,
                        full ? s->o->panel.skip_baseline : 1, &r, err);
+  s->S->c.meet = NULL;
   if (st != WG_OK) return st;
   s->last_stop = r->lm_stop;
   tmp = WG__ALLOC(s->a, double, (size_t)r->num_seam_samples + 1);
@@ -17815,6 +17898,23 @@ WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
     return WG_OK;
   s->more_iters = cap - s->probe_iters;
   return wg__msearch_fit(s, k, 2, ok, NULL, err);
+}
+
+/* The meet test's arrays into one block at cv (sizes only when cv->base
+ * is NULL), its tolerances in the solve's unit. */
+WG__PRIV void wg__msearch_meet_layout(wg__msearch *s, wg__carver *cv) {
+  size_t n = (size_t)s->S->c.n, ns = (size_t)s->S->c.nseam;
+  wg__meet *mt = &s->meet;
+  mt->R = WG__CARVE(cv, double, 9 * n);
+  mt->t = WG__CARVE(cv, double, 3 * n);
+  mt->gap = WG__CARVE(cv, double, ns + 1);
+  mt->kink = WG__CARVE(cv, double, ns + 1);
+  mt->tmp = WG__CARVE(cv, double, ns + 1);
+  mt->gap_tol = s->o->gap_tol;
+  mt->kink_tol = s->o->kink_tol_deg * (WG__PI / 180.0);
+  mt->pct = s->pct;
+  mt->scale = s->S->s;
+  mt->met = 0;
 }
 
 /* The bracket: lo the largest count that failed (0: none), hi the
@@ -17945,6 +18045,7 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
   wg_panel_options po;
   wg_allocator a;
   int lo = 0, hi = 0, k = 0, ok = 0;
+  unsigned char *mblock = NULL; /* the meet test's arrays */
   double t0 = wg__seconds();
   wg_status st = wg__msearch_check(m, o, out, report, err);
   if (st != WG_OK) return st;
@@ -17962,9 +18063,19 @@ WGDEF wg_status wg_panel_fewest_molds(const wg_mesh *m,
   po = o->panel; /* the count and the labels are the search's */
   po.molds = 0;
   po.labels = NULL;
+  memset(&s.meet, 0, sizeof s.meet);
   st = wg__psess_open(&S, m, &po, err);
+  if (st == WG_OK) {
+    wg__carver cv = {NULL, 0, 0};
+    wg__msearch_meet_layout(&s, &cv);
+    cv.base = mblock = cv.overflow ? NULL : WG__ALLOC(&a, unsigned char, cv.used);
+    if (!mblock) st = wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "out of memory");
+    cv.used = 0;
+    if (mblock) wg__msearch_meet_layout(&s, &cv);
+  }
   if (st == WG_OK) st = wg__msearch_bracket(&s, &lo, &hi, err);
   if (st == WG_OK) st = wg__msearch_full(&s, hi, &ok, &k, out, err);
+  if (mblock) wg__free(&a, mblock);
   wg__psess_close(&S);
   if (st != WG_OK) {
     wg_panel_result_free(*out);

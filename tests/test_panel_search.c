@@ -263,7 +263,94 @@ static void test_vase_fallback(void) {
  * largest failed probe; measured: 42). On shared enneper2 (900 panels,
  * largest gap 0.002, kink 0.5 deg) probes alone answered 881 molds where
  * 27 meet. */
+/* Counts the joint fits a progress callback sees: a fit starts where the
+ * iteration number does not grow. */
+typedef struct fit_counter {
+  int fits, calls, last;
+  int its[64]; /* the first 64 fits' iteration counts */
+} fit_counter;
+
+static int count_fits(const wg_lm_iteration *it, void *user) {
+  fit_counter *c = (fit_counter *)user;
+  if (c->calls++ == 0 || it->iteration <= c->last) c->fits++;
+  c->last = it->iteration;
+  if (c->fits <= 64) c->its[c->fits - 1] = it->iteration;
+  return 0;
+}
+
+/* Search options with the tolerances and probe length, fits counted
+ * into *fc (reset). */
+static void counted_options(wg_molds_search_options *o, double gap_tol,
+                            double kink_tol_deg, int probe, fit_counter *fc) {
+  memset(o, 0, sizeof *o);
+  o->gap_tol = gap_tol;
+  o->kink_tol_deg = kink_tol_deg;
+  o->probe_iterations = probe;
+  memset(fc, 0, sizeof *fc);
+  o->panel.progress = count_fits;
+  o->panel.progress_user = fc;
+}
+
+/* A probe asks only whether its count can meet the tolerances, so its
+ * joint fit stops at the first check (every 5 steps) where the seams
+ * meet 0.95 x them: with probes as long as full fits and tolerances twice what
+ * the converged fit at the first count reaches, the first probe stops
+ * well before that fit's plateau. Scaled by 1024 (a power of two: the
+ * solve, over the mean edge, is then the same bit for bit, so that only
+ * the check's figures in the caller's unit can differ), every fit stops
+ * at the same step. (At x 1000 the rounding of the input alone parts the
+ * paths: without the check the vase's first probe takes 123 steps in m
+ * and 79 in mm; docs/panel.md, "Units".) */
+static void test_probe_stops_on_meet(void) {
+  wg_mesh *m = wgt_grid(vase, NULL, 12, 6, 0, 2 * PI, 0, 2.5, 1, 0);
+  wg_molds_search_options o;
+  wg_molds_search_report q, qs;
+  wg_panel_options po;
+  wg_panel_result *r = NULL, *f = NULL;
+  fit_counter fc, fs;
+  int k0 = (int)ceil(sqrt((double)m->num_faces)), i, plain;
+  double g, kk;
+  if (wgt_quick()) { /* 25 s under the sanitizers */
+    wgt_quick_note("the probes' stop on a meet is checked in the full variant only");
+    wg_mesh_free(m);
+    return;
+  }
+  memset(&po, 0, sizeof po);
+  po.molds = k0;
+  po.skip_baseline = 1;
+  CHECK_STATUS(wg_panel_solve(m, &po, &f, NULL), WG_OK);
+  if (!f) {
+    wg_mesh_free(m);
+    return;
+  }
+  plain = f->lm_iterations;
+  g = nearest_rank(f->seam_gap, f->num_seam_samples, 100, 1.0);
+  kk = nearest_rank(f->seam_kink, f->num_seam_samples, 100, 180.0 / PI);
+  wg_panel_result_free(f);
+  counted_options(&o, 2 * g, 2 * kk, 300, &fc);
+  CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
+  CHECKF(fc.fits >= 1 && fc.its[0] % 5 == 0 && fc.its[0] < plain / 2,
+         "the probe at %d molds stopped after %d steps (the converged fit "
+         "takes %d)", k0, fc.its[0], plain);
+  if (r) check_answer("meet stop", r, &q, &o, m->num_faces);
+  wg_panel_result_free(r);
+  r = NULL;
+  for (i = 0; i < 3 * m->num_vertices; i++) m->positions[i] *= 1024;
+  o.gap_tol *= 1024;
+  memset(&fs, 0, sizeof fs);
+  o.panel.progress_user = &fs;
+  CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &qs, NULL), WG_OK);
+  CHECKF(fs.fits == fc.fits && !memcmp(fs.its, fc.its, sizeof fs.its) &&
+             qs.molds == q.molds && qs.probes == q.probes,
+         "x 1024: %d fits (the first %d steps), %d molds, %d probes; x 1: %d "
+         "fits (%d steps), %d molds, %d probes", fs.fits, fs.its[0], qs.molds,
+         qs.probes, fc.fits, fc.its[0], q.molds, q.probes);
+  wg_panel_result_free(r);
+  wg_mesh_free(m);
+}
+
 static void test_vase_near_miss(void) {
+  fit_counter fc;
   wg_mesh *m;
   wg_molds_search_options o;
   wg_molds_search_report q;
@@ -300,14 +387,16 @@ static void test_vase_near_miss(void) {
            1.05 * g8, pk, 1.05 * k8);
   }
   wg_panel_result_free(f);
-  memset(&o, 0, sizeof o);
-  o.gap_tol = 1.05 * g8;
-  o.kink_tol_deg = 1.05 * k8;
-  o.probe_iterations = 40;
+  counted_options(&o, 1.05 * g8, 1.05 * k8, 40, &fc);
   CHECK_STATUS(wg_panel_fewest_molds(m, &o, &r, &q, NULL), WG_OK);
   if (r) {
     CHECKF(q.met == 1 && q.molds <= 8, "near miss: met %d at %d molds (<= 8)",
            q.met, q.molds);
+    /* every fit reports its steps, the continued probe too (a continuation
+       counts as a probe in the report) */
+    CHECKF(fc.fits == q.probes + q.full_fits,
+           "near miss: the progress callback saw %d joint fits, the search "
+           "ran %d probes and %d full fits", fc.fits, q.probes, q.full_fits);
     check_answer("vase near miss", r, &q, &o, m->num_faces);
   }
   wg_panel_result_free(r);
@@ -346,6 +435,7 @@ int main(void) {
   test_vase();
   test_vase_fallback();
   test_vase_near_miss();
+  test_probe_stops_on_meet();
   test_invalid();
   test_search_nomem();
   return wgt_summary();
