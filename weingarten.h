@@ -1555,6 +1555,12 @@ typedef struct wg_panel_options {
                                  the baseline), as the lm section's
                                  progress; nonzero stops that fit */
   void *progress_user;
+  wg_lm_progress_fn baseline_progress; /* NULL, or the same for the joint
+                                 fit of the one-mold-per-panel baseline
+                                 (as long as the shared molds' at scale);
+                                 nonzero stops it, and the baseline's
+                                 figures are where it stopped */
+  void *baseline_progress_user;
 } wg_panel_options;
 
 /* Seam statistics of one state of the fit. Gaps in the mesh's units,
@@ -3256,6 +3262,8 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_panel_options, check_jacobian)
     WG__ABI_F(wg_panel_options, progress)
     WG__ABI_F(wg_panel_options, progress_user)
+    WG__ABI_F(wg_panel_options, baseline_progress)
+    WG__ABI_F(wg_panel_options, baseline_progress_user)
     WG__ABI_T(wg_seam_report)
     WG__ABI_F(wg_seam_report, panels) WG__ABI_F(wg_seam_report, molds)
     WG__ABI_F(wg_seam_report, seam_samples)
@@ -17488,9 +17496,10 @@ WG__PRIV wg_status wg__panel_result_stage(const wg__pctx *c,
 }
 
 /* Baseline: one mold per panel, each panel's own fit, the same joint fit
- * (capped at o->base_it), into res->baseline*. Only WG_ERR_NOMEM is
- * returned as an error. */
+ * (capped at o->base_it, progress to options->baseline_progress), into
+ * res->baseline*. Only WG_ERR_NOMEM is returned as an error. */
 WG__PRIV wg_status wg__panel_baseline_stage(wg__pctx *c,
+                                            const wg_panel_options *options,
                                             const wg__panel_opts *o,
                                             wg_panel_result *res,
                                             wg_error *err) {
@@ -17502,8 +17511,12 @@ WG__PRIV wg_status wg__panel_baseline_stage(wg__pctx *c,
   memcpy(c->R0, c->alone_R, sizeof(double) * 9 * (size_t)n);
   memcpy(c->t0, c->alone_t, sizeof(double) * 3 * (size_t)n);
   if (o->base_it > 0) {
-    if (wg__joint(c, o->base_it, &iters, NULL, NULL, err) == WG_ERR_NOMEM)
-      return WG_ERR_NOMEM; /* reported by wg__joint */
+    wg_status st;
+    c->progress = options->baseline_progress;
+    c->progress_user = options->baseline_progress_user;
+    st = wg__joint(c, o->base_it, &iters, NULL, NULL, err);
+    c->progress = NULL;
+    if (st == WG_ERR_NOMEM) return WG_ERR_NOMEM; /* reported by wg__joint */
     wg__clear_error(err);
   }
   wg__report(c, &res->baseline, c->gtmp, c->ktmp, c->tmp);
@@ -17724,7 +17737,7 @@ WG__PRIV wg_status wg__psess_fit(wg__psess *S, int molds, int max_iterations,
   if (st == WG_OK) st = wg__panel_shared_stage(c, &o, &po, res, err);
   if (st == WG_OK) st = wg__panel_result_stage(c, &po, res, err);
   if (st == WG_OK && !po.skip_baseline)
-    st = wg__panel_baseline_stage(c, &po, res, err);
+    st = wg__panel_baseline_stage(c, &o, &po, res, err);
   if (st == WG_OK) st = wg__psess_unscale(S, res, err);
   if (st != WG_OK) {
     wg_panel_result_free(res);

@@ -664,6 +664,7 @@ static int wg_cmd_panel(int argc, char **argv) {
   }
   o.progress = wgpic_record_cost;
   o.progress_user = &costs;
+  if (costs.tty) o.baseline_progress = wgpic_baseline_line;
   if (search) {
     so.panel = o;
     s = wg_panel_fewest_molds(m, &so, &r, &sq, &e);

@@ -250,6 +250,17 @@ static int wgpic_record_cost(const wg_lm_iteration *it, void *user) {
   return 0;
 }
 
+/* The baseline's joint fit on a terminal: one line, rewritten in place
+ * (below the shared molds' line); its costs are not lm.png's. */
+static int wgpic_baseline_line(const wg_lm_iteration *it, void *user) {
+  (void)user;
+  fprintf(stderr, "%s\rwg panel: baseline (one mold per panel), iteration %d, "
+          "cost %.6g, %.1f s   ", it->iteration == 1 ? "\n" : "",
+          it->iteration, it->cost, it->seconds);
+  fflush(stderr);
+  return 0;
+}
+
 /* lm.png: the joint fit's cost against iterations, logarithmic. */
 static wg_status wgpic_lm_plot(const char *dir, const wgpic_costs *c,
                                wg_error *e) {

@@ -650,7 +650,10 @@ static void test_nomem(void) {
 
 /* The progress callback sees every trial step of the joint fit of the
  * shared molds (not the baseline's): as many calls as lm_iterations, the
- * cost never rising; returning nonzero stops the fit (stop: callback). */
+ * cost never rising; returning nonzero stops the fit (stop: callback).
+ * baseline_progress sees the baseline's steps (at most its cap, the cost
+ * never rising), and stopping it leaves the baseline where it stopped
+ * (a higher cost than the finished one's). */
 typedef struct progress_log {
   int calls, stop_at, rising;
   double last;
@@ -669,30 +672,44 @@ static void test_progress(void) {
   wg_mesh *m = grid(enneper, &scale, 7, 6, -1, 1, -1, 1, 0);
   wg_panel_options o;
   wg_panel_result *r = NULL;
-  progress_log lg;
+  progress_log lg, bl;
+  double base_cost = 0;
   if (!m) {
     CHECK(m != NULL);
     return;
   }
   memset(&o, 0, sizeof o);
   memset(&lg, 0, sizeof lg);
+  memset(&bl, 0, sizeof bl);
   o.molds = 4;
-  o.max_iterations = 30;
+  o.max_iterations = 30; /* the baseline's cap too */
   o.progress = log_progress;
   o.progress_user = &lg;
+  o.baseline_progress = log_progress;
+  o.baseline_progress_user = &bl;
   CHECK_STATUS(wg_panel_solve(m, &o, &r, NULL), WG_OK);
-  if (r)
+  if (r) {
     CHECKF(lg.calls == r->lm_iterations && lg.calls > 0 && lg.rising == 0,
            "progress: %d calls, %d iterations, %d rises", lg.calls,
            r->lm_iterations, lg.rising);
+    CHECKF(r->have_baseline && bl.calls > 2 && bl.calls <= 30 && bl.rising == 0,
+           "baseline progress: %d calls (cap 30), %d rises", bl.calls, bl.rising);
+    base_cost = r->baseline.cost;
+  }
   wg_panel_result_free(r);
   r = NULL;
   memset(&lg, 0, sizeof lg);
+  memset(&bl, 0, sizeof bl);
   lg.stop_at = 3;
+  bl.stop_at = 2;
   CHECK_STATUS(wg_panel_solve(m, &o, &r, NULL), WG_OK);
-  if (r)
+  if (r) {
     CHECKF(lg.calls == 3 && r->lm_stop == WG_LM_STOP_CALLBACK,
            "stopped by the callback: %d calls, stop %d", lg.calls, (int)r->lm_stop);
+    CHECKF(bl.calls == 2 && r->have_baseline && r->baseline.cost > base_cost,
+           "baseline stopped by its callback: %d calls, cost %.6g (finished "
+           "%.6g)", bl.calls, r->baseline.cost, base_cost);
+  }
   wg_panel_result_free(r);
   wg_mesh_free(m);
 }

@@ -434,11 +434,12 @@ int main(void) {
   if (system("command -v script > /dev/null 2>&1") == 0) {
     static char tty[65536];
     snprintf(args, sizeof args,
-             "script -qec '%s panel %s --iterations 5 --no-baseline' /dev/null "
+             "script -qec '%s panel %s --iterations 5' /dev/null "
              "> build/test_panel_wg_tty.out 2>&1", wgt_wg(), mesh);
     rc = system(args);
     wgt_slurp("build/test_panel_wg_tty.out", tty, sizeof tty);
     CHECKF(strstr(tty, "wg panel: joint fit 1, iteration 5") &&
+               strstr(tty, "wg panel: baseline (one mold per panel), iteration 5") &&
                strstr(tty, "wg panel: fitted") && strstr(tty, "molds panels"),
            "under a terminal (exit %d): %.300s", rc, tty);
     remove("build/test_panel_wg_tty.out");

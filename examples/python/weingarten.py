@@ -426,6 +426,8 @@ class wg_panel_options(ctypes.Structure):
         ('check_jacobian', ctypes.c_int),
         ('progress', ctypes.c_void_p),
         ('progress_user', ctypes.c_void_p),
+        ('baseline_progress', ctypes.c_void_p),
+        ('baseline_progress_user', ctypes.c_void_p),
     ]
 
 class wg_seam_report(ctypes.Structure):
@@ -1373,7 +1375,8 @@ class Mesh(_Owner):
         o.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
         o.feature = _enum(feature, ["default", "k1k2", "gauss"], "feature")
         o.cluster_method = _enum(cluster_method, ["best", "kmeans", "curve"], "cluster_method")
-        for k in ("face_k1", "face_k2", "labels", "progress", "progress_user"):
+        for k in ("face_k1", "face_k2", "labels", "progress", "progress_user",
+                  "baseline_progress", "baseline_progress_user"):
             if k in options:
                 raise ValueError("panel: %s is set through its own argument" % k)
         _set_options(o, options, "panel")
@@ -1413,7 +1416,8 @@ class Mesh(_Owner):
     def _bent_options(self, options, what):
         o = wg_bent_options()
         panel = options.pop("panel", None) or {}
-        for k in ("labels", "face_k1", "face_k2", "progress", "progress_user"):
+        for k in ("labels", "face_k1", "face_k2", "progress", "progress_user",
+                  "baseline_progress", "baseline_progress_user"):
             if k in panel:
                 raise ValueError("%s: panel.%s is not supported here" % (what, k))
         _set_options(o, options, what)
