@@ -842,6 +842,13 @@ typedef struct wg_lm_options {
                               solve's figures are the same on every CPU
                               and with every compiler (resolved to 1);
                               0: AVX2 / AVX-512 where the CPU has them */
+  int anderson;            /* Anderson acceleration of the accepted steps
+                              (Walker & Ni 2011) over this many past steps
+                              (1-8): after each accepted step one residual
+                              evaluation at the mixed point, taken when
+                              its cost is lower; for large-residual
+                              problems where the LM converges linearly
+                              (docs/lm.md); 0 -> off */
 } wg_lm_options;
 
 /* The options as a solve uses them: every zero replaced by its default,
@@ -870,6 +877,8 @@ typedef struct wg_lm_report {
   int geodesic_rejected;     /* trial steps refused by 2|a|/|v| > alpha */
   int extrapolated;          /* accepted steps lengthened by extrapolate */
   int backtracked;           /* rejected steps saved by backtrack */
+  int anderson_accepted;     /* accepted steps replaced by the Anderson
+                                point (options.anderson) */
   double final_lambda;
   double gradient_norm;      /* |J^T r|_inf at the solution */
   size_t normal_nnz;         /* nonzeros of the lower triangle of J^T J */
@@ -1561,6 +1570,12 @@ typedef struct wg_panel_options {
                                  nonzero stops it, and the baseline's
                                  figures are where it stopped */
   void *baseline_progress_user;
+  int anderson;            /* Anderson acceleration of the joint fits (the
+                              shared molds' and the baseline's), depth
+                              1-8 (wg_lm_options.anderson); 0 -> off.
+                              Measured in docs/panel.md ("Anderson"):
+                              fewer iterations on the real meshes that
+                              crawl, and lower costs */
 } wg_panel_options;
 
 /* Seam statistics of one state of the fit. Gaps in the mesh's units,
@@ -3158,6 +3173,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_lm_options, plateau_window)
     WG__ABI_F(wg_lm_options, plateau_tol)
     WG__ABI_F(wg_lm_options, portable_kernels)
+    WG__ABI_F(wg_lm_options, anderson)
     WG__ABI_T(wg_lm_report)
     WG__ABI_F(wg_lm_report, stop) WG__ABI_F(wg_lm_report, iterations)
     WG__ABI_F(wg_lm_report, initial_cost) WG__ABI_F(wg_lm_report, final_cost)
@@ -3173,6 +3189,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_lm_report, geodesic_accepted)
     WG__ABI_F(wg_lm_report, geodesic_rejected)
     WG__ABI_F(wg_lm_report, extrapolated) WG__ABI_F(wg_lm_report, backtracked)
+    WG__ABI_F(wg_lm_report, anderson_accepted)
     WG__ABI_F(wg_lm_report, final_lambda)
     WG__ABI_F(wg_lm_report, gradient_norm) WG__ABI_F(wg_lm_report, normal_nnz)
     WG__ABI_T(wg_curvature_options)
@@ -3264,6 +3281,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_panel_options, progress_user)
     WG__ABI_F(wg_panel_options, baseline_progress)
     WG__ABI_F(wg_panel_options, baseline_progress_user)
+    WG__ABI_F(wg_panel_options, anderson)
     WG__ABI_T(wg_seam_report)
     WG__ABI_F(wg_seam_report, panels) WG__ABI_F(wg_seam_report, molds)
     WG__ABI_F(wg_seam_report, seam_samples)
@@ -8630,6 +8648,11 @@ struct wg_lm_solver {
   double *r, *rt, *rg, *jv, *J;             /* residual space, Jacobians */
   double *g, *v, *a, *step, *D, *jd, *rhs;  /* unknown space */
   double *xt, *xo, *xe, *re;                /* trial points */
+  double *aa_dx, *aa_df, *aa_xp, *aa_fp, *aa_f; /* Anderson: the ring of m
+                             differences of points and of steps, the last
+                             point and step, the current step (num_vars
+                             each; NULL when off) */
+  int aa_n, aa_head, aa_have; /* differences held, next slot, xp/fp set */
   double *xb, *fp, *fm;                     /* one block */
   double *tri, *tri_g; /* one block's J^T J (lower, rows of stride
                           WG__LM_PAD(maxvar)), a padded row, J^T r */
@@ -8652,6 +8675,7 @@ WGDEF int wg_lm_stop_converged(wg_lm_stop stop) {
 /* ---- options and validation --------------------------------------------- */
 
 #define WG__LM_PLATEAU_MAX 64 /* the plateau test's window, kept in the run */
+#define WG__LM_ANDERSON_MAX 8 /* options.anderson's largest depth */
 
 WG__PRIV int wg__lm_bad_double(double v) { return !(v == v); }
 
@@ -8682,6 +8706,10 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
       !(o.plateau_tol >= 0) || !wg__isfinite(o.plateau_tol))
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "lm: an option is NaN or out of range");
+  if (o.anderson < 0 || o.anderson > WG__LM_ANDERSON_MAX)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "lm: anderson %d outside [0, %d]", o.anderson,
+                    WG__LM_ANDERSON_MAX);
   if (o.plateau_window < 0 || o.plateau_window > WG__LM_PLATEAU_MAX)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "lm: plateau_window %d outside [0, %d]", o.plateau_window,
@@ -9187,6 +9215,15 @@ WG__PRIV wg_status wg__lm_alloc_work(wg_lm_solver *s, wg_error *err) {
       !s->a || !s->step || !s->D || !s->jd || !s->rhs || !s->xt || !s->xo || !s->xe || !s->re ||
       !s->xb || !s->fp || !s->fm || !s->tri || !s->tri_g)
     return wg__lm_nomem(err);
+  if (s->opt.anderson > 0) {
+    s->aa_dx = WG__ALLOC(al, double, nv * (size_t)s->opt.anderson);
+    s->aa_df = WG__ALLOC(al, double, nv * (size_t)s->opt.anderson);
+    s->aa_xp = WG__ALLOC(al, double, nv);
+    s->aa_fp = WG__ALLOC(al, double, nv);
+    s->aa_f = WG__ALLOC(al, double, nv);
+    if (!s->aa_dx || !s->aa_df || !s->aa_xp || !s->aa_fp || !s->aa_f)
+      return wg__lm_nomem(err);
+  }
   return WG_OK;
 }
 
@@ -9275,6 +9312,11 @@ WGDEF void wg_lm_solver_free(wg_lm_solver *s) {
   wg__free(&al, s->xo);
   wg__free(&al, s->xe);
   wg__free(&al, s->re);
+  wg__free(&al, s->aa_dx);
+  wg__free(&al, s->aa_df);
+  wg__free(&al, s->aa_xp);
+  wg__free(&al, s->aa_fp);
+  wg__free(&al, s->aa_f);
   wg__free(&al, s->xb);
   wg__free(&al, s->fp);
   wg__free(&al, s->fm);
@@ -9587,6 +9629,100 @@ WG__PRIV int wg__lm_gradient_small(const wg_lm_solver *s, const wg__lm_run *u) {
   return worst <= s->opt.gradient_tol * rnorm;
 }
 
+/* Solve the n x n system M g = b (M symmetric, row-major) by Cholesky;
+ * 0 when M is not safely positive definite (a pivot below 1e-12 of its
+ * diagonal: the differences are nearly dependent). */
+WG__PRIV int wg__lm_small_spd_solve(double *M, int n, double *b) {
+  int i, j, k;
+  for (j = 0; j < n; j++) {
+    double d = M[j * n + j], d0 = d;
+    for (k = 0; k < j; k++) d -= M[j * n + k] * M[j * n + k];
+    if (!(d > 1e-12 * d0)) return 0;
+    M[j * n + j] = sqrt(d);
+    for (i = j + 1; i < n; i++) {
+      double v = M[i * n + j];
+      for (k = 0; k < j; k++) v -= M[i * n + k] * M[j * n + k];
+      M[i * n + j] = v / M[j * n + j];
+    }
+  }
+  for (i = 0; i < n; i++) { /* L y = b */
+    for (k = 0; k < i; k++) b[i] -= M[i * n + k] * b[k];
+    b[i] /= M[i * n + i];
+  }
+  for (i = n - 1; i >= 0; i--) { /* L^T g = y */
+    for (k = i + 1; k < n; k++) b[i] -= M[k * n + i] * b[k];
+    b[i] /= M[i * n + i];
+  }
+  return 1;
+}
+
+/* The newest differences into Anderson's ring: f = xt - x (the accepted
+ * step), dX = x - xp, dF = f - fp; then xp = x, fp = f. */
+WG__PRIV void wg__lm_anderson_push(wg_lm_solver *s, const double *x) {
+  size_t k, nv = (size_t)s->num_vars;
+  double *f = s->aa_f;
+  for (k = 0; k < nv; k++) f[k] = s->xt[k] - x[k];
+  if (s->aa_have) {
+    double *dx = s->aa_dx + nv * (size_t)s->aa_head;
+    double *df = s->aa_df + nv * (size_t)s->aa_head;
+    for (k = 0; k < nv; k++) {
+      dx[k] = x[k] - s->aa_xp[k];
+      df[k] = f[k] - s->aa_fp[k];
+    }
+    s->aa_head = (s->aa_head + 1) % s->opt.anderson;
+    if (s->aa_n < s->opt.anderson) s->aa_n++;
+  }
+  s->aa_have = 1;
+  memcpy(s->aa_xp, x, nv * sizeof(double));
+  memcpy(s->aa_fp, f, nv * sizeof(double));
+}
+
+/* Anderson acceleration (Walker & Ni 2011, "Anderson acceleration for
+ * fixed-point iterations", SIAM J. Numer. Anal. 49(4), eq. 1.1 and its
+ * least-squares form, sec. 3): the LM as a fixed-point map x -> x + h,
+ * f_k = h_k its step. With dX_i, dF_i the differences of the last n <= m
+ * points and steps, gamma = argmin |f_k - dF gamma| (normal equations:
+ * n <= 8, and the point is only a trial) and the mixed point
+ * x_k + f_k - (dX + dF) gamma = xt - (dX + dF) gamma. One residual
+ * evaluation there; it replaces xt/rt (*cnew its cost) when lower. */
+WG__PRIV void wg__lm_anderson(wg_lm_solver *s, const double *x, double *cnew,
+                              wg_lm_report *rep) {
+  double M[WG__LM_ANDERSON_MAX * WG__LM_ANDERSON_MAX], g[WG__LM_ANDERSON_MAX];
+  size_t k, nv = (size_t)s->num_vars;
+  int i, j, n;
+  if (s->opt.anderson <= 0) return;
+  wg__lm_anderson_push(s, x);
+  n = s->aa_n;
+  if (n == 0) return;
+  for (i = 0; i < n; i++) {
+    const double *di = s->aa_df + nv * (size_t)i;
+    for (j = 0; j <= i; j++) {
+      const double *dj = s->aa_df + nv * (size_t)j;
+      double v = 0;
+      for (k = 0; k < nv; k++) v += di[k] * dj[k];
+      M[i * n + j] = M[j * n + i] = v;
+    }
+    g[i] = 0;
+    for (k = 0; k < nv; k++) g[i] += di[k] * s->aa_f[k];
+  }
+  if (!wg__lm_small_spd_solve(M, n, g)) return;
+  memcpy(s->xe, s->xt, nv * sizeof(double));
+  for (i = 0; i < n; i++) {
+    const double *dx = s->aa_dx + nv * (size_t)i, *df = s->aa_df + nv * (size_t)i;
+    for (k = 0; k < nv; k++) s->xe[k] -= g[i] * (dx[k] + df[k]);
+  }
+  rep->residual_evaluations++;
+  if (wg__lm_eval_residuals(s, s->xe, s->re) < 0) {
+    double c = wg__lm_cost(s->re, s->nres), *tmp;
+    if (c < *cnew) {
+      *cnew = c;
+      tmp = s->xt; s->xt = s->xe; s->xe = tmp;
+      tmp = s->rt; s->rt = s->re; s->re = tmp;
+      rep->anderson_accepted++;
+    }
+  }
+}
+
 /* x has moved (after wg__lm_accept): new cost, normal equations, scaling,
  * gradient, and the stopping tests on the accepted step. */
 WG__PRIV void wg__lm_moved(wg_lm_solver *s, wg__lm_run *u) {
@@ -9635,6 +9771,7 @@ WG__PRIV void wg__lm_trial(wg_lm_solver *s, double *x, wg__lm_run *u,
   }
   if (usable && ((cnew < u->cost && rho > wg__lm_accept_min(s)) || rho == 1.0)) {
     u->step_norm *= wg__lm_extrapolate(s, x, &cnew, &u->rep);
+    wg__lm_anderson(s, x, &cnew, &u->rep);
     if (wg__lm_accept(s, x, &u->rep)) {
       if (accel) u->rep.geodesic_accepted++;
       wg__lm_moved(s, u);
@@ -9708,6 +9845,7 @@ WG__PRIV wg_status wg__lm_start(wg_lm_solver *s, const double *x,
   int bad;
   memset(u, 0, sizeof *u);
   s->t_eval = 0;
+  s->aa_n = s->aa_head = s->aa_have = 0; /* Anderson's history is per run */
   u->rep.jacobian_evaluations = 1;
   bad = wg__lm_eval_jacobian(s, x);
   if (bad >= 0)
@@ -15352,6 +15490,7 @@ typedef struct wg__pctx {
   void *progress_user;
   struct wg__meet *meet;      /* NULL, or the joint fit's early stop when
                                  its seams meet tolerances (wg__joint_meets) */
+  int anderson;               /* the joint fits' wg_lm_options.anderson */
   int n, nc, nmolds, ns_max;
   double h;                     /* mean edge length */
   double tol_ref, tol_gap, tol_kink, w_prior;
@@ -16946,6 +17085,7 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   lo.progress = c->progress || c->meet ? wg__joint_progress : NULL;
   lo.progress_user = &jp;
   lo.plateau_window = WG__JOINT_PLATEAU_WINDOW;
+  lo.anderson = c->anderson;
   lo.plateau_tol = WG__JOINT_PLATEAU_TOL;
   memset(&rep, 0, sizeof rep);
   wg__jcontact(c);
@@ -17002,6 +17142,10 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o, int n,
   if (o->ref_grid < 0 || o->ref_grid == 1 || o->ref_grid > 64)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "ref_grid %d outside [2, 64] (0 = 5)", o->ref_grid);
+  if (o->anderson < 0 || o->anderson > WG__LM_ANDERSON_MAX)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "anderson %d outside [0, %d]", o->anderson,
+                    WG__LM_ANDERSON_MAX);
   if (o->max_iterations < -1 || o->baseline_iterations < -1 ||
       o->refit_rounds < 0)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -17648,6 +17792,7 @@ WG__PRIV wg_status wg__psess_open(wg__psess *S, const wg_mesh *m,
   c->tol_kink = S->po.tol_kink;
   c->w_prior = 0.1;
   c->lm_check = S->opt.check_jacobian;
+  c->anderson = S->opt.anderson;
   S->proto = WG__CALLOC(&c->al, wg_panel_result, 1);
   if (!S->proto) return wg__panel_nomem(err);
   S->proto->allocator = c->al;

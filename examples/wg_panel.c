@@ -33,6 +33,9 @@ static const char *wgp_usage_text =
     "             report.html (one self-contained page to hand on)\n"
     "  --iterations N  joint-fit iterations, shared molds and baseline (default\n"
     "             300 and 20; 0: none, the per-cluster fit only)\n"
+    "  --anderson M  Anderson acceleration of the joint fits over M past\n"
+    "             steps (1-8; default 0, off): fewer iterations and lower\n"
+    "             costs where the fit crawls (docs/panel.md, \"Anderson\")\n"
     "  --seed S   clustering seed (default 0)\n"
     "  --tol-gap G, --tol-kink DEG  the joint fit's tolerances, by which the gap\n"
     "             (mesh units) and kink (degrees) residuals are divided (defaults\n"
@@ -552,6 +555,11 @@ static int wg_cmd_panel(int argc, char **argv) {
         return wgc_usage("panel", "--iterations needs an integer 0 to 1000000 "
                          "(0: none, only the per-cluster fit)");
       if (o.max_iterations == 0) o.max_iterations = -1;
+      i++;
+    } else if (strcmp(argv[i], "--anderson") == 0) {
+      if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 0, 8, &o.anderson))
+        return wgc_usage("panel", "--anderson needs an integer 0 to 8 (the "
+                         "depth; 0: off)");
       i++;
     } else if (strcmp(argv[i], "--seed") == 0) {
       int seed;

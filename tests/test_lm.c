@@ -520,6 +520,14 @@ static const mgh mgh_problems[] = {
     {"brown_dennis", 4, 20, mgh_brown_dennis, {25, 5, -5, -1}, 85822.2, -1,
      {0}, 0, 1e-5}};
 
+/* Whether f (= 2 cost) is the instance's certified minimum (or its
+ * documented other local minimum). */
+static int mgh_reached(const mgh *t, double f) {
+  int ok = t->fmin == 0 ? f <= t->ftol : fabs(f - t->fmin) <= t->ftol * t->fmin;
+  if (!ok && t->fmin_alt > 0) ok = fabs(f - t->fmin_alt) <= 1e-5 * t->fmin_alt;
+  return ok;
+}
+
 static void test_mgh(void) {
   static const int vars[4] = {0, 1, 2, 3};
   size_t k;
@@ -544,10 +552,7 @@ static void test_mgh(void) {
       tight_options(&o);
       CHECK_STATUS(wg_lm_solve(&p, x, &o, &rep, NULL), WG_OK);
       f = 2 * rep.final_cost;
-      ok = t->fmin == 0 ? f <= t->ftol
-                        : fabs(f - t->fmin) <= t->ftol * t->fmin;
-      if (!ok && t->fmin_alt > 0)
-        ok = fabs(f - t->fmin_alt) <= 1e-5 * t->fmin_alt;
+      ok = mgh_reached(t, f);
       printf("mgh %-20s %s: f = %.6g after %d iterations\n", t->name,
              fd ? "finite differences" : "analytic          ", f,
              rep.iterations);
@@ -1054,6 +1059,70 @@ static void test_stopping(void) {
   }
 }
 
+/* Anderson acceleration (options.anderson): out-of-range depths are
+ * rejected; from the MGH starts of test_mgh every instance still reaches
+ * its certified minimum with depth 3, the cost never rises (a mixed point
+ * is taken only when lower, up to the LM's own steps within rounding),
+ * and on the large-residual Jennrich-Sampson and Brown-Dennis instances
+ * mixed points are taken (measured: 1 and 13; Brown-Dennis then needs 78
+ * iterations instead of 98); a solver run twice from the same start
+ * gives the same bits (the history is per run). */
+static void test_anderson(void) {
+  static const int vars[4] = {0, 1, 2, 3};
+  wg_lm_options in, d;
+  size_t k;
+  memset(&in, 0, sizeof in);
+  CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_OK);
+  CHECK(d.anderson == 0);
+  in.anderson = 8;
+  CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_OK);
+  CHECK(d.anderson == 8);
+  in.anderson = 9;
+  CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+  in.anderson = -1;
+  CHECK_STATUS(wg_lm_resolve_options(&in, &d, NULL), WG_ERR_INVALID_ARG);
+  for (k = 0; k < sizeof mgh_problems / sizeof mgh_problems[0]; k++) {
+    const mgh *t = &mgh_problems[k];
+    wg_lm_block blk;
+    wg_lm_problem p;
+    wg_lm_options o;
+    wg_lm_report rep, rep2;
+    wg_lm_solver *s = NULL;
+    trace_costs tc;
+    double x[4], y[4];
+    int i, rises = 0, large = t->fmin > 100;
+    block_init(&blk, t->m, t->n, vars, t->f, NULL, 1);
+    problem_init(&p, t->n, 1, &blk);
+    tight_options(&o);
+    o.anderson = 3;
+    memset(&tc, 0, sizeof tc);
+    o.progress = record_cost;
+    o.progress_user = &tc;
+    memcpy(x, t->start, sizeof x);
+    CHECK_STATUS(wg_lm_solver_create(&p, &o, &s, NULL), WG_OK);
+    if (!s) continue;
+    CHECK_STATUS(wg_lm_solver_run(s, x, &rep, NULL), WG_OK);
+    for (i = 1; i < tc.n; i++) /* the LM takes steps within rounding of the cost */
+      rises += tc.cost[i] > tc.cost[i - 1] * (1 + 1e-12);
+    printf("mgh %-20s anderson 3: f = %.6g after %d iterations (%d mixed "
+           "points taken)\n", t->name, 2 * rep.final_cost, rep.iterations,
+           rep.anderson_accepted);
+    CHECKF(mgh_reached(t, 2 * rep.final_cost) && rises == 0 &&
+               (!large || rep.anderson_accepted > 0),
+           "MGH %s with anderson 3: f = %.10g (expected %g), %d rises, %d "
+           "mixed points", t->name, 2 * rep.final_cost, t->fmin, rises,
+           rep.anderson_accepted);
+    memcpy(y, t->start, sizeof y);
+    tc.n = 0;
+    CHECK_STATUS(wg_lm_solver_run(s, y, &rep2, NULL), WG_OK);
+    CHECKF(!memcmp(x, y, sizeof x) && rep2.iterations == rep.iterations &&
+               rep2.anderson_accepted == rep.anderson_accepted,
+           "MGH %s with anderson 3, run again: %d against %d iterations",
+           t->name, rep2.iterations, rep.iterations);
+    wg_lm_solver_free(s);
+  }
+}
+
 /* ---- bad arguments --------------------------------------------------------- */
 
 static int fail_eval(const double *x, double *r, double *J, void *u) {
@@ -1204,6 +1273,7 @@ static void test_out_of_memory(void) {
     wg_status st;
     chain_start(x);
     memset(&o, 0, sizeof o);
+    o.anderson = 2; /* its history allocated too */
     o.allocator = wgt_counting_allocator(&cnt, k);
     st = wg_lm_solve(&c.p, x, &o, &rep, &err);
     if (st == WG_OK) {
@@ -1230,6 +1300,7 @@ int main(void) {
   test_fd_typical();
   test_singular();
   test_stopping();
+  test_anderson();
   test_bad_arguments();
   test_out_of_memory();
   return wgt_summary();

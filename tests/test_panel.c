@@ -714,8 +714,47 @@ static void test_progress(void) {
   wg_mesh_free(m);
 }
 
+/* options.anderson: the joint fits accelerated (wg_lm_options.anderson).
+ * On an 11 x 11 Enneper grid (100 panels, 10 molds), where the plain fit
+ * stops on its plateau test at cost 22419 (53 iterations), depth 3 ends
+ * at 19069 (75): the bar is 0.9 x the plain cost. Depths outside 0-8 are
+ * rejected with the option named. (The effect is not a lower cost
+ * everywhere: on the 6 x 6 and 16 x 16 grids the two end within 1e-4 of
+ * each other, either side; docs/panel.md, "Anderson".) */
+static void test_anderson(void) {
+  double scale = 1.0, cost[2] = {0, 0};
+  wg_mesh *m = grid(enneper, &scale, 11, 11, -1, 1, -1, 1, 0);
+  wg_panel_options o;
+  wg_panel_result *r = NULL;
+  wg_error e;
+  int aa;
+  if (!m) {
+    CHECK(m != NULL);
+    return;
+  }
+  for (aa = 0; aa < 2; aa++) {
+    memset(&o, 0, sizeof o);
+    o.skip_baseline = 1;
+    o.anderson = 3 * aa;
+    CHECK_STATUS(wg_panel_solve(m, &o, &r, NULL), WG_OK);
+    if (r) cost[aa] = r->report.cost;
+    wg_panel_result_free(r);
+    r = NULL;
+  }
+  CHECKF(cost[0] > 0 && cost[1] <= 0.9 * cost[0],
+         "anderson 3: joint cost %.6g against %.6g plain", cost[1], cost[0]);
+  memset(&o, 0, sizeof o);
+  o.anderson = 9;
+  CHECK(wg_panel_solve(m, &o, &r, &e) == WG_ERR_INVALID_ARG && !r &&
+        strstr(e.what, "anderson 9"));
+  o.anderson = -1;
+  CHECK(wg_panel_solve(m, &o, &r, &e) == WG_ERR_INVALID_ARG && !r);
+  wg_mesh_free(m);
+}
+
 int main(void) {
   test_progress();
+  test_anderson();
   test_mold_eval();
   test_seam_measure();
   test_plane();

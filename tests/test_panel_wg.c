@@ -422,6 +422,12 @@ int main(void) {
   CHECK(run_wg(args) == 2 && strstr(err_buf, "--iterations"));
   snprintf(args, sizeof args, "panel %s --seed -2", mesh);
   CHECK(run_wg(args) == 2 && strstr(err_buf, "--seed"));
+  snprintf(args, sizeof args, "panel %s --anderson 9", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--anderson"));
+  snprintf(args, sizeof args, "panel %s --anderson 3 --no-baseline --json", mesh);
+  rc = run_wg(args);
+  CHECKF(rc <= 1 && json_num(out_buf, "lm_iterations") > 0,
+         "--anderson 3: exit %d, %.200s", rc, out_buf);
   /* --molds beyond the panels: said so, not "needs a positive integer" */
   snprintf(args, sizeof args, "panel %s --molds 1000000000", mesh);
   CHECKF(run_wg(args) == 2 && strstr(err_buf, "exceeds the 30 panels"), "%s", err_buf);

@@ -252,6 +252,7 @@ class wg_lm_options(ctypes.Structure):
         ('plateau_window', ctypes.c_int),
         ('plateau_tol', ctypes.c_double),
         ('portable_kernels', ctypes.c_int),
+        ('anderson', ctypes.c_int),
     ]
 
 class wg_lm_report(ctypes.Structure):
@@ -274,6 +275,7 @@ class wg_lm_report(ctypes.Structure):
         ('geodesic_rejected', ctypes.c_int),
         ('extrapolated', ctypes.c_int),
         ('backtracked', ctypes.c_int),
+        ('anderson_accepted', ctypes.c_int),
         ('final_lambda', ctypes.c_double),
         ('gradient_norm', ctypes.c_double),
         ('normal_nnz', ctypes.c_size_t),
@@ -428,6 +430,7 @@ class wg_panel_options(ctypes.Structure):
         ('progress_user', ctypes.c_void_p),
         ('baseline_progress', ctypes.c_void_p),
         ('baseline_progress_user', ctypes.c_void_p),
+        ('anderson', ctypes.c_int),
     ]
 
 class wg_seam_report(ctypes.Structure):
