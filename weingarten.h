@@ -16988,15 +16988,14 @@ WG__PRIV double wg__percentile(const double *v, int n, double p, double scale,
  * fit's largest kink can still rise a little until it converges (shared
  * hypar, 4 molds, continued probe: 0.990 of the tolerance at 75 steps,
  * 1.002 converged; without the margin the search then spent a second full
- * fit). Tolerances in the solve's unit (gap_tol times scale is the
- * caller's), the kink in radians; R, t, gap, kink and tmp hold 9 n, 3 n
- * and 3 x nseam doubles. */
+ * fit). gap_tol in the caller's unit (the iterate's gaps, in the solve's,
+ * times scale), kink_tol in radians; R, t, gap, kink and tmp hold 9 n,
+ * 3 n and 3 x nseam doubles. */
 #define WG__MEET_EVERY 5
 #define WG__MEET_MARGIN 0.95
 typedef struct wg__meet {
   double gap_tol, kink_tol, pct, scale;
   double *R, *t, *gap, *kink, *tmp;
-  int met; /* set when a check stopped the fit */
 } wg__meet;
 
 /* Whether the joint fit's iterate x (q's layout) meets c->meet: the seam
@@ -17035,12 +17034,8 @@ WG__PRIV int wg__joint_progress(const wg_lm_iteration *it, void *user) {
   wg__jprogress *j = (wg__jprogress *)user;
   wg__pctx *c = j->c;
   if (c->progress && c->progress(it, c->progress_user)) return 1;
-  if (c->meet && it->iteration % WG__MEET_EVERY == 0 &&
-      wg__joint_meets(c, j->q)) {
-    c->meet->met = 1;
-    return 1;
-  }
-  return 0;
+  return c->meet && it->iteration % WG__MEET_EVERY == 0 &&
+         wg__joint_meets(c, j->q);
 }
 
 /* One solve over all coefficients and motions from the current state;
@@ -17081,12 +17076,11 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   lo.allocator = c->al;
   jp.c = c;
   jp.q = &q;
-  if (c->meet) c->meet->met = 0;
   lo.progress = c->progress || c->meet ? wg__joint_progress : NULL;
   lo.progress_user = &jp;
   lo.plateau_window = WG__JOINT_PLATEAU_WINDOW;
-  lo.anderson = c->anderson;
   lo.plateau_tol = WG__JOINT_PLATEAU_TOL;
+  lo.anderson = c->anderson;
   memset(&rep, 0, sizeof rep);
   wg__jcontact(c);
   if (jac_error) *jac_error = wg__jac_check(c, q.blocks, prob.num_blocks, q.x);
@@ -18059,7 +18053,7 @@ WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
 }
 
 /* The meet test's arrays into one block at cv (sizes only when cv->base
- * is NULL), its tolerances in the solve's unit. */
+ * is NULL), and its tolerances (wg__meet). */
 WG__PRIV void wg__msearch_meet_layout(wg__msearch *s, wg__carver *cv) {
   size_t n = (size_t)s->S->c.n, ns = (size_t)s->S->c.nseam;
   wg__meet *mt = &s->meet;
@@ -18072,7 +18066,6 @@ WG__PRIV void wg__msearch_meet_layout(wg__msearch *s, wg__carver *cv) {
   mt->kink_tol = s->o->kink_tol_deg * (WG__PI / 180.0);
   mt->pct = s->pct;
   mt->scale = s->S->s;
-  mt->met = 0;
 }
 
 /* The bracket: lo the largest count that failed (0: none), hi the
