@@ -885,6 +885,37 @@ _err = _P(wg_error)
 _int, _dbl, _sz = ctypes.c_int, ctypes.c_double, ctypes.c_size_t
 _RELFN = ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_double, ctypes.c_double,
                           _pd, _pd, ctypes.c_void_p)
+_PROGFN = ctypes.CFUNCTYPE(ctypes.c_int, _P(wg_lm_iteration), ctypes.c_void_p)
+
+
+def _set_progress(o, progress, keep):
+    """Point o.progress and o.baseline_progress (wg_panel_options) at
+    progress(stage, iteration, cost, seconds), stage "joint" (the shared
+    molds' joint fit, every fit of a search) or "baseline"; a true return
+    stops that fit. Returns the list that collects an exception raised by
+    progress (the fit is then stopped; the caller re-raises it)."""
+    failed = []
+    if progress is None:
+        return failed
+    if not callable(progress):
+        raise TypeError("progress must be callable or None")
+
+    def make(stage):
+        def cb(it, user):
+            if failed:
+                return 1
+            try:
+                i = it[0]
+                return 1 if progress(stage, i.iteration, i.cost, i.seconds) else 0
+            except Exception as e:  # stop the C fit, raise once it returns
+                failed.append(e)
+                return 1
+        return _PROGFN(cb)
+    fj, fb = make("joint"), make("baseline")
+    keep.extend([fj, fb])
+    o.progress = ctypes.cast(fj, _vp)
+    o.baseline_progress = ctypes.cast(fb, _vp)
+    return failed
 
 _PROTOTYPES = {
     # name: (restype, argtypes)
@@ -1370,10 +1401,13 @@ class Mesh(_Owner):
 
     # -- paneling
     def panel(self, molds=0, labels=None, shape="default", feature="default",
-              cluster_method="best", **options):
+              cluster_method="best", progress=None, **options):
         """Cluster the faces into molds and fit them (wg_panel_solve).
         Keyword options are wg_panel_options members (seed, tol_gap,
-        max_iterations, skip_baseline, ...); returns a Paneling."""
+        max_iterations, skip_baseline, anderson, ...); progress(stage,
+        iteration, cost, seconds), stage "joint" or "baseline", is called
+        after every trial step of the joint fits, and a true return stops
+        that fit. Returns a Paneling."""
         o = wg_panel_options(molds=molds)
         o.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
         o.feature = _enum(feature, ["default", "k1k2", "gauss"], "feature")
@@ -1389,26 +1423,44 @@ class Mesh(_Owner):
             if n != self.num_faces:
                 raise ValueError("labels: %d labels for %d faces" % (n, self.num_faces))
             o.labels, keep = ctypes.cast(lab, _pi), [lab]
+        failed = _set_progress(o, progress, keep)
         out = _P(wg_panel_result)()
-        _call(library().wg_panel_solve, self._live(), ctypes.byref(o), ctypes.byref(out))
-        del keep
+        try:
+            _call(library().wg_panel_solve, self._live(), ctypes.byref(o), ctypes.byref(out))
+        finally:
+            del keep
+        if failed:
+            Paneling(out).close()
+            raise failed[0]
         return Paneling(out)
 
     def fewest_molds(self, gap_tol, kink_tol_deg, percentile=0.0, probe_iterations=0,
-                     shape="default", **options):
+                     shape="default", progress=None, **options):
         """The fewest molds whose fit meets a largest gap and kink (at a
         percentile of the seam samples; 0 = 100: all) (wg_panel_fewest_molds).
-        Keyword options are wg_panel_options members. Returns (Paneling at
-        that count, report dict with met, molds, probes, full_fits, gap,
+        Keyword options are wg_panel_options members; progress as in
+        panel() (every fit of the search numbered from 1). Returns (Paneling
+        at that count, report dict with met, molds, probes, full_fits, gap,
         kink_deg, seconds and curve: [(molds, gap, kink_deg), ...])."""
         o = wg_molds_search_options(gap_tol=gap_tol, kink_tol_deg=kink_tol_deg,
                                     percentile=percentile, probe_iterations=probe_iterations)
         o.panel.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
+        for k in ("progress", "progress_user", "baseline_progress", "baseline_progress_user"):
+            if k in options:
+                raise ValueError("fewest_molds: %s is set through its own argument" % k)
         _set_options(o.panel, options, "fewest_molds")
+        keep = []
+        failed = _set_progress(o.panel, progress, keep)
         out = _P(wg_panel_result)()
         rep = wg_molds_search_report()
-        _call(library().wg_panel_fewest_molds, self._live(), ctypes.byref(o), ctypes.byref(out),
-              ctypes.byref(rep))
+        try:
+            _call(library().wg_panel_fewest_molds, self._live(), ctypes.byref(o),
+                  ctypes.byref(out), ctypes.byref(rep))
+        finally:
+            del keep
+        if failed:
+            Paneling(out).close()
+            raise failed[0]
         d = {k: getattr(rep, k) for k in ("met", "molds", "probes", "full_fits", "gap",
                                           "kink_deg", "seconds")}
         d["curve"] = [(rep.curve_molds[i], rep.curve_gap[i], rep.curve_kink_deg[i])

@@ -187,6 +187,43 @@ with wg.Mesh.grid("catenoid", 9, 9, u=(-1.0, 1.0), v=(0.0, 3.0)) as m9:
     raises("fewest_molds_bad_tolerance", wg.Error, lambda: m9.fewest_molds(0.0, 1.0),
            lambda e: e.status_name == "WG_ERR_INVALID_ARG")
 
+    # progress from Python: every trial step of the joint fit (as many as
+    # lm_iterations, the cost never rising) and of the baseline; a true
+    # return stops that fit; an exception in it stops the fit and comes back
+    calls = []
+
+    def log(stage, iteration, cost, seconds):
+        calls.append((stage, iteration, cost))
+        return False
+    with m9.panel(progress=log, max_iterations=20) as p:
+        joint = [c for c in calls if c[0] == "joint"]
+        base = [c for c in calls if c[0] == "baseline"]
+        rises = sum(1 for a, b in zip(joint, joint[1:]) if b[2] > a[2] * (1 + 1e-12))
+        check("panel_progress", len(joint) == p.lm_iterations and 0 < len(base) <= 20 and
+              rises == 0 and [c[1] for c in joint] == list(range(1, len(joint) + 1)),
+              "%d joint calls for %d iterations, %d baseline calls, %d rises"
+              % (len(joint), p.lm_iterations, len(base), rises))
+    with m9.panel(progress=lambda stage, i, c, t: stage == "joint" and i >= 3,
+                  max_iterations=20) as p:
+        check("panel_progress_stops", p.lm_iterations == 3 and p.lm_stop == "callback",
+              "%d iterations, stop %s" % (p.lm_iterations, p.lm_stop))
+    raises("panel_progress_raises", ZeroDivisionError,
+           lambda: m9.panel(progress=lambda *a: 1 / 0, max_iterations=5))
+    raises("panel_progress_not_callable", TypeError, lambda: m9.panel(progress=3))
+    fits = []
+
+    def count_fits(stage, iteration, cost, seconds):
+        if stage == "joint" and iteration == 1:
+            fits.append(1)
+        return False
+    p9b, rep9b = m9.fewest_molds(0.004, 0.8, max_iterations=20, skip_baseline=1,
+                                 progress=count_fits)
+    check("fewest_molds_progress", len(fits) == rep9b["probes"] + rep9b["full_fits"] and
+          rep9b["molds"] == rep9["molds"],
+          "%d fits seen, %d probes + %d full fits" % (len(fits), rep9b["probes"],
+                                                      rep9b["full_fits"]))
+    p9b.close()
+
 # bendable panels: the catenoid bent onto its associate surface at pi/4
 # (an exact isometric image), as wg panel --intrinsic / --bendable gives
 ref_path = os.path.join(SCRATCH, "py_bent_W.obj")
