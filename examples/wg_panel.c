@@ -666,13 +666,18 @@ static int wg_cmd_panel(int argc, char **argv) {
             search ? "s of the mold-count search" : "");
   /* features: the curvature section's per-face means of k1 and k2 (the
      panel section's own local fits when that fails) */
+  if (costs.tty) fprintf(stderr, "wg panel: curvature of the faces\n");
   if (wg_curvature_faces(m, NULL, &cv, NULL) == WG_OK) {
     o.face_k1 = cv->mean_k1;
     o.face_k2 = cv->mean_k2;
   }
   o.progress = wgpic_record_cost;
   o.progress_user = &costs;
-  if (costs.tty) o.baseline_progress = wgpic_baseline_line;
+  if (costs.tty) {
+    o.baseline_progress = wgpic_baseline_line;
+    fprintf(stderr, "wg panel: setup, every panel alone, clustering and "
+            "per-cluster fits\n");
+  }
   if (search) {
     so.panel = o;
     s = wg_panel_fewest_molds(m, &so, &r, &sq, &e);

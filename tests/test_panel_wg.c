@@ -444,7 +444,9 @@ int main(void) {
              "> build/test_panel_wg_tty.out 2>&1", wgt_wg(), mesh);
     rc = system(args);
     wgt_slurp("build/test_panel_wg_tty.out", tty, sizeof tty);
-    CHECKF(strstr(tty, "wg panel: joint fit 1, iteration 5") &&
+    CHECKF(strstr(tty, "wg panel: curvature of the faces") &&
+               strstr(tty, "wg panel: setup, every panel alone, clustering") &&
+               strstr(tty, "wg panel: joint fit 1, iteration 5") &&
                strstr(tty, "wg panel: baseline (one mold per panel), iteration 5") &&
                strstr(tty, "wg panel: fitted") && strstr(tty, "molds panels"),
            "under a terminal (exit %d): %.300s", rc, tty);
