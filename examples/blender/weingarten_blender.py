@@ -214,16 +214,30 @@ class WEINGARTEN_OT_panel(_MeshOperator, bpy.types.Operator):
     def execute(self, context):
         obj = _active_mesh(context)
         me = obj.data
+        wm = context.window_manager
+        steps = {"joint": 0, "baseline": 0}
+
+        def progress(stage, iteration, cost, seconds):
+            # Blender's progress indicator: the joint fit's steps, then the
+            # baseline's from 1000 on (a long fit is not a frozen window)
+            steps[stage] = iteration
+            wm.progress_update(min(iteration, 999) + (1000 if stage == "baseline" else 0))
+            return False
+        wm.progress_begin(0, 2000)
         try:
             with to_wg(me) as m:
                 with m.panel(molds=self.molds, shape=self.shape, seed=self.seed,
-                             skip_baseline=0 if self.baseline else 1) as p:
+                             skip_baseline=0 if self.baseline else 1,
+                             progress=progress) as p:
                     labels, report, baseline = _flat(p.labels), p.report, p.baseline
                     nmolds = p.num_molds
         except (wg.Error, ValueError) as e:
             return self.fail(e)
+        finally:
+            wm.progress_end()
         assign_molds(obj, labels, nmolds)
         _store(obj, "wg_panel", report)
+        obj["wg_panel_steps"] = steps["joint"]  # the joint fit's steps shown
         if baseline:
             _store(obj, "wg_panel_baseline", baseline)
         self.report({"INFO"}, "%d panels, %d molds: gap median %.3g max %.3g, kink median "

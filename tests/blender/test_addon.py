@@ -98,6 +98,9 @@ def check_panel(tag, obj):
     with addon.to_wg(me) as m:
         with m.panel() as p:
             want, labels, molds = p.report, flat(p.labels), p.num_molds
+            iters = p.lm_iterations
+    check("%s_panel_progress" % tag, obj.get("wg_panel_steps") == iters,
+          "the progress indicator saw %s joint steps of %d" % (obj.get("wg_panel_steps"), iters))
     mi = [0] * len(me.polygons)
     me.polygons.foreach_get("material_index", mi)
     check("%s_panel_as_module" % tag, r == {"FINISHED"} and row is not None and
