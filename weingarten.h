@@ -2874,15 +2874,18 @@ WG__PRIV double wg__median_sorted(const double *v, int n) {
  * Cholesky A = L L^T of an n x n symmetric positive definite matrix in
  * place (lower triangle, row-major), then L L^T x = b by forward and back
  * substitution, x into b (Golub & Van Loan, Matrix Computations, 4th ed.,
- * sec. 4.2); 0 when a pivot is not positive. Every small normal-equation
- * solve of the header uses it; the curvature section's LDL^T, which drops
- * unknowns at tiny pivots, is the one rank-revealing variant. */
-WG__PRIV int wg__chol_solve(double *A, double *b, int n) {
+ * sec. 4.2); 0 when a pivot is not above rel times its diagonal entry
+ * (rel = 0: not positive; Anderson's mixing in the lm section asks 1e-12,
+ * as its differences can be nearly dependent). Every small
+ * normal-equation solve of the header uses it; the curvature section's
+ * LDL^T, which drops unknowns at tiny pivots, is the one rank-revealing
+ * variant. */
+WG__PRIV int wg__chol_solve_rel(double *A, double *b, int n, double rel) {
   int i, j, l;
   for (j = 0; j < n; j++) {
-    double d = A[j * n + j];
+    double d = A[j * n + j], d0 = d;
     for (l = 0; l < j; l++) d -= A[j * n + l] * A[j * n + l];
-    if (!(d > 0)) return 0;
+    if (!(d > 0) || (rel > 0 && !(d > rel * d0))) return 0;
     d = sqrt(d);
     A[j * n + j] = d;
     for (i = j + 1; i < n; i++) {
@@ -2902,6 +2905,9 @@ WG__PRIV int wg__chol_solve(double *A, double *b, int n) {
     b[i] = s / A[i * n + i];
   }
   return 1;
+}
+WG__PRIV int wg__chol_solve(double *A, double *b, int n) {
+  return wg__chol_solve_rel(A, b, n, 0.0);
 }
 
 /* ---- growable array (private) -------------------------------------------- */
@@ -9629,33 +9635,6 @@ WG__PRIV int wg__lm_gradient_small(const wg_lm_solver *s, const wg__lm_run *u) {
   return worst <= s->opt.gradient_tol * rnorm;
 }
 
-/* Solve the n x n system M g = b (M symmetric, row-major) by Cholesky;
- * 0 when M is not safely positive definite (a pivot below 1e-12 of its
- * diagonal: the differences are nearly dependent). */
-WG__PRIV int wg__lm_small_spd_solve(double *M, int n, double *b) {
-  int i, j, k;
-  for (j = 0; j < n; j++) {
-    double d = M[j * n + j], d0 = d;
-    for (k = 0; k < j; k++) d -= M[j * n + k] * M[j * n + k];
-    if (!(d > 1e-12 * d0)) return 0;
-    M[j * n + j] = sqrt(d);
-    for (i = j + 1; i < n; i++) {
-      double v = M[i * n + j];
-      for (k = 0; k < j; k++) v -= M[i * n + k] * M[j * n + k];
-      M[i * n + j] = v / M[j * n + j];
-    }
-  }
-  for (i = 0; i < n; i++) { /* L y = b */
-    for (k = 0; k < i; k++) b[i] -= M[i * n + k] * b[k];
-    b[i] /= M[i * n + i];
-  }
-  for (i = n - 1; i >= 0; i--) { /* L^T g = y */
-    for (k = i + 1; k < n; k++) b[i] -= M[k * n + i] * b[k];
-    b[i] /= M[i * n + i];
-  }
-  return 1;
-}
-
 /* The newest differences into Anderson's ring: f = xt - x (the accepted
  * step), dX = x - xp, dF = f - fp; then xp = x, fp = f. */
 WG__PRIV void wg__lm_anderson_push(wg_lm_solver *s, const double *x) {
@@ -9705,7 +9684,7 @@ WG__PRIV void wg__lm_anderson(wg_lm_solver *s, const double *x, double *cnew,
     g[i] = 0;
     for (k = 0; k < nv; k++) g[i] += di[k] * s->aa_f[k];
   }
-  if (!wg__lm_small_spd_solve(M, n, g)) return;
+  if (!wg__chol_solve_rel(M, g, n, 1e-12)) return; /* nearly dependent */
   memcpy(s->xe, s->xt, nv * sizeof(double));
   for (i = 0; i < n; i++) {
     const double *dx = s->aa_dx + nv * (size_t)i, *df = s->aa_df + nv * (size_t)i;

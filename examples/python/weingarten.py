@@ -886,6 +886,8 @@ _int, _dbl, _sz = ctypes.c_int, ctypes.c_double, ctypes.c_size_t
 _RELFN = ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_double, ctypes.c_double,
                           _pd, _pd, ctypes.c_void_p)
 _PROGFN = ctypes.CFUNCTYPE(ctypes.c_int, _P(wg_lm_iteration), ctypes.c_void_p)
+# wg_panel_options' callback members: set through progress=, not as options
+_PROGRESS_FIELDS = ("progress", "progress_user", "baseline_progress", "baseline_progress_user")
 
 
 def _set_progress(o, progress, keep):
@@ -1412,8 +1414,7 @@ class Mesh(_Owner):
         o.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
         o.feature = _enum(feature, ["default", "k1k2", "gauss"], "feature")
         o.cluster_method = _enum(cluster_method, ["best", "kmeans", "curve"], "cluster_method")
-        for k in ("face_k1", "face_k2", "labels", "progress", "progress_user",
-                  "baseline_progress", "baseline_progress_user"):
+        for k in ("face_k1", "face_k2", "labels") + _PROGRESS_FIELDS:
             if k in options:
                 raise ValueError("panel: %s is set through its own argument" % k)
         _set_options(o, options, "panel")
@@ -1445,7 +1446,7 @@ class Mesh(_Owner):
         o = wg_molds_search_options(gap_tol=gap_tol, kink_tol_deg=kink_tol_deg,
                                     percentile=percentile, probe_iterations=probe_iterations)
         o.panel.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
-        for k in ("progress", "progress_user", "baseline_progress", "baseline_progress_user"):
+        for k in _PROGRESS_FIELDS:
             if k in options:
                 raise ValueError("fewest_molds: %s is set through its own argument" % k)
         _set_options(o.panel, options, "fewest_molds")
@@ -1471,8 +1472,7 @@ class Mesh(_Owner):
     def _bent_options(self, options, what):
         o = wg_bent_options()
         panel = options.pop("panel", None) or {}
-        for k in ("labels", "face_k1", "face_k2", "progress", "progress_user",
-                  "baseline_progress", "baseline_progress_user"):
+        for k in ("labels", "face_k1", "face_k2") + _PROGRESS_FIELDS:
             if k in panel:
                 raise ValueError("%s: panel.%s is not supported here" % (what, k))
         _set_options(o, options, what)
