@@ -778,6 +778,22 @@ typedef enum wg_lm_geodesic {
   WG_LM_GEODESIC_ON
 } wg_lm_geodesic;
 
+/* How each iteration solves (J^T J + lambda D) h = -J^T r. */
+typedef enum wg_lm_linear {
+  WG_LM_LINEAR_DEFAULT = 0, /* = WG_LM_LINEAR_CHOLESKY */
+  WG_LM_LINEAR_CHOLESKY,    /* the sparse section's supernodal Cholesky:
+                               exact steps; memory and flops grow with the
+                               factor's fill (N^1.5 on a grid) */
+  WG_LM_LINEAR_PCG          /* conjugate gradients preconditioned by the
+                               diagonal blocks of J^T J + lambda D (one per
+                               group of variables that enter the same
+                               blocks), stopped at a relative residual
+                               pcg_tol: inexact steps (an inexact LM,
+                               Wright & Holt 1985), no factor; for large
+                               problems whose factor fills in
+                               (docs/lm.md) */
+} wg_lm_linear;
+
 /* The scaling D of the damping term lambda D. */
 typedef enum wg_lm_scaling {
   WG_LM_SCALING_DEFAULT = 0, /* = WG_LM_SCALING_IDENTITY (measured best on
@@ -849,6 +865,13 @@ typedef struct wg_lm_options {
                               its cost is lower; for large-residual
                               problems where the LM converges linearly
                               (docs/lm.md); 0 -> off */
+  wg_lm_linear linear_solver; /* 0 -> Cholesky */
+  double pcg_tol;          /* PCG: stop when |A h + g| <= pcg_tol |g|
+                              (the forcing term of an inexact Newton
+                              method, Dembo, Eisenstat & Steihaug 1982);
+                              0 -> 0.1, below 1; negative: the test
+                              off (pcg_max_iterations only) */
+  int pcg_max_iterations;  /* PCG: iterations per step; 0 -> 1000 */
 } wg_lm_options;
 
 /* The options as a solve uses them: every zero replaced by its default,
@@ -866,7 +889,9 @@ typedef struct wg_lm_report {
   double initial_cost, final_cost;
   long residual_evaluations; /* passes over all blocks, residuals only */
   long jacobian_evaluations; /* passes over all blocks, with Jacobians */
-  double seconds_total, seconds_evaluate, seconds_factor;
+  double seconds_total, seconds_evaluate;
+  double seconds_factor; /* the steps' linear algebra: factorisations and
+                            solves (PCG: preconditioner and iterations) */
   int num_residuals;
   size_t jacobian_nnz; /* entries of J in the free columns */
   size_t factor_nnz;   /* nonzeros of L (0 when nothing is free) */
@@ -882,6 +907,8 @@ typedef struct wg_lm_report {
   double final_lambda;
   double gradient_norm;      /* |J^T r|_inf at the solution */
   size_t normal_nnz;         /* nonzeros of the lower triangle of J^T J */
+  long pcg_iterations;       /* conjugate-gradient iterations in all
+                                (WG_LM_LINEAR_PCG; 0 otherwise) */
 } wg_lm_report;
 
 /* Minimise cost = 1/2 sum r^2 over the free variables. x (num_vars
@@ -1427,6 +1454,7 @@ typedef enum wg_cluster_method {
  * iterations the slowest of nine real meshes needs (100 cut four of them
  * short); one mold per panel is settled after 10-20. */
 #define WG_PANEL_JOINT_ITERATIONS 300
+#define WG_PANEL_PCG_PANELS 2000 /* wg_panel_options.linear_solver's switch */
 #define WG_PANEL_BASELINE_ITERATIONS 20
 
 typedef struct wg_cluster_options {
@@ -1576,6 +1604,12 @@ typedef struct wg_panel_options {
                               Measured in docs/panel.md ("Anderson"):
                               fewer iterations on the real meshes that
                               crawl, and lower costs */
+  wg_lm_linear linear_solver; /* the joint fits' steps (shared molds and
+                              baseline): 0 -> conjugate gradients
+                              (WG_LM_LINEAR_PCG) from WG_PANEL_PCG_PANELS
+                              panels on, the exact Cholesky below, where
+                              it is faster (docs/panel.md, "Linear
+                              solver") */
 } wg_panel_options;
 
 /* Seam statistics of one state of the fit. Gaps in the mesh's units,
@@ -2880,7 +2914,7 @@ WG__PRIV double wg__median_sorted(const double *v, int n) {
  * normal-equation solve of the header uses it; the curvature section's
  * LDL^T, which drops unknowns at tiny pivots, is the one rank-revealing
  * variant. */
-WG__PRIV int wg__chol_solve_rel(double *A, double *b, int n, double rel) {
+WG__PRIV int wg__chol_factor_rel(double *A, int n, double rel) {
   int i, j, l;
   for (j = 0; j < n; j++) {
     double d = A[j * n + j], d0 = d;
@@ -2894,16 +2928,25 @@ WG__PRIV int wg__chol_solve_rel(double *A, double *b, int n, double rel) {
       A[i * n + j] = s / d;
     }
   }
+  return 1;
+}
+/* L L^T x = b with L from wg__chol_factor_rel, x into b. */
+WG__PRIV void wg__chol_subst(const double *L, double *b, int n) {
+  int i, l;
   for (i = 0; i < n; i++) {
     double s = b[i];
-    for (l = 0; l < i; l++) s -= A[i * n + l] * b[l];
-    b[i] = s / A[i * n + i];
+    for (l = 0; l < i; l++) s -= L[i * n + l] * b[l];
+    b[i] = s / L[i * n + i];
   }
   for (i = n - 1; i >= 0; i--) {
     double s = b[i];
-    for (l = i + 1; l < n; l++) s -= A[l * n + i] * b[l];
-    b[i] = s / A[i * n + i];
+    for (l = i + 1; l < n; l++) s -= L[l * n + i] * b[l];
+    b[i] = s / L[i * n + i];
   }
+}
+WG__PRIV int wg__chol_solve_rel(double *A, double *b, int n, double rel) {
+  if (!wg__chol_factor_rel(A, n, rel)) return 0;
+  wg__chol_subst(A, b, n);
   return 1;
 }
 WG__PRIV int wg__chol_solve(double *A, double *b, int n) {
@@ -3179,7 +3222,9 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_lm_options, plateau_window)
     WG__ABI_F(wg_lm_options, plateau_tol)
     WG__ABI_F(wg_lm_options, portable_kernels)
-    WG__ABI_F(wg_lm_options, anderson)
+    WG__ABI_F(wg_lm_options, anderson) WG__ABI_F(wg_lm_options, linear_solver)
+    WG__ABI_F(wg_lm_options, pcg_tol)
+    WG__ABI_F(wg_lm_options, pcg_max_iterations)
     WG__ABI_T(wg_lm_report)
     WG__ABI_F(wg_lm_report, stop) WG__ABI_F(wg_lm_report, iterations)
     WG__ABI_F(wg_lm_report, initial_cost) WG__ABI_F(wg_lm_report, final_cost)
@@ -3198,6 +3243,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_lm_report, anderson_accepted)
     WG__ABI_F(wg_lm_report, final_lambda)
     WG__ABI_F(wg_lm_report, gradient_norm) WG__ABI_F(wg_lm_report, normal_nnz)
+    WG__ABI_F(wg_lm_report, pcg_iterations)
     WG__ABI_T(wg_curvature_options)
     WG__ABI_F(wg_curvature_options, rings)
     WG__ABI_F(wg_curvature_options, degree)
@@ -3288,6 +3334,7 @@ static const wg__abi_entry wg__abi_table[] = {
     WG__ABI_F(wg_panel_options, baseline_progress)
     WG__ABI_F(wg_panel_options, baseline_progress_user)
     WG__ABI_F(wg_panel_options, anderson)
+    WG__ABI_F(wg_panel_options, linear_solver)
     WG__ABI_T(wg_seam_report)
     WG__ABI_F(wg_seam_report, panels) WG__ABI_F(wg_seam_report, molds)
     WG__ABI_F(wg_seam_report, seam_samples)
@@ -8607,6 +8654,153 @@ WGDEF wg_status wg_cholesky_solve(wg_cholesky *c, const double *b,
   for (j = 0; j < n; j++) x[c->perm[j]] = y[j];
   return WG_OK;
 }
+/* ---- preconditioned conjugate gradients ----------------------------------
+ * The lm section's inexact steps (WG_LM_LINEAR_PCG) on a symmetric A of
+ * which only the lower triangle is stored (wg_cholesky_analyze's input):
+ * a block-Jacobi preconditioner M whose blocks are the supervariables of
+ * A (runs of consecutive columns with one pattern, as the variables of one
+ * panel or of one mold; Duff & Reid 1983), each factored dense, and CG
+ * from x = 0 (Hestenes & Stiefel 1952; Saad, Iterative Methods for Sparse
+ * Linear Systems, 2nd ed., alg. 9.1). From x = 0 every iterate lowers the
+ * quadratic model, so a truncated run still gives a descent step
+ * (Steihaug 1983). */
+
+#define WG__BJ_MAX 16 /* the largest block: a quartic mold's 15 */
+
+typedef struct wg__bjacobi {
+  int nb;         /* blocks */
+  int *start;     /* nb + 1: each block's first column, then n */
+  size_t *off;    /* nb + 1: each block's factor in L */
+  double *L;      /* the blocks' Cholesky factors, dense row-major */
+} wg__bjacobi;
+
+/* y = A x, A symmetric with its lower triangle stored (rows sorted). */
+WG__PRIV void wg__sparse_symv(const wg_sparse *A, const double *x, double *y) {
+  int j, n = A->ncols;
+  memset(y, 0, sizeof(double) * (size_t)n);
+  for (j = 0; j < n; j++) {
+    int p, end = A->colptr[j + 1];
+    double xj = x[j], sum = 0;
+    for (p = A->colptr[j]; p < end; p++) {
+      int i = A->rowind[p];
+      double a = A->values[p];
+      if (i == j) {
+        sum += a * xj;
+      } else {
+        y[i] += a * xj;
+        sum += a * x[i];
+      }
+    }
+    y[j] += sum;
+  }
+}
+
+/* Whether column c + 1 continues the supervariable of column c: column c
+ * is {c, c + 1} followed by exactly the rest of column c + 1. */
+WG__PRIV int wg__bj_continues(const wg_sparse *A, int c) {
+  const int *cp = A->colptr, *ri = A->rowind;
+  int p = cp[c], q = cp[c + 1];
+  if (cp[c + 1] - cp[c] != cp[c + 2] - cp[c + 1] + 1 || ri[p] != c ||
+      ri[p + 1] != c + 1)
+    return 0;
+  for (p++; q < cp[c + 2]; p++, q++)
+    if (ri[p] != ri[q]) return 0;
+  return 1;
+}
+
+/* The blocks of A (greedy runs of at most WG__BJ_MAX): their count and
+ * the doubles of their factors; with M->start not NULL also start and
+ * off. */
+WG__PRIV void wg__bj_partition(const wg_sparse *A, wg__bjacobi *M, int *nb,
+                               size_t *lsz) {
+  int n = A->ncols, j = 0;
+  *nb = 0;
+  *lsz = 0;
+  while (j < n) {
+    int b = 1;
+    while (j + b < n && b < WG__BJ_MAX && wg__bj_continues(A, j + b - 1)) b++;
+    if (M->start) {
+      M->start[*nb] = j;
+      M->off[*nb] = *lsz;
+    }
+    (*nb)++;
+    *lsz += (size_t)b * (size_t)b;
+    j += b;
+  }
+  if (M->start) {
+    M->start[*nb] = n;
+    M->off[*nb] = *lsz;
+    M->nb = *nb;
+  }
+}
+
+/* M from A's current values: each block copied (its columns are dense
+ * below the diagonal within the block) and factored. 0 when a block is
+ * not positive definite. */
+WG__PRIV int wg__bj_factor(const wg_sparse *A, wg__bjacobi *M) {
+  int k;
+  for (k = 0; k < M->nb; k++) {
+    int j0 = M->start[k], b = M->start[k + 1] - j0, a, c;
+    double *L = M->L + M->off[k];
+    for (c = 0; c < b; c++) {
+      const double *col = A->values + A->colptr[j0 + c];
+      for (a = c; a < b; a++) L[a * b + c] = col[a - c];
+    }
+    if (!wg__chol_factor_rel(L, b, 0.0)) return 0;
+  }
+  return 1;
+}
+
+/* z = M^-1 r. */
+WG__PRIV void wg__bj_apply(const wg__bjacobi *M, const double *r, double *z) {
+  int k;
+  for (k = 0; k < M->nb; k++) {
+    int j0 = M->start[k], b = M->start[k + 1] - j0;
+    memcpy(z + j0, r + j0, sizeof(double) * (size_t)b);
+    wg__chol_subst(M->L + M->off[k], z + j0, b);
+  }
+}
+
+/* CG on A x = b from x = 0 until |b - A x| <= tol |b| (tol < 0: never) or
+ * maxit iterations; w holds 4 n doubles. Returns the iterations, or -1
+ * when a direction has p^T A p <= 0 (A not positive definite). */
+WG__PRIV int wg__pcg(const wg_sparse *A, const wg__bjacobi *M, const double *b,
+                     double *x, double tol, int maxit, double *w) {
+  int n = A->ncols, it = 0, j;
+  double *r = w, *z = w + n, *p = w + 2 * (size_t)n, *q = w + 3 * (size_t)n;
+  double rz = 0, bn = 0, stop;
+  for (j = 0; j < n; j++) {
+    x[j] = 0;
+    r[j] = b[j];
+    bn += b[j] * b[j];
+  }
+  stop = tol * tol * bn;
+  wg__bj_apply(M, r, z);
+  for (j = 0; j < n; j++) {
+    p[j] = z[j];
+    rz += r[j] * z[j];
+  }
+  while (it < maxit && bn > 0) {
+    double pq = 0, alpha, rn = 0, rz1 = 0;
+    wg__sparse_symv(A, p, q);
+    for (j = 0; j < n; j++) pq += p[j] * q[j];
+    if (!(pq > 0)) return -1;
+    alpha = rz / pq;
+    for (j = 0; j < n; j++) {
+      x[j] += alpha * p[j];
+      r[j] -= alpha * q[j];
+      rn += r[j] * r[j];
+    }
+    it++;
+    if (rn <= stop) break;
+    wg__bj_apply(M, r, z);
+    for (j = 0; j < n; j++) rz1 += r[j] * z[j];
+    for (j = 0; j < n; j++) p[j] = z[j] + (rz1 / rz) * p[j];
+    rz = rz1;
+  }
+  return it;
+}
+
 /* WG-SECTION sparse implementation END */
 
 /* ==========================================================================
@@ -8649,7 +8843,9 @@ struct wg_lm_solver {
   int maxres, maxvar;
   size_t nres, njac, jac_nnz;
   wg_sparse *A;
-  wg_cholesky *chol;
+  wg_cholesky *chol;    /* WG_LM_LINEAR_CHOLESKY */
+  wg__bjacobi bj;       /* WG_LM_LINEAR_PCG: the preconditioner */
+  double *cg;           /* and CG's 4 nu doubles */
   size_t factor_nnz;
   double *r, *rt, *rg, *jv, *J;             /* residual space, Jacobians */
   double *g, *v, *a, *step, *D, *jd, *rhs;  /* unknown space */
@@ -8709,7 +8905,9 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
       o.min_diagonal < 0 || o.fd_step < 0 || o.extrapolate < 0 ||
       o.backtrack < 0 || !wg__isfinite(o.initial_lambda) ||
       !(o.fd_typical >= 0) || !wg__isfinite(o.fd_typical) ||
-      !(o.plateau_tol >= 0) || !wg__isfinite(o.plateau_tol))
+      !(o.plateau_tol >= 0) || !wg__isfinite(o.plateau_tol) ||
+      wg__lm_bad_double(o.pcg_tol) || !(o.pcg_tol < 1) ||
+      o.pcg_max_iterations < 0)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "lm: an option is NaN or out of range");
   if (o.anderson < 0 || o.anderson > WG__LM_ANDERSON_MAX)
@@ -8722,9 +8920,12 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
                     WG__LM_PLATEAU_MAX);
   if ((int)o.damping < 0 || (int)o.damping > (int)WG_LM_DAMPING_DELAYED ||
       (int)o.geodesic < 0 || (int)o.geodesic > (int)WG_LM_GEODESIC_ON ||
-      (int)o.scaling < 0 || (int)o.scaling > (int)WG_LM_SCALING_IDENTITY)
+      (int)o.scaling < 0 || (int)o.scaling > (int)WG_LM_SCALING_IDENTITY ||
+      (int)o.linear_solver < 0 ||
+      (int)o.linear_solver > (int)WG_LM_LINEAR_PCG)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
-                    "lm: unknown damping or geodesic option");
+                    "lm: unknown damping, geodesic, scaling or linear "
+                    "solver option");
   if (!wg__resolve_allocator(&o.allocator, &o.allocator))
     return wg__fail_allocator(err, NULL, "lm");
   if (o.max_iterations == 0) o.max_iterations = 100;
@@ -8735,6 +8936,10 @@ WGDEF wg_status wg_lm_resolve_options(const wg_lm_options *in,
   if (o.damping == WG_LM_DAMPING_DEFAULT) o.damping = WG_LM_DAMPING_NIELSEN;
   if (o.geodesic == WG_LM_GEODESIC_DEFAULT) o.geodesic = WG_LM_GEODESIC_OFF;
   if (o.scaling == WG_LM_SCALING_DEFAULT) o.scaling = WG_LM_SCALING_IDENTITY;
+  if (o.linear_solver == WG_LM_LINEAR_DEFAULT)
+    o.linear_solver = WG_LM_LINEAR_CHOLESKY;
+  if (o.pcg_tol == 0) o.pcg_tol = 0.1;
+  if (o.pcg_max_iterations == 0) o.pcg_max_iterations = 1000;
   if (o.geodesic_alpha == 0) o.geodesic_alpha = 0.75;
   if (o.geodesic_h == 0) o.geodesic_h = 0.1;
   if (o.min_diagonal == 0) o.min_diagonal = 1e-12;
@@ -9192,6 +9397,24 @@ WG__PRIV int wg__lm_block_size(const wg_lm_problem *p, const int *unk) {
   return bs;
 }
 
+/* PCG's preconditioner and vectors (no factor: factor_nnz stays 0). */
+WG__PRIV wg_status wg__lm_pcg_alloc(wg_lm_solver *s, wg_error *err) {
+  const wg_allocator *al = &s->allocator;
+  size_t lsz, ncg;
+  int nb;
+  wg__bj_partition(s->A, &s->bj, &nb, &lsz);
+  if (!wg__mul_size((size_t)s->nu, 4, &ncg))
+    return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, -1,
+                    "lm: the problem is too large");
+  s->bj.start = WG__ALLOC(al, int, (size_t)nb + 1);
+  s->bj.off = WG__ALLOC(al, size_t, (size_t)nb + 1);
+  s->bj.L = WG__ALLOC(al, double, lsz);
+  s->cg = WG__ALLOC(al, double, ncg);
+  if (!s->bj.start || !s->bj.off || !s->bj.L || !s->cg) return wg__lm_nomem(err);
+  wg__bj_partition(s->A, &s->bj, &nb, &lsz);
+  return WG_OK;
+}
+
 WG__PRIV wg_status wg__lm_alloc_work(wg_lm_solver *s, wg_error *err) {
   const wg_allocator *al = &s->allocator;
   size_t nr = s->nres, nu = (size_t)s->nu, nv = (size_t)s->num_vars;
@@ -9289,6 +9512,10 @@ WGDEF void wg_lm_solver_free(wg_lm_solver *s) {
   al = s->allocator;
   wg_cholesky_free(s->chol);
   wg_sparse_free(s->A);
+  wg__free(&al, s->bj.start);
+  wg__free(&al, s->bj.off);
+  wg__free(&al, s->bj.L);
+  wg__free(&al, s->cg);
   wg__free(&al, s->unk);
   wg__free(&al, s->var_of);
   wg__free(&al, s->bnres);
@@ -9372,6 +9599,12 @@ WGDEF wg_status wg_lm_solver_create(const wg_lm_problem *p,
     if (st) goto fail;
     st = wg__lm_build_map(s, err);
     if (st) goto fail;
+    if (s->opt.linear_solver == WG_LM_LINEAR_PCG) {
+      st = wg__lm_pcg_alloc(s, err);
+      if (st) goto fail;
+      *out = s;
+      return WG_OK;
+    }
     memset(&co, 0, sizeof co);
     co.block_size = wg__lm_block_size(p, s->unk);
     co.allocator = s->allocator;
@@ -9444,6 +9677,30 @@ WG__PRIV void wg__lm_move(const wg_lm_solver *s, const double *x,
   for (j = 0; j < s->nu; j++) dst[s->var_of[j]] += t * w[j];
 }
 
+/* The damped normal matrix's factor (Cholesky) or preconditioner (PCG);
+ * WG_ERR_NOT_POSDEF when lambda is too small for it. */
+WG__PRIV wg_status wg__lm_factor(wg_lm_solver *s) {
+  if (s->opt.linear_solver == WG_LM_LINEAR_PCG)
+    return wg__bj_factor(s->A, &s->bj) ? WG_OK : WG_ERR_NOT_POSDEF;
+  return wg_cholesky_factor(s->chol, s->A, NULL);
+}
+
+/* x = (J^T J + lambda D)^-1 b (x may be b): exact, or CG to pcg_tol
+ * (WG_ERR_NOT_POSDEF when CG meets a direction of nonpositive curvature,
+ * which more damping cures). */
+WG__PRIV wg_status wg__lm_linear_solve(wg_lm_solver *s, const double *b,
+                                       double *x, wg_lm_report *rep) {
+  int it;
+  if (s->opt.linear_solver != WG_LM_LINEAR_PCG)
+    return wg_cholesky_solve(s->chol, b, x);
+  memcpy(s->rhs, b, (size_t)s->nu * sizeof(double));
+  it = wg__pcg(s->A, &s->bj, s->rhs, x, s->opt.pcg_tol,
+               s->opt.pcg_max_iterations, s->cg);
+  if (it < 0) return WG_ERR_NOT_POSDEF;
+  rep->pcg_iterations += it;
+  return WG_OK;
+}
+
 /* Geodesic acceleration (Transtrum & Sethna 2012, eqs. 13-15): the second
  * directional derivative r_vv ~ (2/h)((r(x + h v) - r(x))/h - J v), and
  * a = -(J^T J + lambda D)^-1 J^T r_vv with the same factor. Returns 1 when
@@ -9464,7 +9721,7 @@ WG__PRIV int wg__lm_geodesic(wg_lm_solver *s, const double *x,
   for (i = 0; i < s->nres; i++)
     s->rg[i] = (2.0 / h) * ((s->rg[i] - s->r[i]) / h - s->jv[i]);
   wg__lm_neg_jac_transpose_times(s, s->rg, s->a);
-  wg_cholesky_solve(s->chol, s->a, s->a);
+  if (wg__lm_linear_solve(s, s->a, s->a, rep) != WG_OK) return 0;
   vn = wg__lm_scaled_norm(s, s->v);
   if (!(2.0 * wg__lm_scaled_norm(s, s->a) <= s->opt.geodesic_alpha * vn))
     return 0;
@@ -9472,8 +9729,10 @@ WG__PRIV int wg__lm_geodesic(wg_lm_solver *s, const double *x,
 }
 
 /* Predicted decrease of the linear model for the step: for the plain LM
- * step 1/2 h^T (lambda D h - g) (MNT 2004 eq. 3.14); with acceleration
- * -g^T h - 1/2 |J h|^2 evaluated directly. */
+ * step 1/2 h^T (lambda D h - g) (MNT 2004 eq. 3.14); with acceleration,
+ * and for a CG step (where that identity holds only as far as rounding
+ * keeps CG's residuals orthogonal: the Galerkin condition h^T (A h + g)
+ * = 0), -g^T h - 1/2 |J h|^2 evaluated directly. */
 WG__PRIV double wg__lm_predicted(wg_lm_solver *s, double lambda, int accel) {
   double pred = 0;
   int j;
@@ -9735,7 +9994,8 @@ WG__PRIV void wg__lm_trial(wg_lm_solver *s, double *x, wg__lm_run *u,
   u->rep.residual_evaluations++;
   bad = wg__lm_eval_residuals(s, s->xt, s->rt);
   cnew = bad >= 0 ? 0 : wg__lm_cost(s->rt, s->nres);
-  pred = wg__lm_predicted(s, u->t.lambda, accel);
+  pred = wg__lm_predicted(s, u->t.lambda,
+                          accel || s->opt.linear_solver == WG_LM_LINEAR_PCG);
   rho = (u->cost - cnew) / pred;
   usable = bad < 0 && wg__isfinite(cnew) && pred > 0;
   /* Below the rounding of the cost the gain ratio is noise: a step whose
@@ -9775,7 +10035,14 @@ WG__PRIV wg_status wg__lm_iterate(wg_lm_solver *s, double *x, wg__lm_run *u,
   int j, accel = 0;
   u->step_norm = 0;
   wg__lm_set_damping(s, u->t.lambda);
-  fst = wg_cholesky_factor(s->chol, s->A, NULL);
+  fst = wg__lm_factor(s);
+  if (fst == WG_OK) {
+    for (j = 0; j < s->nu; j++) {
+      s->v[j] = -s->g[j];
+      xnorm += x[s->var_of[j]] * x[s->var_of[j]];
+    }
+    fst = wg__lm_linear_solve(s, s->v, s->v, &u->rep);
+  }
   u->rep.seconds_factor += wg__seconds() - tf;
   if (fst == WG_ERR_NOT_POSDEF) {
     /* not an error: more damping makes it definite; a probe too weakly
@@ -9791,11 +10058,6 @@ WG__PRIV wg_status wg__lm_iterate(wg_lm_solver *s, double *x, wg__lm_run *u,
   if (fst != WG_OK)
     return wg__fail(err, fst, NULL, 0, -1, "lm: factorisation failed: %s",
                     wg_status_string(fst));
-  for (j = 0; j < s->nu; j++) {
-    s->v[j] = -s->g[j];
-    xnorm += x[s->var_of[j]] * x[s->var_of[j]];
-  }
-  wg_cholesky_solve(s->chol, s->v, s->v);
   u->step_norm = wg__lm_norm(s->v, s->nu);
   if (s->opt.step_tol > 0 &&
       u->step_norm <= s->opt.step_tol * (sqrt(xnorm) + s->opt.step_tol)) {
@@ -15470,6 +15732,7 @@ typedef struct wg__pctx {
   struct wg__meet *meet;      /* NULL, or the joint fit's early stop when
                                  its seams meet tolerances (wg__joint_meets) */
   int anderson;               /* the joint fits' wg_lm_options.anderson */
+  wg_lm_linear linear;        /* and their linear_solver (resolved) */
   int n, nc, nmolds, ns_max;
   double h;                     /* mean edge length */
   double tol_ref, tol_gap, tol_kink, w_prior;
@@ -17060,6 +17323,7 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
   lo.plateau_window = WG__JOINT_PLATEAU_WINDOW;
   lo.plateau_tol = WG__JOINT_PLATEAU_TOL;
   lo.anderson = c->anderson;
+  lo.linear_solver = c->linear;
   memset(&rep, 0, sizeof rep);
   wg__jcontact(c);
   if (jac_error) *jac_error = wg__jac_check(c, q.blocks, prob.num_blocks, q.x);
@@ -17079,6 +17343,7 @@ WG__PRIV wg_status wg__joint(wg__pctx *c, int max_it, int *iters,
 typedef struct wg__panel_opts {
   int molds, max_it, base_it, refit, skip_baseline, gauss, g;
   wg_mold_shape shape;
+  wg_lm_linear linear; /* the joint fits' (auto left 0 when n is 0) */
   double tol_ref, tol_gap, tol_kink, spacing;
   wg_allocator al;
 } wg__panel_opts;
@@ -17119,6 +17384,10 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o, int n,
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
                     "anderson %d outside [0, %d]", o->anderson,
                     WG__LM_ANDERSON_MAX);
+  if ((int)o->linear_solver < 0 ||
+      (int)o->linear_solver > (int)WG_LM_LINEAR_PCG)
+    return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
+                    "unknown linear solver %d", (int)o->linear_solver);
   if (o->max_iterations < -1 || o->baseline_iterations < -1 ||
       o->refit_rounds < 0)
     return wg__fail(err, WG_ERR_INVALID_ARG, NULL, 0, -1,
@@ -17154,6 +17423,12 @@ WG__PRIV wg_status wg__panel_resolve(const wg_panel_options *o, int n,
      after 12-189), one mold per panel is settled after 10-20 */
   r->max_it = o->max_iterations == 0 ? WG_PANEL_JOINT_ITERATIONS
                                      : o->max_iterations;
+  /* exact steps below WG_PANEL_PCG_PANELS, where they are the faster
+     (docs/panel.md, "Linear solver") */
+  r->linear = o->linear_solver != WG_LM_LINEAR_DEFAULT || n == 0
+                  ? o->linear_solver
+                  : n >= WG_PANEL_PCG_PANELS ? WG_LM_LINEAR_PCG
+                                             : WG_LM_LINEAR_CHOLESKY;
   r->base_it = o->baseline_iterations ? o->baseline_iterations
               : o->max_iterations == 0 ? WG_PANEL_BASELINE_ITERATIONS
                                        : o->max_iterations;
@@ -17191,6 +17466,7 @@ WGDEF wg_status wg_panel_resolve_options(const wg_panel_options *in,
   o.max_iterations = r.max_it;
   o.baseline_iterations = r.base_it;
   o.refit_rounds = r.refit;
+  o.linear_solver = r.linear;
   o.allocator = r.al;
   *out = o;
   return WG_OK;
@@ -17766,6 +18042,7 @@ WG__PRIV wg_status wg__psess_open(wg__psess *S, const wg_mesh *m,
   c->w_prior = 0.1;
   c->lm_check = S->opt.check_jacobian;
   c->anderson = S->opt.anderson;
+  c->linear = S->po.linear;
   S->proto = WG__CALLOC(&c->al, wg_panel_result, 1);
   if (!S->proto) return wg__panel_nomem(err);
   S->proto->allocator = c->al;

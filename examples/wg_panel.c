@@ -36,6 +36,12 @@ static const char *wgp_usage_text =
     "  --anderson M  Anderson acceleration of the joint fits over M past\n"
     "             steps (1-8; default 0, off): fewer iterations and lower\n"
     "             costs where the fit crawls (docs/panel.md, \"Anderson\")\n"
+    "  --linear-solver auto|cholesky|pcg  the joint fits' steps: exact\n"
+    "             (cholesky) or conjugate gradients (pcg: no factor, for\n"
+    "             large meshes); auto (default): pcg from 2000 panels\n"
+    "             (docs/panel.md, \"Linear solver\")\n";
+/* in two parts: C99 compilers need only support strings of 4095 */
+static const char *wgp_usage_text2 =
     "  --seed S   clustering seed (default 0)\n"
     "  --tol-gap G, --tol-kink DEG  the joint fit's tolerances, by which the gap\n"
     "             (mesh units) and kink (degrees) residuals are divided (defaults\n"
@@ -523,6 +529,7 @@ static int wg_cmd_panel(int argc, char **argv) {
   for (i = 1; i < argc; i++) {
     if (wgc_is_help(argv[i])) {
       fputs(wgp_usage_text, stdout);
+      fputs(wgp_usage_text2, stdout);
       return 0;
     } else if (strcmp(argv[i], "--molds") == 0) {
       if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 1, 2147483647, &o.molds)) {
@@ -560,6 +567,15 @@ static int wg_cmd_panel(int argc, char **argv) {
       if (i + 1 >= argc || !wgc_parse_int(argv[i + 1], 0, 8, &o.anderson))
         return wgc_usage("panel", "--anderson needs an integer 0 to 8 (the "
                          "depth; 0: off)");
+      i++;
+    } else if (strcmp(argv[i], "--linear-solver") == 0) {
+      static const char *const names[] = {"auto", "cholesky", "pcg"};
+      int k = 0;
+      while (i + 1 < argc && k < 3 && strcmp(argv[i + 1], names[k]) != 0) k++;
+      if (i + 1 >= argc || k == 3)
+        return wgc_usage("panel", "--linear-solver needs auto, cholesky or "
+                         "pcg");
+      o.linear_solver = (wg_lm_linear)k;
       i++;
     } else if (strcmp(argv[i], "--seed") == 0) {
       int seed;

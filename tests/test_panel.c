@@ -464,7 +464,22 @@ static void test_resolve_options(void) {
         o.max_iterations == WG_PANEL_JOINT_ITERATIONS &&
         o.baseline_iterations == WG_PANEL_BASELINE_ITERATIONS &&
         o.refit_rounds == 3 && o.tol_ref == 0 && o.tol_gap == 0 &&
-        o.seam_spacing == 0 && o.allocator.alloc && o.allocator.free);
+        o.seam_spacing == 0 && o.allocator.alloc && o.allocator.free &&
+        o.linear_solver == WG_LM_LINEAR_CHOLESKY);
+  /* the joint fits' steps: conjugate gradients from WG_PANEL_PCG_PANELS
+     panels, auto kept when the count is not known, a choice kept */
+  CHECK_STATUS(wg_panel_resolve_options(NULL, WG_PANEL_PCG_PANELS, &o2, NULL),
+               WG_OK);
+  CHECK(o2.linear_solver == WG_LM_LINEAR_PCG);
+  CHECK_STATUS(
+      wg_panel_resolve_options(NULL, WG_PANEL_PCG_PANELS - 1, &o2, NULL), WG_OK);
+  CHECK(o2.linear_solver == WG_LM_LINEAR_CHOLESKY);
+  CHECK_STATUS(wg_panel_resolve_options(NULL, 0, &o2, NULL), WG_OK);
+  CHECK(o2.linear_solver == WG_LM_LINEAR_DEFAULT);
+  in = o;
+  in.linear_solver = WG_LM_LINEAR_PCG;
+  CHECK_STATUS(wg_panel_resolve_options(&in, n, &o2, NULL), WG_OK);
+  CHECK(o2.linear_solver == WG_LM_LINEAR_PCG);
   CHECK_STATUS(wg_panel_resolve_options(&o, n, &o2, NULL), WG_OK);
   CHECK(memcmp(&o, &o2, sizeof o) == 0);
   CHECK_STATUS(wg_panel_resolve_options(NULL, 0, &o2, NULL), WG_OK);

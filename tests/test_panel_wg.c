@@ -428,6 +428,28 @@ int main(void) {
   rc = run_wg(args);
   CHECKF(rc <= 1 && json_num(out_buf, "lm_iterations") > 0,
          "--anderson 3: exit %d, %.200s", rc, out_buf);
+  snprintf(args, sizeof args, "panel %s --linear-solver lu", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--linear-solver"));
+  snprintf(args, sizeof args, "panel %s --linear-solver", mesh);
+  CHECK(run_wg(args) == 2 && strstr(err_buf, "--linear-solver"));
+  { /* 30 panels: auto is the exact steps; pcg is another path */
+    double g_auto, g_chol, g_pcg;
+    snprintf(args, sizeof args, "panel %s --no-baseline --json", mesh);
+    run_wg(args);
+    g_auto = json_num(out_buf, "gap_max");
+    snprintf(args, sizeof args, "panel %s --linear-solver cholesky "
+             "--no-baseline --json", mesh);
+    run_wg(args);
+    g_chol = json_num(out_buf, "gap_max");
+    snprintf(args, sizeof args, "panel %s --linear-solver pcg --no-baseline "
+             "--json", mesh);
+    rc = run_wg(args);
+    g_pcg = json_num(out_buf, "gap_max");
+    CHECKF(g_auto == g_chol && g_auto > 0 && rc <= 1 && g_pcg > 0 &&
+               g_pcg != g_chol && fabs(g_pcg - g_chol) < 0.2 * g_chol,
+           "--linear-solver: gap_max auto %.17g, cholesky %.17g, pcg %.17g "
+           "(exit %d)", g_auto, g_chol, g_pcg, rc);
+  }
   /* --molds beyond the panels: said so, not "needs a positive integer" */
   snprintf(args, sizeof args, "panel %s --molds 1000000000", mesh);
   CHECKF(run_wg(args) == 2 && strstr(err_buf, "exceeds the 30 panels"), "%s", err_buf);

@@ -253,6 +253,9 @@ class wg_lm_options(ctypes.Structure):
         ('plateau_tol', ctypes.c_double),
         ('portable_kernels', ctypes.c_int),
         ('anderson', ctypes.c_int),
+        ('linear_solver', ctypes.c_int),
+        ('pcg_tol', ctypes.c_double),
+        ('pcg_max_iterations', ctypes.c_int),
     ]
 
 class wg_lm_report(ctypes.Structure):
@@ -279,6 +282,7 @@ class wg_lm_report(ctypes.Structure):
         ('final_lambda', ctypes.c_double),
         ('gradient_norm', ctypes.c_double),
         ('normal_nnz', ctypes.c_size_t),
+        ('pcg_iterations', ctypes.c_long),
     ]
 
 class wg_curvature_options(ctypes.Structure):
@@ -431,6 +435,7 @@ class wg_panel_options(ctypes.Structure):
         ('baseline_progress', ctypes.c_void_p),
         ('baseline_progress_user', ctypes.c_void_p),
         ('anderson', ctypes.c_int),
+        ('linear_solver', ctypes.c_int),
     ]
 
 class wg_seam_report(ctypes.Structure):
@@ -888,6 +893,8 @@ _RELFN = ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_double, ctypes.c_double,
 _PROGFN = ctypes.CFUNCTYPE(ctypes.c_int, _P(wg_lm_iteration), ctypes.c_void_p)
 # wg_panel_options' callback members: set through progress=, not as options
 _PROGRESS_FIELDS = ("progress", "progress_user", "baseline_progress", "baseline_progress_user")
+# wg_lm_linear, in its order: auto (WG_LM_LINEAR_DEFAULT), cholesky, pcg
+_LINEAR_SOLVERS = ["auto", "cholesky", "pcg"]
 
 
 def _set_progress(o, progress, keep):
@@ -1403,10 +1410,11 @@ class Mesh(_Owner):
 
     # -- paneling
     def panel(self, molds=0, labels=None, shape="default", feature="default",
-              cluster_method="best", progress=None, **options):
+              cluster_method="best", progress=None, linear_solver="auto", **options):
         """Cluster the faces into molds and fit them (wg_panel_solve).
         Keyword options are wg_panel_options members (seed, tol_gap,
-        max_iterations, skip_baseline, anderson, ...); progress(stage,
+        max_iterations, skip_baseline, anderson, ...); linear_solver
+        "auto", "cholesky" or "pcg" (the joint fits' steps); progress(stage,
         iteration, cost, seconds), stage "joint" or "baseline", is called
         after every trial step of the joint fits, and a true return stops
         that fit. Returns a Paneling."""
@@ -1414,6 +1422,7 @@ class Mesh(_Owner):
         o.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
         o.feature = _enum(feature, ["default", "k1k2", "gauss"], "feature")
         o.cluster_method = _enum(cluster_method, ["best", "kmeans", "curve"], "cluster_method")
+        o.linear_solver = _enum(linear_solver, _LINEAR_SOLVERS, "linear_solver")
         for k in ("face_k1", "face_k2", "labels") + _PROGRESS_FIELDS:
             if k in options:
                 raise ValueError("panel: %s is set through its own argument" % k)
@@ -1436,16 +1445,18 @@ class Mesh(_Owner):
         return Paneling(out)
 
     def fewest_molds(self, gap_tol, kink_tol_deg, percentile=0.0, probe_iterations=0,
-                     shape="default", progress=None, **options):
+                     shape="default", progress=None, linear_solver="auto", **options):
         """The fewest molds whose fit meets a largest gap and kink (at a
         percentile of the seam samples; 0 = 100: all) (wg_panel_fewest_molds).
-        Keyword options are wg_panel_options members; progress as in
-        panel() (every fit of the search numbered from 1). Returns (Paneling
+        Keyword options are wg_panel_options members; progress and
+        linear_solver as in panel() (every fit of the search numbered from
+        1). Returns (Paneling
         at that count, report dict with met, molds, probes, full_fits, gap,
         kink_deg, seconds and curve: [(molds, gap, kink_deg), ...])."""
         o = wg_molds_search_options(gap_tol=gap_tol, kink_tol_deg=kink_tol_deg,
                                     percentile=percentile, probe_iterations=probe_iterations)
         o.panel.shape = _enum(shape, ["default", "paraboloid", "cubic"], "shape")
+        o.panel.linear_solver = _enum(linear_solver, _LINEAR_SOLVERS, "linear_solver")
         for k in _PROGRESS_FIELDS:
             if k in options:
                 raise ValueError("fewest_molds: %s is set through its own argument" % k)

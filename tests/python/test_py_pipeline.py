@@ -224,6 +224,22 @@ with wg.Mesh.grid("catenoid", 9, 9, u=(-1.0, 1.0), v=(0.0, 3.0)) as m9:
                                                       rep9b["full_fits"]))
     p9b.close()
 
+    # the joint fits on conjugate-gradient steps: what wg panel --linear-solver
+    # pcg gives; "auto" at 64 panels is the exact steps, bit for bit
+    rc, out, err = run_wg("panel", small, "--linear-solver", "pcg", "--iterations", "20",
+                          "--json")
+    row = json.loads(out) if out.strip() else {}
+    with m9.panel(linear_solver="pcg", max_iterations=20) as pp, \
+            m9.panel(linear_solver="cholesky", max_iterations=20) as pc, \
+            m9.panel(max_iterations=20) as pa:
+        check("panel_pcg_as_wg", row and pp.report["gap_max"] == row["gap_max"] and
+              pp.report["kink_max_deg"] == row["kink_max_deg"] and
+              pp.baseline["gap_max"] == row["baseline"]["gap_max"],
+              "%s vs %s" % (pp.report, row))
+        check("panel_auto_is_cholesky", pa.report == pc.report and pa.lm_iterations == pc.lm_iterations,
+              "%s vs %s" % (pa.report, pc.report))
+    raises("panel_bad_linear_solver", ValueError, lambda: m9.panel(linear_solver="lu"))
+
 # bendable panels: the catenoid bent onto its associate surface at pi/4
 # (an exact isometric image), as wg panel --intrinsic / --bendable gives
 ref_path = os.path.join(SCRATCH, "py_bent_W.obj")
