@@ -9142,6 +9142,83 @@ WG__PRIV void wg__lm_block_normal(const double *Jb, const double *rb, int nr,
   }
 }
 
+/* Position of entry (row, col), row >= col, in A's values; -1 if absent. */
+WG__PRIV int wg__lm_find(const wg_sparse *A, int row, int col) {
+  int lo = A->colptr[col], hi = A->colptr[col + 1] - 1;
+  while (lo <= hi) {
+    int mid = lo + (hi - lo) / 2;
+    if (A->rowind[mid] == row) return mid;
+    if (A->rowind[mid] < row)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
+  }
+  return -1;
+}
+
+/* The scatter of a block without fixed variables goes by runs: maximal
+ * stretches of its variable list whose unknowns are consecutive (a
+ * panel's six increments, a mold's coefficients). For two runs P after Q
+ * in the list, the entries of A's lower triangle that they make lie at
+ * consecutive positions down each column of the run with the smaller
+ * unknowns (the rows in between are the other run's), so the map keeps
+ * one position per such column, not one per entry; a run with itself
+ * needs none (diag[u] + row offset). A seam block of the joint fit (runs
+ * of 6, 6, 10, 10) keeps 32 positions instead of 528, the scatter writes
+ * consecutive entries, and each entry of A still gets the same additions
+ * in the same (block) order, so A is the same bit for bit.
+ *
+ * One walk for three jobs: with mp NULL it counts the positions (the
+ * return); with mp and not T it fills them; with T (the block's lower
+ * J^T J, rows of stride nvp) it scatters T into val by them. */
+WG__PRIV size_t wg__lm_runs(const wg_lm_solver *s, const int *vars, int nv,
+                            int *mp, const double *T, double *val) {
+  const int *u = s->unk;
+  int p0, q0, lp, lq, i, j, nvp = WG__LM_PAD(nv);
+  size_t n = 0;
+  for (p0 = 0; p0 < nv; p0 += lp) {
+    int up = u[vars[p0]];
+    for (lp = 1; p0 + lp < nv && u[vars[p0 + lp]] == up + lp; lp++) {}
+    for (q0 = 0; q0 < p0; q0 += lq) {
+      int uq = u[vars[q0]], cols_in_q;
+      for (lq = 1; q0 + lq < p0 && u[vars[q0 + lq]] == uq + lq; lq++) {}
+      cols_in_q = up > uq; /* rows from P down Q's columns, or the reverse */
+      if (!mp) {
+        n += (size_t)(cols_in_q ? lq : lp);
+        continue;
+      }
+      for (j = 0; j < (cols_in_q ? lq : lp); j++, mp++) {
+        if (!T) {
+          *mp = cols_in_q ? wg__lm_find(s->A, up, uq + j)
+                          : wg__lm_find(s->A, uq, up + j);
+          WG_ASSERT(*mp >= 0);
+          continue;
+        }
+        if (cols_in_q) /* column uq + j: rows up .. up + lp - 1 */
+          for (i = 0; i < lp; i++)
+            val[*mp + i] += T[(size_t)(p0 + i) * nvp + q0 + j];
+        else /* column up + j: rows uq .. uq + lq - 1 */
+          for (i = 0; i < lq; i++)
+            val[*mp + i] += T[(size_t)(p0 + j) * nvp + q0 + i];
+      }
+    }
+    if (T) /* P with itself: column up + j, rows up + j .. up + lp - 1 */
+      for (j = 0; j < lp; j++)
+        for (i = j; i < lp; i++)
+          val[s->diag[up + j] + i - j] += T[(size_t)(p0 + i) * nvp + p0 + j];
+  }
+  return n;
+}
+
+/* Whether block b has no fixed variable (scattered by runs). */
+WG__PRIV int wg__lm_block_free(const wg_lm_solver *s, int b) {
+  const int *vars = s->vars + s->voff[b];
+  int k;
+  for (k = 0; k < s->bnvar[b]; k++)
+    if (s->unk[vars[k]] < 0) return 0;
+  return 1;
+}
+
 /* J^T J into A's values through the scatter map (lower triangle), the
  * gradient g = J^T r, and the undamped diagonal jd. */
 WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
@@ -9154,22 +9231,19 @@ WG__PRIV void wg__lm_assemble(wg_lm_solver *s) {
   for (b = 0; b < s->num_blocks; b++) {
     const int *vars = s->vars + s->voff[b], *mp = s->map + s->moff[b];
     int nv = s->bnvar[b], nvp = WG__LM_PAD(nv), a, c;
-    /* no fixed variable: the map holds every pair (wg__lm_build_map) */
-    int all_free = s->moff[b + 1] - s->moff[b] == (size_t)nv * (nv + 1) / 2;
+    int all_free = wg__lm_block_free(s, b);
     wg__lm_block_normal(s->J + s->joff[b], s->r + s->roff[b], s->bnres[b],
                         nv, T, gl, row);
+    if (all_free) /* the common case: by runs (wg__lm_runs) */
+      wg__lm_runs(s, vars, nv, s->map + s->moff[b], T, val);
     for (a = 0; a < nv; a++) {
       int ua = s->unk[vars[a]];
       const double *t = T + (size_t)a * nvp;
       if (ua < 0) continue;
       s->g[ua] += gl[a];
-      if (all_free) { /* the common case: no lookup per entry */
-        for (c = 0; c <= a; c++) val[mp[c]] += t[c];
-        mp += a + 1;
-      } else {
+      if (!all_free)
         for (c = 0; c <= a; c++)
           if (s->unk[vars[c]] >= 0) val[*mp++] += t[c];
-      }
     }
   }
   for (j = 0; j < s->nu; j++) s->jd[j] = val[s->diag[j]];
@@ -9252,19 +9326,6 @@ WG__PRIV wg_status wg__lm_nomem(wg_error *err) {
   return wg__fail(err, WG_ERR_NOMEM, NULL, 0, -1, "lm: out of memory");
 }
 
-/* Position of entry (row, col), row >= col, in A's values; -1 if absent. */
-WG__PRIV int wg__lm_find(const wg_sparse *A, int row, int col) {
-  int lo = A->colptr[col], hi = A->colptr[col + 1] - 1;
-  while (lo <= hi) {
-    int mid = lo + (hi - lo) / 2;
-    if (A->rowind[mid] == row) return mid;
-    if (A->rowind[mid] < row)
-      lo = mid + 1;
-    else
-      hi = mid - 1;
-  }
-  return -1;
-}
 
 /* The pattern of the lower triangle of J^T J over the unknowns, from the
  * blocks' variable lists (every diagonal included), as a wg_sparse. */
@@ -9347,24 +9408,39 @@ WG__PRIV wg_status wg__lm_build_map(wg_lm_solver *s, wg_error *err) {
   size_t total = 0;
   int b, j;
   s->moff = WG__ALLOC(al, size_t, (size_t)s->num_blocks + 1);
-  if (!s->moff) return wg__lm_nomem(err);
+  s->diag = WG__ALLOC(al, int, s->nu);
+  if (!s->moff || !s->diag) return wg__lm_nomem(err);
+  for (j = 0; j < s->nu; j++) {
+    s->diag[j] = wg__lm_find(s->A, j, j);
+    WG_ASSERT(s->diag[j] >= 0);
+  }
   for (b = 0; b < s->num_blocks; b++) {
+    const int *vars = s->vars + s->voff[b];
     size_t f = 0, pairs;
-    int k;
-    for (k = 0; k < s->bnvar[b]; k++)
-      if (s->unk[s->vars[s->voff[b] + (size_t)k]] >= 0) f++;
+    int k, nv = s->bnvar[b];
+    for (k = 0; k < nv; k++)
+      if (s->unk[vars[k]] >= 0) f++;
     s->moff[b] = total;
-    if (!wg__mul_size(f, f + 1, &pairs) ||
-        !wg__add_size(total, pairs / 2, &total))
+    if (f == (size_t)nv) {
+      pairs = wg__lm_runs(s, vars, nv, NULL, NULL, NULL);
+    } else if (!wg__mul_size(f, f + 1, &pairs)) {
+      return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, b, "lm: too many pairs");
+    } else {
+      pairs /= 2;
+    }
+    if (!wg__add_size(total, pairs, &total))
       return wg__fail(err, WG_ERR_OVERFLOW, NULL, 0, b, "lm: too many pairs");
   }
   s->moff[s->num_blocks] = total;
-  s->map = WG__ALLOC(al, int, total);
-  s->diag = WG__ALLOC(al, int, s->nu);
-  if (!s->map || !s->diag) return wg__lm_nomem(err);
+  s->map = WG__ALLOC(al, int, total + 1);
+  if (!s->map) return wg__lm_nomem(err);
   for (b = 0; b < s->num_blocks; b++) {
     const int *vars = s->vars + s->voff[b];
     int *mp = s->map + s->moff[b], a, c;
+    if (wg__lm_block_free(s, b)) {
+      wg__lm_runs(s, vars, s->bnvar[b], mp, NULL, NULL);
+      continue;
+    }
     for (a = 0; a < s->bnvar[b]; a++) {
       int ua = s->unk[vars[a]];
       if (ua < 0) continue;
@@ -9376,10 +9452,6 @@ WG__PRIV wg_status wg__lm_build_map(wg_lm_solver *s, wg_error *err) {
         mp++;
       }
     }
-  }
-  for (j = 0; j < s->nu; j++) {
-    s->diag[j] = wg__lm_find(s->A, j, j);
-    WG_ASSERT(s->diag[j] >= 0);
   }
   return WG_OK;
 }
@@ -18290,6 +18362,13 @@ WG__PRIV wg_status wg__msearch_fit(wg__msearch *s, int k, int full, int *meets,
   return WG_OK;
 }
 
+/* The latest fit's over-ratio: the larger of gap / gap_tol and kink /
+ * kink_tol at the percentile (it met when this is at most 1). */
+WG__PRIV double wg__msearch_over(const wg__msearch *s) {
+  double g = s->last_gap / s->o->gap_tol, k = s->last_kink / s->o->kink_tol_deg;
+  return g > k ? g : k;
+}
+
 /* A probe at k; a near miss (WG__MSEARCH_NEAR) whose joint fit stopped on
  * its cap is continued up to the joint fit's own cap (when that is the
  * larger), and that verdict (and its figures in the curve) stand. */
@@ -18299,9 +18378,7 @@ WG__PRIV wg_status wg__msearch_probe(wg__msearch *s, int k, int *ok,
   double over;
   wg_status st = wg__msearch_fit(s, k, 0, ok, NULL, err);
   if (st != WG_OK || *ok || cap <= s->probe_iters) return st;
-  over = s->last_gap / s->o->gap_tol;
-  if (s->last_kink / s->o->kink_tol_deg > over)
-    over = s->last_kink / s->o->kink_tol_deg;
+  over = wg__msearch_over(s);
   if (!(over <= WG__MSEARCH_NEAR) || wg_lm_stop_converged(s->last_stop))
     return WG_OK;
   s->more_iters = cap - s->probe_iters;
@@ -18324,29 +18401,56 @@ WG__PRIV void wg__msearch_meet_layout(wg__msearch *s, wg__carver *cv) {
   mt->scale = s->S->s;
 }
 
+/* The next count to probe strictly inside the bracket (lo failed with
+ * over-ratio rlo > 1, hi met with rhi <= 1): where the line through
+ * (log lo, log rlo) and (log hi, log rhi) crosses 1, as the ratio falls
+ * about as a power of the count (regula falsi in log-log), kept in the
+ * middle half of the bracket so that each probe shrinks it by a quarter
+ * at least (Dekker's safeguard against one-sided stagnation, as in
+ * Brent, Algorithms for Minimization without Derivatives, 1973, ch. 4).
+ * Brackets of 3 or less are bisected: the ratio is too noisy in the count
+ * there (QuadMesh: 25 molds 1.47, 26 0.94, 27 0.89) for a line to place
+ * the crossing. On QuadMesh (976 panels, gap 0.01, kink 3 deg): after 32
+ * (0.89) and 16 (1.64) it probes 28, then 25 and 26, where bisection
+ * probed 24 (a near miss continued for 240 steps), 28, 26 and 25. */
+WG__PRIV int wg__msearch_inside(int lo, double rlo, int hi, double rhi) {
+  double t = 0.5;
+  int q = (hi - lo + 2) / 4, a = lo + (q > 1 ? q : 1), b = hi - (q > 1 ? q : 1);
+  int k;
+  if (hi - lo <= 3) return lo + (hi - lo) / 2;
+  if (rhi < 1e-6) rhi = 1e-6;
+  if (lo > 0 && rlo > 1 && rhi <= 1 && wg__isfinite(rlo))
+    t = log(rlo) / (log(rlo) - log(rhi));
+  k = lo > 0 ? (int)floor(exp(log((double)lo) +
+                              t * (log((double)hi) - log((double)lo))) + 0.5)
+             : lo + (hi - lo) / 2;
+  return k < a ? a : k > b ? b : k;
+}
+
 /* The bracket: lo the largest count that failed (0: none), hi the
  * smallest that met (0: none up to N). */
 WG__PRIV wg_status wg__msearch_bracket(wg__msearch *s, int *lo, int *hi,
                                        wg_error *err) {
   int n = s->m->num_faces, k = (int)ceil(sqrt((double)n)), ok;
+  double rlo = 0, rhi = 0;
   wg_status st;
   if (k > n) k = n;
   *lo = *hi = 0;
   for (;;) { /* double while failing, halve while meeting */
     st = wg__msearch_probe(s, k, &ok, err);
     if (st != WG_OK) return st;
-    if (ok) *hi = k;
-    else *lo = k;
+    if (ok) *hi = k, rhi = wg__msearch_over(s);
+    else *lo = k, rlo = wg__msearch_over(s);
     if (ok && *lo == 0 && k > 1) k = k / 2;
     else if (!ok && *hi == 0 && k < n) k = 2 * k < n ? 2 * k : n;
     else break;
   }
-  while (*hi && *hi - *lo > 1) { /* bisect */
-    k = *lo + (*hi - *lo) / 2;
+  while (*hi && *hi - *lo > 1) { /* shrink it (wg__msearch_inside) */
+    k = wg__msearch_inside(*lo, rlo, *hi, rhi);
     st = wg__msearch_probe(s, k, &ok, err);
     if (st != WG_OK) return st;
-    if (ok) *hi = k;
-    else *lo = k;
+    if (ok) *hi = k, rhi = wg__msearch_over(s);
+    else *lo = k, rlo = wg__msearch_over(s);
   }
   return WG_OK;
 }
