@@ -20,17 +20,6 @@ static double norm3(const double *a) {
   return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
 }
 
-static void block_init(wg_lm_block *b, int nres, int nvars, const int *vars,
-                       wg_lm_eval_fn f, void *user, int has_jacobian) {
-  memset(b, 0, sizeof *b);
-  b->num_residuals = nres;
-  b->num_vars = nvars;
-  b->vars = vars;
-  b->eval = f;
-  b->user = user;
-  b->has_jacobian = has_jacobian;
-}
-
 static void problem_init(wg_lm_problem *p, int nvars, int nblocks,
                          const wg_lm_block *blocks) {
   memset(p, 0, sizeof *p);
@@ -46,33 +35,6 @@ static void tight_options(wg_lm_options *o) {
   o->gradient_tol = -1;
   o->cost_tol = -1;
   o->step_tol = 1e-15;
-}
-
-/* Dense Cholesky solve of the n x n SPD system A x = b (A overwritten). */
-static int dense_spd_solve(double *A, double *b, int n) {
-  int i, j, k;
-  for (j = 0; j < n; j++) {
-    double d = A[j * n + j];
-    for (k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
-    if (!(d > 0)) return 0;
-    A[j * n + j] = sqrt(d);
-    for (i = j + 1; i < n; i++) {
-      double s = A[i * n + j];
-      for (k = 0; k < j; k++) s -= A[i * n + k] * A[j * n + k];
-      A[i * n + j] = s / A[j * n + j];
-    }
-  }
-  for (i = 0; i < n; i++) {
-    double s = b[i];
-    for (k = 0; k < i; k++) s -= A[i * n + k] * b[k];
-    b[i] = s / A[i * n + i];
-  }
-  for (i = n - 1; i >= 0; i--) {
-    double s = b[i];
-    for (k = i + 1; k < n; k++) s -= A[k * n + i] * b[k];
-    b[i] = s / A[i * n + i];
-  }
-  return 1;
 }
 
 /* Dense Gauss-Newton over a problem's free variables (analytic Jacobians),
@@ -106,7 +68,7 @@ static int dense_gauss_newton(const wg_lm_problem *p, double *x, int iters) {
         A[j * n + j] = 1;
         g[j] = 0;
       }
-    if (!dense_spd_solve(A, g, n)) return 0;
+    if (!wgt_spd_solve(A, g, n)) return 0;
     for (j = 0; j < n; j++) {
       x[j] += g[j];
       step += g[j] * g[j];
@@ -136,23 +98,6 @@ static double gradient_norm(const wg_lm_problem *p, const double *x) {
 
 /* ---- small problems against the dense solve ------------------------------- */
 
-/* Linear block: r = M xb - c, M and c in user (nres x nvars <= 3 x 3). */
-typedef struct lin_block {
-  int nres, nvars;
-  double M[9], c[3];
-} lin_block;
-
-static int lin_eval(const double *x, double *r, double *J, void *user) {
-  const lin_block *L = (const lin_block *)user;
-  int i, j;
-  for (i = 0; i < L->nres; i++) {
-    r[i] = -L->c[i];
-    for (j = 0; j < L->nvars; j++) r[i] += L->M[i * L->nvars + j] * x[j];
-  }
-  if (J) memcpy(J, L->M, sizeof(double) * (size_t)(L->nres * L->nvars));
-  return 0;
-}
-
 /* Mildly nonlinear block on two variables: r = (x0 - a x1^2, sin x1 - b +
  * 0.1 x0) with a, b in user. */
 static int mild_eval(const double *x, double *r, double *J, void *user) {
@@ -173,7 +118,7 @@ static void test_linear_vs_dense(void) {
    * minimiser is the solution of the normal equations. */
   enum { NV = 8, NB = 10 };
   static int vars[NB][3];
-  lin_block L[NB];
+  wgt_linblock L[NB];
   wg_lm_block blocks[NB];
   wg_lm_problem p;
   wg_lm_options o;
@@ -189,7 +134,7 @@ static void test_linear_vs_dense(void) {
     for (k = 0; k < 3; k++) vars[b][k] = (b + 3 * k) % NV;
     for (k = 0; k < 9; k++) L[b].M[k] = wg_rng_normal(&rng);
     for (k = 0; k < 3; k++) L[b].c[k] = wg_rng_normal(&rng);
-    block_init(&blocks[b], 3, 3, vars[b], lin_eval, &L[b], 1);
+    wgt_lm_block(&blocks[b], 3, 3, vars[b], wgt_linblock_eval, &L[b], 1);
   }
   problem_init(&p, NV, NB, blocks);
   p.fixed = fixed;
@@ -218,7 +163,7 @@ static void test_nonlinear_vs_dense(void) {
   enum { NV = 7, NB = NV - 1 };
   static int vars[NB][2], avars[NV][1];
   double ab[NB][3];
-  lin_block anchors[NV];
+  wgt_linblock anchors[NV];
   wg_lm_block blocks[NB + NV];
   wg_lm_problem p;
   wg_lm_options o;
@@ -231,7 +176,7 @@ static void test_nonlinear_vs_dense(void) {
     ab[b][0] = 0.3 + 0.05 * b;
     ab[b][1] = 0.2 * b - 0.4;
     ab[b][2] = 0.1 * b;
-    block_init(&blocks[b], 2, 2, vars[b], mild_eval, ab[b], 1);
+    wgt_lm_block(&blocks[b], 2, 2, vars[b], mild_eval, ab[b], 1);
   }
   for (k = 0; k < NV; k++) {
     avars[k][0] = k;
@@ -239,7 +184,7 @@ static void test_nonlinear_vs_dense(void) {
     anchors[k].nvars = 1;
     anchors[k].M[0] = 0.3;
     anchors[k].c[0] = 0.03 * k;
-    block_init(&blocks[NB + k], 1, 1, avars[k], lin_eval, &anchors[k], 1);
+    wgt_lm_block(&blocks[NB + k], 1, 1, avars[k], wgt_linblock_eval, &anchors[k], 1);
   }
   problem_init(&p, NV, NB + NV, blocks);
   for (k = 0; k < NV; k++) x[k] = 0.1;
@@ -541,7 +486,7 @@ static void test_mgh(void) {
       wg_lm_report rep;
       double x[4], f, err_j;
       int worst, i, ok;
-      block_init(&blk, t->m, t->n, vars, t->f, NULL, !fd);
+      wgt_lm_block(&blk, t->m, t->n, vars, t->f, NULL, !fd);
       problem_init(&p, t->n, 1, &blk);
       memcpy(x, t->start, sizeof x);
       if (!fd) {
@@ -614,13 +559,13 @@ static void chain_init(chain *c) {
   memset(c, 0, sizeof *c);
   for (s = 0; s < 5; s++) {
     for (k = 0; k < 6; k++) c->vars_spring[s][k] = 3 * s + k;
-    block_init(&c->blocks[s], 1, 6, c->vars_spring[s], spring_eval, NULL, 1);
+    wgt_lm_block(&c->blocks[s], 1, 6, c->vars_spring[s], spring_eval, NULL, 1);
   }
   for (k = 0; k < 3; k++) c->vars_anchor[k] = 15 + k;
   c->target[0] = 3;
   c->target[1] = 2;
   c->target[2] = 1;
-  block_init(&c->blocks[5], 3, 3, c->vars_anchor, anchor_eval, c->target, 1);
+  wgt_lm_block(&c->blocks[5], 3, 3, c->vars_anchor, anchor_eval, c->target, 1);
   c->fixed[0] = c->fixed[1] = c->fixed[2] = 1;
   problem_init(&c->p, 18, 6, c->blocks);
   c->p.fixed = c->fixed;
@@ -721,7 +666,7 @@ static void test_check_jacobian(void) {
   CHECKF(e < 1e-7, "chain: Jacobian error %g", e);
   CHECK(worst >= 0 && worst < 6);
   memcpy(blocks, c.blocks, sizeof c.blocks);
-  block_init(&bad, 1, 1, v0, wrong_jacobian_eval, NULL, 1);
+  wgt_lm_block(&bad, 1, 1, v0, wrong_jacobian_eval, NULL, 1);
   blocks[6] = bad;
   p = c.p;
   p.blocks = blocks;
@@ -764,7 +709,7 @@ static void test_nonfinite_steps(void) {
     wg_lm_options o;
     wg_lm_report rep;
     double x = 0.5;
-    block_init(&b, 1, 1, v, domain_eval, nan_mode ? &x : NULL, 1);
+    wgt_lm_block(&b, 1, 1, v, domain_eval, nan_mode ? &x : NULL, 1);
     problem_init(&p, 1, 1, &b);
     memset(&o, 0, sizeof o);
     o.initial_lambda = 1e-9; /* make the first step the full GN step */
@@ -795,7 +740,7 @@ static void test_fd_typical(void) {
   wg_lm_options o;
   wg_lm_report rep;
   double x = 1e-20;
-  block_init(&b, 1, 1, v, offset_sin_eval, NULL, 0);
+  wgt_lm_block(&b, 1, 1, v, offset_sin_eval, NULL, 0);
   problem_init(&p, 1, 1, &b);
   memset(&o, 0, sizeof o);
   CHECK_STATUS(wg_lm_solve(&p, &x, &o, &rep, NULL), WG_OK);
@@ -835,7 +780,7 @@ static void test_singular(void) {
   wg_lm_report rep;
   double x[3] = {3, 4, 7};
   int counts[2] = {0, 0};
-  block_init(&b, 1, 2, v, sum_eval, NULL, 1);
+  wgt_lm_block(&b, 1, 2, v, sum_eval, NULL, 1);
   problem_init(&p, 3, 1, &b);
   memset(&o, 0, sizeof o);
   CHECK_STATUS(wg_lm_solve(&p, x, &o, &rep, NULL), WG_OK);
@@ -886,7 +831,7 @@ static void test_stopping(void) {
   wg_lm_report rep;
   double x[2];
   int seen = 0;
-  block_init(&b, 2, 2, v, mgh_rosenbrock, NULL, 1);
+  wgt_lm_block(&b, 2, 2, v, mgh_rosenbrock, NULL, 1);
   problem_init(&p, 2, 1, &b);
   memset(&o, 0, sizeof o);
   o.progress = stop_at_3;
@@ -1091,7 +1036,7 @@ static void test_anderson(void) {
     trace_costs tc;
     double x[4], y[4];
     int i, rises = 0, large = t->fmin > 100;
-    block_init(&blk, t->m, t->n, vars, t->f, NULL, 1);
+    wgt_lm_block(&blk, t->m, t->n, vars, t->f, NULL, 1);
     problem_init(&p, t->n, 1, &blk);
     tight_options(&o);
     o.anderson = 3;
@@ -1149,7 +1094,7 @@ static void test_bad_arguments(void) {
   wg_lm_solver *s = NULL;
   wg_error err;
   double x[2] = {-1.2, 1}, x0[2];
-  block_init(&b, 2, 2, v, mgh_rosenbrock, NULL, 1);
+  wgt_lm_block(&b, 2, 2, v, mgh_rosenbrock, NULL, 1);
   problem_init(&p, 2, 1, &b);
   CHECK_STATUS(wg_lm_solve(NULL, x, NULL, NULL, &err), WG_ERR_INVALID_ARG);
   CHECK_STATUS(wg_lm_solve(&p, NULL, NULL, NULL, &err), WG_ERR_INVALID_ARG);
@@ -1179,7 +1124,7 @@ static void test_bad_arguments(void) {
   CHECK_STATUS(wg_lm_solve(&p, x, NULL, NULL, &err), WG_ERR_INVALID_ARG);
   /* variable index out of range (block 1), negative, repeated */
   b.vars = v;
-  block_init(&b2, 2, 2, vbad, mgh_rosenbrock, NULL, 1);
+  wgt_lm_block(&b2, 2, 2, vbad, mgh_rosenbrock, NULL, 1);
   {
     wg_lm_block two[2];
     two[0] = b;

@@ -16,50 +16,6 @@
  *   below WG_PANEL_PCG_PANELS the exact steps, bit for bit. */
 #include "wgtest.h"
 
-/* A linear block: r = M x - c over up to 3 residuals and 10 variables. */
-typedef struct lblock {
-  int nres, nvars;
-  double M[30], c[3];
-} lblock;
-
-static int lblock_eval(const double *x, double *r, double *J, void *user) {
-  const lblock *L = (const lblock *)user;
-  int i, j;
-  for (i = 0; i < L->nres; i++) {
-    r[i] = -L->c[i];
-    for (j = 0; j < L->nvars; j++) r[i] += L->M[i * L->nvars + j] * x[j];
-  }
-  if (J) memcpy(J, L->M, sizeof(double) * (size_t)(L->nres * L->nvars));
-  return 0;
-}
-
-/* Dense SPD solve (Cholesky; A overwritten); 0 when not definite. */
-static int spd_solve(double *A, double *b, int n) {
-  int i, j, k;
-  for (j = 0; j < n; j++) {
-    double d = A[j * n + j];
-    for (k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
-    if (!(d > 0)) return 0;
-    A[j * n + j] = sqrt(d);
-    for (i = j + 1; i < n; i++) {
-      double s = A[i * n + j];
-      for (k = 0; k < j; k++) s -= A[i * n + k] * A[j * n + k];
-      A[i * n + j] = s / A[j * n + j];
-    }
-  }
-  for (i = 0; i < n; i++) {
-    double s = b[i];
-    for (k = 0; k < i; k++) s -= A[i * n + k] * b[k];
-    b[i] = s / A[i * n + i];
-  }
-  for (i = n - 1; i >= 0; i--) {
-    double s = b[i];
-    for (k = i + 1; k < n; k++) s -= A[k * n + i] * b[k];
-    b[i] = s / A[i * n + i];
-  }
-  return 1;
-}
-
 /* The minimiser of a linear problem from its normal equations, dense. */
 static int linear_minimiser(const wg_lm_problem *p, double *x) {
   int n = p->num_vars, b, i, j, k;
@@ -68,7 +24,7 @@ static int linear_minimiser(const wg_lm_problem *p, double *x) {
   if (!A) return 0;
   for (j = 0; j < n; j++) x[j] = 0;
   for (b = 0; b < p->num_blocks; b++) {
-    const lblock *L = (const lblock *)p->blocks[b].user;
+    const wgt_linblock *L = (const wgt_linblock *)p->blocks[b].user;
     const int *v = p->blocks[b].vars;
     for (i = 0; i < L->nres; i++)
       for (j = 0; j < L->nvars; j++) {
@@ -77,7 +33,7 @@ static int linear_minimiser(const wg_lm_problem *p, double *x) {
           A[v[j] * n + v[k]] += L->M[i * L->nvars + j] * L->M[i * L->nvars + k];
       }
   }
-  ok = spd_solve(A, x, n);
+  ok = wgt_spd_solve(A, x, n);
   free(A);
   return ok;
 }
@@ -96,7 +52,7 @@ static double max_diff(const double *a, const double *b, int n) {
 enum { CG_G = 12, CG_NV = 3 * CG_G + 4, CG_NB = 2 * CG_G - 1 };
 typedef struct chainp {
   int vars[CG_NB][10];
-  lblock L[CG_NB];
+  wgt_linblock L[CG_NB];
   wg_lm_block blocks[CG_NB];
   wg_lm_problem p;
 } chainp;
@@ -121,13 +77,8 @@ static void chainp_init(chainp *c, unsigned seed) {
     for (k = 0; k < 3; k++) c->L[b].c[k] = wg_rng_normal(&rng);
   }
   for (b = 0; b < CG_NB; b++) {
-    memset(&c->blocks[b], 0, sizeof c->blocks[b]);
-    c->blocks[b].num_residuals = c->L[b].nres;
-    c->blocks[b].num_vars = c->L[b].nvars;
-    c->blocks[b].vars = c->vars[b];
-    c->blocks[b].eval = lblock_eval;
-    c->blocks[b].user = &c->L[b];
-    c->blocks[b].has_jacobian = 1;
+    wgt_lm_block(&c->blocks[b], c->L[b].nres, c->L[b].nvars, c->vars[b],
+                 wgt_linblock_eval, &c->L[b], 1);
   }
   memset(&c->p, 0, sizeof c->p);
   c->p.num_vars = CG_NV;
@@ -186,7 +137,7 @@ static void test_linear_vs_dense(void) {
 static void test_blocks_exact(void) {
   enum { G = 9, NV = 3 * G };
   static int vars[G][3];
-  static lblock L[G];
+  static wgt_linblock L[G];
   wg_lm_block blocks[G];
   wg_lm_problem p;
   wg_lm_options o;
@@ -201,13 +152,7 @@ static void test_blocks_exact(void) {
     L[g].nvars = 3;
     for (k = 0; k < 9; k++) L[g].M[k] = wg_rng_normal(&rng) + (k % 4 == 0 ? 2 : 0);
     for (k = 0; k < 3; k++) L[g].c[k] = wg_rng_normal(&rng);
-    memset(&blocks[g], 0, sizeof blocks[g]);
-    blocks[g].num_residuals = 3;
-    blocks[g].num_vars = 3;
-    blocks[g].vars = vars[g];
-    blocks[g].eval = lblock_eval;
-    blocks[g].user = &L[g];
-    blocks[g].has_jacobian = 1;
+    wgt_lm_block(&blocks[g], 3, 3, vars[g], wgt_linblock_eval, &L[g], 1);
   }
   memset(&p, 0, sizeof p);
   p.num_vars = NV;
@@ -251,7 +196,7 @@ static void test_nonlinear_chain(void) {
   enum { NP = 40, NV = 2 * NP, NB = NP - 1 + NP };
   static int vars[NB][4];
   static spring sp[NP];
-  static lblock an[NP];
+  static wgt_linblock an[NP];
   wg_lm_block blocks[NB];
   wg_lm_problem p;
   wg_lm_options o;
@@ -268,13 +213,7 @@ static void test_nonlinear_chain(void) {
   for (k = 0; k + 1 < NP; k++, b++) {
     int i;
     for (i = 0; i < 4; i++) vars[b][i] = 2 * k + i;
-    memset(&blocks[b], 0, sizeof blocks[b]);
-    blocks[b].num_residuals = 1;
-    blocks[b].num_vars = 4;
-    blocks[b].vars = vars[b];
-    blocks[b].eval = spring2_eval;
-    blocks[b].user = &sp[k];
-    blocks[b].has_jacobian = 1;
+    wgt_lm_block(&blocks[b], 1, 4, vars[b], spring2_eval, &sp[k], 1);
   }
   for (k = 0; k < NP; k++, b++) {
     vars[b][0] = 2 * k;
@@ -285,13 +224,7 @@ static void test_nonlinear_chain(void) {
     an[k].M[0] = an[k].M[3] = 0.1;
     an[k].c[0] = 0.1 * P[2 * k];
     an[k].c[1] = 0.1 * P[2 * k + 1];
-    memset(&blocks[b], 0, sizeof blocks[b]);
-    blocks[b].num_residuals = 2;
-    blocks[b].num_vars = 2;
-    blocks[b].vars = vars[b];
-    blocks[b].eval = lblock_eval;
-    blocks[b].user = &an[k];
-    blocks[b].has_jacobian = 1;
+    wgt_lm_block(&blocks[b], 2, 2, vars[b], wgt_linblock_eval, &an[k], 1);
   }
   memset(&p, 0, sizeof p);
   p.num_vars = NV;

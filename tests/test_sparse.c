@@ -127,37 +127,6 @@ static double backward_error(const wg_sparse *A, const double *x,
   return worst;
 }
 
-/* Dense Cholesky (row-major, lower), returns 0 if not SPD. */
-static int dense_cholesky(double *a, int n) {
-  int i, j, k;
-  for (j = 0; j < n; j++) {
-    double d = a[j * n + j];
-    for (k = 0; k < j; k++) d -= a[j * n + k] * a[j * n + k];
-    if (!(d > 0)) return 0;
-    d = sqrt(d);
-    a[j * n + j] = d;
-    for (i = j + 1; i < n; i++) {
-      double s = a[i * n + j];
-      for (k = 0; k < j; k++) s -= a[i * n + k] * a[j * n + k];
-      a[i * n + j] = s / d;
-    }
-  }
-  return 1;
-}
-static void dense_solve(const double *l, int n, const double *b, double *x) {
-  int i, k;
-  for (i = 0; i < n; i++) {
-    double s = b[i];
-    for (k = 0; k < i; k++) s -= l[i * n + k] * x[k];
-    x[i] = s / l[i * n + i];
-  }
-  for (i = n - 1; i >= 0; i--) {
-    double s = x[i];
-    for (k = i + 1; k < n; k++) s -= l[k * n + i] * x[k];
-    x[i] = s / l[i * n + i];
-  }
-}
-
 static int is_permutation(const int *p, int n) {
   int *seen = (int *)calloc((size_t)n + 1, sizeof(int)), i, ok = 1;
   for (i = 0; i < n; i++) {
@@ -283,8 +252,8 @@ static void check_against_dense(wg_rng *rng, int nb, int bs, double density,
   be = backward_error(A, x, b);
   CHECKF(be < 1e-12, "n %d bs %d density %g: backward error %g", n, bs,
          density, be);
-  CHECK(dense_cholesky(D, n));
-  dense_solve(D, n, b, xd);
+  CHECK(wgt_dense_cholesky(D, n));
+  wgt_dense_subst(D, n, b, xd);
   for (i = 0; i < n; i++) {
     if (fabs(x[i] - xd[i]) > maxdiff) maxdiff = fabs(x[i] - xd[i]);
     if (fabs(xd[i]) > xmax) xmax = fabs(xd[i]);
@@ -688,8 +657,8 @@ static void test_large_supernodes(int portable) {
   for (i = 0; i < n; i++) b[i] = wg_rng_normal(&rng);
   CHECK_STATUS(wg_cholesky_solve(C, b, x), WG_OK);
   CHECK(backward_error(A, x, b) < 1e-12);
-  CHECK(dense_cholesky(D, n));
-  dense_solve(D, n, b, xd);
+  CHECK(wgt_dense_cholesky(D, n));
+  wgt_dense_subst(D, n, b, xd);
   for (i = 0; i < n; i++) {
     if (fabs(x[i] - xd[i]) > diff) diff = fabs(x[i] - xd[i]);
     if (fabs(xd[i]) > xmax) xmax = fabs(xd[i]);

@@ -52,6 +52,78 @@ static int wgt_passed = 0, wgt_failed = 0, wgt_xfailed = 0, wgt_skipped = 0;
 static const char *const wgt_expected[] = {WGT_EXPECTED_FAILURES NULL};
 static int wgt_expected_ran[sizeof wgt_expected / sizeof wgt_expected[0]];
 
+/* An lm residual block (the rest of its members zero). */
+WGT_FN void wgt_lm_block(wg_lm_block *b, int nres, int nvars,
+                         const int *vars, wg_lm_eval_fn f, void *user,
+                         int has_jacobian) {
+  memset(b, 0, sizeof *b);
+  b->num_residuals = nres;
+  b->num_vars = nvars;
+  b->vars = vars;
+  b->eval = f;
+  b->user = user;
+  b->has_jacobian = has_jacobian;
+}
+
+/* A linear residual block for the lm tests: r = M x - c over nres <= 3
+ * residuals and nvars <= 10 variables (M row-major), its Jacobian M. */
+typedef struct wgt_linblock {
+  int nres, nvars;
+  double M[30], c[3];
+} wgt_linblock;
+WGT_FN int wgt_linblock_eval(const double *x, double *r, double *J,
+                             void *user) {
+  const wgt_linblock *L = (const wgt_linblock *)user;
+  int i, j;
+  for (i = 0; i < L->nres; i++) {
+    r[i] = -L->c[i];
+    for (j = 0; j < L->nvars; j++) r[i] += L->M[i * L->nvars + j] * x[j];
+  }
+  if (J) memcpy(J, L->M, sizeof(double) * (size_t)(L->nres * L->nvars));
+  return 0;
+}
+
+/* The tests' own dense Cholesky, the independent reference the sparse and
+ * lm tests compare against: a = L L^T in place (row-major, lower), 0 if
+ * not SPD; then L L^T x = b (x may be b); and the two as one solve (x
+ * into b). */
+WGT_FN int wgt_dense_cholesky(double *a, int n) {
+  int i, j, k;
+  for (j = 0; j < n; j++) {
+    double d = a[j * n + j];
+    for (k = 0; k < j; k++) d -= a[j * n + k] * a[j * n + k];
+    if (!(d > 0)) return 0;
+    d = sqrt(d);
+    a[j * n + j] = d;
+    for (i = j + 1; i < n; i++) {
+      double s = a[i * n + j];
+      for (k = 0; k < j; k++) s -= a[i * n + k] * a[j * n + k];
+      a[i * n + j] = s / d;
+    }
+  }
+  return 1;
+}
+WGT_FN void wgt_dense_subst(const double *l, int n, const double *b,
+                            double *x) {
+  int i, k;
+  for (i = 0; i < n; i++) {
+    double s = b[i];
+    for (k = 0; k < i; k++) s -= l[i * n + k] * x[k];
+    x[i] = s / l[i * n + i];
+  }
+  for (i = n - 1; i >= 0; i--) {
+    double s = x[i];
+    for (k = i + 1; k < n; k++) s -= l[k * n + i] * x[k];
+    x[i] = s / l[i * n + i];
+  }
+}
+
+WGT_FN int wgt_spd_solve(double *A, double *b, int n) {
+  if (!wgt_dense_cholesky(A, n)) return 0;
+  wgt_dense_subst(A, n, b, b);
+  return 1;
+}
+
 /* A grid mesh of the surface f over [u0,u1] x [v0,v1] (wg_mesh_grid,
  * nu x nv vertices, periodic directions as flagged), or NULL. */
 WGT_FN wg_mesh *wgt_grid(wg_surface_fn f, void *user, int nu, int nv,
