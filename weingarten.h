@@ -8761,8 +8761,8 @@ WG__PRIV void wg__bj_apply(const wg__bjacobi *M, const double *r, double *z) {
   }
 }
 
-/* CG on A x = b from x = 0 until |b - A x| <= tol |b| (tol < 0: never) or
- * maxit iterations; w holds 4 n doubles. Returns the iterations, or -1
+/* CG on A x = b from x = 0 until |b - A x| <= tol |b| (tol < 0: only an
+ * exact 0) or maxit iterations; w holds 4 n doubles. Returns the iterations, or -1
  * when a direction has p^T A p <= 0 (A not positive definite). */
 WG__PRIV int wg__pcg(const wg_sparse *A, const wg__bjacobi *M, const double *b,
                      double *x, double tol, int maxit, double *w) {
@@ -8774,7 +8774,8 @@ WG__PRIV int wg__pcg(const wg_sparse *A, const wg__bjacobi *M, const double *b,
     r[j] = b[j];
     bn += b[j] * b[j];
   }
-  stop = tol * tol * bn;
+  stop = tol >= 0 ? tol * tol * bn : 0; /* off, yet a zero residual ends it:
+                                          the next direction would be 0 */
   wg__bj_apply(M, r, z);
   for (j = 0; j < n; j++) {
     p[j] = z[j];

@@ -172,6 +172,14 @@ static void test_blocks_exact(void) {
          "|x_pcg - x_cholesky| = %g after 3 steps", d);
   CHECK(rp.iterations == 3 && rp.pcg_iterations == 3);
   CHECK_NEAR(rp.final_cost, rc.final_cost, 1e-12 * rc.final_cost);
+  /* the residual test off: every solve runs its pcg_max_iterations
+     (4 < the 27 unknowns; the residual is not yet exactly 0) */
+  o.pcg_max_iterations = 4;
+  for (k = 0; k < NV; k++) xp[k] = 1.0 - 0.1 * k;
+  CHECK_STATUS(wg_lm_solve(&p, xp, &o, &rp, NULL), WG_OK);
+  CHECKF(rp.pcg_iterations == 4L * rp.iterations,
+         "pcg_tol -1: %ld CG iterations in %d steps of at most 4",
+         rp.pcg_iterations, rp.iterations);
 }
 
 /* A nonlinear chain of 2-D points: springs between neighbours whose rest
