@@ -18416,8 +18416,7 @@ WG__PRIV void wg__msearch_meet_layout(wg__msearch *s, wg__carver *cv) {
  * probed 24 (a near miss continued for 240 steps), 28, 26 and 25. */
 WG__PRIV int wg__msearch_inside(int lo, double rlo, int hi, double rhi) {
   double t = 0.5;
-  int q = (hi - lo + 2) / 4, a = lo + (q > 1 ? q : 1), b = hi - (q > 1 ? q : 1);
-  int k;
+  int q = (hi - lo + 2) / 4, k; /* >= 1 past the bisection below */
   if (hi - lo <= 3) return lo + (hi - lo) / 2;
   if (rhi < 1e-6) rhi = 1e-6;
   if (lo > 0 && rlo > 1 && rhi <= 1 && wg__isfinite(rlo))
@@ -18425,7 +18424,7 @@ WG__PRIV int wg__msearch_inside(int lo, double rlo, int hi, double rhi) {
   k = lo > 0 ? (int)floor(exp(log((double)lo) +
                               t * (log((double)hi) - log((double)lo))) + 0.5)
              : lo + (hi - lo) / 2;
-  return k < a ? a : k > b ? b : k;
+  return k < lo + q ? lo + q : k > hi - q ? hi - q : k;
 }
 
 /* The bracket: lo the largest count that failed (0: none), hi the

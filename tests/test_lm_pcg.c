@@ -345,12 +345,14 @@ static void test_panel(void) {
            a->gap_median, a->gap_max, a->kink_median_deg, a->kink_max_deg,
            rp->lm_iterations, b->cost, b->gap_median, b->gap_max,
            b->kink_median_deg, b->kink_max_deg);
-    CHECKF(b->cost <= 1.05 * a->cost && b->cost >= 0.95 * a->cost,
+    /* measured: cost 81.1517 against 81.173, largest gap and kink within
+       0.2 % */
+    CHECKF(b->cost <= 1.01 * a->cost && b->cost >= 0.99 * a->cost,
            "CG joint fit cost %g against %g", b->cost, a->cost);
-    CHECKF(b->gap_max <= 1.25 * a->gap_max && b->kink_max_deg <= 1.25 *
+    CHECKF(b->gap_max <= 1.05 * a->gap_max && b->kink_max_deg <= 1.05 *
            a->kink_max_deg, "CG row gap %g kink %g against %g %g",
            b->gap_max, b->kink_max_deg, a->gap_max, a->kink_max_deg);
-    CHECKF(rp->baseline.cost <= 1.05 * rc->baseline.cost,
+    CHECKF(rp->baseline.cost <= 1.01 * rc->baseline.cost,
            "CG baseline cost %g against %g", rp->baseline.cost,
            rc->baseline.cost);
     CHECK(rp->report.cost < rp->initial.cost);
